@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(ladder VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Experiment engine for two omnidirectional robots carrying a ladder")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LADDER_BUILD_TESTS "Build the unit, end-to-end and fixture targets" ON)
+option(LADDER_BUILD_BENCHMARKS "Build the Google Benchmark targets in tests/bench" ON)
+option(LADDER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Layout contract: executables in <build>/bin, plugins in <build>/lib/ladder/plugins.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(LADDER_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/ladder/plugins)
+
+if(LADDER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(LadderDependencies)
+include(LadderPlugin)
+
+if(LADDER_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
+  add_subdirectory(tests)
+endif()

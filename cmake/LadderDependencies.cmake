@@ -1,0 +1,12 @@
+# Every dependency is a Debian package installed by scripts/deps; nothing is downloaded at build time.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+if(LADDER_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(LADDER_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

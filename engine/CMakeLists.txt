@@ -1,0 +1,37 @@
+# The SDK: headers a plugin author includes (C ABI + header-only C++ adapter). Header-only.
+add_library(ladder_sdk INTERFACE)
+add_library(ladder::sdk ALIAS ladder_sdk)
+target_include_directories(ladder_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(ladder_sdk INTERFACE Eigen3::Eigen)
+target_compile_features(ladder_sdk INTERFACE cxx_std_17)
+
+configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
+
+# The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
+add_library(ladder_engine STATIC
+  src/config.cc
+  src/instance.cc
+  src/plugin_registry.cc
+  src/reference.cc
+  src/simulation.cc
+  src/text.cc)
+target_include_directories(ladder_engine PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(ladder_engine
+  PUBLIC ladder_sdk nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+
+add_executable(ladder cli/main.cc cli/commands.cc)
+target_link_libraries(ladder PRIVATE ladder_engine CLI11::CLI11)
+
+# Test support shared by the engine's, the plugins' and the end-to-end tests.
+if(LADDER_BUILD_TESTS)
+  add_library(ladder_testing INTERFACE)
+  target_include_directories(ladder_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
+  target_link_libraries(ladder_testing INTERFACE ladder_engine GTest::gtest GTest::gtest_main)
+  add_subdirectory(test)
+endif()
+

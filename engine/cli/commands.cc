@@ -1,0 +1,213 @@
+#include "commands.h"
+
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "config.h"
+#include "error.h"
+#include "instance.h"
+#include "plugin_registry.h"
+#include "reference.h"
+#include "simulation.h"
+#include "text.h"
+
+namespace ladder {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+PluginRegistry ScanPlugins(const GlobalOptions& global, bool warn) {
+  PluginRegistry registry;
+  registry.Scan(PluginRegistry::SearchPath(global.plugin_dirs));
+  for (const SkippedLibrary& s : registry.skipped()) {
+    const bool warning = s.severity == SkippedLibrary::Severity::kWarning;
+    if (global.verbose || (warn && warning)) {
+      std::cerr << "ladder: " << (warning ? "warning" : "note") << ": skipped '" << s.path
+                << "': " << s.reason << "\n";
+    }
+  }
+  return registry;
+}
+
+// A schema bound as JSON: ints as integers, bools as booleans, infinite bounds as null.
+Json SchemaValue(const ladder_param_spec& p, double v) {
+  if (!std::isfinite(v)) return nullptr;
+  if (p.type == LADDER_PARAM_BOOL) return v != 0.0;
+  if (p.type == LADDER_PARAM_INT) return static_cast<int64_t>(v);
+  return v;
+}
+
+Json PluginJson(const PluginInfo& info) {
+  Json params = Json::array();
+  for (uint32_t i = 0; i < info.table->param_count; ++i) {
+    const ladder_param_spec& p = info.table->params[i];
+    params.push_back({{"name", p.name},
+                      {"type", ParamTypeName(p.type)},
+                      {"default", SchemaValue(p, p.default_value)},
+                      {"min", SchemaValue(p, p.min_value)},
+                      {"max", SchemaValue(p, p.max_value)},
+                      {"doc", p.doc}});
+  }
+  return Json{{"kind", KindName(info.kind())},
+              {"name", info.name()},
+              {"version", info.version()},
+              {"description", info.description()},
+              {"path", info.path},
+              {"params", params}};
+}
+
+std::string ParamSummary(const Json& params) {
+  std::vector<std::string> parts;
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    if (it.key() == "plugin") continue;
+    parts.push_back(it.key() + "=" + (it->is_number_float() ? FormatNumber(it->get<double>())
+                                                            : it->dump()));
+  }
+  return parts.empty() ? "" : " (" + Join(parts, ", ") + ")";
+}
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+}  // namespace
+
+int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options) {
+  const PluginRegistry registry = ScanPlugins(global, /*warn=*/true);
+  std::vector<const PluginInfo*> sorted;
+  for (const PluginInfo& p : registry.plugins()) sorted.push_back(&p);
+  std::sort(sorted.begin(), sorted.end(), [](const PluginInfo* a, const PluginInfo* b) {
+    return std::make_pair(a->kind(), a->name()) < std::make_pair(b->kind(), b->name());
+  });
+  if (options.json) {
+    Json all = Json::array();
+    for (const PluginInfo* p : sorted) all.push_back(PluginJson(*p));
+    std::cout << all.dump(2) << "\n";
+    return 0;
+  }
+  if (sorted.empty()) {
+    std::cout << "no plugins found (searched: " << Join(registry.searched_dirs(), ":") << ")\n";
+    return 0;
+  }
+  std::cout << std::left << std::setw(12) << "KIND" << std::setw(16) << "NAME" << std::setw(10)
+            << "VERSION" << "DESCRIPTION\n";
+  for (const PluginInfo* p : sorted) {
+    std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(16) << p->name()
+              << std::setw(10) << p->version() << p->description() << "\n";
+    for (uint32_t i = 0; i < p->table->param_count; ++i) {
+      const ladder_param_spec& s = p->table->params[i];
+      std::ostringstream line;
+      line << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
+           << SchemaValue(s, s.default_value).dump();
+      if (s.type != LADDER_PARAM_BOOL) {
+        line << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
+      }
+      std::cout << std::left << std::setw(50) << line.str() << s.doc << "\n";
+    }
+  }
+  return 0;
+}
+
+int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
+  const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
+  const ExperimentConfig config = LoadConfig(options.config_path, options.overrides, registry);
+  if (config.has_sweep) {
+    throw InputError(config.source_path +
+                     ": this config has a [sweep] section, and this version of 'ladder run' runs "
+                     "single points only; remove [sweep] or pick one point with --set");
+  }
+  Instance instance;
+  try {
+    instance = BuildInstance(config.instance, config.run.dt);
+  } catch (const InputError& e) {
+    throw InputError(config.source_path + ": " + e.what());
+  }
+
+  std::optional<ReferenceResult> reference;
+  if (config.solver) {
+    reference = SolveReference(*config.solver->plugin, config.solver->values, instance);
+  }
+  const SimulationOptions sim{config.run.tolerance, config.run.max_steps};
+  const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
+                                *config.controller.plugin, config.controller.values, instance, sim);
+
+  double L, alpha, beta;
+  if (config.instance.paper_family) {
+    L = config.instance.L;
+    alpha = config.instance.alpha_deg;
+    beta = 180.0 - alpha;
+  } else {
+    const PaperFrame frame = DescribeInstance(instance);
+    L = frame.L;
+    alpha = frame.alpha_deg;
+    beta = frame.beta_deg;
+  }
+
+  Json out;
+  out["name"] = config.name;
+  out["status"] = RunStatusName(m.status);
+  out["steps"] = m.steps;
+  out["reached"] = m.reached;
+  out["max_sigma"] = m.max_sigma;
+  out["mean_sigma"] = m.mean_sigma;
+  out["path_length_a"] = m.path_length_a;
+  out["path_length_b"] = m.path_length_b;
+  out["final_error_a"] = m.final_error_a;
+  out["final_error_b"] = m.final_error_b;
+  out["wall_us"] = m.wall_us;
+  out["error"] = m.error.empty() ? Json(nullptr) : Json(m.error);
+  out["controller"] = config.controller.plugin->name();
+  out["world"] = config.world.plugin->name();
+  out["solver"] = config.solver ? Json(config.solver->plugin->name()) : Json(nullptr);
+  out["L"] = L;
+  out["alpha_deg"] = alpha;
+  out["beta_deg"] = beta;
+  if (reference) {
+    out["solver_status"] = SolutionStatusName(reference->status);
+    out["optimal_time"] = reference->ok ? Number(reference->optimal_time) : Json(nullptr);
+    out["ratio"] = reference->ok && reference->optimal_time > 0.0 && m.status != RunStatus::kError
+                       ? Json(static_cast<double>(m.steps) / reference->optimal_time)
+                       : Json(nullptr);
+    out["solver_message"] = reference->message;
+  }
+  out["params"] = config.ResolvedJson();
+
+  if (options.json) {
+    std::cout << out.dump() << "\n";
+  } else {
+    auto row = [](const std::string& key, const std::string& value) {
+      std::cout << std::left << std::setw(15) << key << value << "\n";
+    };
+    if (!options.quiet) {
+      row("config", config.name + " (" + config.source_path + ")");
+      row("controller", std::string(config.controller.plugin->name()) +
+                            ParamSummary(config.controller.params));
+      row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
+      row("instance", "L=" + FormatNumber(L) + " alpha_deg=" + FormatNumber(alpha) +
+                          " beta_deg=" + FormatNumber(beta));
+    }
+    row("status", RunStatusName(m.status));
+    row("steps", std::to_string(m.steps));
+    if (reference) {
+      row("optimal_time", reference->ok ? FormatNumber(reference->optimal_time)
+                                        : "none (" + reference->message + ")");
+      if (!out["ratio"].is_null()) row("ratio", FormatNumber(out["ratio"].get<double>()));
+    }
+    row("max_sigma", FormatNumber(m.max_sigma) + " %");
+    row("mean_sigma", FormatNumber(m.mean_sigma) + " %");
+    row("path_length_a", FormatNumber(m.path_length_a));
+    row("path_length_b", FormatNumber(m.path_length_b));
+    row("final_error_a", FormatNumber(m.final_error_a));
+    row("final_error_b", FormatNumber(m.final_error_b));
+    row("wall_us", std::to_string(m.wall_us));
+    if (!m.error.empty()) row("error", m.error);
+  }
+  if (m.status == RunStatus::kError) {
+    std::cerr << "ladder: run ended with an error: " << m.error << "\n";
+    return static_cast<int>(ExitCode::kRuntimeFailure);
+  }
+  return 0;
+}
+
+}  // namespace ladder

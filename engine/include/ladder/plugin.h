@@ -1,0 +1,317 @@
+// The C++ side of the plugin SDK: write an ordinary class, add one export macro.
+//
+//   class MyController {
+//    public:
+//     static constexpr const char* kName = "my_controller";
+//     static constexpr const char* kVersion = "1.0.0";
+//     static constexpr const char* kDescription = "One line saying what it does";
+//     static constexpr ladder::ParamSpec kParams[] = {
+//         ladder::DoubleParam("gain", 1.0, 0.0, 10.0, "rotation gain (1/rad)")};
+//     explicit MyController(const ladder::ParamValues& params);
+//     ladder::Vec2 Compute(const ladder::Observation& observation);  // target velocity
+//   };
+//   LADDER_EXPORT_CONTROLLER(MyController)
+//
+// A world implements `void Reset(const ladder::Instance&, ladder::WorldState*)` and
+// `void Step(const ladder::Vec2& command_a, const ladder::Vec2& command_b, ladder::WorldState*)`
+// and is exported with LADDER_EXPORT_WORLD. A solver implements
+// `ladder::Solution Solve(const ladder::Instance&, const ladder::TrajectorySink& sink)` and is
+// exported with LADDER_EXPORT_SOLVER. A plugin without parameters declares
+// `static constexpr std::array<ladder::ParamSpec, 0> kParams{};`.
+//
+// The constructor receives values the engine has already checked against kParams (type and
+// range), so it only reads them. Any exception thrown by the constructor or a method is caught at
+// the library boundary and reported to the engine as an error with its what() text; the engine
+// then ends that run with status "error". One object is created per robot (controllers) or per
+// run (worlds, solvers); keep all state in the object, never in statics.
+#ifndef LADDER_PLUGIN_H_
+#define LADDER_PLUGIN_H_
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <functional>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "ladder/plugin_abi.h"
+
+namespace ladder {
+
+/// The one geometry type of the project: a 2-D vector in world units.
+using Vec2 = Eigen::Vector2d;
+using ParamSpec = ladder_param_spec;
+
+constexpr ParamSpec DoubleParam(const char* name, double default_value, double min_value,
+                                double max_value, const char* doc) {
+  return ParamSpec{name, LADDER_PARAM_DOUBLE, default_value, min_value, max_value, doc};
+}
+constexpr ParamSpec IntParam(const char* name, long long default_value, long long min_value,
+                             long long max_value, const char* doc) {
+  return ParamSpec{name,
+                   LADDER_PARAM_INT,
+                   static_cast<double>(default_value),
+                   static_cast<double>(min_value),
+                   static_cast<double>(max_value),
+                   doc};
+}
+constexpr ParamSpec BoolParam(const char* name, bool default_value, const char* doc) {
+  return ParamSpec{name, LADDER_PARAM_BOOL, default_value ? 1.0 : 0.0, 0.0, 1.0, doc};
+}
+
+/// Read-only view of the validated parameter values handed to a plugin's constructor.
+class ParamValues {
+ public:
+  ParamValues(const ParamSpec* specs, uint32_t count, const double* values)
+      : specs_(specs), count_(count), values_(values) {}
+
+  /// @throws std::invalid_argument if `name` is not a declared parameter.
+  double Double(std::string_view name) const { return values_[IndexOf(name)]; }
+  long long Int(std::string_view name) const {
+    return static_cast<long long>(values_[IndexOf(name)]);
+  }
+  bool Bool(std::string_view name) const { return values_[IndexOf(name)] != 0.0; }
+
+ private:
+  uint32_t IndexOf(std::string_view name) const {
+    for (uint32_t i = 0; i < count_; ++i) {
+      if (name == specs_[i].name) return i;
+    }
+    throw std::invalid_argument("plugin asked for undeclared parameter '" + std::string(name) +
+                                "'");
+  }
+  const ParamSpec* specs_;
+  uint32_t count_;
+  const double* values_;
+};
+
+inline Vec2 ToVec2(const ladder_vec2& v) { return Vec2(v.x, v.y); }
+inline ladder_vec2 ToC(const Vec2& v) { return ladder_vec2{v.x(), v.y()}; }
+
+/// What one robot's controller sees (see ladder_observation): "self" is the driven robot.
+struct Observation {
+  Vec2 self_position;
+  Vec2 other_position;
+  Vec2 self_goal;
+  Vec2 other_goal;
+  Vec2 spring;
+  Vec2 force;
+  double ladder_length;
+  double robot_radius;
+  double max_speed;
+  double dt;
+};
+
+struct Instance {
+  Vec2 a_start;
+  Vec2 b_start;
+  Vec2 a_goal;
+  Vec2 b_goal;
+  double ladder_length;
+  double robot_radius;
+  double max_speed;
+  double dt;
+};
+
+/// What a world reports; index 0 is robot A, 1 is robot B.
+struct WorldState {
+  std::array<Vec2, 2> position;
+  std::array<Vec2, 2> ladder_end;
+  std::array<Vec2, 2> spring;
+  std::array<Vec2, 2> force;
+};
+
+struct Solution {
+  ladder_solution_status status = LADDER_SOLUTION_UNSOLVED;
+  double optimal_time = 0.0;
+  double c = 0.0;
+  double delta = 0.0;
+  bool b_is_robot_b = true;
+  bool counterclockwise = true;
+  std::string message;
+};
+
+/// Receives sampled reference trajectories (t, A, B); a no-op when the host asked for none.
+class TrajectorySink {
+ public:
+  TrajectorySink(ladder_trajectory_sink fn, void* context, double sample_dt)
+      : fn_(fn), context_(context), sample_dt_(sample_dt) {}
+  bool wanted() const { return fn_ != nullptr; }
+  double sample_dt() const { return sample_dt_; }
+  void operator()(double t, const Vec2& a, const Vec2& b) const {
+    if (fn_ != nullptr) fn_(context_, t, ToC(a), ToC(b));
+  }
+
+ private:
+  ladder_trajectory_sink fn_;
+  void* context_;
+  double sample_dt_;
+};
+
+namespace internal {
+
+inline void WriteError(char* buffer, size_t size, const char* text) {
+  if (buffer == nullptr || size == 0) return;
+  std::snprintf(buffer, size, "%s", text);
+}
+
+// Runs `body`, turning any exception into LADDER_ERROR plus its message.
+template <class Body>
+int32_t Guard(char* error, size_t error_size, Body&& body) noexcept {
+  try {
+    body();
+    return LADDER_OK;
+  } catch (const std::exception& e) {
+    WriteError(error, error_size, e.what());
+  } catch (...) {
+    WriteError(error, error_size, "plugin threw a non-standard exception");
+  }
+  return LADDER_ERROR;
+}
+
+inline Observation FromC(const ladder_observation& o) {
+  return Observation{ToVec2(o.self_position), ToVec2(o.other_position), ToVec2(o.self_goal),
+                     ToVec2(o.other_goal),    ToVec2(o.spring),         ToVec2(o.force),
+                     o.ladder_length,         o.robot_radius,           o.max_speed,
+                     o.dt};
+}
+
+inline Instance FromC(const ladder_instance& i) {
+  return Instance{ToVec2(i.a_start), ToVec2(i.b_start), ToVec2(i.a_goal), ToVec2(i.b_goal),
+                  i.ladder_length,   i.robot_radius,    i.max_speed,      i.dt};
+}
+
+inline void WriteState(const WorldState& s, ladder_world_state* out) {
+  for (int r = 0; r < 2; ++r) {
+    out->position[r] = ToC(s.position[r]);
+    out->ladder_end[r] = ToC(s.ladder_end[r]);
+    out->spring[r] = ToC(s.spring[r]);
+    out->force[r] = ToC(s.force[r]);
+  }
+}
+
+template <class T>
+struct Common {
+  static void* Create(const double* values, uint32_t count, char* error, size_t error_size) {
+    T* created = nullptr;
+    const int32_t rc = Guard(error, error_size, [&] {
+      created = new T(ParamValues(std::data(T::kParams), count, values));
+    });
+    return rc == LADDER_OK ? created : nullptr;
+  }
+  static void Destroy(void* self) { delete static_cast<T*>(self); }
+
+  static ladder_plugin Header(ladder_kind kind) {
+    ladder_plugin table{};
+    table.abi_major = LADDER_ABI_MAJOR;
+    table.abi_minor = LADDER_ABI_MINOR;
+    table.struct_size = sizeof(ladder_plugin);
+    table.kind = kind;
+    table.name = T::kName;
+    table.version = T::kVersion;
+    table.description = T::kDescription;
+    table.params = std::size(T::kParams) == 0 ? nullptr : std::data(T::kParams);
+    table.param_count = static_cast<uint32_t>(std::size(T::kParams));
+    table.create = &Create;
+    table.destroy = &Destroy;
+    return table;
+  }
+};
+
+template <class T>
+struct ControllerAdapter {
+  static int32_t Compute(void* self, const ladder_observation* observation,
+                         ladder_vec2* velocity, char* error, size_t error_size) noexcept {
+    return Guard(error, error_size, [&] {
+      *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation)));
+    });
+  }
+  static const ladder_plugin* Table() {
+    static const ladder_plugin table = [] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_CONTROLLER);
+      t.controller_compute = &Compute;
+      return t;
+    }();
+    return &table;
+  }
+};
+
+template <class T>
+struct WorldAdapter {
+  static int32_t Reset(void* self, const ladder_instance* instance, ladder_world_state* state,
+                       char* error, size_t error_size) noexcept {
+    return Guard(error, error_size, [&] {
+      WorldState s;
+      static_cast<T*>(self)->Reset(FromC(*instance), &s);
+      WriteState(s, state);
+    });
+  }
+  static int32_t Step(void* self, const ladder_vec2* commands, ladder_world_state* state,
+                      char* error, size_t error_size) noexcept {
+    return Guard(error, error_size, [&] {
+      WorldState s;
+      static_cast<T*>(self)->Step(ToVec2(commands[0]), ToVec2(commands[1]), &s);
+      WriteState(s, state);
+    });
+  }
+  static const ladder_plugin* Table() {
+    static const ladder_plugin table = [] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_WORLD);
+      t.world_reset = &Reset;
+      t.world_step = &Step;
+      return t;
+    }();
+    return &table;
+  }
+};
+
+template <class T>
+struct SolverAdapter {
+  static int32_t Solve(void* self, const ladder_instance* instance, ladder_solution* out,
+                       char* error, size_t error_size) noexcept {
+    return Guard(error, error_size, [&] {
+      const TrajectorySink sink(out->sink, out->sink_context, out->sample_dt);
+      const Solution s = static_cast<T*>(self)->Solve(FromC(*instance), sink);
+      out->status = s.status;
+      out->optimal_time = s.optimal_time;
+      out->c = s.c;
+      out->delta = s.delta;
+      out->b_is_robot_b = s.b_is_robot_b ? 1 : 0;
+      out->counterclockwise = s.counterclockwise ? 1 : 0;
+      WriteError(out->message, sizeof(out->message), s.message.c_str());
+    });
+  }
+  static const ladder_plugin* Table() {
+    static const ladder_plugin table = [] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_SOLVER);
+      t.solver_solve = &Solve;
+      return t;
+    }();
+    return &table;
+  }
+};
+
+}  // namespace internal
+}  // namespace ladder
+
+// The host passes its ABI major; this SDK serves exactly LADDER_ABI_MAJOR and says so in the table,
+// so the host, not the plugin, decides about compatibility and can explain a refusal.
+#define LADDER_INTERNAL_EXPORT(Adapter, Class)                                              \
+  extern "C" __attribute__((visibility("default"))) const ladder_plugin* ladder_plugin_entry( \
+      uint32_t host_abi_major) {                                                              \
+    (void)host_abi_major;                                                                     \
+    return ::ladder::internal::Adapter<Class>::Table();                                       \
+  }
+
+/// Exports `Class` as this library's controller plugin.
+#define LADDER_EXPORT_CONTROLLER(Class) LADDER_INTERNAL_EXPORT(ControllerAdapter, Class)
+/// Exports `Class` as this library's world plugin.
+#define LADDER_EXPORT_WORLD(Class) LADDER_INTERNAL_EXPORT(WorldAdapter, Class)
+/// Exports `Class` as this library's solver plugin.
+#define LADDER_EXPORT_SOLVER(Class) LADDER_INTERNAL_EXPORT(SolverAdapter, Class)
+
+#endif  // LADDER_PLUGIN_H_

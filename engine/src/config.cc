@@ -1,0 +1,442 @@
+#include "config.h"
+
+#include <cmath>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "error.h"
+#include "text.h"
+
+namespace ladder {
+namespace {
+
+const std::vector<std::string> kTopLevelKeys = {"name",     "description", "world", "controller",
+                                                "solver",   "instance",    "run",   "sweep"};
+const std::vector<std::string> kInstanceKeys = {"ladder_length", "robot_radius", "max_speed",
+                                                "L",             "alpha_deg",    "a_start",
+                                                "b_start",       "a_goal",       "b_goal"};
+const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record"};
+
+bool Contains(const std::vector<std::string>& list, const std::string& item) {
+  for (const std::string& s : list) {
+    if (s == item) return true;
+  }
+  return false;
+}
+
+// A value as a user would recognise it in a message: `string "abc"`, `integer 3`, `a table`.
+std::string Describe(const toml::node& node) {
+  if (auto s = node.as_string()) return "string \"" + s->get() + "\"";
+  if (auto i = node.as_integer()) return "integer " + std::to_string(i->get());
+  if (auto f = node.as_floating_point()) return "number " + FormatNumber(f->get());
+  if (auto b = node.as_boolean()) return std::string("boolean ") + (b->get() ? "true" : "false");
+  if (node.is_table()) return "a table";
+  if (node.is_array()) return "an array";
+  return "a date or time";
+}
+
+std::string DescribeSpec(const ladder_param_spec& p) {
+  std::string out = std::string(p.name) + " (" + ParamTypeName(p.type);
+  if (p.type == LADDER_PARAM_BOOL) {
+    out += std::string(", default ") + (p.default_value != 0.0 ? "true" : "false");
+  } else {
+    out += ", default " + FormatNumber(p.default_value) + ", range [" + FormatNumber(p.min_value) +
+           ", " + FormatNumber(p.max_value) + "]";
+  }
+  return out + ")";
+}
+
+// Reads values out of the parsed document, knowing where each came from.
+class ConfigReader {
+ public:
+  ConfigReader(std::string source, std::set<std::string> overridden)
+      : source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  std::string Where(const std::string& key, const toml::node* node) const {
+    if (overridden_.count(key) > 0) return "--set " + key;
+    if (node != nullptr && node->source().begin.line > 0) {
+      return source_ + ":" + std::to_string(node->source().begin.line) + ":" +
+             std::to_string(node->source().begin.column);
+    }
+    return source_;
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const toml::node* node,
+                         const std::string& what) const {
+    throw InputError(Where(key, node) + ": " + what);
+  }
+
+  double Number(const std::string& key, const toml::node& node) const {
+    if (!node.is_number()) Fail(key, &node, key + " must be a number, not " + Describe(node));
+    const double v = node.value<double>().value();
+    if (!std::isfinite(v)) {
+      Fail(key, &node, key + " = " + FormatNumber(v) + " is not a finite number");
+    }
+    return v;
+  }
+
+  Vec2 Point(const std::string& key, const toml::node& node) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr || array->size() != 2 || !array->get(0)->is_number() ||
+        !array->get(1)->is_number()) {
+      Fail(key, &node, key + " must be a point [x, y] of two numbers, not " + Describe(node));
+    }
+    return Vec2(Number(key, *array->get(0)), Number(key, *array->get(1)));
+  }
+
+  std::string String(const std::string& key, const toml::node& node) const {
+    if (!node.is_string()) Fail(key, &node, key + " must be a string, not " + Describe(node));
+    return node.value<std::string>().value();
+  }
+
+  const toml::table& Table(const std::string& key, const toml::node& node) const {
+    if (!node.is_table()) {
+      Fail(key, &node, key + " must be a table ([" + key + "]), not " + Describe(node));
+    }
+    return *node.as_table();
+  }
+
+  void RefuseUnknownKeys(const std::string& section, const toml::table& table,
+                         const std::vector<std::string>& known) const {
+    for (auto&& [k, v] : table) {
+      const std::string key(k.str());
+      if (!Contains(known, key)) {
+        const std::string full = section.empty() ? key : section + "." + key;
+        Fail(full, &v,
+             "unknown key '" + full + "'; the keys allowed " +
+                 (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
+                 " are: " + Join(known, ", "));
+      }
+    }
+  }
+
+  double ParamValue(const std::string& key, const toml::node& node, const ladder_param_spec& spec,
+                    const std::string& owner) const {
+    const std::string allowed = owner + "'s " + DescribeSpec(spec);
+    double v = 0.0;
+    switch (spec.type) {
+      case LADDER_PARAM_BOOL:
+        if (!node.is_boolean()) {
+          Fail(key, &node, key + " must be true or false, not " + Describe(node) + "; " + allowed);
+        }
+        return node.value<bool>().value() ? 1.0 : 0.0;
+      case LADDER_PARAM_INT:
+        if (node.is_integer()) {
+          v = static_cast<double>(node.value<int64_t>().value());
+        } else if (node.is_floating_point() && std::isfinite(node.value<double>().value()) &&
+                   node.value<double>().value() == std::floor(node.value<double>().value())) {
+          v = node.value<double>().value();
+        } else {
+          Fail(key, &node, key + " must be an integer, not " + Describe(node) + "; " + allowed);
+        }
+        break;
+      default:
+        if (!node.is_number()) {
+          Fail(key, &node, key + " must be a number, not " + Describe(node) + "; " + allowed);
+        }
+        v = node.value<double>().value();
+        if (!std::isfinite(v)) {
+          Fail(key, &node, key + " = " + FormatNumber(v) + " is not a finite number; " + allowed);
+        }
+    }
+    if (v < spec.min_value || v > spec.max_value) {
+      Fail(key, &node,
+           key + " = " + FormatNumber(v) + " is out of range; " + allowed + " — " + spec.doc);
+    }
+    return v;
+  }
+
+  PluginChoice Plugin(const toml::table& root, const std::string& section, ladder_kind kind,
+                      const PluginRegistry& registry) const {
+    const toml::node* node = root.get(section);
+    const toml::table& table = Table(section, *node);
+    const toml::node* name_node = table.get("plugin");
+    if (name_node == nullptr) {
+      Fail(section, node,
+           "[" + section + "] has no 'plugin' key; name the " + KindName(kind) +
+               " to use, e.g. plugin = \"" +
+               (registry.NamesOfKind(kind).empty() ? std::string("name")
+                                                    : registry.NamesOfKind(kind).front()) +
+               "\"");
+    }
+    const std::string name = String(section + ".plugin", *name_node);
+    PluginChoice choice;
+    try {
+      choice.plugin = &registry.Require(kind, name);
+    } catch (const InputError& e) {
+      Fail(section + ".plugin", name_node, e.what());
+    }
+    const PluginInfo& info = *choice.plugin;
+    const std::string owner = std::string(KindName(kind)) + " '" + name + "'";
+    std::vector<std::string> declared;
+    for (uint32_t i = 0; i < info.table->param_count; ++i) {
+      declared.push_back(DescribeSpec(info.table->params[i]));
+    }
+    for (auto&& [k, v] : table) {
+      const std::string key(k.str());
+      if (key == "plugin") continue;
+      if (info.FindParam(key) == nullptr) {
+        Fail(section + "." + key, &v,
+             "unknown parameter '" + key + "' for " + owner + "; " +
+                 (declared.empty() ? std::string("it has no parameters")
+                                   : "its parameters are: " + Join(declared, "; ")));
+      }
+    }
+    choice.params["plugin"] = name;
+    for (uint32_t i = 0; i < info.table->param_count; ++i) {
+      const ladder_param_spec& spec = info.table->params[i];
+      const std::string key = section + "." + spec.name;
+      const toml::node* value = table.get(spec.name);
+      const double v = value == nullptr ? spec.default_value
+                                        : ParamValue(key, *value, spec, owner);
+      choice.values.push_back(v);
+      if (spec.type == LADDER_PARAM_BOOL) {
+        choice.params[spec.name] = v != 0.0;
+      } else if (spec.type == LADDER_PARAM_INT) {
+        choice.params[spec.name] = static_cast<int64_t>(v);
+      } else {
+        choice.params[spec.name] = v;
+      }
+    }
+    return choice;
+  }
+
+  InstanceSpec Instance(const toml::table& root) const {
+    const toml::node* node = root.get("instance");
+    if (node == nullptr) {
+      Fail("instance", nullptr,
+           "missing [instance]: give L and alpha_deg (the paper's family) or the explicit points "
+           "a_start, b_start, a_goal, b_goal");
+    }
+    const toml::table& table = Table("instance", *node);
+    RefuseUnknownKeys("instance", table, kInstanceKeys);
+    InstanceSpec spec;
+    auto number = [&](const char* key, double* out) {
+      if (const toml::node* n = table.get(key)) *out = Number(std::string("instance.") + key, *n);
+    };
+    number("ladder_length", &spec.ladder_length);
+    number("robot_radius", &spec.robot_radius);
+    number("max_speed", &spec.max_speed);
+    const bool family = table.contains("L") || table.contains("alpha_deg");
+    const char* point_keys[] = {"a_start", "b_start", "a_goal", "b_goal"};
+    bool any_point = false;
+    for (const char* k : point_keys) any_point = any_point || table.contains(k);
+    if (family && any_point) {
+      Fail("instance", node,
+           "[instance] mixes the paper's family (L, alpha_deg) with explicit points (a_start, "
+           "b_start, a_goal, b_goal); use one or the other");
+    }
+    if (family) {
+      for (const char* k : {"L", "alpha_deg"}) {
+        if (!table.contains(k)) {
+          Fail("instance", node,
+               std::string("[instance] gives the paper's family but no ") + k +
+                   "; give both L and alpha_deg");
+        }
+      }
+      spec.paper_family = true;
+      number("L", &spec.L);
+      number("alpha_deg", &spec.alpha_deg);
+    } else if (any_point) {
+      spec.paper_family = false;
+      Vec2* outs[] = {&spec.a_start, &spec.b_start, &spec.a_goal, &spec.b_goal};
+      for (int i = 0; i < 4; ++i) {
+        const toml::node* p = table.get(point_keys[i]);
+        if (p == nullptr) {
+          Fail("instance", node,
+               std::string("[instance] gives explicit points but no ") + point_keys[i] +
+                   "; give all of a_start, b_start, a_goal, b_goal as [x, y]");
+        }
+        *outs[i] = Point(std::string("instance.") + point_keys[i], *p);
+      }
+    } else {
+      Fail("instance", node,
+           "[instance] describes no instance: give L and alpha_deg (the paper's family) or "
+           "a_start, b_start, a_goal, b_goal");
+    }
+    return spec;
+  }
+
+  RunSettings Run(const toml::table& root) const {
+    RunSettings run;
+    const toml::node* node = root.get("run");
+    if (node == nullptr) return run;
+    const toml::table& table = Table("run", *node);
+    RefuseUnknownKeys("run", table, kRunKeys);
+    if (const toml::node* n = table.get("tolerance")) {
+      run.tolerance = Number("run.tolerance", *n);
+      if (run.tolerance <= 0.0) Fail("run.tolerance", n, "run.tolerance must be > 0");
+    }
+    if (const toml::node* n = table.get("dt")) {
+      run.dt = Number("run.dt", *n);
+      if (run.dt <= 0.0) Fail("run.dt", n, "run.dt must be > 0");
+    }
+    if (const toml::node* n = table.get("max_steps")) {
+      if (!n->is_integer()) {
+        Fail("run.max_steps", n, "run.max_steps must be an integer, not " + Describe(*n));
+      }
+      run.max_steps = n->value<int64_t>().value();
+      if (run.max_steps < 0 || run.max_steps > 1'000'000'000'000LL) {
+        Fail("run.max_steps", n, "run.max_steps must be in [0, 1e12]");
+      }
+    }
+    if (const toml::node* n = table.get("record")) {
+      run.record = String("run.record", *n);
+      if (run.record.empty()) {
+        Fail("run.record", n, "run.record must be \"none\", \"all\" or a filter, not empty");
+      }
+    }
+    return run;
+  }
+
+ private:
+  std::string source_;
+  std::set<std::string> overridden_;
+};
+
+// Inserts one --set key=value into the document; the value is read as a TOML value if it is one
+// (numbers, booleans, arrays, quoted strings) and as a bare string otherwise.
+void ApplyOverride(toml::table& root, const std::string& argument, std::set<std::string>* keys) {
+  const size_t eq = argument.find('=');
+  if (eq == std::string::npos) {
+    throw InputError("--set '" + argument +
+                     "' has no '='; write --set key=value, e.g. --set controller.s=2.5");
+  }
+  const std::string key(Trim(std::string_view(argument).substr(0, eq)));
+  const std::string value(Trim(std::string_view(argument).substr(eq + 1)));
+  const std::vector<std::string> parts = Split(key, '.');
+  for (const std::string& part : parts) {
+    if (part.empty()) {
+      throw InputError("--set '" + argument +
+                       "': the key must be dotted names like controller.s, not '" + key + "'");
+    }
+  }
+  if (value.empty()) {
+    throw InputError("--set '" + argument + "' has no value after '='");
+  }
+  toml::table* table = &root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* child = table->get(parts[i]);
+    if (child == nullptr) {
+      table->insert(parts[i], toml::table{});
+      child = table->get(parts[i]);
+    }
+    if (!child->is_table()) {
+      throw InputError("--set " + key + ": '" + Join({parts.begin(), parts.begin() + i + 1}, ".") +
+                       "' is not a table in this config");
+    }
+    table = child->as_table();
+  }
+  const std::string& leaf = parts.back();
+  bool inserted = false;
+  try {
+    const std::string document = "v = " + value;
+    toml::table parsed = toml::parse(std::string_view(document), std::string_view("--set"));
+    if (parsed.size() == 1 && parsed.contains("v")) {
+      parsed.get("v")->visit([&](auto& n) { table->insert_or_assign(leaf, n); });
+      inserted = true;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  if (!inserted) table->insert_or_assign(leaf, value);
+  keys->insert(key);
+}
+
+}  // namespace
+
+ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
+                             const std::vector<std::string>& overrides,
+                             const PluginRegistry& registry) {
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name + ":" + std::to_string(e.source().begin.line) + ":" +
+                     std::to_string(e.source().begin.column) +
+                     ": malformed TOML: " + std::string(e.description()));
+  }
+  std::set<std::string> overridden;
+  for (const std::string& o : overrides) ApplyOverride(root, o, &overridden);
+
+  const ConfigReader reader(source_name, overridden);
+  reader.RefuseUnknownKeys("", root, kTopLevelKeys);
+
+  ExperimentConfig config;
+  config.source_path = source_name;
+  config.text = text;
+  config.overrides = overrides;
+  if (const toml::node* n = root.get("name")) {
+    config.name = reader.String("name", *n);
+  } else {
+    const size_t slash = source_name.find_last_of('/');
+    std::string stem = slash == std::string::npos ? source_name : source_name.substr(slash + 1);
+    const size_t dot = stem.rfind('.');
+    config.name = dot == std::string::npos || dot == 0 ? stem : stem.substr(0, dot);
+  }
+  if (const toml::node* n = root.get("description")) reader.String("description", *n);
+
+  for (const char* section : {"world", "controller"}) {
+    if (!root.contains(section)) {
+      reader.Fail(section, nullptr,
+                  std::string("missing [") + section + "] section; add [" + section +
+                      "] with plugin = \"<name>\" (see 'ladder plugins')");
+    }
+  }
+  config.world = reader.Plugin(root, "world", LADDER_KIND_WORLD, registry);
+  config.controller = reader.Plugin(root, "controller", LADDER_KIND_CONTROLLER, registry);
+  if (root.contains("solver")) {
+    config.solver = reader.Plugin(root, "solver", LADDER_KIND_SOLVER, registry);
+  }
+  config.instance = reader.Instance(root);
+  config.run = reader.Run(root);
+  if (const toml::node* n = root.get("sweep")) {
+    reader.Table("sweep", *n);
+    config.has_sweep = true;
+  }
+  return config;
+}
+
+ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                            const PluginRegistry& registry) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError("cannot read config file '" + path + "': " + std::strerror(errno) +
+                     "; check the path");
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return ParseConfig(buffer.str(), path, overrides, registry);
+}
+
+nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {
+  nlohmann::ordered_json j;
+  j["world"] = world.params;
+  j["controller"] = controller.params;
+  if (solver) j["solver"] = solver->params;
+  nlohmann::ordered_json inst;
+  inst["ladder_length"] = instance.ladder_length;
+  inst["robot_radius"] = instance.robot_radius;
+  inst["max_speed"] = instance.max_speed;
+  if (instance.paper_family) {
+    inst["L"] = instance.L;
+    inst["alpha_deg"] = instance.alpha_deg;
+  } else {
+    auto point = [](const Vec2& p) { return nlohmann::ordered_json::array({p.x(), p.y()}); };
+    inst["a_start"] = point(instance.a_start);
+    inst["b_start"] = point(instance.b_start);
+    inst["a_goal"] = point(instance.a_goal);
+    inst["b_goal"] = point(instance.b_goal);
+  }
+  j["instance"] = inst;
+  j["run"] = {{"tolerance", run.tolerance},
+              {"max_steps", run.max_steps},
+              {"dt", run.dt},
+              {"record", run.record}};
+  return j;
+}
+
+}  // namespace ladder

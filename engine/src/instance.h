@@ -1,0 +1,50 @@
+// Problem instances: the paper's symmetric family and explicit start/goal points (MODEL.md §1).
+#ifndef LADDER_ENGINE_INSTANCE_H_
+#define LADDER_ENGINE_INSTANCE_H_
+
+#include "ladder/plugin.h"
+
+namespace ladder {
+
+/// How a config describes an instance; turned into an Instance by BuildInstance.
+struct InstanceSpec {
+  double ladder_length = 100.0;  ///< l
+  double robot_radius = 10.0;    ///< r
+  double max_speed = 1.0;        ///< v
+  bool paper_family = true;      ///< true: L and alpha_deg; false: the four explicit points
+  double L = 0.0;                ///< |BB'| of the family
+  double alpha_deg = 0.0;        ///< alpha of the family, degrees; beta = 180 - alpha
+  Vec2 a_start = Vec2::Zero();
+  Vec2 b_start = Vec2::Zero();
+  Vec2 a_goal = Vec2::Zero();
+  Vec2 b_goal = Vec2::Zero();
+};
+
+/// The paper's family (section 5.2): B = (0,0), B' = (L,0), A = l(cos a, sin a),
+/// A' = (L - l cos a, l sin a).
+Instance PaperFamilyInstance(double L, double alpha_deg, double ladder_length, double robot_radius,
+                             double max_speed, double dt);
+
+/// Builds the instance and checks it (ValidateInstance). @throws InputError
+Instance BuildInstance(const InstanceSpec& spec, double dt);
+
+/// Relative tolerance on |AB| = |A'B'| = l for explicit points.
+inline constexpr double kLadderLengthRelTolerance = 1e-6;
+
+/// @throws InputError if a number is not finite, l, v or dt is not positive, r is negative,
+/// the robots coincide, or |AB| or |A'B'| differs from l (giving both lengths).
+void ValidateInstance(const Instance& instance);
+
+/// The instance seen in the paper's frame (MODEL.md §4): labels chosen so that B travels farther,
+/// B at the origin, B' on the positive x axis. Angles in degrees in (-180, 180].
+struct PaperFrame {
+  double L = 0.0;
+  double alpha_deg = 0.0;
+  double beta_deg = 0.0;
+  bool labels_swapped = false;  ///< the instance's A is the paper's B
+};
+PaperFrame DescribeInstance(const Instance& instance);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_INSTANCE_H_

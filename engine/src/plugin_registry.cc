@@ -1,0 +1,325 @@
+#include "plugin_registry.h"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "error.h"
+#include "text.h"
+
+namespace ladder {
+namespace fs = std::filesystem;
+
+const char* KindName(int32_t kind) {
+  switch (kind) {
+    case LADDER_KIND_CONTROLLER:
+      return "controller";
+    case LADDER_KIND_WORLD:
+      return "world";
+    case LADDER_KIND_SOLVER:
+      return "solver";
+    default:
+      return "unknown";
+  }
+}
+
+std::optional<ladder_kind> KindFromName(std::string_view name) {
+  if (name == "controller") return LADDER_KIND_CONTROLLER;
+  if (name == "world") return LADDER_KIND_WORLD;
+  if (name == "solver") return LADDER_KIND_SOLVER;
+  return std::nullopt;
+}
+
+const char* ParamTypeName(int32_t type) {
+  switch (type) {
+    case LADDER_PARAM_DOUBLE:
+      return "double";
+    case LADDER_PARAM_INT:
+      return "int";
+    case LADDER_PARAM_BOOL:
+      return "bool";
+    default:
+      return "unknown";
+  }
+}
+
+SharedLibrary::SharedLibrary(const std::string& path) : path_(path) {
+  dlerror();
+  handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle_ == nullptr) {
+    const char* why = dlerror();
+    throw InputError("cannot load plugin library '" + path + "': " + (why ? why : "unknown error"));
+  }
+}
+
+SharedLibrary::~SharedLibrary() {
+  if (handle_ != nullptr) dlclose(handle_);
+}
+
+void* SharedLibrary::Symbol(const char* name) const { return dlsym(handle_, name); }
+
+const ladder_param_spec* PluginInfo::FindParam(std::string_view name) const {
+  for (uint32_t i = 0; i < table->param_count; ++i) {
+    if (name == table->params[i].name) return &table->params[i];
+  }
+  return nullptr;
+}
+
+namespace {
+
+bool IsIntegral(double v) { return std::isfinite(v) && v == std::floor(v); }
+
+std::optional<std::string> ValidateParam(const ladder_param_spec& p, uint32_t index) {
+  const std::string where = "parameter #" + std::to_string(index);
+  if (p.name == nullptr || !IsIdentifier(p.name)) {
+    return where + " has a name that is not an identifier";
+  }
+  const std::string name = std::string("parameter '") + p.name + "'";
+  if (p.type != LADDER_PARAM_DOUBLE && p.type != LADDER_PARAM_INT && p.type != LADDER_PARAM_BOOL) {
+    return name + " has unknown type code " + std::to_string(p.type);
+  }
+  if (p.doc == nullptr) return name + " has no doc string";
+  if (std::isnan(p.min_value) || std::isnan(p.max_value) || p.min_value > p.max_value) {
+    return name + " has an empty or invalid range";
+  }
+  if (!std::isfinite(p.default_value) || p.default_value < p.min_value ||
+      p.default_value > p.max_value) {
+    return name + " has default " + FormatNumber(p.default_value) + " outside its range [" +
+           FormatNumber(p.min_value) + ", " + FormatNumber(p.max_value) + "]";
+  }
+  if (p.type == LADDER_PARAM_INT && !IsIntegral(p.default_value)) {
+    return name + " is an int but its default is not an integer";
+  }
+  if (p.type == LADDER_PARAM_BOOL && p.default_value != 0.0 && p.default_value != 1.0) {
+    return name + " is a bool but its default is not 0 or 1";
+  }
+  return std::nullopt;
+}
+
+struct LoadOutcome {
+  std::optional<PluginInfo> plugin;
+  SkippedLibrary::Severity severity = SkippedLibrary::Severity::kWarning;
+  std::string reason;
+};
+
+LoadOutcome TryLoad(const std::string& path) {
+  LoadOutcome out;
+  std::shared_ptr<SharedLibrary> library;
+  try {
+    library = std::make_shared<SharedLibrary>(path);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    // A file that is not a loadable ELF object is simply not a plugin; a real library that fails
+    // to load (missing dependency, undefined symbol) is worth a warning.
+    const bool not_elf = what.find("invalid ELF header") != std::string::npos ||
+                         what.find("file too short") != std::string::npos;
+    out.severity = not_elf ? SkippedLibrary::Severity::kDebug : SkippedLibrary::Severity::kWarning;
+    out.reason = not_elf ? "not a shared library" : what;
+    return out;
+  }
+  void* symbol = library->Symbol(LADDER_ENTRY_SYMBOL);
+  if (symbol == nullptr) {
+    out.severity = SkippedLibrary::Severity::kDebug;
+    out.reason = "not a ladder plugin: it does not export the entry symbol " +
+                 std::string(LADDER_ENTRY_SYMBOL);
+    return out;
+  }
+  auto entry = reinterpret_cast<ladder_plugin_entry_fn>(symbol);
+  const ladder_plugin* table = entry(LADDER_ABI_MAJOR);
+  if (auto problem = ValidatePluginTable(table)) {
+    out.reason = *problem;
+    return out;
+  }
+  PluginInfo info;
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  info.path = ec ? path : absolute.lexically_normal().string();
+  info.table = table;
+  info.library = std::move(library);
+  out.plugin = std::move(info);
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
+  if (table == nullptr) return std::string("its entry point returned no plugin table (NULL)");
+  if (table->abi_major != LADDER_ABI_MAJOR) {
+    return "it was built for plugin ABI " + std::to_string(table->abi_major) + "." +
+           std::to_string(table->abi_minor) + " but this ladder speaks ABI " +
+           std::to_string(LADDER_ABI_MAJOR) + "." + std::to_string(LADDER_ABI_MINOR) +
+           "; rebuild the plugin against this ladder's SDK";
+  }
+  if (table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_0) {
+    return "its plugin table is " + std::to_string(table->struct_size) +
+           " bytes, smaller than the " + std::to_string(LADDER_PLUGIN_MIN_SIZE_V1_0) +
+           " bytes ABI " + std::to_string(LADDER_ABI_MAJOR) +
+           ".0 requires; rebuild the plugin against this ladder's SDK";
+  }
+  if (table->kind != LADDER_KIND_CONTROLLER && table->kind != LADDER_KIND_WORLD &&
+      table->kind != LADDER_KIND_SOLVER) {
+    return "its plugin table has unknown kind code " + std::to_string(table->kind);
+  }
+  if (table->name == nullptr || !IsIdentifier(table->name)) {
+    return std::string("its plugin name is missing or not an identifier ([A-Za-z_][A-Za-z0-9_]*)");
+  }
+  const std::string who = std::string(KindName(table->kind)) + " '" + table->name + "'";
+  if (table->version == nullptr || table->description == nullptr) {
+    return who + " has no version or description string";
+  }
+  if (table->create == nullptr || table->destroy == nullptr) {
+    return who + " has no create or destroy function";
+  }
+  const bool controller = table->controller_compute != nullptr;
+  const bool world = table->world_reset != nullptr && table->world_step != nullptr;
+  const bool solver = table->solver_solve != nullptr;
+  if ((table->kind == LADDER_KIND_CONTROLLER && !controller) ||
+      (table->kind == LADDER_KIND_WORLD && !world) ||
+      (table->kind == LADDER_KIND_SOLVER && !solver)) {
+    return who + " lacks the functions its kind requires";
+  }
+  if (table->param_count > 0 && table->params == nullptr) {
+    return who + " declares " + std::to_string(table->param_count) + " parameters but no schema";
+  }
+  std::set<std::string> seen;
+  for (uint32_t i = 0; i < table->param_count; ++i) {
+    if (auto problem = ValidateParam(table->params[i], i)) return who + ": " + *problem;
+    if (!seen.insert(table->params[i].name).second) {
+      return who + " declares parameter '" + std::string(table->params[i].name) + "' twice";
+    }
+    if (std::string_view(table->params[i].name) == "plugin") {
+      return who + " declares a parameter named 'plugin', which is reserved";
+    }
+  }
+  return std::nullopt;
+}
+
+PluginInfo LoadPluginLibrary(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError("plugin library '" + path + "' does not exist or is not a regular file");
+  }
+  LoadOutcome outcome = TryLoad(path);
+  if (!outcome.plugin) {
+    throw InputError("'" + path + "' is not a usable ladder plugin: " + outcome.reason);
+  }
+  return std::move(*outcome.plugin);
+}
+
+std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& cli_dirs) {
+  std::vector<std::string> dirs = cli_dirs;
+  if (const char* env = std::getenv("LADDER_PLUGIN_PATH")) {
+    for (const std::string& part : Split(env, ':')) {
+      if (!part.empty()) dirs.push_back(part);
+    }
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back((exe.parent_path() / ".." / "lib" / "ladder" / "plugins").lexically_normal());
+  }
+  return dirs;
+}
+
+void PluginRegistry::Scan(const std::vector<std::string>& dirs) {
+  for (const std::string& dir : dirs) {
+    dirs_.push_back(dir);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      skipped_.push_back({dir, SkippedLibrary::Severity::kDebug, "plugin folder does not exist"});
+      continue;
+    }
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (entry.path().extension() == ".so" && entry.is_regular_file(ec)) {
+        files.push_back(entry.path().string());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<size_t> in_this_dir;
+    for (const std::string& file : files) {
+      LoadOutcome outcome = TryLoad(file);
+      if (!outcome.plugin) {
+        skipped_.push_back({file, outcome.severity, outcome.reason});
+        continue;
+      }
+      PluginInfo& info = *outcome.plugin;
+      const PluginInfo* same_dir = nullptr;
+      for (size_t i : in_this_dir) {
+        if (plugins_[i].kind() == info.kind() && plugins_[i].name() == info.name()) {
+          same_dir = &plugins_[i];
+        }
+      }
+      if (same_dir != nullptr) {
+        ambiguous_.push_back({info.kind(), std::string(info.name()), same_dir->path, info.path});
+        skipped_.push_back({file, SkippedLibrary::Severity::kWarning,
+                            "name clash: " + std::string(KindName(info.kind())) + " '" +
+                                std::string(info.name()) + "' is also declared by '" +
+                                same_dir->path + "' in the same folder; remove one of them"});
+        continue;
+      }
+      if (const PluginInfo* earlier = Find(info.kind(), info.name())) {
+        skipped_.push_back({file, SkippedLibrary::Severity::kDebug,
+                            "shadowed by '" + earlier->path + "', found earlier on the search path"});
+        continue;
+      }
+      in_this_dir.push_back(plugins_.size());
+      plugins_.push_back(std::move(info));
+    }
+  }
+}
+
+const PluginInfo* PluginRegistry::Find(ladder_kind kind, std::string_view name) const {
+  for (const PluginInfo& p : plugins_) {
+    if (p.kind() == kind && p.name() == name) return &p;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> PluginRegistry::NamesOfKind(ladder_kind kind) const {
+  std::vector<std::string> names;
+  for (const PluginInfo& p : plugins_) {
+    if (p.kind() == kind) names.emplace_back(p.name());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+const PluginInfo& PluginRegistry::Require(ladder_kind kind, std::string_view name) const {
+  for (const Ambiguity& a : ambiguous_) {
+    if (a.kind == kind && a.name == name) {
+      throw InputError(std::string(KindName(kind)) + " plugin '" + std::string(name) +
+                       "' is ambiguous: both '" + a.first_path + "' and '" + a.second_path +
+                       "' declare it; remove one of them from the plugin folder");
+    }
+  }
+  if (const PluginInfo* p = Find(kind, name)) return *p;
+  std::ostringstream msg;
+  msg << "unknown " << KindName(kind) << " plugin '" << name << "'";
+  const std::vector<std::string> names = NamesOfKind(kind);
+  if (names.empty()) {
+    msg << "; no " << KindName(kind) << " plugins were found";
+  } else {
+    msg << "; known " << KindName(kind) << "s: " << Join(names, ", ");
+  }
+  msg << " (searched: " << (dirs_.empty() ? std::string("nothing") : Join(dirs_, ":")) << ")";
+  size_t refused = 0;
+  for (const SkippedLibrary& s : skipped_) {
+    if (s.severity == SkippedLibrary::Severity::kWarning) ++refused;
+  }
+  if (refused > 0) {
+    msg << "; " << refused
+        << " library(ies) on the path were refused, run 'ladder plugins --verbose' to see why";
+  }
+  throw InputError(msg.str());
+}
+
+}  // namespace ladder

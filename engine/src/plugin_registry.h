@@ -1,0 +1,108 @@
+// Finding, loading and checking plugin libraries.
+#ifndef LADDER_ENGINE_PLUGIN_REGISTRY_H_
+#define LADDER_ENGINE_PLUGIN_REGISTRY_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ladder/plugin_abi.h"
+
+namespace ladder {
+
+/// "controller", "world" or "solver".
+const char* KindName(int32_t kind);
+/// Inverse of KindName; nullopt for anything else.
+std::optional<ladder_kind> KindFromName(std::string_view name);
+/// "double", "int" or "bool".
+const char* ParamTypeName(int32_t type);
+
+/// An open shared library; dlclose()d when the last PluginInfo referring to it goes away.
+class SharedLibrary {
+ public:
+  /// dlopen(RTLD_NOW | RTLD_LOCAL). @throws InputError naming the file and dlerror().
+  explicit SharedLibrary(const std::string& path);
+  ~SharedLibrary();
+  SharedLibrary(const SharedLibrary&) = delete;
+  SharedLibrary& operator=(const SharedLibrary&) = delete;
+  /// nullptr when the symbol is absent.
+  void* Symbol(const char* name) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  void* handle_;
+};
+
+/// One usable plugin: a validated table and the library that keeps it alive.
+struct PluginInfo {
+  std::string path;  ///< absolute path of the library file
+  const ladder_plugin* table = nullptr;
+  std::shared_ptr<SharedLibrary> library;
+
+  ladder_kind kind() const { return static_cast<ladder_kind>(table->kind); }
+  std::string_view name() const { return table->name; }
+  std::string_view version() const { return table->version; }
+  std::string_view description() const { return table->description; }
+  const ladder_param_spec* FindParam(std::string_view name) const;
+};
+
+/// Why a library on the search path is not in the registry.
+struct SkippedLibrary {
+  enum class Severity {
+    kDebug,    ///< not a plugin at all (no entry symbol, not loadable): normal, say it quietly
+    kWarning,  ///< looks like a plugin but is refused (ABI, malformed table, clash)
+  };
+  std::string path;
+  Severity severity;
+  std::string reason;
+};
+
+/// Checks a plugin table as the host of this ABI requires. Returns the reason it is unusable,
+/// or nullopt if it is fine. Never reads past table->struct_size.
+std::optional<std::string> ValidatePluginTable(const ladder_plugin* table);
+
+/// Loads one library file and returns its plugin. @throws InputError with a sentence naming the
+/// file and saying precisely why it is not a usable plugin.
+PluginInfo LoadPluginLibrary(const std::string& path);
+
+/// The plugins found on a search path. First hit wins: a plugin in an earlier folder shadows one
+/// of the same kind and name in a later folder; two libraries in the same folder that declare the
+/// same kind and name make that name ambiguous, and asking for it is refused.
+class PluginRegistry {
+ public:
+  /// The search path: `cli_dirs` in order, then LADDER_PLUGIN_PATH (colon-separated), then
+  /// ../lib/ladder/plugins relative to the running executable.
+  static std::vector<std::string> SearchPath(const std::vector<std::string>& cli_dirs);
+
+  /// Scans every folder in order (missing folders are noted and skipped).
+  void Scan(const std::vector<std::string>& dirs);
+
+  /// nullptr if there is no such plugin.
+  const PluginInfo* Find(ladder_kind kind, std::string_view name) const;
+  /// @throws InputError listing the known plugins of that kind and any refused libraries.
+  const PluginInfo& Require(ladder_kind kind, std::string_view name) const;
+
+  const std::vector<PluginInfo>& plugins() const { return plugins_; }
+  const std::vector<SkippedLibrary>& skipped() const { return skipped_; }
+  const std::vector<std::string>& searched_dirs() const { return dirs_; }
+  std::vector<std::string> NamesOfKind(ladder_kind kind) const;
+
+ private:
+  struct Ambiguity {
+    ladder_kind kind;
+    std::string name;
+    std::string first_path;
+    std::string second_path;
+  };
+  std::vector<std::string> dirs_;
+  std::vector<PluginInfo> plugins_;
+  std::vector<SkippedLibrary> skipped_;
+  std::vector<Ambiguity> ambiguous_;
+};
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_PLUGIN_REGISTRY_H_

@@ -1,0 +1,53 @@
+#include "reference.h"
+
+#include <cmath>
+
+#include "simulation.h"
+
+namespace ladder {
+
+const char* SolutionStatusName(int32_t status) {
+  switch (status) {
+    case LADDER_SOLUTION_TRANSLATION:
+      return "translation";
+    case LADDER_SOLUTION_THEOREM1:
+      return "theorem1";
+    case LADDER_SOLUTION_THEOREM2:
+      return "theorem2";
+    default:
+      return "unsolved";
+  }
+}
+
+ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
+                               const Instance& instance) {
+  PluginObject object(solver, values);
+  const ladder_instance c_instance{ToC(instance.a_start), ToC(instance.b_start),
+                                   ToC(instance.a_goal),  ToC(instance.b_goal),
+                                   instance.ladder_length, instance.robot_radius,
+                                   instance.max_speed,     instance.dt};
+  ladder_solution solution{};
+  solution.struct_size = sizeof solution;
+  solution.optimal_time = std::nan("");
+  char error[512] = "";
+  ReferenceResult result;
+  if (object.table().solver_solve(object.get(), &c_instance, &solution, error, sizeof error) !=
+      LADDER_OK) {
+    result.message = std::string("solver '") + solver.table->name + "' failed: " + error;
+    return result;
+  }
+  solution.message[sizeof solution.message - 1] = '\0';
+  result.status = static_cast<ladder_solution_status>(solution.status);
+  result.optimal_time = solution.optimal_time;
+  result.c = solution.c;
+  result.delta = solution.delta;
+  result.message = solution.message;
+  result.ok = result.status != LADDER_SOLUTION_UNSOLVED && std::isfinite(result.optimal_time) &&
+              result.optimal_time >= 0.0;
+  if (result.status != LADDER_SOLUTION_UNSOLVED && !result.ok) {
+    result.message = "solver returned the unusable time " + std::to_string(result.optimal_time);
+  }
+  return result;
+}
+
+}  // namespace ladder

@@ -1,0 +1,170 @@
+#include "simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "error.h"
+#include "text.h"
+
+namespace ladder {
+
+const char* RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kReached:
+      return "reached";
+    case RunStatus::kTimeout:
+      return "timeout";
+    default:
+      return "error";
+  }
+}
+
+PluginObject::PluginObject(const PluginInfo& info, const std::vector<double>& values)
+    : table_(info.table) {
+  char error[512] = "";
+  self_ = table_->create(values.data(), static_cast<uint32_t>(values.size()), error, sizeof error);
+  if (self_ == nullptr) {
+    throw RuntimeFailure(std::string(KindName(table_->kind)) + " '" + table_->name +
+                         "' could not be created: " + (error[0] ? error : "no reason given"));
+  }
+}
+
+PluginObject::~PluginObject() { table_->destroy(self_); }
+
+namespace {
+
+inline double Norm(const ladder_vec2& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+inline double Distance2(const ladder_vec2& a, const ladder_vec2& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return dx * dx + dy * dy;
+}
+inline bool Finite(const ladder_vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+std::string VecText(const ladder_vec2& v) {
+  return "(" + FormatNumber(v.x) + ", " + FormatNumber(v.y) + ")";
+}
+
+}  // namespace
+
+RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& world_values,
+                    const PluginInfo& controller_info, const std::vector<double>& controller_values,
+                    const Instance& instance, const SimulationOptions& options,
+                    std::vector<TrajectorySample>* trajectory) {
+  RunMetrics m;
+  const auto started = std::chrono::steady_clock::now();
+  auto finish = [&](RunStatus status, std::string error) {
+    m.status = status;
+    m.reached = status == RunStatus::kReached;
+    m.error = std::move(error);
+    m.wall_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                    std::chrono::steady_clock::now() - started)
+                    .count();
+    return m;
+  };
+
+  std::optional<PluginObject> world, ctrl_a, ctrl_b;
+  try {
+    world.emplace(world_info, world_values);
+    ctrl_a.emplace(controller_info, controller_values);
+    ctrl_b.emplace(controller_info, controller_values);
+  } catch (const Error& e) {
+    return finish(RunStatus::kError, e.what());
+  }
+  const ladder_plugin& wt = world->table();
+  const ladder_plugin& ct = controller_info.table[0];
+  const std::string world_name = std::string("world '") + wt.name + "'";
+  const std::string ctrl_name = std::string("controller '") + ct.name + "'";
+
+  const ladder_instance c_instance{ToC(instance.a_start), ToC(instance.b_start),
+                                   ToC(instance.a_goal),  ToC(instance.b_goal),
+                                   instance.ladder_length, instance.robot_radius,
+                                   instance.max_speed,     instance.dt};
+  char error[512] = "";
+  ladder_world_state state{};
+  if (wt.world_reset(world->get(), &c_instance, &state, error, sizeof error) != LADDER_OK) {
+    return finish(RunStatus::kError, world_name + " failed to reset: " + error);
+  }
+
+  // Observations: the constant parts are filled once.
+  ladder_observation obs[2];
+  for (int r = 0; r < 2; ++r) {
+    obs[r].self_goal = r == 0 ? c_instance.a_goal : c_instance.b_goal;
+    obs[r].other_goal = r == 0 ? c_instance.b_goal : c_instance.a_goal;
+    obs[r].ladder_length = instance.ladder_length;
+    obs[r].robot_radius = instance.robot_radius;
+    obs[r].max_speed = instance.max_speed;
+    obs[r].dt = instance.dt;
+  }
+  void* const controllers[2] = {ctrl_a->get(), ctrl_b->get()};
+  const auto compute = ct.controller_compute;
+  const auto step = wt.world_step;
+  const double tolerance2 = options.tolerance * options.tolerance;
+  const double sigma_scale = 100.0 / instance.ladder_length;
+  double sigma_sum = 0.0;
+  double sigma_max = 0.0;
+  ladder_vec2 commands[2];
+
+  int64_t t = 0;
+  for (;; ++t) {
+    const double sigma_a = sigma_scale * Norm(state.spring[0]);
+    const double sigma_b = sigma_scale * Norm(state.spring[1]);
+    sigma_sum += sigma_a + sigma_b;
+    sigma_max = std::fmax(sigma_max, std::fmax(sigma_a, sigma_b));
+    if (trajectory != nullptr) {
+      trajectory->push_back({static_cast<double>(t) * instance.dt, ToVec2(state.position[0]),
+                             ToVec2(state.position[1]), ToVec2(state.ladder_end[0]),
+                             ToVec2(state.ladder_end[1]), sigma_a, sigma_b});
+    }
+    if (Distance2(state.position[0], c_instance.a_goal) <= tolerance2 &&
+        Distance2(state.position[1], c_instance.b_goal) <= tolerance2) {
+      m.status = RunStatus::kReached;
+      break;
+    }
+    if (t >= options.max_steps) {
+      m.status = RunStatus::kTimeout;
+      break;
+    }
+    for (int r = 0; r < 2; ++r) {
+      obs[r].self_position = state.position[r];
+      obs[r].other_position = state.position[1 - r];
+      obs[r].spring = state.spring[r];
+      obs[r].force = state.force[r];
+      if (compute(controllers[r], &obs[r], &commands[r], error, sizeof error) != LADDER_OK) {
+        m.steps = t;
+        return finish(RunStatus::kError, ctrl_name + " (robot " + (r == 0 ? "A" : "B") +
+                                             ") failed at step " + std::to_string(t) + ": " +
+                                             error);
+      }
+      if (!Finite(commands[r])) {
+        m.steps = t;
+        return finish(RunStatus::kError, ctrl_name + " (robot " + (r == 0 ? "A" : "B") +
+                                             ") returned the non-finite velocity " +
+                                             VecText(commands[r]) + " at step " +
+                                             std::to_string(t));
+      }
+    }
+    const ladder_vec2 before_a = state.position[0];
+    const ladder_vec2 before_b = state.position[1];
+    if (step(world->get(), commands, &state, error, sizeof error) != LADDER_OK) {
+      m.steps = t;
+      return finish(RunStatus::kError,
+                    world_name + " failed at step " + std::to_string(t) + ": " + error);
+    }
+    if (!Finite(state.position[0]) || !Finite(state.position[1])) {
+      m.steps = t;
+      return finish(RunStatus::kError, world_name + " reported a non-finite position at step " +
+                                           std::to_string(t + 1));
+    }
+    m.path_length_a += std::sqrt(Distance2(state.position[0], before_a));
+    m.path_length_b += std::sqrt(Distance2(state.position[1], before_b));
+  }
+  m.steps = t;
+  m.max_sigma = sigma_max;
+  m.mean_sigma = sigma_sum / (2.0 * static_cast<double>(t + 1));
+  m.final_error_a = std::sqrt(Distance2(state.position[0], c_instance.a_goal));
+  m.final_error_b = std::sqrt(Distance2(state.position[1], c_instance.b_goal));
+  return finish(m.status, "");
+}
+
+}  // namespace ladder

@@ -1,0 +1,75 @@
+// One run of one instance: a world plugin and two controller instances (one per robot), stepped
+// until both robots are within the tolerance of their goals or max_steps is reached
+// (MODEL.md §2, step 1). This is the engine's hot loop.
+#ifndef LADDER_ENGINE_SIMULATION_H_
+#define LADDER_ENGINE_SIMULATION_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ladder/plugin.h"
+#include "plugin_registry.h"
+
+namespace ladder {
+
+enum class RunStatus { kReached, kTimeout, kError };
+const char* RunStatusName(RunStatus status);
+
+/// Summary of one run. Sigma is sampled at every visited state t = 0..steps, for both robots.
+struct RunMetrics {
+  RunStatus status = RunStatus::kError;
+  int64_t steps = 0;          ///< N: the step at which both robots were within tolerance
+  bool reached = false;
+  double max_sigma = 0.0;     ///< max over t and R of sigma_R(t) = 100 |x_R(t)| / l, percent
+  double mean_sigma = 0.0;    ///< mean over t and R
+  double path_length_a = 0.0; ///< distance travelled by robot A
+  double path_length_b = 0.0;
+  double final_error_a = 0.0; ///< |g_A - p_A| at the end
+  double final_error_b = 0.0;
+  std::string error;          ///< set when status is kError
+  int64_t wall_us = 0;        ///< wall-clock time of the loop
+};
+
+/// One state of a recorded run.
+struct TrajectorySample {
+  double t;
+  Vec2 a, b;              ///< robot positions
+  Vec2 end_a, end_b;      ///< ladder ends
+  double sigma_a, sigma_b;
+};
+
+/// An instance of a plugin, destroyed with it. Non-copyable.
+class PluginObject {
+ public:
+  /// @throws RuntimeFailure with the plugin's message if create() fails.
+  PluginObject(const PluginInfo& info, const std::vector<double>& values);
+  ~PluginObject();
+  PluginObject(const PluginObject&) = delete;
+  PluginObject& operator=(const PluginObject&) = delete;
+  void* get() const { return self_; }
+  const ladder_plugin& table() const { return *table_; }
+
+ private:
+  const ladder_plugin* table_;
+  void* self_;
+};
+
+/// The run's settings that are not part of the instance.
+struct SimulationOptions {
+  double tolerance = 0.5;
+  int64_t max_steps = 100000;
+};
+
+/// Runs one instance. Plugin failures (create, reset, step, a throwing or non-finite controller)
+/// end the run with status kError and a message; they never throw. `trajectory`, if given,
+/// receives every state (it is the only thing that allocates during the loop).
+RunMetrics Simulate(const PluginInfo& world, const std::vector<double>& world_values,
+                    const PluginInfo& controller, const std::vector<double>& controller_values,
+                    const Instance& instance, const SimulationOptions& options,
+                    std::vector<TrajectorySample>* trajectory = nullptr);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_SIMULATION_H_

@@ -1,0 +1,22 @@
+// Small text helpers shared by the engine's messages and outputs.
+#ifndef LADDER_ENGINE_TEXT_H_
+#define LADDER_ENGINE_TEXT_H_
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ladder {
+
+/// [A-Za-z_][A-Za-z0-9_]*
+bool IsIdentifier(std::string_view text);
+/// Shortest text that reads back as the same double ("3", "0.5", "1e-06", "inf", "nan").
+std::string FormatNumber(double value);
+std::vector<std::string> Split(std::string_view text, char separator);
+std::string Join(const std::vector<std::string>& parts, std::string_view separator);
+/// Text with surrounding whitespace removed.
+std::string_view Trim(std::string_view text);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_TEXT_H_

@@ -1,0 +1,49 @@
+# Engine unit tests. They use test-fixture plugins built here, never the real plugins, so the
+# engine is tested with no concrete plugin present.
+set(FIXTURE_ROOT ${PROJECT_BINARY_DIR}/test-fixtures)
+
+# fixture(<name> <folder> <source> [DEFINES ...]): a fixture plugin in FIXTURE_ROOT/<folder>.
+function(ladder_fixture name folder source)
+  cmake_parse_arguments(ARG "" "" "DEFINES" ${ARGN})
+  ladder_add_plugin(fixture_${name} KIND controller SOURCES fixtures/${source}
+                    OUTPUT_DIRECTORY ${FIXTURE_ROOT}/${folder})
+  set_target_properties(ladder_plugin_fixture_${name} PROPERTIES OUTPUT_NAME ${name})
+  target_compile_definitions(ladder_plugin_fixture_${name} PRIVATE ${ARG_DEFINES})
+  set(LADDER_FIXTURE_TARGETS ${LADDER_FIXTURE_TARGETS} ladder_plugin_fixture_${name} PARENT_SCOPE)
+endfunction()
+
+set(LADDER_FIXTURE_TARGETS "")
+# Usable plugins.
+ladder_fixture(go_to_goal plugins go_to_goal_controller.cc)
+ladder_fixture(kinematic plugins kinematic_world.cc)
+ladder_fixture(lower_bound plugins lower_bound_solver.cc)
+ladder_fixture(throws_in_create plugins faulty_controller.cc
+               DEFINES FIXTURE_NAME="throws_in_create" FAULT_MODE=1)
+ladder_fixture(throws_in_compute plugins faulty_controller.cc
+               DEFINES FIXTURE_NAME="throws_in_compute" FAULT_MODE=2)
+ladder_fixture(nan_velocity plugins faulty_controller.cc
+               DEFINES FIXTURE_NAME="nan_velocity" FAULT_MODE=3)
+# Libraries the loader must refuse, each in a folder of its own.
+ladder_fixture(other_abi abi_mismatch raw_table_plugin.c DEFINES RAW_ABI_MAJOR=2
+               RAW_STRUCT_SIZE=0)
+ladder_fixture(small_table small_table raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=24)
+ladder_fixture(no_entry no_entry no_entry.c)
+ladder_fixture(clash_one clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
+ladder_fixture(clash_two clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
+ladder_fixture(shadow shadow go_to_goal_controller.cc)
+file(MAKE_DIRECTORY ${FIXTURE_ROOT}/not_elf)
+file(WRITE ${FIXTURE_ROOT}/not_elf/garbage.so "this is not a shared library\n")
+add_custom_target(ladder_test_fixtures DEPENDS ${LADDER_FIXTURE_TARGETS})
+set(LADDER_FIXTURE_ROOT ${FIXTURE_ROOT} CACHE INTERNAL "Folder of the test-fixture plugins")
+
+add_executable(engine_test
+  config_test.cc
+  instance_test.cc
+  plugin_registry_test.cc
+  simulation_test.cc
+  text_test.cc)
+target_link_libraries(engine_test PRIVATE ladder_testing)
+target_compile_definitions(engine_test PRIVATE LADDER_FIXTURE_ROOT="${FIXTURE_ROOT}")
+add_dependencies(engine_test ladder_test_fixtures)
+gtest_discover_tests(engine_test)

@@ -1,0 +1,182 @@
+#include "config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "error.h"
+
+namespace ladder {
+namespace {
+
+class ConfigTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    registry_ = new PluginRegistry;
+    registry_->Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins"});
+  }
+  static void TearDownTestSuite() { delete registry_; }
+
+  static constexpr const char* kGood = R"(name = "t"
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+gain = 0.5
+[instance]
+L = 400
+alpha_deg = 45
+[run]
+tolerance = 0.25
+)";
+
+  ExperimentConfig Parse(const std::string& text, const std::vector<std::string>& sets = {}) {
+    return ParseConfig(text, "cfg.toml", sets, *registry_);
+  }
+  std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+    try {
+      Parse(text, sets);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  static PluginRegistry* registry_;
+};
+PluginRegistry* ConfigTest::registry_ = nullptr;
+
+TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
+  const ExperimentConfig c = Parse(kGood);
+  EXPECT_EQ(c.name, "t");
+  EXPECT_EQ(c.controller.plugin->name(), "go_to_goal");
+  ASSERT_EQ(c.controller.values.size(), 3u);
+  EXPECT_EQ(c.controller.values[0], 0.5);
+  EXPECT_EQ(c.controller.values[1], 5.0);  // default of count
+  EXPECT_EQ(c.controller.params["flag"], false);
+  EXPECT_EQ(c.instance.L, 400);
+  EXPECT_EQ(c.instance.ladder_length, 100);  // paper default
+  EXPECT_EQ(c.instance.robot_radius, 10);
+  EXPECT_EQ(c.instance.max_speed, 1);
+  EXPECT_EQ(c.run.tolerance, 0.25);
+  EXPECT_EQ(c.run.max_steps, 100000);
+  EXPECT_EQ(c.run.dt, 1.0);
+  EXPECT_FALSE(c.has_sweep);
+}
+
+TEST_F(ConfigTest, SetOverridesAnyKeyWithTypedValues) {
+  const ExperimentConfig c = Parse(kGood, {"controller.gain=0.25", "controller.flag=true",
+                                           "instance.L=800", "run.max_steps=7",
+                                           "name=renamed"});
+  EXPECT_EQ(c.controller.values[0], 0.25);
+  EXPECT_EQ(c.controller.values[2], 1.0);
+  EXPECT_EQ(c.instance.L, 800);
+  EXPECT_EQ(c.run.max_steps, 7);
+  EXPECT_EQ(c.name, "renamed");
+}
+
+TEST_F(ConfigTest, SetCanSwitchToExplicitPointsOnlyByReplacingTheWholeInstance) {
+  const std::string e = ErrorOf(kGood, {"instance.a_start=[0,0]"});
+  EXPECT_NE(e.find("mixes"), std::string::npos) << e;
+}
+
+TEST_F(ConfigTest, MalformedTomlGivesFileLineAndColumn) {
+  const std::string e = ErrorOf("name = \"x\"\n[world\nplugin = 1\n");
+  EXPECT_EQ(e.rfind("cfg.toml:2:", 0), 0u) << e;
+  EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
+}
+
+TEST_F(ConfigTest, UnknownKeysAreRefusedWithTheirLocationAndTheAllowedKeys) {
+  std::string e = ErrorOf(std::string(kGood) + "colour = 3\n");
+  EXPECT_NE(e.find("unknown key 'run.colour'"), std::string::npos) << e;
+  EXPECT_NE(e.find("cfg.toml:12:"), std::string::npos) << e;
+  EXPECT_NE(e.find("tolerance, max_steps, dt, record"), std::string::npos) << e;
+  e = ErrorOf(std::string("extra = 1\n") + kGood);
+  EXPECT_NE(e.find("unknown key 'extra'"), std::string::npos) << e;
+}
+
+TEST_F(ConfigTest, UnknownPluginListsTheKnownOnes) {
+  const std::string e = ErrorOf(kGood, {"controller.plugin=nope"});
+  EXPECT_NE(e.find("--set controller.plugin"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown controller plugin 'nope'"), std::string::npos) << e;
+  EXPECT_NE(e.find("go_to_goal"), std::string::npos) << e;
+}
+
+TEST_F(ConfigTest, BadParametersSayTheAllowedRange) {
+  std::string e = ErrorOf(kGood, {"controller.gain=2"});
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 1]"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.gain=abc"});
+  EXPECT_NE(e.find("must be a number, not string \"abc\""), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.count=2.5"});
+  EXPECT_NE(e.find("must be an integer"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.flag=1"});
+  EXPECT_NE(e.find("must be true or false"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.speed=1"});
+  EXPECT_NE(e.find("unknown parameter 'speed'"), std::string::npos) << e;
+  EXPECT_NE(e.find("gain (double"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.gain=nan"});
+  EXPECT_NE(e.find("not a finite number"), std::string::npos) << e;
+  // Integral floats are accepted for ints, integers for doubles.
+  EXPECT_EQ(ErrorOf(kGood, {"controller.count=7.0", "controller.gain=1"}), "(no error)");
+}
+
+TEST_F(ConfigTest, NonFiniteInstanceNumbersAreRefused) {
+  const std::string e = ErrorOf(kGood, {"instance.L=inf"});
+  EXPECT_NE(e.find("instance.L = inf is not a finite number"), std::string::npos) << e;
+}
+
+TEST_F(ConfigTest, SetWithoutEqualsSignIsRefused) {
+  const std::string e = ErrorOf(kGood, {"controller.gain"});
+  EXPECT_NE(e.find("has no '='"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf(kGood, {"=3"}).find("dotted names"), std::string::npos);
+  EXPECT_NE(ErrorOf(kGood, {"controller.gain="}).find("no value"), std::string::npos);
+  EXPECT_NE(ErrorOf(kGood, {"name.x=3"}).find("not a table"), std::string::npos);
+}
+
+TEST_F(ConfigTest, InstanceMustBeOneCompleteDescription) {
+  const std::string no_alpha = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[instance]
+L = 3
+)";
+  EXPECT_NE(ErrorOf(no_alpha).find("no alpha_deg"), std::string::npos);
+  EXPECT_NE(ErrorOf(no_alpha, {"instance.L=[1,2,3]", "instance.alpha_deg=3"}).find("must be a number"),
+            std::string::npos);
+  const std::string points = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[instance]
+a_start = [0, 0]
+b_start = [100, 0]
+a_goal = [0, 10]
+)";
+  EXPECT_NE(ErrorOf(points).find("no b_goal"), std::string::npos);
+  const ExperimentConfig c = Parse(points, {"instance.b_goal=[100, 10]"});
+  EXPECT_FALSE(c.instance.paper_family);
+  EXPECT_EQ(c.instance.b_goal, Vec2(100, 10));
+  EXPECT_NE(ErrorOf(points, {"instance.b_goal=[100]"}).find("[x, y]"), std::string::npos);
+}
+
+TEST_F(ConfigTest, MissingSectionsAreNamed) {
+  EXPECT_NE(ErrorOf("[controller]\nplugin = \"go_to_goal\"\n").find("missing [world]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n")
+                .find("missing [instance]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[world]\nk = 1\n[controller]\nplugin = \"go_to_goal\"\n").find("no 'plugin' key"), std::string::npos);
+}
+
+TEST_F(ConfigTest, NameDefaultsToTheFileStem) {
+  const std::string text = std::string(kGood).substr(std::string(kGood).find('\n') + 1);
+  EXPECT_EQ(ParseConfig(text, "dir/fig9.toml", {}, *registry_).name, "fig9");
+}
+
+TEST_F(ConfigTest, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadConfig("/nonexistent/x.toml", {}, *registry_), InputError);
+}
+
+}  // namespace
+}  // namespace ladder

@@ -1,0 +1,105 @@
+#include "instance.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "error.h"
+
+namespace ladder {
+namespace {
+
+TEST(PaperFamily, MatchesTheFormulasOfSection52) {
+  for (double alpha : {1.0, 30.0, 45.0, 89.0, 90.0}) {
+    for (double L : {200.0, 400.0, 1600.0}) {
+      const Instance i = PaperFamilyInstance(L, alpha, 100.0, 10.0, 1.0, 1.0);
+      const double a = alpha * std::numbers::pi / 180.0;
+      EXPECT_EQ(i.b_start, Vec2(0, 0));
+      EXPECT_EQ(i.b_goal, Vec2(L, 0));
+      EXPECT_NEAR((i.a_start - Vec2(100 * std::cos(a), 100 * std::sin(a))).norm(), 0, 1e-12);
+      EXPECT_NEAR((i.a_goal - Vec2(L - 100 * std::cos(a), 100 * std::sin(a))).norm(), 0, 1e-12);
+      // |AB| = |A'B'| = l and |AA'| = L - 2 l cos(alpha) <= |BB'| = L.
+      EXPECT_NEAR((i.a_start - i.b_start).norm(), 100.0, 1e-12);
+      EXPECT_NEAR((i.a_goal - i.b_goal).norm(), 100.0, 1e-12);
+      EXPECT_NEAR((i.a_goal - i.a_start).norm(), std::abs(L - 200 * std::cos(a)), 1e-9);
+      EXPECT_NO_THROW(ValidateInstance(i));
+    }
+  }
+}
+
+TEST(PaperFrame, FamilyIsSeenWithBetaEqualTo180MinusAlpha) {
+  const PaperFrame f = DescribeInstance(PaperFamilyInstance(400, 30, 100, 10, 1, 1));
+  EXPECT_FALSE(f.labels_swapped);
+  EXPECT_NEAR(f.L, 400, 1e-12);
+  EXPECT_NEAR(f.alpha_deg, 30, 1e-9);
+  EXPECT_NEAR(f.beta_deg, 150, 1e-9);
+}
+
+TEST(PaperFrame, IsInvariantUnderRotationTranslationAndLabelSwap) {
+  const Instance base = PaperFamilyInstance(300, 20, 100, 10, 1, 1);
+  const double th = 0.7;
+  const Eigen::Matrix2d R{{std::cos(th), -std::sin(th)}, {std::sin(th), std::cos(th)}};
+  const Vec2 shift(-40, 1234);
+  Instance moved = base;
+  for (Vec2* p : {&moved.a_start, &moved.b_start, &moved.a_goal, &moved.b_goal}) {
+    *p = R * *p + shift;
+  }
+  Instance swapped = moved;
+  std::swap(swapped.a_start, swapped.b_start);
+  std::swap(swapped.a_goal, swapped.b_goal);
+  for (const Instance& i : {moved, swapped}) {
+    const PaperFrame f = DescribeInstance(i);
+    EXPECT_NEAR(f.L, 300, 1e-9);
+    EXPECT_NEAR(f.alpha_deg, 20, 1e-9);
+    EXPECT_NEAR(f.beta_deg, 160, 1e-9);
+  }
+  EXPECT_TRUE(DescribeInstance(swapped).labels_swapped);
+}
+
+Instance Explicit(Vec2 a, Vec2 b, Vec2 ag, Vec2 bg) { return Instance{a, b, ag, bg, 100, 10, 1, 1}; }
+
+std::string ErrorOf(const Instance& i) {
+  try {
+    ValidateInstance(i);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ValidateInstance, WrongLengthsNameBothLengths) {
+  const std::string e = ErrorOf(Explicit({0, 0}, {99, 0}, {0, 0}, {100, 0}));
+  EXPECT_NE(e.find("|a_start - b_start| = 99"), std::string::npos) << e;
+  EXPECT_NE(e.find("ladder_length = 100"), std::string::npos) << e;
+  const std::string g = ErrorOf(Explicit({0, 0}, {100, 0}, {0, 0}, {0, 101}));
+  EXPECT_NE(g.find("|a_goal - b_goal| = 101"), std::string::npos) << g;
+}
+
+TEST(ValidateInstance, CoincidingRobotsAndNonFiniteNumbersAreRefused) {
+  EXPECT_NE(ErrorOf(Explicit({5, 5}, {5, 5}, {0, 0}, {100, 0})).find("coincide"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Explicit({NAN, 0}, {100, 0}, {0, 0}, {100, 0})).find("finite"),
+            std::string::npos);
+  Instance i = Explicit({0, 0}, {100, 0}, {0, 0}, {100, 0});
+  i.max_speed = 0;
+  EXPECT_NE(ErrorOf(i).find("max_speed"), std::string::npos);
+  i = Explicit({0, 0}, {100, 0}, {0, 0}, {100, 0});
+  EXPECT_EQ(ErrorOf(i), "");
+}
+
+TEST(BuildInstance, FamilyOutsideItsDomainIsRefused) {
+  InstanceSpec spec;
+  spec.L = -1;
+  spec.alpha_deg = 45;
+  EXPECT_THROW(BuildInstance(spec, 1.0), InputError);
+  spec.L = 100;
+  spec.alpha_deg = 181;
+  EXPECT_THROW(BuildInstance(spec, 1.0), InputError);
+  spec.alpha_deg = 45;
+  EXPECT_NO_THROW(BuildInstance(spec, 1.0));
+  EXPECT_THROW(BuildInstance(spec, 0.0), InputError);
+}
+
+}  // namespace
+}  // namespace ladder

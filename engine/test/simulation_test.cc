@@ -1,0 +1,91 @@
+#include "simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "instance.h"
+#include "plugin_harness.h"
+
+namespace ladder {
+namespace {
+
+class SimulationTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    registry_ = new PluginRegistry;
+    registry_->Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins"});
+  }
+  static void TearDownTestSuite() { delete registry_; }
+  RunMetrics Run(const std::string& controller, const Instance& instance,
+                 SimulationOptions options = {},
+                 std::vector<TrajectorySample>* trajectory = nullptr) {
+    const PluginInfo& w = registry_->Require(LADDER_KIND_WORLD, "kinematic");
+    const PluginInfo& c = registry_->Require(LADDER_KIND_CONTROLLER, controller);
+    return Simulate(w, testing::ParamVector(w), c, testing::ParamVector(c), instance, options,
+                    trajectory);
+  }
+  static PluginRegistry* registry_;
+};
+PluginRegistry* SimulationTest::registry_ = nullptr;
+
+// Translation by (L, 0) at speed 1: the run ends at the first step within the tolerance,
+// N = ceil(L - tolerance), here 250 steps with 0.3 left.
+TEST_F(SimulationTest, StraightTranslationTakesTheDistanceInSteps) {
+  const Instance i{{0, 100}, {0, 0}, {250.3, 100}, {250.3, 0}, 100, 10, 1, 1};
+  const RunMetrics m = Run("go_to_goal", i);
+  EXPECT_EQ(m.status, RunStatus::kReached);
+  EXPECT_TRUE(m.reached);
+  EXPECT_EQ(m.steps, 250);
+  EXPECT_NEAR(m.path_length_a, 250.0, 1e-9);
+  EXPECT_NEAR(m.final_error_a, 0.3, 1e-9);
+  EXPECT_EQ(m.max_sigma, 0.0);
+  EXPECT_TRUE(m.error.empty());
+}
+
+TEST_F(SimulationTest, StartAtGoalTakesZeroSteps) {
+  const Instance i{{0, 100}, {0, 0}, {0, 100}, {0, 0}, 100, 10, 1, 1};
+  EXPECT_EQ(Run("go_to_goal", i).steps, 0);
+}
+
+TEST_F(SimulationTest, MaxStepsGivesTimeout) {
+  const Instance i{{0, 100}, {0, 0}, {500, 100}, {500, 0}, 100, 10, 1, 1};
+  const RunMetrics m = Run("go_to_goal", i, {0.5, 100});
+  EXPECT_EQ(m.status, RunStatus::kTimeout);
+  EXPECT_FALSE(m.reached);
+  EXPECT_EQ(m.steps, 100);
+  EXPECT_NEAR(m.final_error_b, 400.0, 1e-9);
+}
+
+TEST_F(SimulationTest, TrajectoryHasOneSamplePerVisitedState) {
+  const Instance i{{0, 100}, {0, 0}, {10, 100}, {10, 0}, 100, 10, 1, 1};
+  std::vector<TrajectorySample> trajectory;
+  const RunMetrics m = Run("go_to_goal", i, {}, &trajectory);
+  ASSERT_EQ(static_cast<int64_t>(trajectory.size()), m.steps + 1);
+  EXPECT_EQ(trajectory.front().a, Vec2(0, 100));
+  EXPECT_NEAR((trajectory.back().b - Vec2(10, 0)).norm(), 0, 0.5);
+}
+
+TEST_F(SimulationTest, ThrowingControllerEndsTheRunWithItsMessage) {
+  const Instance i{{0, 100}, {0, 0}, {50, 100}, {50, 0}, 100, 10, 1, 1};
+  const RunMetrics m = Run("throws_in_compute", i);
+  EXPECT_EQ(m.status, RunStatus::kError);
+  EXPECT_NE(m.error.find("compute failed on purpose"), std::string::npos) << m.error;
+  EXPECT_NE(m.error.find("robot A"), std::string::npos) << m.error;
+  EXPECT_NE(m.error.find("step 3"), std::string::npos) << m.error;
+}
+
+TEST_F(SimulationTest, NonFiniteVelocityEndsTheRunWithAnError) {
+  const Instance i{{0, 100}, {0, 0}, {50, 100}, {50, 0}, 100, 10, 1, 1};
+  const RunMetrics m = Run("nan_velocity", i);
+  EXPECT_EQ(m.status, RunStatus::kError);
+  EXPECT_NE(m.error.find("non-finite velocity (nan, 0)"), std::string::npos) << m.error;
+}
+
+TEST_F(SimulationTest, ControllerThatCannotBeCreatedIsAnErrorRun) {
+  const Instance i{{0, 100}, {0, 0}, {50, 100}, {50, 0}, 100, 10, 1, 1};
+  const RunMetrics m = Run("throws_in_create", i);
+  EXPECT_EQ(m.status, RunStatus::kError);
+  EXPECT_NE(m.error.find("constructor refused on purpose"), std::string::npos) << m.error;
+}
+
+}  // namespace
+}  // namespace ladder

@@ -1,0 +1,67 @@
+// Test support: run the real `ladder` executable and capture its exit code, stdout and stderr.
+#ifndef LADDER_TESTING_CLI_RUNNER_H_
+#define LADDER_TESTING_CLI_RUNNER_H_
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ladder::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+inline std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs `program args...` with an optional environment prefix ("VAR=value ..."); stdin is empty.
+inline CliResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                            const std::string& env_prefix = "") {
+  char out_path[] = "/tmp/ladder-cli-out-XXXXXX";
+  char err_path[] = "/tmp/ladder-cli-err-XXXXXX";
+  const int out_fd = mkstemp(out_path);
+  const int err_fd = mkstemp(err_path);
+  close(out_fd);
+  close(err_fd);
+  std::string command = env_prefix.empty() ? "" : env_prefix + " ";
+  command += ShellQuote(program);
+  for (const std::string& a : args) command += " " + ShellQuote(a);
+  command += " </dev/null >" + std::string(out_path) + " 2>" + std::string(err_path);
+  const int status = std::system(command.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadWholeFile(out_path);
+  r.err = ReadWholeFile(err_path);
+  std::remove(out_path);
+  std::remove(err_path);
+  return r;
+}
+
+}  // namespace ladder::testing
+
+#endif  // LADDER_TESTING_CLI_RUNNER_H_

@@ -1,0 +1,5 @@
+# Every folder below is one plugin: its own target, README and tests. Adding one touches nothing
+# outside its folder except the line here that includes it.
+add_subdirectory(controllers/alg1)
+add_subdirectory(controllers/alg2)
+add_subdirectory(worlds/ideal_spring)

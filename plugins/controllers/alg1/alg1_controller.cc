@@ -1,0 +1,32 @@
+// ALG1 of Asahiro et al. (paper section 3): each robot heads for its own goal; the one nearer
+// its goal slows down by the factor (d_R / d_Q)^s. Memoryless; one instance per robot.
+#include "alg1_law.h"
+#include "ladder/plugin.h"
+
+namespace ladder::alg1 {
+
+class Alg1Controller {
+ public:
+  static constexpr const char* kName = "alg1";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "ALG1 (Asahiro et al.): head for the goal, the robot nearer its goal slows by (d_R/d_Q)^s";
+  static constexpr ParamSpec kParams[] = {DoubleParam(
+      "s", 3.0, 0.0, 100.0, "exponent of the slow-down (d_R/d_Q)^s of the robot nearer its goal")};
+
+  explicit Alg1Controller(const ParamValues& params) : s_(params.Double("s")) {}
+
+  Vec2 Compute(const Observation& o) const {
+    double speed = 0.0;
+    const Vec2 out = Velocity(o.self_position, o.self_goal, o.other_position, o.other_goal, s_,
+                              o.max_speed, &speed);
+    return ApplyArrivalRule(out, (o.self_goal - o.self_position).norm(), o.dt);
+  }
+
+ private:
+  double s_;
+};
+
+}  // namespace ladder::alg1
+
+LADDER_EXPORT_CONTROLLER(ladder::alg1::Alg1Controller)

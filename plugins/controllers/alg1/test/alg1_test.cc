@@ -1,0 +1,85 @@
+// ALG1 through its built library and the real C ABI (MODEL.md section 3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "plugin_harness.h"
+
+namespace ladder {
+namespace {
+
+using testing::ControllerUnderTest;
+using testing::Observe;
+
+TEST(Alg1Controller, DeclaresSWithThePaperDefault) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  EXPECT_EQ(c.info().name(), "alg1");
+  ASSERT_EQ(c.info().table->param_count, 1u);
+  EXPECT_EQ(std::string(c.info().table->params[0].name), "s");
+  EXPECT_EQ(c.info().table->params[0].default_value, 3.0);
+  EXPECT_EQ(c.info().table->params[0].min_value, 0.0);
+}
+
+TEST(Alg1Controller, RobotFartherFromItsGoalMovesAtFullSpeedTowardsIt) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  // self: 300 from goal along (3,4)/5; other: 100 from goal.
+  const Vec2 v = c.Compute(Observe({0, 0}, {100, 0}, {180, 240}, {200, 0}));
+  EXPECT_NEAR(v.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(v.x(), 0.6, 1e-15);
+  EXPECT_NEAR(v.y(), 0.8, 1e-15);
+}
+
+TEST(Alg1Controller, RobotNearerItsGoalSlowsByTheDistanceRatioToThePowerS) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (double s : {0.0, 0.5, 1.0, 3.0, 4.0}) {
+    ControllerUnderTest c(LADDER_PLUGIN_FILE, {{"s", s}});
+    for (int k = 0; k < 50; ++k) {
+      const double d_other = 50 + 500 * u(rng);
+      const double d_self = d_other * (0.01 + 0.98 * u(rng));  // nearer, > 1 step from goal
+      const double v = 0.5 + u(rng);
+      const Vec2 out = c.Compute(Observe({0, 0}, {0, 100}, {d_self, 0}, {0, 100 + d_other}, 100,
+                                         v, 1.0));
+      const double expected = std::min(v * std::pow(d_self / d_other, s), d_self);
+      EXPECT_NEAR(out.norm(), expected, 1e-12 * v) << "s=" << s;
+      EXPECT_NEAR(out.y(), 0.0, 1e-15);
+      EXPECT_GT(out.x(), 0.0);
+    }
+  }
+}
+
+TEST(Alg1Controller, EqualDistancesGiveBothFullSpeedAndAtGoalGivesZero) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  EXPECT_NEAR(c.Compute(Observe({0, 0}, {0, 100}, {50, 0}, {50, 100})).norm(), 1.0, 1e-15);
+  const Vec2 zero = c.Compute(Observe({7, 7}, {0, 100}, {7, 7}, {50, 100}));
+  EXPECT_EQ(zero, Vec2::Zero());
+}
+
+TEST(Alg1Controller, ArrivalRuleNeverCommandsAStepPastTheGoal) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  // 0.3 from the goal, farther than the partner: full speed would overshoot.
+  Vec2 out = c.Compute(Observe({0, 0}, {0, 100}, {0.3, 0}, {0.1, 100}));
+  EXPECT_NEAR(out.norm(), 0.3, 1e-15);
+  // With dt = 2, the step out * dt must be 0.3.
+  out = c.Compute(Observe({0, 0}, {0, 100}, {0.3, 0}, {0.1, 100}, 100, 1.0, 2.0));
+  EXPECT_NEAR(out.norm() * 2.0, 0.3, 1e-15);
+}
+
+TEST(Alg1Controller, OutputRotatesAndTranslatesWithTheObservation) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-300.0, 300.0);
+  for (int k = 0; k < 100; ++k) {
+    const Vec2 p(u(rng), u(rng)), q(u(rng), u(rng)), g(u(rng), u(rng)), h(u(rng), u(rng));
+    const double th = u(rng) / 50;
+    const Eigen::Matrix2d R{{std::cos(th), -std::sin(th)}, {std::sin(th), std::cos(th)}};
+    const Vec2 t(u(rng), u(rng));
+    const Vec2 a = c.Compute(Observe(p, q, g, h));
+    const Vec2 b = c.Compute(Observe(R * p + t, R * q + t, R * g + t, R * h + t));
+    EXPECT_NEAR((R * a - b).norm(), 0.0, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace ladder

@@ -1,0 +1,65 @@
+// ALG2 of Asahiro et al. (paper section 3): ALG1's vectors for both robots plus auxiliary
+// vectors perpendicular to the ladder that rotate it towards its goal orientation, scaled so the
+// faster robot moves at v. With c = 0 it is exactly ALG1 (bit for bit). Memoryless; each robot
+// computes both robots' ALG1 vectors from its own observation, with no shared state.
+#include <cmath>
+#include <numbers>
+
+#include "alg1_law.h"
+#include "ladder/plugin.h"
+
+namespace ladder::alg2 {
+
+/// Rotation still needed, Delta = wrap(angle(g_R - g_Q) - angle(p_R - p_Q)) in (-pi, pi], in
+/// radians (MODEL.md section 3: the paper's beta - alpha). Identical for both robots, because
+/// negating both vectors leaves their cross and dot products unchanged.
+inline double RemainingRotation(const Vec2& ladder, const Vec2& goal_ladder) {
+  const double cross = ladder.x() * goal_ladder.y() - ladder.y() * goal_ladder.x();
+  const double dot = ladder.dot(goal_ladder);
+  const double delta = std::atan2(cross, dot);
+  return delta <= -std::numbers::pi ? std::numbers::pi : delta;
+}
+
+class Alg2Controller {
+ public:
+  static constexpr const char* kName = "alg2";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "ALG2 (Asahiro et al.): ALG1 plus a rotation of the ladder proportional to c * (beta - alpha)";
+  static constexpr ParamSpec kParams[] = {
+      DoubleParam("s", 3.0, 0.0, 100.0, "exponent of ALG1's slow-down (d_R/d_Q)^s"),
+      DoubleParam("c", 0.5, 0.0, 100.0,
+                  "rotation gain: |r_R| = c * |remaining rotation in radians| (speed units)")};
+
+  explicit Alg2Controller(const ParamValues& params)
+      : s_(params.Double("s")), c_(params.Double("c")) {}
+
+  Vec2 Compute(const Observation& o) const {
+    const double v = o.max_speed;
+    double speed_self = 0.0, speed_other = 0.0;
+    const Vec2 v_self = alg1::Velocity(o.self_position, o.self_goal, o.other_position,
+                                       o.other_goal, s_, v, &speed_self);
+    const Vec2 v_other = alg1::Velocity(o.other_position, o.other_goal, o.self_position,
+                                        o.self_goal, s_, v, &speed_other);
+    const Vec2 ladder = o.self_position - o.other_position;
+    const double gain = c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
+    const double length = ladder.norm();
+    const Vec2 normal =
+        length > 0.0 ? Vec2(Vec2(-ladder.y(), ladder.x()) / length) : Vec2(Vec2::Zero());
+    const Vec2 r_self = gain * normal;  // r_other = -r_self
+    const Vec2 w_self = v_self + r_self;
+    // With no rotation term the norms are the ALG1 speeds exactly, which keeps c = 0 == ALG1.
+    const double a = gain == 0.0 ? std::fmax(speed_self, speed_other)
+                                 : std::fmax(w_self.norm(), (v_other - r_self).norm());
+    if (a == 0.0) return Vec2::Zero();
+    return alg1::ApplyArrivalRule(w_self * (v / a), (o.self_goal - o.self_position).norm(), o.dt);
+  }
+
+ private:
+  double s_;
+  double c_;
+};
+
+}  // namespace ladder::alg2
+
+LADDER_EXPORT_CONTROLLER(ladder::alg2::Alg2Controller)

@@ -1,0 +1,6 @@
+if(LADDER_BUILD_TESTS)
+  add_subdirectory(e2e)
+endif()
+if(LADDER_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
