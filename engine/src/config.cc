@@ -106,10 +106,16 @@ class ConfigReader {
       const std::string key(k.str());
       if (!Contains(known, key)) {
         const std::string full = section.empty() ? key : section + "." + key;
-        Fail(full, &v,
-             "unknown key '" + full + "'; the keys allowed " +
-                 (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
-                 " are: " + Join(known, ", "));
+        const std::string where =
+            overridden_.count(full) > 0 || k.source().begin.line == 0
+                ? Where(full, &v)
+                : source_ + ":" + std::to_string(k.source().begin.line) + ":" +
+                      std::to_string(k.source().begin.column);
+        throw InputError(where + ": " +
+                         "unknown key '" + full + "'; the keys allowed " +
+                         (section.empty() ? std::string("at the top level")
+                                          : "in [" + section + "]") +
+                         " are: " + Join(known, ", "));
       }
     }
   }

@@ -311,13 +311,15 @@ const PluginInfo& PluginRegistry::Require(ladder_kind kind, std::string_view nam
     msg << "; known " << KindName(kind) << "s: " << Join(names, ", ");
   }
   msg << " (searched: " << (dirs_.empty() ? std::string("nothing") : Join(dirs_, ":")) << ")";
-  size_t refused = 0;
+  std::vector<std::string> refused;
   for (const SkippedLibrary& s : skipped_) {
-    if (s.severity == SkippedLibrary::Severity::kWarning) ++refused;
+    if (s.severity == SkippedLibrary::Severity::kWarning) refused.push_back(s.path + ": " + s.reason);
   }
-  if (refused > 0) {
-    msg << "; " << refused
-        << " library(ies) on the path were refused, run 'ladder plugins --verbose' to see why";
+  if (!refused.empty()) {
+    msg << "; refused on the path: " << refused.front();
+    if (refused.size() > 1) {
+      msg << " (and " << refused.size() - 1 << " more, see 'ladder plugins --verbose')";
+    }
   }
   throw InputError(msg.str());
 }

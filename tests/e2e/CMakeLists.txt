@@ -1,1 +1,19 @@
+# End-to-end tests: the real `ladder` executable on the shipped configs and on bad input, and
+# properties of whole runs with the real plugins.
+add_executable(cli_test cli_test.cc)
+target_link_libraries(cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE
+  LADDER_CLI="$<TARGET_FILE:ladder>"
+  LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+add_dependencies(cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_ideal_spring
+                 ladder_test_fixtures)
+gtest_discover_tests(cli_test)
 
+add_executable(simulation_properties_test simulation_properties_test.cc)
+target_link_libraries(simulation_properties_test PRIVATE ladder_testing)
+target_compile_definitions(simulation_properties_test PRIVATE
+  LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}")
+add_dependencies(simulation_properties_test ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring)
+gtest_discover_tests(simulation_properties_test)

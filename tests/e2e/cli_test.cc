@@ -1,0 +1,297 @@
+// The real `ladder` executable: shipped configs, plugin listing, and every kind of bad input
+// (each must give one sentence on stderr, exit code 2, nothing on stdout, no crash).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "cli_runner.h"
+
+namespace ladder {
+namespace {
+
+using testing::CliResult;
+
+const std::string kSource = LADDER_SOURCE_DIR;
+const std::string kFixtures = LADDER_FIXTURE_ROOT;
+
+CliResult Ladder(const std::vector<std::string>& args, const std::string& env = "") {
+  return testing::RunProgram(LADDER_CLI, args, env);
+}
+
+std::string WriteConfig(const std::string& name, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "ladder-cli";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kQuickLike = R"(name = "t"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg2"
+[instance]
+L = 200
+alpha_deg = 30
+)";
+
+// A bad input: exit 2, nothing on stdout, exactly one line on stderr matching `pattern`.
+void ExpectBadInput(const CliResult& r, const std::string& pattern) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(pattern))) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("ladder: error: ", 0), 0u) << r.err;
+}
+
+TEST(Cli, VersionNamesEngineAndAbi) {
+  const CliResult r = Ladder({"--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^ladder \d+\.\d+\.\d+ \(plugin ABI 1\.0\))")))
+      << r.out;
+}
+
+TEST(Cli, PluginsJsonListsTheBuiltInPluginsWithTheirSchemas) {
+  const CliResult r = Ladder({"plugins", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto all = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(all.is_array());
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& p : all) {
+    for (const char* key : {"kind", "name", "version", "description", "params"}) {
+      EXPECT_TRUE(p.contains(key)) << key;
+    }
+    by_name[p["name"]] = p;
+  }
+  ASSERT_TRUE(by_name.count("alg1") && by_name.count("alg2") && by_name.count("ideal_spring"));
+  EXPECT_EQ(by_name["alg1"]["kind"], "controller");
+  EXPECT_EQ(by_name["ideal_spring"]["kind"], "world");
+  const auto& c = by_name["alg2"]["params"][1];
+  EXPECT_EQ(c["name"], "c");
+  EXPECT_EQ(c["type"], "double");
+  EXPECT_EQ(c["default"], 0.5);
+  EXPECT_EQ(c["min"], 0.0);
+  EXPECT_TRUE(c["doc"].is_string());
+  const auto& n = by_name["ideal_spring"]["params"][1];
+  EXPECT_EQ(n["type"], "bool");
+  EXPECT_EQ(n["default"], true);
+}
+
+TEST(Cli, PluginsTableShowsEveryPluginAndParameter) {
+  const CliResult r = Ladder({"plugins"});
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* word : {"alg1", "alg2", "ideal_spring", "normalize_by_length", "KIND"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  }
+}
+
+TEST(Cli, QuickConfigReachesTheGoalAndPrintsEveryMetricAsOneJsonObject) {
+  const CliResult r = Ladder({"run", kSource + "/configs/quick.toml", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"status", "steps", "reached", "max_sigma", "mean_sigma", "path_length_a",
+                          "path_length_b", "final_error_a", "final_error_b", "wall_us"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["status"], "reached");
+  EXPECT_EQ(j["reached"], true);
+  EXPECT_GE(j["steps"].get<int>(), 400 - 0.5);
+  EXPECT_LE(j["final_error_a"].get<double>(), 0.5);
+  EXPECT_LE(j["final_error_b"].get<double>(), 0.5);
+  EXPECT_EQ(j["controller"], "alg2");
+  EXPECT_EQ(j["params"]["controller"]["c"], 0.5);
+  EXPECT_EQ(j["L"], 400.0);
+  EXPECT_EQ(j["alpha_deg"], 45.0);
+}
+
+TEST(Cli, PaperLiteralConfigRunsTheUnnormalisedSpring) {
+  const CliResult lit = Ladder({"run", kSource + "/configs/paper-literal.toml", "--json"});
+  const CliResult strain = Ladder({"run", kSource + "/configs/quick.toml", "--json"});
+  ASSERT_EQ(lit.exit_code, 0) << lit.err;
+  const auto a = nlohmann::json::parse(lit.out), b = nlohmann::json::parse(strain.out);
+  EXPECT_EQ(a["params"]["world"]["normalize_by_length"], false);
+  EXPECT_EQ(a["status"], "reached");
+  // The literal spring is unstable at dt = 1: the normalisation slows the robots down (MODEL §2).
+  EXPECT_GT(a["steps"].get<int>(), 2 * b["steps"].get<int>());
+}
+
+TEST(Cli, SetOverridesAndTimeoutIsAResultNotAFailure) {
+  const CliResult r = Ladder({"run", kSource + "/configs/quick.toml", "--json", "--set",
+                              "run.max_steps=10", "--set", "controller.c=0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "timeout");
+  EXPECT_EQ(j["steps"], 10);
+  EXPECT_EQ(j["params"]["controller"]["c"], 0.0);
+}
+
+TEST(Cli, TextOutputHasOneLinePerMetric) {
+  const CliResult r = Ladder({"run", kSource + "/configs/quick.toml"});
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(status\s+reached)"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(steps\s+\d+)"))) << r.out;
+}
+
+TEST(CliBadInput, MalformedTomlGivesFileLineColumn) {
+  const std::string path = WriteConfig("malformed.toml", "name = \"x\"\n[world\n");
+  ExpectBadInput(Ladder({"run", path}), "malformed\\.toml:2:\\d+: malformed TOML");
+}
+
+TEST(CliBadInput, UnknownKey) {
+  const std::string path = WriteConfig("unknown.toml", std::string(kQuickLike) + "speed = 3\n");
+  ExpectBadInput(Ladder({"run", path}), "unknown\\.toml:9:1: unknown key 'instance\\.speed'");
+}
+
+TEST(CliBadInput, UnknownPluginListsTheKnownOnes) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set",
+                         "controller.plugin=alg9"}),
+                 "unknown controller plugin 'alg9'; known controllers: alg1, alg2");
+}
+
+TEST(CliBadInput, UnknownParameterListsTheDeclaredOnes) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "controller.q=1"}),
+                 "unknown parameter 'q' for controller 'alg2'; its parameters are: s .*c");
+}
+
+TEST(CliBadInput, OutOfRangeParameterSaysTheRange) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "controller.c=-1"}),
+                 "controller\\.c = -1 is out of range; .*range \\[0, 100\\]");
+}
+
+TEST(CliBadInput, WronglyTypedParameter) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set",
+                         "world.normalize_by_length=yes"}),
+                 "world\\.normalize_by_length must be true or false, not string \"yes\"");
+  ExpectBadInput(
+      Ladder({"run", WriteConfig("t.toml", std::string(kQuickLike) + "[run]\nmax_steps = 1.5\n")}),
+      "t\\.toml:10:\\d+: run\\.max_steps must be an integer");
+}
+
+TEST(CliBadInput, LadderLengthMismatchGivesBothLengths) {
+  const std::string path = WriteConfig("len.toml", R"([world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[instance]
+a_start = [0, 0]
+b_start = [0, 100]
+a_goal = [300, 0]
+b_goal = [300, 90]
+)");
+  ExpectBadInput(Ladder({"run", path}), "\\|a_goal - b_goal\\| = 90 but ladder_length = 100");
+}
+
+TEST(CliBadInput, CoincidingRobots) {
+  const std::string path = WriteConfig("same.toml", R"([world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[instance]
+a_start = [5, 5]
+b_start = [5, 5]
+a_goal = [300, 0]
+b_goal = [300, 100]
+)");
+  ExpectBadInput(Ladder({"run", path}), "robots A and B coincide at a_start = b_start = \\(5, 5\\)");
+}
+
+TEST(CliBadInput, NonFiniteNumbers) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "instance.L=nan"}),
+                 "--set instance\\.L: instance\\.L = nan is not a finite number");
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "world.k=inf"}),
+                 "world\\.k = inf is not a finite number");
+}
+
+TEST(CliBadInput, SetWithoutEquals) {
+  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "controller.c"}),
+                 "--set 'controller\\.c' has no '='");
+}
+
+TEST(CliBadInput, MissingConfigFile) {
+  ExpectBadInput(Ladder({"run", "/nonexistent/dir/none.toml"}),
+                 "cannot read config file '/nonexistent/dir/none\\.toml'");
+}
+
+TEST(CliBadInput, UnknownFlagAndMissingArgument) {
+  ExpectBadInput(Ladder({"run", kSource + "/configs/quick.toml", "--frobnicate"}), "frobnicate");
+  ExpectBadInput(Ladder({"run"}), "config");
+}
+
+TEST(CliBadInput, SweepSectionIsRefusedByTheSinglePointRunner) {
+  const std::string path =
+      WriteConfig("sweep.toml", std::string(kQuickLike) + "[sweep]\n\"instance.L\" = [1, 2]\n");
+  ExpectBadInput(Ladder({"run", path}), "\\[sweep\\]");
+}
+
+TEST(CliBadInput, PluginOfAnotherAbiIsRefusedNamingTheFile) {
+  const std::string dir = kFixtures + "/abi_mismatch";
+  const CliResult list = Ladder({"--plugin-path", dir, "plugins", "--json"});
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.err.find(dir + "/other_abi.so"), std::string::npos) << list.err;
+  EXPECT_NE(list.err.find("built for plugin ABI 2.0"), std::string::npos) << list.err;
+  // The refused library's plugin is not offered, and asking for it says why.
+  ExpectBadInput(Ladder({"--plugin-path", dir, "run", WriteConfig("p.toml", kQuickLike), "--set",
+                         "controller.plugin=raw_table"}),
+                 "unknown controller plugin 'raw_table'.*other_abi\\.so: it was built for plugin "
+                 "ABI 2\\.0");
+}
+
+TEST(CliPlugins, EnvironmentAndFlagFoldersAreSearched) {
+  const CliResult r = Ladder({"plugins", "--json"}, "LADDER_PLUGIN_PATH=" + kFixtures + "/plugins");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("\"go_to_goal\""), std::string::npos);
+  const CliResult f = Ladder({"--plugin-path", kFixtures + "/plugins", "plugins"});
+  EXPECT_NE(f.out.find("kinematic"), std::string::npos);
+}
+
+TEST(CliRunErrors, ThrowingControllerEndsTheRunWithStatusErrorAndTheProcessSurvives) {
+  const std::string path = WriteConfig("throws.toml", R"([world]
+plugin = "ideal_spring"
+[controller]
+plugin = "throws_in_compute"
+after = 4
+[instance]
+L = 200
+alpha_deg = 30
+)");
+  const CliResult r = Ladder({"--plugin-path", kFixtures + "/plugins", "run", path, "--json"});
+  EXPECT_EQ(r.exit_code, 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["reached"], false);
+  EXPECT_NE(j["error"].get<std::string>().find("compute failed on purpose"), std::string::npos);
+  EXPECT_NE(r.err.find("compute failed on purpose"), std::string::npos);
+}
+
+TEST(CliRunErrors, NonFiniteVelocityEndsTheRunWithStatusError) {
+  const std::string path = WriteConfig("nan.toml", R"([world]
+plugin = "ideal_spring"
+[controller]
+plugin = "nan_velocity"
+[instance]
+L = 200
+alpha_deg = 30
+)");
+  const CliResult r = Ladder({"--plugin-path", kFixtures + "/plugins", "run", path, "--json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "error");
+  EXPECT_NE(r.out.find("non-finite velocity"), std::string::npos);
+}
+
+TEST(CliSolver, SolverAddsOptimalTimeAndRatio) {
+  const std::string path =
+      WriteConfig("solver.toml", std::string(kQuickLike) + "[solver]\nplugin = \"lower_bound\"\n");
+  const CliResult r = Ladder({"--plugin-path", kFixtures + "/plugins", "run", path, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["optimal_time"], 200.0);
+  EXPECT_NEAR(j["ratio"].get<double>(), j["steps"].get<double>() / 200.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace ladder
