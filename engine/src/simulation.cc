@@ -1,5 +1,6 @@
 #include "simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -110,7 +111,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
     const double sigma_a = sigma_scale * Norm(state.spring[0]);
     const double sigma_b = sigma_scale * Norm(state.spring[1]);
     sigma_sum += sigma_a + sigma_b;
-    sigma_max = std::fmax(sigma_max, std::fmax(sigma_a, sigma_b));
+    sigma_max = std::max(sigma_max, std::max(sigma_a, sigma_b));
     if (trajectory != nullptr) {
       trajectory->push_back({static_cast<double>(t) * instance.dt, ToVec2(state.position[0]),
                              ToVec2(state.position[1]), ToVec2(state.ladder_end[0]),

@@ -1,1 +1,10 @@
-
+# Google Benchmark targets. Run: build/release/bin/step_loop_bench (see docs/performance.md).
+add_executable(step_loop_bench step_loop_bench.cc)
+target_link_libraries(step_loop_bench PRIVATE ladder_engine benchmark::benchmark)
+target_compile_definitions(step_loop_bench PRIVATE LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}")
+add_dependencies(step_loop_bench ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_ideal_spring)
+if(LADDER_BUILD_TESTS)
+  # Smoke run only: checks the benchmark works; timings are never asserted in tests.
+  add_test(NAME step_loop_bench_smoke
+           COMMAND step_loop_bench --benchmark_min_time=0.01 --benchmark_filter=Paper)
+endif()

@@ -17,3 +17,14 @@ target_compile_definitions(simulation_properties_test PRIVATE
 add_dependencies(simulation_properties_test ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring)
 gtest_discover_tests(simulation_properties_test)
+
+add_executable(hot_loop_allocation_test hot_loop_allocation_test.cc)
+target_link_libraries(hot_loop_allocation_test PRIVATE ladder_testing)
+target_compile_definitions(hot_loop_allocation_test PRIVATE
+  LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}")
+add_dependencies(hot_loop_allocation_test ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring)
+# AddressSanitizer replaces operator new itself; the count is only meaningful without it.
+if(NOT LADDER_SANITIZE)
+  gtest_discover_tests(hot_loop_allocation_test)
+endif()

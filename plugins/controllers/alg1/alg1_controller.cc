@@ -14,17 +14,19 @@ class Alg1Controller {
   static constexpr ParamSpec kParams[] = {DoubleParam(
       "s", 3.0, 0.0, 100.0, "exponent of the slow-down (d_R/d_Q)^s of the robot nearer its goal")};
 
-  explicit Alg1Controller(const ParamValues& params) : s_(params.Double("s")) {}
+  explicit Alg1Controller(const ParamValues& params) : slow_down_(params.Double("s")) {}
 
   Vec2 Compute(const Observation& o) const {
+    const Vec2 to_goal = o.self_goal - o.self_position;
+    const double d_self = to_goal.norm();
+    const double d_other = (o.other_goal - o.other_position).norm();
     double speed = 0.0;
-    const Vec2 out = Velocity(o.self_position, o.self_goal, o.other_position, o.other_goal, s_,
-                              o.max_speed, &speed);
-    return ApplyArrivalRule(out, (o.self_goal - o.self_position).norm(), o.dt);
+    const Vec2 out = Velocity(to_goal, d_self, d_other, slow_down_, o.max_speed, &speed);
+    return ApplyArrivalRule(out, d_self, o.dt);
   }
 
  private:
-  double s_;
+  SlowDown slow_down_;
 };
 
 }  // namespace ladder::alg1

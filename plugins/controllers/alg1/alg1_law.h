@@ -9,19 +9,41 @@
 
 namespace ladder::alg1 {
 
-/// ALG1's target velocity for robot R whose partner is Q, before the arrival rule:
-/// towards g_R at speed v if d_R >= d_Q, else v (d_R / d_Q)^s, zero if d_R = 0.
-/// `speed` receives the commanded speed (exactly v for the robot farther from its goal).
-inline Vec2 Velocity(const Vec2& p_r, const Vec2& g_r, const Vec2& p_q, const Vec2& g_q, double s,
+/// The slow-down factor x^s of ALG1, for x = d_R / d_Q in [0, 1). Integer exponents up to 64
+/// (the paper's s = 0, 1, 2, 3, 4) use repeated squaring instead of std::pow: the same function
+/// to within a few ulps, and several times faster in the step loop.
+class SlowDown {
+ public:
+  explicit SlowDown(double s)
+      : s_(s), integer_(s >= 0.0 && s <= 64.0 && s == std::floor(s)), n_(static_cast<int>(s)) {}
+
+  double operator()(double x) const {
+    if (!integer_) return std::pow(x, s_);
+    double result = 1.0, base = x;
+    for (int n = n_; n > 0; n >>= 1) {
+      if (n & 1) result *= base;
+      base *= base;
+    }
+    return result;
+  }
+
+ private:
+  double s_;
+  bool integer_;
+  int n_;
+};
+
+/// ALG1's target velocity for robot R whose partner is Q, before the arrival rule: towards g_R
+/// at speed v if d_R >= d_Q, else v (d_R / d_Q)^s; zero if d_R = 0. `to_goal` = g_R - p_R,
+/// `d_r` = |to_goal|, `d_q` = |g_Q - p_Q|. `speed` receives the commanded speed (exactly v for
+/// the robot farther from its goal).
+inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, const SlowDown& slow_down,
                      double v, double* speed) {
-  const Vec2 to_goal = g_r - p_r;
-  const double d_r = to_goal.norm();
   if (d_r == 0.0) {
     *speed = 0.0;
     return Vec2::Zero();
   }
-  const double d_q = (g_q - p_q).norm();
-  *speed = d_r >= d_q ? v : v * std::pow(d_r / d_q, s);
+  *speed = d_r >= d_q ? v : v * slow_down(d_r / d_q);
   return to_goal * (*speed / d_r);
 }
 

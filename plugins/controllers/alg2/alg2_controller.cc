@@ -2,6 +2,7 @@
 // vectors perpendicular to the ladder that rotate it towards its goal orientation, scaled so the
 // faster robot moves at v. With c = 0 it is exactly ALG1 (bit for bit). Memoryless; each robot
 // computes both robots' ALG1 vectors from its own observation, with no shared state.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -32,31 +33,34 @@ class Alg2Controller {
                   "rotation gain: |r_R| = c * |remaining rotation in radians| (speed units)")};
 
   explicit Alg2Controller(const ParamValues& params)
-      : s_(params.Double("s")), c_(params.Double("c")) {}
+      : slow_down_(params.Double("s")), c_(params.Double("c")) {}
 
   Vec2 Compute(const Observation& o) const {
     const double v = o.max_speed;
+    const Vec2 to_goal_self = o.self_goal - o.self_position;
+    const Vec2 to_goal_other = o.other_goal - o.other_position;
+    const double d_self = to_goal_self.norm();
+    const double d_other = to_goal_other.norm();
     double speed_self = 0.0, speed_other = 0.0;
-    const Vec2 v_self = alg1::Velocity(o.self_position, o.self_goal, o.other_position,
-                                       o.other_goal, s_, v, &speed_self);
-    const Vec2 v_other = alg1::Velocity(o.other_position, o.other_goal, o.self_position,
-                                        o.self_goal, s_, v, &speed_other);
+    const Vec2 v_self = alg1::Velocity(to_goal_self, d_self, d_other, slow_down_, v, &speed_self);
+    const Vec2 v_other =
+        alg1::Velocity(to_goal_other, d_other, d_self, slow_down_, v, &speed_other);
     const Vec2 ladder = o.self_position - o.other_position;
-    const double gain = c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
+    const double gain = c_ == 0.0 ? 0.0 : c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
     const double length = ladder.norm();
     const Vec2 normal =
         length > 0.0 ? Vec2(Vec2(-ladder.y(), ladder.x()) / length) : Vec2(Vec2::Zero());
     const Vec2 r_self = gain * normal;  // r_other = -r_self
     const Vec2 w_self = v_self + r_self;
     // With no rotation term the norms are the ALG1 speeds exactly, which keeps c = 0 == ALG1.
-    const double a = gain == 0.0 ? std::fmax(speed_self, speed_other)
-                                 : std::fmax(w_self.norm(), (v_other - r_self).norm());
+    const double a = gain == 0.0 ? std::max(speed_self, speed_other)
+                                 : std::max(w_self.norm(), (v_other - r_self).norm());
     if (a == 0.0) return Vec2::Zero();
-    return alg1::ApplyArrivalRule(w_self * (v / a), (o.self_goal - o.self_position).norm(), o.dt);
+    return alg1::ApplyArrivalRule(w_self * (v / a), d_self, o.dt);
   }
 
  private:
-  double s_;
+  alg1::SlowDown slow_down_;
   double c_;
 };
 

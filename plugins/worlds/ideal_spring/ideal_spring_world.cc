@@ -1,6 +1,7 @@
 // The paper's simulation model (section 5.1; MODEL.md section 2): the ladder is placed
 // quasi-statically between the robots, each end pulls its robot through an ideal spring, and the
 // robots' velocities w_R = v_R + h_R are scaled down together when either exceeds v.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -37,7 +38,7 @@ class IdealSpringWorld {
   void Step(const Vec2& command_a, const Vec2& command_b, WorldState* state) {
     Vec2 w_a = command_a + force_[0];
     Vec2 w_b = command_b + force_[1];
-    const double fastest = std::fmax(w_a.norm(), w_b.norm());
+    const double fastest = std::max(w_a.norm(), w_b.norm());
     if (fastest > max_speed_) {
       const double scale = max_speed_ / fastest;
       w_a *= scale;

@@ -1,0 +1,55 @@
+// The step loop allocates nothing: the number of heap allocations of a run must not depend on
+// how many steps it takes. Counts every operator new of the process, plugins included.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "instance.h"
+#include "plugin_harness.h"
+#include "simulation.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ladder {
+namespace {
+
+long AllocationsOfRun(const PluginRegistry& registry, const char* controller, double L) {
+  const PluginInfo& w = registry.Require(LADDER_KIND_WORLD, "ideal_spring");
+  const PluginInfo& c = registry.Require(LADDER_KIND_CONTROLLER, controller);
+  const std::vector<double> wv = testing::ParamVector(w), cv = testing::ParamVector(c);
+  const Instance instance = PaperFamilyInstance(L, 20, 100, 10, 1, 1);
+  const long before = g_allocations.load();
+  const RunMetrics m = Simulate(w, wv, c, cv, instance, SimulationOptions{});
+  const long after = g_allocations.load();
+  EXPECT_EQ(m.status, RunStatus::kReached);
+  EXPECT_GT(m.steps, L - 1);
+  return after - before;
+}
+
+TEST(HotLoop, AllocationsDoNotGrowWithTheNumberOfSteps) {
+  PluginRegistry registry;
+  registry.Scan({LADDER_PLUGIN_DIR});
+  for (const char* controller : {"alg1", "alg2"}) {
+    const long short_run = AllocationsOfRun(registry, controller, 200);
+    const long long_run = AllocationsOfRun(registry, controller, 3000);
+    EXPECT_EQ(short_run, long_run) << controller;
+    // Only setup: the three plugin objects (counted through the plugins too) and a few names.
+    EXPECT_GE(short_run, 3) << controller;
+    EXPECT_LT(short_run, 20) << controller;
+  }
+}
+
+}  // namespace
+}  // namespace ladder
