@@ -25,6 +25,9 @@ if(LADDER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No code here reads errno after a math call; without this flag every std::sqrt in the step loop
+# carries a branch to the libm wrapper that sets errno.
+add_compile_options(-fno-math-errno)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)

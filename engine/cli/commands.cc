@@ -90,10 +90,10 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
     std::cout << "no plugins found (searched: " << Join(registry.searched_dirs(), ":") << ")\n";
     return 0;
   }
-  std::cout << std::left << std::setw(12) << "KIND" << std::setw(16) << "NAME" << std::setw(10)
+  std::cout << std::left << std::setw(12) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
             << "VERSION" << "DESCRIPTION\n";
   for (const PluginInfo* p : sorted) {
-    std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(16) << p->name()
+    std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(22) << p->name()
               << std::setw(10) << p->version() << p->description() << "\n";
     for (uint32_t i = 0; i < p->table->param_count; ++i) {
       const ladder_param_spec& s = p->table->params[i];
@@ -121,7 +121,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   try {
     instance = BuildInstance(config.instance, config.run.dt);
   } catch (const InputError& e) {
-    throw InputError(config.source_path + ": " + e.what());
+    throw InputError(config.instance_location + ": " + e.what());
   }
 
   std::optional<ReferenceResult> reference;

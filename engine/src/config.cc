@@ -122,7 +122,7 @@ class ConfigReader {
 
   double ParamValue(const std::string& key, const toml::node& node, const ladder_param_spec& spec,
                     const std::string& owner) const {
-    const std::string allowed = owner + "'s " + DescribeSpec(spec);
+    const std::string allowed = owner + " declares " + DescribeSpec(spec);
     double v = 0.0;
     switch (spec.type) {
       case LADDER_PARAM_BOOL:
@@ -398,6 +398,7 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
     config.solver = reader.Plugin(root, "solver", LADDER_KIND_SOLVER, registry);
   }
   config.instance = reader.Instance(root);
+  config.instance_location = reader.Where("instance", root.get("instance"));
   config.run = reader.Run(root);
   if (const toml::node* n = root.get("sweep")) {
     reader.Table("sweep", *n);

@@ -39,6 +39,7 @@ struct ExperimentConfig {
   PluginChoice controller;
   std::optional<PluginChoice> solver;
   InstanceSpec instance;
+  std::string instance_location;  ///< "file:line:column" of [instance], for messages
   RunSettings run;
   bool has_sweep = false;
 

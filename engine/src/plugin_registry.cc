@@ -186,6 +186,12 @@ std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
       (table->kind == LADDER_KIND_SOLVER && !solver)) {
     return who + " lacks the functions its kind requires";
   }
+  const bool any_world = table->world_reset != nullptr || table->world_step != nullptr;
+  if ((table->kind != LADDER_KIND_CONTROLLER && controller) ||
+      (table->kind != LADDER_KIND_WORLD && any_world) ||
+      (table->kind != LADDER_KIND_SOLVER && solver)) {
+    return who + " sets functions of another kind; a table serves exactly one kind";
+  }
   if (table->param_count > 0 && table->params == nullptr) {
     return who + " declares " + std::to_string(table->param_count) + " parameters but no schema";
   }

@@ -106,6 +106,10 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
   double sigma_max = 0.0;
   ladder_vec2 commands[2];
 
+  // Errors inside the loop end it like arrival or timeout do, so an error run still reports the
+  // metrics of the states it visited.
+  std::string failure;
+  auto robot = [](int r) { return r == 0 ? " (robot A)" : " (robot B)"; };
   int64_t t = 0;
   for (;; ++t) {
     const double sigma_a = sigma_scale * Norm(state.spring[0]);
@@ -126,36 +130,28 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
       m.status = RunStatus::kTimeout;
       break;
     }
-    for (int r = 0; r < 2; ++r) {
+    for (int r = 0; r < 2 && failure.empty(); ++r) {
       obs[r].self_position = state.position[r];
       obs[r].other_position = state.position[1 - r];
       obs[r].spring = state.spring[r];
       obs[r].force = state.force[r];
       if (compute(controllers[r], &obs[r], &commands[r], error, sizeof error) != LADDER_OK) {
-        m.steps = t;
-        return finish(RunStatus::kError, ctrl_name + " (robot " + (r == 0 ? "A" : "B") +
-                                             ") failed at step " + std::to_string(t) + ": " +
-                                             error);
-      }
-      if (!Finite(commands[r])) {
-        m.steps = t;
-        return finish(RunStatus::kError, ctrl_name + " (robot " + (r == 0 ? "A" : "B") +
-                                             ") returned the non-finite velocity " +
-                                             VecText(commands[r]) + " at step " +
-                                             std::to_string(t));
+        failure = ctrl_name + robot(r) + " failed at step " + std::to_string(t) + ": " + error;
+      } else if (!Finite(commands[r])) {
+        failure = ctrl_name + robot(r) + " returned the non-finite velocity " +
+                  VecText(commands[r]) + " at step " + std::to_string(t);
       }
     }
+    if (!failure.empty()) break;
     const ladder_vec2 before_a = state.position[0];
     const ladder_vec2 before_b = state.position[1];
     if (step(world->get(), commands, &state, error, sizeof error) != LADDER_OK) {
-      m.steps = t;
-      return finish(RunStatus::kError,
-                    world_name + " failed at step " + std::to_string(t) + ": " + error);
+      failure = world_name + " failed at step " + std::to_string(t) + ": " + error;
+      break;
     }
     if (!Finite(state.position[0]) || !Finite(state.position[1])) {
-      m.steps = t;
-      return finish(RunStatus::kError, world_name + " reported a non-finite position at step " +
-                                           std::to_string(t + 1));
+      failure = world_name + " reported a non-finite position after step " + std::to_string(t);
+      break;
     }
     m.path_length_a += std::sqrt(Distance2(state.position[0], before_a));
     m.path_length_b += std::sqrt(Distance2(state.position[1], before_b));
@@ -165,6 +161,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
   m.mean_sigma = sigma_sum / (2.0 * static_cast<double>(t + 1));
   m.final_error_a = std::sqrt(Distance2(state.position[0], c_instance.a_goal));
   m.final_error_b = std::sqrt(Distance2(state.position[1], c_instance.b_goal));
+  if (!failure.empty()) return finish(RunStatus::kError, std::move(failure));
   return finish(m.status, "");
 }
 

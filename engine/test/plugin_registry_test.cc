@@ -138,6 +138,9 @@ TEST(ValidatePluginTable, RefusesEachKindOfMalformedTable) {
   EXPECT_TRUE(broken([](ladder_plugin& t, ladder_param_spec*) { t.version = nullptr; }));
   EXPECT_TRUE(broken([](ladder_plugin& t, ladder_param_spec*) { t.create = nullptr; }));
   EXPECT_TRUE(broken([](ladder_plugin& t, ladder_param_spec*) { t.controller_compute = nullptr; }));
+  EXPECT_TRUE(broken([](ladder_plugin& t, ladder_param_spec*) {
+    t.solver_solve = reinterpret_cast<decltype(t.solver_solve)>(t.controller_compute);
+  }));
   EXPECT_TRUE(broken([](ladder_plugin&, ladder_param_spec* p) { p[0].default_value = 2.0; }));
   EXPECT_TRUE(broken([](ladder_plugin&, ladder_param_spec* p) { p[0].min_value = 5.0; }));
   EXPECT_TRUE(broken([](ladder_plugin&, ladder_param_spec* p) { p[1].default_value = 2.5; }));

@@ -71,6 +71,10 @@ TEST_F(SimulationTest, ThrowingControllerEndsTheRunWithItsMessage) {
   EXPECT_NE(m.error.find("compute failed on purpose"), std::string::npos) << m.error;
   EXPECT_NE(m.error.find("robot A"), std::string::npos) << m.error;
   EXPECT_NE(m.error.find("step 3"), std::string::npos) << m.error;
+  // The states visited before the fault are still summarised.
+  EXPECT_EQ(m.steps, 3);
+  EXPECT_NEAR(m.path_length_a, 3.0, 1e-12);
+  EXPECT_NEAR(m.final_error_a, 47.0, 1e-12);
 }
 
 TEST_F(SimulationTest, NonFiniteVelocityEndsTheRunWithAnError) {

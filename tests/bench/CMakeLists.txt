@@ -8,3 +8,7 @@ if(LADDER_BUILD_TESTS)
   add_test(NAME step_loop_bench_smoke
            COMMAND step_loop_bench --benchmark_min_time=0.01 --benchmark_filter=Paper)
 endif()
+
+add_executable(slow_down_bench slow_down_bench.cc)
+target_link_libraries(slow_down_bench PRIVATE ladder_sdk benchmark::benchmark)
+target_include_directories(slow_down_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/controllers/alg1)

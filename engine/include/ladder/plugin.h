@@ -274,6 +274,9 @@ struct SolverAdapter {
   static int32_t Solve(void* self, const ladder_instance* instance, ladder_solution* out,
                        char* error, size_t error_size) noexcept {
     return Guard(error, error_size, [&] {
+      if (out->struct_size < sizeof(ladder_solution)) {
+        throw std::invalid_argument("host's ladder_solution is smaller than this SDK's");
+      }
       const TrajectorySink sink(out->sink, out->sink_context, out->sample_dt);
       const Solution s = static_cast<T*>(self)->Solve(FromC(*instance), sink);
       out->status = s.status;

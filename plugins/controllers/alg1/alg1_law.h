@@ -9,13 +9,14 @@
 
 namespace ladder::alg1 {
 
-/// The slow-down factor x^s of ALG1, for x = d_R / d_Q in [0, 1). Integer exponents up to 64
+/// The slow-down factor x^s of ALG1, for x = d_R / d_Q in [0, 1). Integer exponents up to 16
 /// (the paper's s = 0, 1, 2, 3, 4) use repeated squaring instead of std::pow: the same function
-/// to within a few ulps, and several times faster in the step loop.
+/// to within about 2s ulps (each squaring doubles the relative error), and about ten times faster
+/// in the step loop (tests/bench/slow_down_bench).
 class SlowDown {
  public:
   explicit SlowDown(double s)
-      : s_(s), integer_(s >= 0.0 && s <= 64.0 && s == std::floor(s)), n_(static_cast<int>(s)) {}
+      : s_(s), integer_(s >= 0.0 && s <= 16.0 && s == std::floor(s)), n_(static_cast<int>(s)) {}
 
   double operator()(double x) const {
     if (!integer_) return std::pow(x, s_);
@@ -51,8 +52,9 @@ inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, const SlowDown
 /// longer than the remaining distance d_R; without it a robot at full speed oscillates around
 /// its goal and small tolerances never terminate.
 inline Vec2 ApplyArrivalRule(const Vec2& out, double d_r, double dt) {
-  const double length = out.norm();
-  if (length * dt > d_r) return out * (d_r / (dt * length));
+  // Compared squared, so the common case (no overshoot) costs no square root.
+  const double step2 = out.squaredNorm() * (dt * dt);
+  if (step2 > d_r * d_r) return out * (d_r / std::sqrt(step2));
   return out;
 }
 

@@ -53,8 +53,11 @@ class Alg2Controller {
     const Vec2 r_self = gain * normal;  // r_other = -r_self
     const Vec2 w_self = v_self + r_self;
     // With no rotation term the norms are the ALG1 speeds exactly, which keeps c = 0 == ALG1.
+    // max(|x|, |y|) == sqrt(max(|x|^2, |y|^2)) exactly (sqrt is monotone and correctly
+    // rounded), which saves one square root per step.
     const double a = gain == 0.0 ? std::max(speed_self, speed_other)
-                                 : std::max(w_self.norm(), (v_other - r_self).norm());
+                                 : std::sqrt(std::max(w_self.squaredNorm(),
+                                                      (v_other - r_self).squaredNorm()));
     if (a == 0.0) return Vec2::Zero();
     return alg1::ApplyArrivalRule(w_self * (v / a), d_self, o.dt);
   }

@@ -38,7 +38,7 @@ class IdealSpringWorld {
   void Step(const Vec2& command_a, const Vec2& command_b, WorldState* state) {
     Vec2 w_a = command_a + force_[0];
     Vec2 w_b = command_b + force_[1];
-    const double fastest = std::max(w_a.norm(), w_b.norm());
+    const double fastest = std::sqrt(std::max(w_a.squaredNorm(), w_b.squaredNorm()));
     if (fastest > max_speed_) {
       const double scale = max_speed_ / fastest;
       w_a *= scale;

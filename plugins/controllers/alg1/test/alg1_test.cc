@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "plugin_harness.h"
@@ -79,6 +80,33 @@ TEST(Alg1Controller, OutputRotatesAndTranslatesWithTheObservation) {
     const Vec2 b = c.Compute(Observe(R * p + t, R * q + t, R * g + t, R * h + t));
     EXPECT_NEAR((R * a - b).norm(), 0.0, 1e-9);
   }
+}
+
+}  // namespace
+}  // namespace ladder
+
+#include "alg1_law.h"
+
+namespace ladder {
+namespace {
+
+// The integer fast path (s <= 16) is the same function as std::pow to within rounding (each
+// squaring at most doubles the relative error), and other exponents go through std::pow itself.
+TEST(Alg1SlowDown, AgreesWithStdPowToRounding) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(1e-6, 1.0);
+  for (double s : {0.0, 1.0, 2.0, 3.0, 4.0, 7.0, 16.0, 17.0, 0.5, 2.75}) {
+    const alg1::SlowDown slow_down(s);
+    for (int k = 0; k < 1000; ++k) {
+      const double x = u(rng);
+      const double expected = std::pow(x, s);
+      EXPECT_NEAR(slow_down(x), expected,
+                  (2 * s + 2) * std::numeric_limits<double>::epsilon() * expected)
+          << "s=" << s << " x=" << x;
+    }
+  }
+  EXPECT_EQ(alg1::SlowDown(0.0)(0.0), 1.0);  // x^0 = 1, as std::pow
+  EXPECT_EQ(alg1::SlowDown(3.0)(0.0), 0.0);
 }
 
 }  // namespace
