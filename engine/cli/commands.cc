@@ -51,25 +51,24 @@ Json PluginJson(const PluginInfo& info) {
                       {"max", SchemaValue(p, p.max_value)},
                       {"doc", p.doc}});
   }
-  return Json{{"kind", KindName(info.kind())},
-              {"name", info.name()},
-              {"version", info.version()},
-              {"description", info.description()},
-              {"path", info.path},
-              {"params", params}};
+  return Json{
+      {"kind", KindName(info.kind())},     {"name", info.name()}, {"version", info.version()},
+      {"description", info.description()}, {"path", info.path},   {"params", params}};
 }
 
 std::string ParamSummary(const Json& params) {
   std::vector<std::string> parts;
   for (auto it = params.begin(); it != params.end(); ++it) {
     if (it.key() == "plugin") continue;
-    parts.push_back(it.key() + "=" + (it->is_number_float() ? FormatNumber(it->get<double>())
-                                                            : it->dump()));
+    parts.push_back(it.key() + "=" +
+                    (it->is_number_float() ? FormatNumber(it->get<double>()) : it->dump()));
   }
   return parts.empty() ? "" : " (" + Join(parts, ", ") + ")";
 }
 
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json Number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
 
 }  // namespace
 
@@ -91,7 +90,8 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
     return 0;
   }
   std::cout << std::left << std::setw(12) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
-            << "VERSION" << "DESCRIPTION\n";
+            << "VERSION"
+            << "DESCRIPTION\n";
   for (const PluginInfo* p : sorted) {
     std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(22) << p->name()
               << std::setw(10) << p->version() << p->description() << "\n";
@@ -181,8 +181,8 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
     };
     if (!options.quiet) {
       row("config", config.name + " (" + config.source_path + ")");
-      row("controller", std::string(config.controller.plugin->name()) +
-                            ParamSummary(config.controller.params));
+      row("controller",
+          std::string(config.controller.plugin->name()) + ParamSummary(config.controller.params));
       row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
       row("instance", "L=" + FormatNumber(L) + " alpha_deg=" + FormatNumber(alpha) +
                           " beta_deg=" + FormatNumber(beta));

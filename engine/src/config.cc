@@ -1,12 +1,12 @@
 #include "config.h"
 
-#include <cmath>
+#include <toml++/toml.h>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "error.h"
 #include "text.h"
@@ -14,11 +14,11 @@
 namespace ladder {
 namespace {
 
-const std::vector<std::string> kTopLevelKeys = {"name",     "description", "world", "controller",
-                                                "solver",   "instance",    "run",   "sweep"};
-const std::vector<std::string> kInstanceKeys = {"ladder_length", "robot_radius", "max_speed",
-                                                "L",             "alpha_deg",    "a_start",
-                                                "b_start",       "a_goal",       "b_goal"};
+const std::vector<std::string> kTopLevelKeys = {"name",   "description", "world", "controller",
+                                                "solver", "instance",    "run",   "sweep"};
+const std::vector<std::string> kInstanceKeys = {
+    "ladder_length", "robot_radius", "max_speed", "L",     "alpha_deg",
+    "a_start",       "b_start",      "a_goal",    "b_goal"};
 const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record"};
 
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
@@ -106,16 +106,14 @@ class ConfigReader {
       const std::string key(k.str());
       if (!Contains(known, key)) {
         const std::string full = section.empty() ? key : section + "." + key;
-        const std::string where =
-            overridden_.count(full) > 0 || k.source().begin.line == 0
-                ? Where(full, &v)
-                : source_ + ":" + std::to_string(k.source().begin.line) + ":" +
-                      std::to_string(k.source().begin.column);
-        throw InputError(where + ": " +
-                         "unknown key '" + full + "'; the keys allowed " +
-                         (section.empty() ? std::string("at the top level")
-                                          : "in [" + section + "]") +
-                         " are: " + Join(known, ", "));
+        const std::string where = overridden_.count(full) > 0 || k.source().begin.line == 0
+                                      ? Where(full, &v)
+                                      : source_ + ":" + std::to_string(k.source().begin.line) +
+                                            ":" + std::to_string(k.source().begin.column);
+        throw InputError(
+            where + ": " + "unknown key '" + full + "'; the keys allowed " +
+            (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
+            " are: " + Join(known, ", "));
       }
     }
   }
@@ -166,7 +164,7 @@ class ConfigReader {
            "[" + section + "] has no 'plugin' key; name the " + KindName(kind) +
                " to use, e.g. plugin = \"" +
                (registry.NamesOfKind(kind).empty() ? std::string("name")
-                                                    : registry.NamesOfKind(kind).front()) +
+                                                   : registry.NamesOfKind(kind).front()) +
                "\"");
     }
     const std::string name = String(section + ".plugin", *name_node);
@@ -197,8 +195,7 @@ class ConfigReader {
       const ladder_param_spec& spec = info.table->params[i];
       const std::string key = section + "." + spec.name;
       const toml::node* value = table.get(spec.name);
-      const double v = value == nullptr ? spec.default_value
-                                        : ParamValue(key, *value, spec, owner);
+      const double v = value == nullptr ? spec.default_value : ParamValue(key, *value, spec, owner);
       choice.values.push_back(v);
       if (spec.type == LADDER_PARAM_BOOL) {
         choice.params[spec.name] = v != 0.0;

@@ -31,9 +31,9 @@ struct RunSettings {
 
 /// One parsed, validated config.
 struct ExperimentConfig {
-  std::string name;         ///< `name`, or the file's stem
-  std::string source_path;  ///< the file it came from
-  std::string text;         ///< the file's text, unmodified
+  std::string name;                    ///< `name`, or the file's stem
+  std::string source_path;             ///< the file it came from
+  std::string text;                    ///< the file's text, unmodified
   std::vector<std::string> overrides;  ///< the --set arguments, in order
   PluginChoice world;
   PluginChoice controller;

@@ -30,8 +30,7 @@ class InputError : public Error {
 /// The input was fine but doing the work failed: exit code 1.
 class RuntimeFailure : public Error {
  public:
-  explicit RuntimeFailure(const std::string& message)
-      : Error(ExitCode::kRuntimeFailure, message) {}
+  explicit RuntimeFailure(const std::string& message) : Error(ExitCode::kRuntimeFailure, message) {}
 };
 
 }  // namespace ladder

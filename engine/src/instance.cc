@@ -12,17 +12,21 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-std::string Point(const Vec2& p) { return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ")"; }
+std::string Point(const Vec2& p) {
+  return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ")";
+}
 
-bool Finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+bool Finite(const Vec2& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y());
+}
 
 void CheckPair(const Vec2& a, const Vec2& b, const char* a_name, const char* b_name,
                double ladder_length) {
   const double length = (a - b).norm();
   if (length == 0.0) {
     throw InputError(std::string("instance: robots A and B coincide at ") + a_name + " = " +
-                     b_name + " = " + Point(a) + "; they must be ladder_length = " +
-                     FormatNumber(ladder_length) + " apart");
+                     b_name + " = " + Point(a) +
+                     "; they must be ladder_length = " + FormatNumber(ladder_length) + " apart");
   }
   if (std::abs(length - ladder_length) > kLadderLengthRelTolerance * ladder_length) {
     throw InputError(std::string("instance: |") + a_name + " - " + b_name + "| = " +

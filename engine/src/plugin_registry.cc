@@ -64,7 +64,9 @@ SharedLibrary::~SharedLibrary() {
   if (handle_ != nullptr) dlclose(handle_);
 }
 
-void* SharedLibrary::Symbol(const char* name) const { return dlsym(handle_, name); }
+void* SharedLibrary::Symbol(const char* name) const {
+  return dlsym(handle_, name);
+}
 
 const ladder_param_spec* PluginInfo::FindParam(std::string_view name) const {
   for (uint32_t i = 0; i < table->param_count; ++i) {
@@ -75,7 +77,9 @@ const ladder_param_spec* PluginInfo::FindParam(std::string_view name) const {
 
 namespace {
 
-bool IsIntegral(double v) { return std::isfinite(v) && v == std::floor(v); }
+bool IsIntegral(double v) {
+  return std::isfinite(v) && v == std::floor(v);
+}
 
 std::optional<std::string> ValidateParam(const ladder_param_spec& p, uint32_t index) {
   const std::string where = "parameter #" + std::to_string(index);
@@ -273,8 +277,9 @@ void PluginRegistry::Scan(const std::vector<std::string>& dirs) {
         continue;
       }
       if (const PluginInfo* earlier = Find(info.kind(), info.name())) {
-        skipped_.push_back({file, SkippedLibrary::Severity::kDebug,
-                            "shadowed by '" + earlier->path + "', found earlier on the search path"});
+        skipped_.push_back(
+            {file, SkippedLibrary::Severity::kDebug,
+             "shadowed by '" + earlier->path + "', found earlier on the search path"});
         continue;
       }
       in_this_dir.push_back(plugins_.size());
@@ -319,7 +324,8 @@ const PluginInfo& PluginRegistry::Require(ladder_kind kind, std::string_view nam
   msg << " (searched: " << (dirs_.empty() ? std::string("nothing") : Join(dirs_, ":")) << ")";
   std::vector<std::string> refused;
   for (const SkippedLibrary& s : skipped_) {
-    if (s.severity == SkippedLibrary::Severity::kWarning) refused.push_back(s.path + ": " + s.reason);
+    if (s.severity == SkippedLibrary::Severity::kWarning)
+      refused.push_back(s.path + ": " + s.reason);
   }
   if (!refused.empty()) {
     msg << "; refused on the path: " << refused.front();

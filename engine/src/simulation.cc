@@ -31,16 +31,22 @@ PluginObject::PluginObject(const PluginInfo& info, const std::vector<double>& va
   }
 }
 
-PluginObject::~PluginObject() { table_->destroy(self_); }
+PluginObject::~PluginObject() {
+  table_->destroy(self_);
+}
 
 namespace {
 
-inline double Norm(const ladder_vec2& v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+inline double Norm(const ladder_vec2& v) {
+  return std::sqrt(v.x * v.x + v.y * v.y);
+}
 inline double Distance2(const ladder_vec2& a, const ladder_vec2& b) {
   const double dx = a.x - b.x, dy = a.y - b.y;
   return dx * dx + dy * dy;
 }
-inline bool Finite(const ladder_vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+inline bool Finite(const ladder_vec2& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y);
+}
 
 std::string VecText(const ladder_vec2& v) {
   return "(" + FormatNumber(v.x) + ", " + FormatNumber(v.y) + ")";
@@ -77,10 +83,9 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
   const std::string world_name = std::string("world '") + wt.name + "'";
   const std::string ctrl_name = std::string("controller '") + ct.name + "'";
 
-  const ladder_instance c_instance{ToC(instance.a_start), ToC(instance.b_start),
-                                   ToC(instance.a_goal),  ToC(instance.b_goal),
-                                   instance.ladder_length, instance.robot_radius,
-                                   instance.max_speed,     instance.dt};
+  const ladder_instance c_instance{
+      ToC(instance.a_start),  ToC(instance.b_start), ToC(instance.a_goal), ToC(instance.b_goal),
+      instance.ladder_length, instance.robot_radius, instance.max_speed,   instance.dt};
   char error[512] = "";
   ladder_world_state state{};
   if (wt.world_reset(world->get(), &c_instance, &state, error, sizeof error) != LADDER_OK) {

@@ -20,23 +20,23 @@ const char* RunStatusName(RunStatus status);
 /// Summary of one run. Sigma is sampled at every visited state t = 0..steps, for both robots.
 struct RunMetrics {
   RunStatus status = RunStatus::kError;
-  int64_t steps = 0;          ///< N: the step at which both robots were within tolerance
+  int64_t steps = 0;  ///< N: the step at which both robots were within tolerance
   bool reached = false;
-  double max_sigma = 0.0;     ///< max over t and R of sigma_R(t) = 100 |x_R(t)| / l, percent
-  double mean_sigma = 0.0;    ///< mean over t and R
-  double path_length_a = 0.0; ///< distance travelled by robot A
+  double max_sigma = 0.0;      ///< max over t and R of sigma_R(t) = 100 |x_R(t)| / l, percent
+  double mean_sigma = 0.0;     ///< mean over t and R
+  double path_length_a = 0.0;  ///< distance travelled by robot A
   double path_length_b = 0.0;
-  double final_error_a = 0.0; ///< |g_A - p_A| at the end
+  double final_error_a = 0.0;  ///< |g_A - p_A| at the end
   double final_error_b = 0.0;
-  std::string error;          ///< set when status is kError
-  int64_t wall_us = 0;        ///< wall-clock time of the loop
+  std::string error;    ///< set when status is kError
+  int64_t wall_us = 0;  ///< wall-clock time of the loop
 };
 
 /// One state of a recorded run.
 struct TrajectorySample {
   double t;
-  Vec2 a, b;              ///< robot positions
-  Vec2 end_a, end_b;      ///< ladder ends
+  Vec2 a, b;          ///< robot positions
+  Vec2 end_a, end_b;  ///< ladder ends
   double sigma_a, sigma_b;
 };
 

@@ -65,8 +65,7 @@ TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
 
 TEST_F(ConfigTest, SetOverridesAnyKeyWithTypedValues) {
   const ExperimentConfig c = Parse(kGood, {"controller.gain=0.25", "controller.flag=true",
-                                           "instance.L=800", "run.max_steps=7",
-                                           "name=renamed"});
+                                           "instance.L=800", "run.max_steps=7", "name=renamed"});
   EXPECT_EQ(c.controller.values[0], 0.25);
   EXPECT_EQ(c.controller.values[2], 1.0);
   EXPECT_EQ(c.instance.L, 800);
@@ -142,8 +141,9 @@ plugin = "go_to_goal"
 L = 3
 )";
   EXPECT_NE(ErrorOf(no_alpha).find("no alpha_deg"), std::string::npos);
-  EXPECT_NE(ErrorOf(no_alpha, {"instance.L=[1,2,3]", "instance.alpha_deg=3"}).find("must be a number"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(no_alpha, {"instance.L=[1,2,3]", "instance.alpha_deg=3"}).find("must be a number"),
+      std::string::npos);
   const std::string points = R"([world]
 plugin = "kinematic"
 [controller]
@@ -166,7 +166,9 @@ TEST_F(ConfigTest, MissingSectionsAreNamed) {
   EXPECT_NE(ErrorOf("[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n")
                 .find("missing [instance]"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("[world]\nk = 1\n[controller]\nplugin = \"go_to_goal\"\n").find("no 'plugin' key"), std::string::npos);
+  EXPECT_NE(
+      ErrorOf("[world]\nk = 1\n[controller]\nplugin = \"go_to_goal\"\n").find("no 'plugin' key"),
+      std::string::npos);
 }
 
 TEST_F(ConfigTest, NameDefaultsToTheFileStem) {

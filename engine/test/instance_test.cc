@@ -57,7 +57,9 @@ TEST(PaperFrame, IsInvariantUnderRotationTranslationAndLabelSwap) {
   EXPECT_TRUE(DescribeInstance(swapped).labels_swapped);
 }
 
-Instance Explicit(Vec2 a, Vec2 b, Vec2 ag, Vec2 bg) { return Instance{a, b, ag, bg, 100, 10, 1, 1}; }
+Instance Explicit(Vec2 a, Vec2 b, Vec2 ag, Vec2 bg) {
+  return Instance{a, b, ag, bg, 100, 10, 1, 1};
+}
 
 std::string ErrorOf(const Instance& i) {
   try {

@@ -55,7 +55,9 @@ class ControllerUnderTest {
  public:
   explicit ControllerUnderTest(const std::string& path,
                                const std::map<std::string, double>& params = {})
-      : info_(LoadPluginLibrary(path)), values_(ParamVector(info_, params)), object_(info_, values_) {}
+      : info_(LoadPluginLibrary(path)),
+        values_(ParamVector(info_, params)),
+        object_(info_, values_) {}
 
   /// @throws std::runtime_error with the plugin's message if compute() reports an error.
   Vec2 Compute(const ladder_observation& observation) {
@@ -80,12 +82,14 @@ class ControllerUnderTest {
 class WorldUnderTest {
  public:
   explicit WorldUnderTest(const std::string& path, const std::map<std::string, double>& params = {})
-      : info_(LoadPluginLibrary(path)), values_(ParamVector(info_, params)), object_(info_, values_) {}
+      : info_(LoadPluginLibrary(path)),
+        values_(ParamVector(info_, params)),
+        object_(info_, values_) {}
 
   ladder_world_state Reset(const Instance& instance) {
-    const ladder_instance c{ToC(instance.a_start), ToC(instance.b_start), ToC(instance.a_goal),
-                            ToC(instance.b_goal),  instance.ladder_length, instance.robot_radius,
-                            instance.max_speed,    instance.dt};
+    const ladder_instance c{
+        ToC(instance.a_start),  ToC(instance.b_start), ToC(instance.a_goal), ToC(instance.b_goal),
+        instance.ladder_length, instance.robot_radius, instance.max_speed,   instance.dt};
     ladder_world_state state{};
     Check(info_.table->world_reset(object_.get(), &c, &state, error_, sizeof error_));
     return state;

@@ -148,9 +148,9 @@ TEST(CliBadInput, UnknownKey) {
 }
 
 TEST(CliBadInput, UnknownPluginListsTheKnownOnes) {
-  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set",
-                         "controller.plugin=alg9"}),
-                 "unknown controller plugin 'alg9'; known controllers: alg1, alg2");
+  ExpectBadInput(
+      Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "controller.plugin=alg9"}),
+      "unknown controller plugin 'alg9'; known controllers: alg1, alg2");
 }
 
 TEST(CliBadInput, UnknownParameterListsTheDeclaredOnes) {
@@ -164,9 +164,9 @@ TEST(CliBadInput, OutOfRangeParameterSaysTheRange) {
 }
 
 TEST(CliBadInput, WronglyTypedParameter) {
-  ExpectBadInput(Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set",
-                         "world.normalize_by_length=yes"}),
-                 "world\\.normalize_by_length must be true or false, not string \"yes\"");
+  ExpectBadInput(
+      Ladder({"run", WriteConfig("p.toml", kQuickLike), "--set", "world.normalize_by_length=yes"}),
+      "world\\.normalize_by_length must be true or false, not string \"yes\"");
   ExpectBadInput(
       Ladder({"run", WriteConfig("t.toml", std::string(kQuickLike) + "[run]\nmax_steps = 1.5\n")}),
       "t\\.toml:10:\\d+: run\\.max_steps must be an integer");
@@ -197,7 +197,8 @@ b_start = [5, 5]
 a_goal = [300, 0]
 b_goal = [300, 100]
 )");
-  ExpectBadInput(Ladder({"run", path}), "robots A and B coincide at a_start = b_start = \\(5, 5\\)");
+  ExpectBadInput(Ladder({"run", path}),
+                 "robots A and B coincide at a_start = b_start = \\(5, 5\\)");
 }
 
 TEST(CliBadInput, NonFiniteNumbers) {

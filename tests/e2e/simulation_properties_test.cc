@@ -21,14 +21,14 @@ class RunProperties : public ::testing::Test {
   static void TearDownTestSuite() { delete registry_; }
 
   static RunMetrics Run(const std::string& controller, const std::map<std::string, double>& params,
-                        const Instance& instance, std::vector<TrajectorySample>* trajectory = nullptr,
+                        const Instance& instance,
+                        std::vector<TrajectorySample>* trajectory = nullptr,
                         bool normalize = true) {
     const PluginInfo& w = registry_->Require(LADDER_KIND_WORLD, "ideal_spring");
     const PluginInfo& c = registry_->Require(LADDER_KIND_CONTROLLER, controller);
-    const RunMetrics m =
-        Simulate(w, testing::ParamVector(w, {{"normalize_by_length", normalize ? 1.0 : 0.0}}), c,
-                 testing::ParamVector(c, params), instance, SimulationOptions{0.5, 20000},
-                 trajectory);
+    const RunMetrics m = Simulate(
+        w, testing::ParamVector(w, {{"normalize_by_length", normalize ? 1.0 : 0.0}}), c,
+        testing::ParamVector(c, params), instance, SimulationOptions{0.5, 20000}, trajectory);
     EXPECT_TRUE(m.error.empty()) << m.error;
     return m;
   }

@@ -89,8 +89,12 @@ class ParamValues {
   const double* values_;
 };
 
-inline Vec2 ToVec2(const ladder_vec2& v) { return Vec2(v.x, v.y); }
-inline ladder_vec2 ToC(const Vec2& v) { return ladder_vec2{v.x(), v.y()}; }
+inline Vec2 ToVec2(const ladder_vec2& v) {
+  return Vec2(v.x, v.y);
+}
+inline ladder_vec2 ToC(const Vec2& v) {
+  return ladder_vec2{v.x(), v.y()};
+}
 
 /// What one robot's controller sees (see ladder_observation): "self" is the driven robot.
 struct Observation {
@@ -174,9 +178,15 @@ int32_t Guard(char* error, size_t error_size, Body&& body) noexcept {
 }
 
 inline Observation FromC(const ladder_observation& o) {
-  return Observation{ToVec2(o.self_position), ToVec2(o.other_position), ToVec2(o.self_goal),
-                     ToVec2(o.other_goal),    ToVec2(o.spring),         ToVec2(o.force),
-                     o.ladder_length,         o.robot_radius,           o.max_speed,
+  return Observation{ToVec2(o.self_position),
+                     ToVec2(o.other_position),
+                     ToVec2(o.self_goal),
+                     ToVec2(o.other_goal),
+                     ToVec2(o.spring),
+                     ToVec2(o.force),
+                     o.ladder_length,
+                     o.robot_radius,
+                     o.max_speed,
                      o.dt};
 }
 
@@ -224,11 +234,10 @@ struct Common {
 
 template <class T>
 struct ControllerAdapter {
-  static int32_t Compute(void* self, const ladder_observation* observation,
-                         ladder_vec2* velocity, char* error, size_t error_size) noexcept {
-    return Guard(error, error_size, [&] {
-      *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation)));
-    });
+  static int32_t Compute(void* self, const ladder_observation* observation, ladder_vec2* velocity,
+                         char* error, size_t error_size) noexcept {
+    return Guard(error, error_size,
+                 [&] { *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation))); });
   }
   static const ladder_plugin* Table() {
     static const ladder_plugin table = [] {
@@ -303,7 +312,7 @@ struct SolverAdapter {
 
 // The host passes its ABI major; this SDK serves exactly LADDER_ABI_MAJOR and says so in the table,
 // so the host, not the plugin, decides about compatibility and can explain a refusal.
-#define LADDER_INTERNAL_EXPORT(Adapter, Class)                                              \
+#define LADDER_INTERNAL_EXPORT(Adapter, Class)                                                \
   extern "C" __attribute__((visibility("default"))) const ladder_plugin* ladder_plugin_entry( \
       uint32_t host_abi_major) {                                                              \
     (void)host_abi_major;                                                                     \

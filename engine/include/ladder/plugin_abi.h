@@ -121,9 +121,9 @@ typedef struct ladder_solution {
   double optimal_time; /* in the instance's time units; NaN when unsolved */
   double c;            /* Theorem 2 constants (NaN where they do not apply) */
   double delta;
-  int32_t b_is_robot_b; /* 1 if the instance's robot B is the paper's B (travels farther) */
+  int32_t b_is_robot_b;     /* 1 if the instance's robot B is the paper's B (travels farther) */
   int32_t counterclockwise; /* sense of rotation of the optimal motion, 1 or 0 */
-  char message[512];    /* human-readable detail, always NUL-terminated */
+  char message[512];        /* human-readable detail, always NUL-terminated */
   /* Optional: where to send a sampled optimal trajectory (NULL: do not sample). */
   ladder_trajectory_sink sink;
   void* sink_context;
@@ -134,13 +134,13 @@ typedef struct ladder_solution {
  * block of the plugin's own kind is required, the others must be NULL. */
 typedef struct ladder_plugin {
   /* --- header: every ABI version has these, in this order --- */
-  uint32_t abi_major;   /* LADDER_ABI_MAJOR the plugin was built with */
-  uint32_t abi_minor;   /* LADDER_ABI_MINOR the plugin was built with */
-  uint32_t struct_size; /* sizeof(ladder_plugin) as compiled into the plugin */
-  int32_t kind;         /* ladder_kind */
-  const char* name;     /* (required) identifier, unique per kind on the search path */
-  const char* version;  /* (required) the plugin's own version, e.g. "1.0.0" */
-  const char* description; /* (required) one line */
+  uint32_t abi_major;              /* LADDER_ABI_MAJOR the plugin was built with */
+  uint32_t abi_minor;              /* LADDER_ABI_MINOR the plugin was built with */
+  uint32_t struct_size;            /* sizeof(ladder_plugin) as compiled into the plugin */
+  int32_t kind;                    /* ladder_kind */
+  const char* name;                /* (required) identifier, unique per kind on the search path */
+  const char* version;             /* (required) the plugin's own version, e.g. "1.0.0" */
+  const char* description;         /* (required) one line */
   const ladder_param_spec* params; /* may be NULL when param_count == 0 */
   uint32_t param_count;
 

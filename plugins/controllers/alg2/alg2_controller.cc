@@ -26,7 +26,8 @@ class Alg2Controller {
   static constexpr const char* kName = "alg2";
   static constexpr const char* kVersion = "1.0.0";
   static constexpr const char* kDescription =
-      "ALG2 (Asahiro et al.): ALG1 plus a rotation of the ladder proportional to c * (beta - alpha)";
+      "ALG2 (Asahiro et al.): ALG1 plus a rotation of the ladder proportional to c * (beta - "
+      "alpha)";
   static constexpr ParamSpec kParams[] = {
       DoubleParam("s", 3.0, 0.0, 100.0, "exponent of ALG1's slow-down (d_R/d_Q)^s"),
       DoubleParam("c", 0.5, 0.0, 100.0,
@@ -46,7 +47,8 @@ class Alg2Controller {
     const Vec2 v_other =
         alg1::Velocity(to_goal_other, d_other, d_self, slow_down_, v, &speed_other);
     const Vec2 ladder = o.self_position - o.other_position;
-    const double gain = c_ == 0.0 ? 0.0 : c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
+    const double gain =
+        c_ == 0.0 ? 0.0 : c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
     const double length = ladder.norm();
     const Vec2 normal =
         length > 0.0 ? Vec2(Vec2(-ladder.y(), ladder.x()) / length) : Vec2(Vec2::Zero());
@@ -55,9 +57,9 @@ class Alg2Controller {
     // With no rotation term the norms are the ALG1 speeds exactly, which keeps c = 0 == ALG1.
     // max(|x|, |y|) == sqrt(max(|x|^2, |y|^2)) exactly (sqrt is monotone and correctly
     // rounded), which saves one square root per step.
-    const double a = gain == 0.0 ? std::max(speed_self, speed_other)
-                                 : std::sqrt(std::max(w_self.squaredNorm(),
-                                                      (v_other - r_self).squaredNorm()));
+    const double a =
+        gain == 0.0 ? std::max(speed_self, speed_other)
+                    : std::sqrt(std::max(w_self.squaredNorm(), (v_other - r_self).squaredNorm()));
     if (a == 0.0) return Vec2::Zero();
     return alg1::ApplyArrivalRule(w_self * (v / a), d_self, o.dt);
   }

@@ -40,8 +40,8 @@ TEST(Alg1Controller, RobotNearerItsGoalSlowsByTheDistanceRatioToThePowerS) {
       const double d_other = 50 + 500 * u(rng);
       const double d_self = d_other * (0.01 + 0.98 * u(rng));  // nearer, > 1 step from goal
       const double v = 0.5 + u(rng);
-      const Vec2 out = c.Compute(Observe({0, 0}, {0, 100}, {d_self, 0}, {0, 100 + d_other}, 100,
-                                         v, 1.0));
+      const Vec2 out =
+          c.Compute(Observe({0, 0}, {0, 100}, {d_self, 0}, {0, 100 + d_other}, 100, v, 1.0));
       const double expected = std::min(v * std::pow(d_self / d_other, s), d_self);
       EXPECT_NEAR(out.norm(), expected, 1e-12 * v) << "s=" << s;
       EXPECT_NEAR(out.y(), 0.0, 1e-15);

@@ -14,8 +14,8 @@ using testing::ControllerUnderTest;
 using testing::Observe;
 
 // MODEL.md section 3 written out independently, for robot A = self and B = other.
-Vec2 ModelAlg2(const Vec2& pa, const Vec2& pb, const Vec2& ga, const Vec2& gb, double s,
-               double c, double v, double dt) {
+Vec2 ModelAlg2(const Vec2& pa, const Vec2& pb, const Vec2& ga, const Vec2& gb, double s, double c,
+               double v, double dt) {
   auto alg1 = [&](const Vec2& p, const Vec2& g, const Vec2& q, const Vec2& h) -> Vec2 {
     const double d = (g - p).norm(), dq = (h - q).norm();
     if (d == 0) return Vec2::Zero();

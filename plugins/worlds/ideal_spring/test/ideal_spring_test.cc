@@ -10,7 +10,9 @@ namespace {
 
 using testing::WorldUnderTest;
 
-Instance Make(Vec2 a, Vec2 b) { return Instance{a, b, a, b, 100, 10, 1, 1}; }
+Instance Make(Vec2 a, Vec2 b) {
+  return Instance{a, b, a, b, 100, 10, 1, 1};
+}
 
 TEST(IdealSpringWorld, DeclaresKAndNormalizationWithTheDefaults) {
   WorldUnderTest w(LADDER_PLUGIN_FILE);
