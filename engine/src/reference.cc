@@ -22,9 +22,7 @@ const char* SolutionStatusName(int32_t status) {
 ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
                                const Instance& instance) {
   PluginObject object(solver, values);
-  const ladder_instance c_instance{
-      ToC(instance.a_start),  ToC(instance.b_start), ToC(instance.a_goal), ToC(instance.b_goal),
-      instance.ladder_length, instance.robot_radius, instance.max_speed,   instance.dt};
+  const ladder_instance c_instance = ToC(instance);
   ladder_solution solution{};
   solution.struct_size = sizeof solution;
   solution.optimal_time = std::nan("");

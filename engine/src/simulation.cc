@@ -83,9 +83,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& wor
   const std::string world_name = std::string("world '") + wt.name + "'";
   const std::string ctrl_name = std::string("controller '") + ct.name + "'";
 
-  const ladder_instance c_instance{
-      ToC(instance.a_start),  ToC(instance.b_start), ToC(instance.a_goal), ToC(instance.b_goal),
-      instance.ladder_length, instance.robot_radius, instance.max_speed,   instance.dt};
+  const ladder_instance c_instance = ToC(instance);
   char error[512] = "";
   ladder_world_state state{};
   if (wt.world_reset(world->get(), &c_instance, &state, error, sizeof error) != LADDER_OK) {

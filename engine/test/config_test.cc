@@ -5,18 +5,13 @@
 #include <string>
 
 #include "error.h"
+#include "plugin_harness.h"
 
 namespace ladder {
 namespace {
 
 class ConfigTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    registry_ = new PluginRegistry;
-    registry_->Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins"});
-  }
-  static void TearDownTestSuite() { delete registry_; }
-
   static constexpr const char* kGood = R"(name = "t"
 [world]
 plugin = "kinematic"
@@ -31,7 +26,7 @@ tolerance = 0.25
 )";
 
   ExperimentConfig Parse(const std::string& text, const std::vector<std::string>& sets = {}) {
-    return ParseConfig(text, "cfg.toml", sets, *registry_);
+    return ParseConfig(text, "cfg.toml", sets, registry());
   }
   std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
     try {
@@ -41,9 +36,10 @@ tolerance = 0.25
     }
     return "(no error)";
   }
-  static PluginRegistry* registry_;
+  static const PluginRegistry& registry() {
+    return testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  }
 };
-PluginRegistry* ConfigTest::registry_ = nullptr;
 
 TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
   const ExperimentConfig c = Parse(kGood);
@@ -173,11 +169,11 @@ TEST_F(ConfigTest, MissingSectionsAreNamed) {
 
 TEST_F(ConfigTest, NameDefaultsToTheFileStem) {
   const std::string text = std::string(kGood).substr(std::string(kGood).find('\n') + 1);
-  EXPECT_EQ(ParseConfig(text, "dir/fig9.toml", {}, *registry_).name, "fig9");
+  EXPECT_EQ(ParseConfig(text, "dir/fig9.toml", {}, registry()).name, "fig9");
 }
 
 TEST_F(ConfigTest, MissingFileIsAnInputError) {
-  EXPECT_THROW(LoadConfig("/nonexistent/x.toml", {}, *registry_), InputError);
+  EXPECT_THROW(LoadConfig("/nonexistent/x.toml", {}, registry()), InputError);
 }
 
 }  // namespace

@@ -10,22 +10,18 @@ namespace {
 
 class SimulationTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    registry_ = new PluginRegistry;
-    registry_->Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins"});
-  }
-  static void TearDownTestSuite() { delete registry_; }
   RunMetrics Run(const std::string& controller, const Instance& instance,
                  SimulationOptions options = {},
                  std::vector<TrajectorySample>* trajectory = nullptr) {
-    const PluginInfo& w = registry_->Require(LADDER_KIND_WORLD, "kinematic");
-    const PluginInfo& c = registry_->Require(LADDER_KIND_CONTROLLER, controller);
+    const PluginInfo& w = registry().Require(LADDER_KIND_WORLD, "kinematic");
+    const PluginInfo& c = registry().Require(LADDER_KIND_CONTROLLER, controller);
     return Simulate(w, testing::ParamVector(w), c, testing::ParamVector(c), instance, options,
                     trajectory);
   }
-  static PluginRegistry* registry_;
+  static const PluginRegistry& registry() {
+    return testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  }
 };
-PluginRegistry* SimulationTest::registry_ = nullptr;
 
 // Translation by (L, 0) at speed 1: the run ends at the first step within the tolerance,
 // N = ceil(L - tolerance), here 250 steps with 0.3 left.

@@ -4,6 +4,7 @@
 #define LADDER_TESTING_PLUGIN_HARNESS_H_
 
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,6 +51,17 @@ inline ladder_observation Observe(const Vec2& self, const Vec2& other, const Vec
   return o;
 }
 
+/// A registry of the plugins in `dir`, scanned once per process and kept for all tests.
+inline const PluginRegistry& RegistryOf(const std::string& dir) {
+  static std::map<std::string, std::unique_ptr<PluginRegistry>> registries;
+  std::unique_ptr<PluginRegistry>& r = registries[dir];
+  if (!r) {
+    r = std::make_unique<PluginRegistry>();
+    r->Scan({dir});
+  }
+  return *r;
+}
+
 /// One controller instance created from a library file.
 class ControllerUnderTest {
  public:
@@ -87,9 +99,7 @@ class WorldUnderTest {
         object_(info_, values_) {}
 
   ladder_world_state Reset(const Instance& instance) {
-    const ladder_instance c{
-        ToC(instance.a_start),  ToC(instance.b_start), ToC(instance.a_goal), ToC(instance.b_goal),
-        instance.ladder_length, instance.robot_radius, instance.max_speed,   instance.dt};
+    const ladder_instance c = ToC(instance);
     ladder_world_state state{};
     Check(info_.table->world_reset(object_.get(), &c, &state, error_, sizeof error_));
     return state;

@@ -39,6 +39,21 @@ L = 200
 alpha_deg = 30
 )";
 
+// A config of ALG1 on the ideal-spring world with explicit points "[x, y]".
+std::string ExplicitConfig(const std::string& name, const char* a_start, const char* b_start,
+                           const char* a_goal, const char* b_goal) {
+  return WriteConfig(name, std::string("[world]\nplugin = \"ideal_spring\"\n[controller]\n") +
+                               "plugin = \"alg1\"\n[instance]\na_start = " + a_start +
+                               "\nb_start = " + b_start + "\na_goal = " + a_goal +
+                               "\nb_goal = " + b_goal + "\n");
+}
+
+// A config of one fixture controller on the ideal-spring world, L = 200, alpha = 30 deg.
+std::string FixtureControllerConfig(const std::string& name, const std::string& controller_lines) {
+  return WriteConfig(name, "[world]\nplugin = \"ideal_spring\"\n[controller]\n" + controller_lines +
+                               "[instance]\nL = 200\nalpha_deg = 30\n");
+}
+
 // A bad input: exit 2, nothing on stdout, exactly one line on stderr matching `pattern`.
 void ExpectBadInput(const CliResult& r, const std::string& pattern) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -173,30 +188,14 @@ TEST(CliBadInput, WronglyTypedParameter) {
 }
 
 TEST(CliBadInput, LadderLengthMismatchGivesBothLengths) {
-  const std::string path = WriteConfig("len.toml", R"([world]
-plugin = "ideal_spring"
-[controller]
-plugin = "alg1"
-[instance]
-a_start = [0, 0]
-b_start = [0, 100]
-a_goal = [300, 0]
-b_goal = [300, 90]
-)");
+  const std::string path =
+      ExplicitConfig("len.toml", "[0, 0]", "[0, 100]", "[300, 0]", "[300, 90]");
   ExpectBadInput(Ladder({"run", path}), "\\|a_goal - b_goal\\| = 90 but ladder_length = 100");
 }
 
 TEST(CliBadInput, CoincidingRobots) {
-  const std::string path = WriteConfig("same.toml", R"([world]
-plugin = "ideal_spring"
-[controller]
-plugin = "alg1"
-[instance]
-a_start = [5, 5]
-b_start = [5, 5]
-a_goal = [300, 0]
-b_goal = [300, 100]
-)");
+  const std::string path =
+      ExplicitConfig("same.toml", "[5, 5]", "[5, 5]", "[300, 0]", "[300, 100]");
   ExpectBadInput(Ladder({"run", path}),
                  "robots A and B coincide at a_start = b_start = \\(5, 5\\)");
 }
@@ -251,15 +250,8 @@ TEST(CliPlugins, EnvironmentAndFlagFoldersAreSearched) {
 }
 
 TEST(CliRunErrors, ThrowingControllerEndsTheRunWithStatusErrorAndTheProcessSurvives) {
-  const std::string path = WriteConfig("throws.toml", R"([world]
-plugin = "ideal_spring"
-[controller]
-plugin = "throws_in_compute"
-after = 4
-[instance]
-L = 200
-alpha_deg = 30
-)");
+  const std::string path =
+      FixtureControllerConfig("throws.toml", "plugin = \"throws_in_compute\"\nafter = 4\n");
   const CliResult r = Ladder({"--plugin-path", kFixtures + "/plugins", "run", path, "--json"});
   EXPECT_EQ(r.exit_code, 1);
   const auto j = nlohmann::json::parse(r.out);
@@ -270,14 +262,7 @@ alpha_deg = 30
 }
 
 TEST(CliRunErrors, NonFiniteVelocityEndsTheRunWithStatusError) {
-  const std::string path = WriteConfig("nan.toml", R"([world]
-plugin = "ideal_spring"
-[controller]
-plugin = "nan_velocity"
-[instance]
-L = 200
-alpha_deg = 30
-)");
+  const std::string path = FixtureControllerConfig("nan.toml", "plugin = \"nan_velocity\"\n");
   const CliResult r = Ladder({"--plugin-path", kFixtures + "/plugins", "run", path, "--json"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "error");

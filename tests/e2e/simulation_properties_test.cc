@@ -14,18 +14,12 @@ namespace {
 
 class RunProperties : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    registry_ = new PluginRegistry;
-    registry_->Scan({LADDER_PLUGIN_DIR});
-  }
-  static void TearDownTestSuite() { delete registry_; }
-
   static RunMetrics Run(const std::string& controller, const std::map<std::string, double>& params,
                         const Instance& instance,
                         std::vector<TrajectorySample>* trajectory = nullptr,
                         bool normalize = true) {
-    const PluginInfo& w = registry_->Require(LADDER_KIND_WORLD, "ideal_spring");
-    const PluginInfo& c = registry_->Require(LADDER_KIND_CONTROLLER, controller);
+    const PluginInfo& w = registry().Require(LADDER_KIND_WORLD, "ideal_spring");
+    const PluginInfo& c = registry().Require(LADDER_KIND_CONTROLLER, controller);
     const RunMetrics m = Simulate(
         w, testing::ParamVector(w, {{"normalize_by_length", normalize ? 1.0 : 0.0}}), c,
         testing::ParamVector(c, params), instance, SimulationOptions{0.5, 20000}, trajectory);
@@ -51,9 +45,8 @@ class RunProperties : public ::testing::Test {
     }
     return cases;
   }
-  static PluginRegistry* registry_;
+  static const PluginRegistry& registry() { return testing::RegistryOf(LADDER_PLUGIN_DIR); }
 };
-PluginRegistry* RunProperties::registry_ = nullptr;
 
 Instance Transform(const Instance& i, const Eigen::Matrix2d& m, const Vec2& shift) {
   Instance out = i;

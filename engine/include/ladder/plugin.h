@@ -121,6 +121,11 @@ struct Instance {
   double dt;
 };
 
+inline ladder_instance ToC(const Instance& i) {
+  return ladder_instance{ToC(i.a_start),  ToC(i.b_start), ToC(i.a_goal), ToC(i.b_goal),
+                         i.ladder_length, i.robot_radius, i.max_speed,   i.dt};
+}
+
 /// What a world reports; index 0 is robot A, 1 is robot B.
 struct WorldState {
   std::array<Vec2, 2> position;
