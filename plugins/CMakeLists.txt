@@ -3,3 +3,4 @@
 add_subdirectory(controllers/alg1)
 add_subdirectory(controllers/alg2)
 add_subdirectory(worlds/ideal_spring)
+add_subdirectory(solvers/chen_optimal)

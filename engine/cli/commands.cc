@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -205,6 +207,145 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   }
   if (m.status == RunStatus::kError) {
     std::cerr << "ladder: run ended with an error: " << m.error << "\n";
+    return static_cast<int>(ExitCode::kRuntimeFailure);
+  }
+  return 0;
+}
+
+}  // namespace ladder
+
+namespace ladder {
+namespace {
+
+// "X,Y" as two finite numbers. @throws InputError naming the flag.
+Vec2 ParsePoint(const std::string& flag, const std::string& text) {
+  const std::vector<std::string> parts = Split(text, ',');
+  double xy[2];
+  bool ok = parts.size() == 2;
+  for (size_t i = 0; ok && i < 2; ++i) {
+    const std::string part(Trim(parts[i]));
+    size_t used = 0;
+    try {
+      xy[i] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      ok = false;
+      break;
+    }
+    ok = used == part.size() && !part.empty() && std::isfinite(xy[i]);
+  }
+  if (!ok) {
+    throw InputError(flag + " '" + text + "' is not a point; write two finite numbers X,Y, e.g. " +
+                     flag + " 0,100");
+  }
+  return Vec2(xy[0], xy[1]);
+}
+
+void RequireFinite(const std::string& flag, double value, bool positive) {
+  if (!std::isfinite(value) || (positive && value <= 0.0)) {
+    throw InputError(flag + " " + FormatNumber(value) + " is not allowed; give a finite number" +
+                     (positive ? " > 0" : ""));
+  }
+}
+
+}  // namespace
+
+int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
+  const bool family = options.L.has_value() || options.alpha_deg.has_value();
+  const bool any_point = options.a_start || options.b_start || options.a_goal || options.b_goal;
+  if (family == any_point) {
+    throw InputError(family ? "give either --L and --alpha-deg or the four explicit points, not both"
+                            : "no instance given: use --L X --alpha-deg A (the paper's family) or "
+                              "--a-start X,Y --b-start X,Y --a-goal X,Y --b-goal X,Y");
+  }
+  RequireFinite("--ladder-length", options.ladder_length, true);
+  RequireFinite("--max-speed", options.max_speed, true);
+  if (!std::isfinite(options.trajectory_dt) || options.trajectory_dt < 0.0) {
+    throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) +
+                     " is not allowed; give a finite number > 0");
+  }
+  InstanceSpec spec;
+  spec.ladder_length = options.ladder_length;
+  spec.max_speed = options.max_speed;
+  if (family) {
+    if (!options.L || !options.alpha_deg) {
+      throw InputError("the paper's family needs both --L and --alpha-deg");
+    }
+    RequireFinite("--L", *options.L, false);
+    RequireFinite("--alpha-deg", *options.alpha_deg, false);
+    spec.paper_family = true;
+    spec.L = *options.L;
+    spec.alpha_deg = *options.alpha_deg;
+  } else {
+    if (!(options.a_start && options.b_start && options.a_goal && options.b_goal)) {
+      throw InputError("an explicit instance needs all of --a-start, --b-start, --a-goal, --b-goal");
+    }
+    spec.paper_family = false;
+    spec.a_start = ParsePoint("--a-start", *options.a_start);
+    spec.b_start = ParsePoint("--b-start", *options.b_start);
+    spec.a_goal = ParsePoint("--a-goal", *options.a_goal);
+    spec.b_goal = ParsePoint("--b-goal", *options.b_goal);
+  }
+  const Instance instance = BuildInstance(spec, 1.0);
+  const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
+  const PluginChoice solver = ResolvePluginArguments("solver", LADDER_KIND_SOLVER, options.solver,
+                                                     options.solver_params, registry);
+  const ReferenceResult r =
+      SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
+  const PaperFrame frame = DescribeInstance(instance);
+  const double lower_bound =
+      std::max((instance.a_goal - instance.a_start).norm(),
+               (instance.b_goal - instance.b_start).norm()) /
+      instance.max_speed;
+
+  Json out;
+  out["status"] = SolutionStatusName(r.status);
+  out["optimal_time"] = r.ok ? Number(r.optimal_time) : Json(nullptr);
+  out["lower_bound"] = lower_bound;
+  out["c"] = r.ok ? Number(r.c) : Json(nullptr);
+  out["delta"] = r.ok ? Number(r.delta) : Json(nullptr);
+  out["b_is_robot_b"] = r.b_is_robot_b;
+  out["counterclockwise"] = r.counterclockwise;
+  out["message"] = r.message;
+  out["solver"] = solver.plugin->name();
+  out["L"] = frame.L;
+  out["alpha_deg"] = frame.alpha_deg;
+  out["beta_deg"] = frame.beta_deg;
+  out["ladder_length"] = instance.ladder_length;
+  out["max_speed"] = instance.max_speed;
+  if (options.trajectory_dt > 0.0) {
+    Json samples = Json::array();
+    for (const ReferenceSample& s : r.trajectory) {
+      samples.push_back({s.t, s.a.x(), s.a.y(), s.b.x(), s.b.y()});
+    }
+    out["trajectory_columns"] = {"t", "ax", "ay", "bx", "by"};
+    out["trajectory"] = samples;
+  }
+  if (options.json) {
+    std::cout << out.dump() << "\n";
+  } else {
+    auto row = [](const std::string& key, const std::string& value) {
+      std::cout << std::left << std::setw(15) << key << value << "\n";
+    };
+    row("status", SolutionStatusName(r.status));
+    row("optimal_time", r.ok ? FormatNumber(r.optimal_time) : "none");
+    row("lower_bound", FormatNumber(lower_bound));
+    if (r.ok && std::isfinite(r.c)) {
+      row("c", FormatNumber(r.c));
+      row("delta", FormatNumber(r.delta));
+    }
+    if (r.ok) {
+      row("robot_b", r.b_is_robot_b ? "B (travels farther)" : "A (travels farther, plays B)");
+      row("rotation", r.counterclockwise ? "counterclockwise" : "clockwise");
+    }
+    row("message", r.message);
+    for (const ReferenceSample& s : r.trajectory) {
+      std::cout << "sample " << FormatNumber(s.t) << " " << FormatNumber(s.a.x()) << " "
+                << FormatNumber(s.a.y()) << " " << FormatNumber(s.b.x()) << " "
+                << FormatNumber(s.b.y()) << "\n";
+    }
+  }
+  if (!r.ok) {
+    std::cerr << "ladder: the solver gave no optimal time: " << r.message << "\n";
     return static_cast<int>(ExitCode::kRuntimeFailure);
   }
   return 0;

@@ -2,6 +2,7 @@
 #ifndef LADDER_CLI_COMMANDS_H_
 #define LADDER_CLI_COMMANDS_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,10 +24,23 @@ struct RunOptions {
   bool quiet = false;
 };
 
+struct SolveOptions {
+  std::string solver = "chen_optimal";
+  std::vector<std::string> solver_params;  ///< KEY=VALUE for the solver's own parameters
+  std::optional<double> L, alpha_deg;
+  std::optional<std::string> a_start, b_start, a_goal, b_goal;  ///< "X,Y"
+  double ladder_length = 100.0;
+  double max_speed = 1.0;
+  double trajectory_dt = 0.0;  ///< > 0: include the sampled motion in the output
+  bool json = false;
+};
+
 /// `ladder plugins [--json]`. Returns the exit code.
 int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options);
 /// `ladder run CONFIG [--set K=V]... [--json]`. Returns the exit code.
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options);
+/// `ladder solve (--L X --alpha-deg A | --a-start X,Y ...) [--json]`. Returns the exit code.
+int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options);
 
 }  // namespace ladder
 

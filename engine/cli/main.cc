@@ -41,6 +41,35 @@ int main(int argc, char** argv) {
   run->add_flag("--json", run_options.json, "Print exactly one JSON object");
   run->add_flag("-q,--quiet", run_options.quiet, "Print nothing but the result");
 
+  ladder::SolveOptions solve_options;
+  CLI::App* solve = app.add_subcommand(
+      "solve", "Optimal time of one instance from a solver plugin (default: chen_optimal)");
+  solve->add_option("--L", solve_options.L, "Paper family: distance robot B travels")
+      ->type_name("X");
+  solve->add_option("--alpha-deg", solve_options.alpha_deg, "Paper family: alpha in degrees")
+      ->type_name("A");
+  solve->add_option("--a-start", solve_options.a_start, "Explicit instance: A's start")
+      ->type_name("X,Y");
+  solve->add_option("--b-start", solve_options.b_start, "Explicit instance: B's start")
+      ->type_name("X,Y");
+  solve->add_option("--a-goal", solve_options.a_goal, "Explicit instance: A's goal")
+      ->type_name("X,Y");
+  solve->add_option("--b-goal", solve_options.b_goal, "Explicit instance: B's goal")
+      ->type_name("X,Y");
+  solve->add_option("--ladder-length", solve_options.ladder_length, "Ladder length l (default 100)")
+      ->type_name("X");
+  solve->add_option("--max-speed", solve_options.max_speed, "Robot speed v (default 1)")
+      ->type_name("X");
+  solve->add_option("--solver", solve_options.solver, "Solver plugin (default chen_optimal)")
+      ->type_name("NAME");
+  solve->add_option("--param", solve_options.solver_params, "Solver parameter KEY=VALUE")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  solve->add_option("--trajectory-dt", solve_options.trajectory_dt,
+                    "Also print the optimal motion sampled every DT time units")
+      ->type_name("DT");
+  solve->add_flag("--json", solve_options.json, "Print exactly one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -59,6 +88,7 @@ int main(int argc, char** argv) {
     }
     if (plugins->parsed()) return ladder::RunPluginsCommand(global, plugins_options);
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
+    if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     std::cout << app.help();
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const ladder::Error& e) {

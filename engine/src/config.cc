@@ -53,11 +53,14 @@ std::string DescribeSpec(const ladder_param_spec& p) {
 // Reads values out of the parsed document, knowing where each came from.
 class ConfigReader {
  public:
-  ConfigReader(std::string source, std::set<std::string> overridden)
-      : source_(std::move(source)), overridden_(std::move(overridden)) {}
+  ConfigReader(std::string source, std::set<std::string> overridden,
+               std::string override_flag = "--set")
+      : source_(std::move(source)),
+        overridden_(std::move(overridden)),
+        override_flag_(std::move(override_flag)) {}
 
   std::string Where(const std::string& key, const toml::node* node) const {
-    if (overridden_.count(key) > 0) return "--set " + key;
+    if (overridden_.count(key) > 0) return override_flag_ + " " + key;
     if (node != nullptr && node->source().begin.line > 0) {
       return source_ + ":" + std::to_string(node->source().begin.line) + ":" +
              std::to_string(node->source().begin.column);
@@ -299,27 +302,29 @@ class ConfigReader {
  private:
   std::string source_;
   std::set<std::string> overridden_;
+  std::string override_flag_;
 };
 
 // Inserts one --set key=value into the document; the value is read as a TOML value if it is one
 // (numbers, booleans, arrays, quoted strings) and as a bare string otherwise.
-void ApplyOverride(toml::table& root, const std::string& argument, std::set<std::string>* keys) {
+void ApplyOverride(toml::table& root, const std::string& argument, std::set<std::string>* keys,
+                   const std::string& flag = "--set", const std::string& prefix = "") {
   const size_t eq = argument.find('=');
   if (eq == std::string::npos) {
-    throw InputError("--set '" + argument +
-                     "' has no '='; write --set key=value, e.g. --set controller.s=2.5");
+    throw InputError(flag + " '" + argument + "' has no '='; write " + flag +
+                     " key=value, e.g. --set controller.s=2.5");
   }
-  const std::string key(Trim(std::string_view(argument).substr(0, eq)));
+  const std::string key = prefix + std::string(Trim(std::string_view(argument).substr(0, eq)));
   const std::string value(Trim(std::string_view(argument).substr(eq + 1)));
   const std::vector<std::string> parts = Split(key, '.');
   for (const std::string& part : parts) {
     if (part.empty()) {
-      throw InputError("--set '" + argument +
+      throw InputError(flag + " '" + argument +
                        "': the key must be dotted names like controller.s, not '" + key + "'");
     }
   }
   if (value.empty()) {
-    throw InputError("--set '" + argument + "' has no value after '='");
+    throw InputError(flag + " '" + argument + "' has no value after '='");
   }
   toml::table* table = &root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -329,7 +334,7 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
       child = table->get(parts[i]);
     }
     if (!child->is_table()) {
-      throw InputError("--set " + key + ": '" + Join({parts.begin(), parts.begin() + i + 1}, ".") +
+      throw InputError(flag + " " + key + ": '" + Join({parts.begin(), parts.begin() + i + 1}, ".") +
                        "' is not a table in this config");
     }
     table = child->as_table();
@@ -414,6 +419,22 @@ ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::stri
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return ParseConfig(buffer.str(), path, overrides, registry);
+}
+
+PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind,
+                                    const std::string& name,
+                                    const std::vector<std::string>& key_values,
+                                    const PluginRegistry& registry) {
+  toml::table root;
+  toml::table table;
+  table.insert("plugin", name);
+  root.insert(section, std::move(table));
+  std::set<std::string> overridden = {section + ".plugin"};
+  for (const std::string& kv : key_values) {
+    ApplyOverride(root, kv, &overridden, "--param", section + ".");
+  }
+  const ConfigReader reader("--param", overridden, "--param");
+  return reader.Plugin(root, section, kind, registry);
 }
 
 nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {

@@ -52,6 +52,13 @@ struct ExperimentConfig {
 ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
                             const PluginRegistry& registry);
 
+/// A plugin chosen on the command line: `name` of `kind` with KEY=VALUE parameter arguments,
+/// checked as a config section `[section]` would be (errors name the --param argument).
+PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind,
+                                    const std::string& name,
+                                    const std::vector<std::string>& key_values,
+                                    const PluginRegistry& registry);
+
 /// As LoadConfig, from text already in memory (`source_name` is used in messages).
 ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
                              const std::vector<std::string>& overrides,

@@ -20,7 +20,7 @@ const char* SolutionStatusName(int32_t status) {
 }
 
 ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
-                               const Instance& instance) {
+                               const Instance& instance, double sample_dt) {
   PluginObject object(solver, values);
   const ladder_instance c_instance = ToC(instance);
   ladder_solution solution{};
@@ -28,6 +28,13 @@ ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<doubl
   solution.optimal_time = std::nan("");
   char error[512] = "";
   ReferenceResult result;
+  if (sample_dt > 0.0) {
+    solution.sample_dt = sample_dt;
+    solution.sink_context = &result.trajectory;
+    solution.sink = [](void* context, double t, ladder_vec2 a, ladder_vec2 b) {
+      static_cast<std::vector<ReferenceSample>*>(context)->push_back({t, ToVec2(a), ToVec2(b)});
+    };
+  }
   if (object.table().solver_solve(object.get(), &c_instance, &solution, error, sizeof error) !=
       LADDER_OK) {
     result.message = std::string("solver '") + solver.table->name + "' failed: " + error;
@@ -38,6 +45,8 @@ ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<doubl
   result.optimal_time = solution.optimal_time;
   result.c = solution.c;
   result.delta = solution.delta;
+  result.b_is_robot_b = solution.b_is_robot_b != 0;
+  result.counterclockwise = solution.counterclockwise != 0;
   result.message = solution.message;
   result.ok = result.status != LADDER_SOLUTION_UNSOLVED && std::isfinite(result.optimal_time) &&
               result.optimal_time >= 0.0;

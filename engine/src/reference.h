@@ -10,22 +10,32 @@
 
 namespace ladder {
 
+/// One sample of a reference motion, in world units.
+struct ReferenceSample {
+  double t;
+  Vec2 a, b;
+};
+
 struct ReferenceResult {
   bool ok = false;  ///< false: the solver failed (error) or said "unsolved"
   ladder_solution_status status = LADDER_SOLUTION_UNSOLVED;
   double optimal_time = 0.0;
   double c = 0.0;
   double delta = 0.0;
+  bool b_is_robot_b = true;      ///< the instance's B is the paper's B (travels farther)
+  bool counterclockwise = true;  ///< sense of rotation of the reference motion
   std::string message;
+  std::vector<ReferenceSample> trajectory;  ///< filled when asked for (sample_dt > 0)
 };
 
 /// "unsolved", "translation", "theorem1", "theorem2".
 const char* SolutionStatusName(int32_t status);
 
 /// Runs the solver once; failures are reported in the result, never thrown (except a solver
-/// that cannot be created, which throws RuntimeFailure).
+/// that cannot be created, which throws RuntimeFailure). With sample_dt > 0 the solver is asked
+/// for its motion sampled every sample_dt (world time units).
 ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
-                               const Instance& instance);
+                               const Instance& instance, double sample_dt = 0.0);
 
 }  // namespace ladder
 
