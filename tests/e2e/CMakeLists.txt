@@ -7,6 +7,7 @@ target_compile_definitions(cli_test PRIVATE
   LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
 add_dependencies(cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_ideal_spring
+                 ladder_plugin_chen_optimal
                  ladder_test_fixtures)
 gtest_discover_tests(cli_test)
 

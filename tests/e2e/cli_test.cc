@@ -279,5 +279,105 @@ TEST(CliSolver, SolverAddsOptimalTimeAndRatio) {
   EXPECT_NEAR(j["ratio"].get<double>(), j["steps"].get<double>() / 200.0, 1e-12);
 }
 
+
+TEST(CliSolve, PaperCaseAnswersWithAValidatedTheorem2Solution) {
+  const CliResult r = Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "theorem2");
+  EXPECT_EQ(j["lower_bound"], 200.0);
+  EXPECT_GT(j["optimal_time"].get<double>(), 200.0);
+  EXPECT_LT(j["optimal_time"].get<double>(), 210.0);
+  EXPECT_GT(j["c"].get<double>(), 0.0);
+  EXPECT_TRUE(j["delta"].is_number());
+  EXPECT_NE(j["message"].get<std::string>().find("end error"), std::string::npos);
+}
+
+TEST(CliSolve, Theorem1AndExplicitPointsAndTrajectory) {
+  const CliResult t1 = Ladder({"solve", "--L", "200", "--alpha-deg", "45", "--json"});
+  ASSERT_EQ(t1.exit_code, 0) << t1.err;
+  const auto a = nlohmann::json::parse(t1.out);
+  EXPECT_EQ(a["status"], "theorem1");
+  EXPECT_EQ(a["optimal_time"], 200.0);
+  EXPECT_TRUE(a["c"].is_null());
+  // The same instance given by its points, moved and with the labels swapped.
+  const CliResult ex = Ladder({"solve", "--a-start", "1000,0", "--b-start", "1070.7107,70.7107",
+                               "--a-goal", "1000,200", "--b-goal", "1070.7107,129.2893",
+                               "--json", "--trajectory-dt", "20"});
+  ASSERT_EQ(ex.exit_code, 0) << ex.err;
+  const auto b = nlohmann::json::parse(ex.out);
+  EXPECT_EQ(b["status"], "theorem1");
+  EXPECT_NEAR(b["optimal_time"].get<double>(), 200.0, 1e-3);
+  EXPECT_EQ(b["b_is_robot_b"], false);
+  ASSERT_TRUE(b["trajectory"].is_array());
+  EXPECT_EQ(b["trajectory"].size(), 11u);
+  EXPECT_NEAR(b["trajectory"][0][1].get<double>(), 1000.0, 1e-6);
+  EXPECT_NEAR(b["trajectory"][10][2].get<double>(), 200.0, 1e-3);
+}
+
+TEST(CliSolve, TextOutputNamesStatusAndTime) {
+  const CliResult r = Ladder({"solve", "--L", "200", "--alpha-deg", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(status\s+theorem2)"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(optimal_time\s+20\d\.)"))) << r.out;
+}
+
+TEST(CliSolveBadInput, LengthsThatDifferFromTheLadder) {
+  ExpectBadInput(Ladder({"solve", "--a-start", "0,0", "--b-start", "0,100", "--a-goal", "300,0",
+                         "--b-goal", "300,90"}),
+                 "\\|a_goal - b_goal\\| = 90 but ladder_length = 100");
+  ExpectBadInput(Ladder({"solve", "--a-start", "0,0", "--b-start", "0,50", "--a-goal", "300,0",
+                         "--b-goal", "300,50", "--ladder-length", "50.5"}),
+                 "\\|a_start - b_start\\| = 50 but ladder_length = 50.5");
+}
+
+TEST(CliSolveBadInput, CoincidingPointsNonNumbersAndMixedForms) {
+  ExpectBadInput(Ladder({"solve", "--a-start", "3,3", "--b-start", "3,3", "--a-goal", "300,0",
+                         "--b-goal", "300,100"}),
+                 "coincide");
+  ExpectBadInput(Ladder({"solve", "--a-start", "abc", "--b-start", "0,100", "--a-goal", "300,0",
+                         "--b-goal", "300,100"}),
+                 "--a-start 'abc' is not a point");
+  ExpectBadInput(Ladder({"solve", "--a-start", "1,2,3", "--b-start", "0,100", "--a-goal",
+                         "300,0", "--b-goal", "300,100"}),
+                 "is not a point");
+  ExpectBadInput(Ladder({"solve", "--L", "abc", "--alpha-deg", "3"}), "--L");
+  ExpectBadInput(Ladder({"solve", "--L", "nan", "--alpha-deg", "3"}), "--L nan is not allowed");
+  ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "3", "--a-start", "0,0"}),
+                 "not both");
+  ExpectBadInput(Ladder({"solve", "--L", "200"}), "both --L and --alpha-deg");
+  ExpectBadInput(Ladder({"solve"}), "no instance given");
+  ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param",
+                         "end_tolerance=5"}),
+                 "--param solver\\.end_tolerance: solver\\.end_tolerance = 5 is out of range");
+  ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--solver", "nope"}),
+                 "unknown solver plugin 'nope'; known solvers: chen_optimal");
+}
+
+TEST(CliSolve, UnsolvedIsARuntimeFailureWithTheReason) {
+  const CliResult r = Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param",
+                              "end_tolerance=1e-16", "--json"});
+  EXPECT_EQ(r.exit_code, 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "unsolved");
+  EXPECT_TRUE(j["optimal_time"].is_null());
+  EXPECT_NE(r.err.find("rejected"), std::string::npos) << r.err;
+}
+
+TEST(CliRunWithSolver, ChenOptimalAddsOptimalTimeAndRatioToTheRun) {
+  const std::string path = WriteConfig(
+      "ratio.toml", std::string(kQuickLike) + "[solver]\nplugin = \"chen_optimal\"\n");
+  const CliResult r = Ladder({"run", path, "--json", "--set", "instance.alpha_deg=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["solver"], "chen_optimal");
+  EXPECT_EQ(j["solver_status"], "theorem2");
+  const double optimal = j["optimal_time"].get<double>();
+  EXPECT_GT(optimal, 200.0);
+  EXPECT_NEAR(j["ratio"].get<double>(), j["steps"].get<double>() / optimal, 1e-12);
+  EXPECT_GE(j["ratio"].get<double>(), 1.0);
+}
+
 }  // namespace
 }  // namespace ladder

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -99,10 +100,9 @@ double IntervalIntegral(Kind kind, double phi1, double phi2, double k) {
   const double m = std::nearbyint(0.5 * (phi1 + phi2) / kPi);
   const double r1 = phi1 - m * kPi, r2 = phi2 - m * kPi;
   const double edge = std::asin(1.0 / k);
-  if (!(r1 > -edge && r2 < edge)) {
-    throw std::domain_error("c = " + std::to_string(k) +
-                            " >= 1 and the ladder would pass an angle where theta' = 0");
-  }
+  // Outside the cell the ladder would reach theta' = 0: no such motion. Reported as NaN, not as
+  // an exception, because the root finder probes such points all the time.
+  if (!(r1 > -edge && r2 < edge)) return std::numeric_limits<double>::quiet_NaN();
   return Integral(kind, r2, k) - Integral(kind, r1, k);
 }
 
@@ -198,6 +198,23 @@ std::vector<Extremal> FindExtremals(double a, double b, double L, const SearchGr
             [](const Start& x, const Start& y) { return x.norm < y.norm; });
   if (lingering.size() > search.linger_starts) lingering.resize(search.linger_starts);
   grid.insert(grid.end(), lingering.begin(), lingering.end());
+  // Near c = 0 (instances close to a pure rotation about the midpoint) the residual is
+  // r0 + c g(delta) to first order; start where c g(delta) best cancels r0.
+  const Eigen::Vector2d r0 = Theorem2Residual(0.0, 0.0, a, b, L);
+  std::vector<Start> small;
+  constexpr double kProbe = 1e-6;
+  for (int j = 0; j < search.delta_count; ++j) {
+    const double delta = -kPi + 2.0 * kPi * j / search.delta_count;
+    const Eigen::Vector2d g = (Theorem2Residual(kProbe, delta, a, b, L) - r0) / kProbe;
+    const double c = -g.dot(r0) / g.squaredNorm();
+    if (std::isfinite(c) && c > 0.0 && c < 0.5) {
+      small.push_back({(r0 + c * g).norm(), c, delta});
+    }
+  }
+  std::sort(small.begin(), small.end(),
+            [](const Start& x, const Start& y) { return x.norm < y.norm; });
+  if (small.size() > search.small_starts) small.resize(search.small_starts);
+  grid.insert(grid.end(), small.begin(), small.end());
 
   RootProblem problem{a, b, L, -1.0};
   gsl_multiroot_function function{&RootFunction, 2, &problem};

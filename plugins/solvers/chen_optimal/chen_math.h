@@ -31,9 +31,10 @@ bool Theorem1Holds(double a, double b, double L);
 
 /// Left-hand sides of equations (12) and (13) minus their right-hand sides (L, 0), in the form
 /// that avoids cancellation: (F - E)/c = c D and the difference of square roots rationalised.
+/// NaN when c >= 1 and the motion would reach theta' = 0 between a and b (no such motion).
 Eigen::Vector2d Theorem2Residual(double c, double delta, double a, double b, double L);
 
-/// Equation (14) with v = 1: t = (F(b + delta, c) - F(a + delta, c)) / 2.
+/// Equation (14) with v = 1: t = (F(b + delta, c) - F(a + delta, c)) / 2 (NaN as above).
 double Theorem2Time(double c, double delta, double a, double b);
 
 /// A solution (c, delta) of (12)-(13) and its time (14).
@@ -58,6 +59,8 @@ struct SearchGrid {
   std::vector<double> linger_gaps = {1e-3, 1e-5, 1e-7, 1e-9};
   int linger_positions = 8;
   size_t linger_starts = 8;
+  /// Extra starts for small c, from the linearisation of the equations about c = 0.
+  size_t small_starts = 4;
 };
 
 /// Every distinct solution c > 0 that GSL's hybrid solver finds from the grid's starting points,

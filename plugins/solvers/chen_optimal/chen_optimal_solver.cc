@@ -153,7 +153,18 @@ class ChenOptimalSolver {
         notes += std::string(sense) + ": " + e.what() + "; ";
       }
       if (extremals.empty()) {
-        notes += std::string(sense) + ": no solution (c, delta) of equations (12)-(13) found; ";
+        notes += std::string(sense) + ": no solution (c, delta) of equations (12)-(13) found";
+        // Turning through the direction of travel (theta = 0 or pi) over a long distance, the
+        // optimal motion glides along the ladder's own axis for most of the way: 1 - c is then
+        // about e^{-2L}, beyond what double precision resolves once L is more than a few l.
+        const bool passes_axis = std::floor(cand.b / kPi) > std::floor(cand.a / kPi) ||
+                                 std::fmod(cand.a, kPi) == 0.0;
+        if (passes_axis) {
+          notes += " (the ladder turns through the direction of travel over L = " + Number(L) +
+                   " ladder lengths; such motions glide along the ladder's axis with 1 - c near "
+                   "e^{-2L}, beyond double precision for long L)";
+        }
+        notes += "; ";
       }
       for (const Extremal& e : extremals) {
         const MotionCheck check = IntegrateTheorem2(e, cand.a, cand.b, L, 0.0, nullptr);
