@@ -29,3 +29,10 @@ add_dependencies(hot_loop_allocation_test ladder_plugin_alg1 ladder_plugin_alg2
 if(NOT LADDER_SANITIZE)
   gtest_discover_tests(hot_loop_allocation_test)
 endif()
+
+# GCC 12 false positives in code these tests only use: std::regex under the sanitizers, and
+# the counting operator new/delete pair (malloc/free behind replaceable operators).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cli_test PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(hot_loop_allocation_test PRIVATE -Wno-mismatched-new-delete)
+endif()

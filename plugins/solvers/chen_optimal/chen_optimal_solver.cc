@@ -133,7 +133,13 @@ class ChenOptimalSolver {
       double gap = std::fmod(b0 - cand.a, 2.0 * kPi);
       if (gap <= 0.0) gap += 2.0 * kPi;
       cand.b = cand.a + gap;  // b in (a, a + 2 pi): the ladder turns counterclockwise
+    }
+    // Nothing beats the lower bound: if Theorem 1 holds in either sense, Theorem 2 is not needed.
+    const bool lower_bound_attained = Theorem1Holds(senses[0].a, senses[0].b, L) ||
+                                      Theorem1Holds(senses[1].a, senses[1].b, L);
+    for (Candidate& cand : senses) {
       const char* sense = cand.mirrored ? "clockwise" : "counterclockwise";
+      if (lower_bound_attained && !Theorem1Holds(cand.a, cand.b, L)) continue;
       if (Theorem1Holds(cand.a, cand.b, L)) {
         cand.check = SampleTheorem1(cand.a, cand.b, L, 0.0, nullptr);
         if (Accepted(cand.check)) {
