@@ -253,9 +253,10 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   const bool family = options.L.has_value() || options.alpha_deg.has_value();
   const bool any_point = options.a_start || options.b_start || options.a_goal || options.b_goal;
   if (family == any_point) {
-    throw InputError(family ? "give either --L and --alpha-deg or the four explicit points, not both"
-                            : "no instance given: use --L X --alpha-deg A (the paper's family) or "
-                              "--a-start X,Y --b-start X,Y --a-goal X,Y --b-goal X,Y");
+    throw InputError(family
+                         ? "give either --L and --alpha-deg or the four explicit points, not both"
+                         : "no instance given: use --L X --alpha-deg A (the paper's family) or "
+                           "--a-start X,Y --b-start X,Y --a-goal X,Y --b-goal X,Y");
   }
   RequireFinite("--ladder-length", options.ladder_length, true);
   RequireFinite("--max-speed", options.max_speed, true);
@@ -277,7 +278,8 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
     spec.alpha_deg = *options.alpha_deg;
   } else {
     if (!(options.a_start && options.b_start && options.a_goal && options.b_goal)) {
-      throw InputError("an explicit instance needs all of --a-start, --b-start, --a-goal, --b-goal");
+      throw InputError(
+          "an explicit instance needs all of --a-start, --b-start, --a-goal, --b-goal");
     }
     spec.paper_family = false;
     spec.a_start = ParsePoint("--a-start", *options.a_start);
@@ -292,10 +294,9 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   const ReferenceResult r =
       SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
   const PaperFrame frame = DescribeInstance(instance);
-  const double lower_bound =
-      std::max((instance.a_goal - instance.a_start).norm(),
-               (instance.b_goal - instance.b_start).norm()) /
-      instance.max_speed;
+  const double lower_bound = std::max((instance.a_goal - instance.a_start).norm(),
+                                      (instance.b_goal - instance.b_start).norm()) /
+                             instance.max_speed;
 
   Json out;
   out["status"] = SolutionStatusName(r.status);

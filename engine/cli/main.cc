@@ -65,8 +65,9 @@ int main(int argc, char** argv) {
   solve->add_option("--param", solve_options.solver_params, "Solver parameter KEY=VALUE")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  solve->add_option("--trajectory-dt", solve_options.trajectory_dt,
-                    "Also print the optimal motion sampled every DT time units")
+  solve
+      ->add_option("--trajectory-dt", solve_options.trajectory_dt,
+                   "Also print the optimal motion sampled every DT time units")
       ->type_name("DT");
   solve->add_flag("--json", solve_options.json, "Print exactly one JSON object");
 

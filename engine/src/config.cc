@@ -334,7 +334,8 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
       child = table->get(parts[i]);
     }
     if (!child->is_table()) {
-      throw InputError(flag + " " + key + ": '" + Join({parts.begin(), parts.begin() + i + 1}, ".") +
+      throw InputError(flag + " " + key + ": '" +
+                       Join({parts.begin(), parts.begin() + i + 1}, ".") +
                        "' is not a table in this config");
     }
     table = child->as_table();

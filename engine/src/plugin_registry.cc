@@ -75,6 +75,13 @@ const ladder_param_spec* PluginInfo::FindParam(std::string_view name) const {
   return nullptr;
 }
 
+std::vector<double> PluginInfo::DefaultValues() const {
+  std::vector<double> values;
+  for (uint32_t i = 0; i < table->param_count; ++i)
+    values.push_back(table->params[i].default_value);
+  return values;
+}
+
 namespace {
 
 bool IsIntegral(double v) {

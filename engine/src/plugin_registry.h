@@ -47,6 +47,8 @@ struct PluginInfo {
   std::string_view version() const { return table->version; }
   std::string_view description() const { return table->description; }
   const ladder_param_spec* FindParam(std::string_view name) const;
+  /// Every parameter's default, in schema order.
+  std::vector<double> DefaultValues() const;
 };
 
 /// Why a library on the search path is not in the registry.

@@ -19,10 +19,7 @@ namespace ladder::testing {
 /// name the plugin does not declare.
 inline std::vector<double> ParamVector(const PluginInfo& info,
                                        const std::map<std::string, double>& overrides = {}) {
-  std::vector<double> values;
-  for (uint32_t i = 0; i < info.table->param_count; ++i) {
-    values.push_back(info.table->params[i].default_value);
-  }
+  std::vector<double> values = info.DefaultValues();
   for (const auto& [name, value] : overrides) {
     bool found = false;
     for (uint32_t i = 0; i < info.table->param_count; ++i) {

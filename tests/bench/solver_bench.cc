@@ -23,14 +23,8 @@ const PluginInfo& Solver() {
   return *info;
 }
 
-std::vector<double> Defaults(const PluginInfo& p) {
-  std::vector<double> v;
-  for (uint32_t i = 0; i < p.table->param_count; ++i) v.push_back(p.table->params[i].default_value);
-  return v;
-}
-
 void SolveAll(benchmark::State& state, const std::vector<Instance>& instances) {
-  const std::vector<double> values = Defaults(Solver());
+  const std::vector<double> values = Solver().DefaultValues();
   int64_t solves = 0;
   for (auto _ : state) {
     for (const Instance& i : instances) {
@@ -63,14 +57,20 @@ void BM_PaperFamilyTheorem2(benchmark::State& state) {
 void BM_RandomTheorem2(benchmark::State& state) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::vector<double> values = Defaults(Solver());
+  const std::vector<double> values = Solver().DefaultValues();
   std::vector<Instance> instances;
   while (instances.size() < 40) {
     const double t0 = 2 * std::numbers::pi * u(rng), t1 = 2 * std::numbers::pi * u(rng);
     const double r = 300 * u(rng), h = 2 * std::numbers::pi * u(rng);
     const Vec2 b(0, 0), bg(r * std::cos(h), r * std::sin(h));
-    const Instance i{b + 100 * Vec2(std::cos(t0), std::sin(t0)), b,
-                     bg + 100 * Vec2(std::cos(t1), std::sin(t1)), bg, 100, 10, 1, 1};
+    const Instance i{b + 100 * Vec2(std::cos(t0), std::sin(t0)),
+                     b,
+                     bg + 100 * Vec2(std::cos(t1), std::sin(t1)),
+                     bg,
+                     100,
+                     10,
+                     1,
+                     1};
     if (SolveReference(Solver(), values, i).status == LADDER_SOLUTION_THEOREM2) {
       instances.push_back(i);
     }

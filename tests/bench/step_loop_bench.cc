@@ -19,18 +19,12 @@ const PluginRegistry& Registry() {
   return *registry;
 }
 
-std::vector<double> Defaults(const PluginInfo& p) {
-  std::vector<double> v;
-  for (uint32_t i = 0; i < p.table->param_count; ++i) v.push_back(p.table->params[i].default_value);
-  return v;
-}
-
 // Runs whole instances; reports steps/s over all of them. `instances` is the workload.
 void RunInstances(benchmark::State& state, const char* controller,
                   const std::vector<Instance>& instances) {
   const PluginInfo& world = Registry().Require(LADDER_KIND_WORLD, "ideal_spring");
   const PluginInfo& ctrl = Registry().Require(LADDER_KIND_CONTROLLER, controller);
-  const std::vector<double> wv = Defaults(world), cv = Defaults(ctrl);
+  const std::vector<double> wv = world.DefaultValues(), cv = ctrl.DefaultValues();
   int64_t steps = 0;
   for (auto _ : state) {
     for (const Instance& i : instances) {

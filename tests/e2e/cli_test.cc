@@ -279,7 +279,6 @@ TEST(CliSolver, SolverAddsOptimalTimeAndRatio) {
   EXPECT_NEAR(j["ratio"].get<double>(), j["steps"].get<double>() / 200.0, 1e-12);
 }
 
-
 TEST(CliSolve, PaperCaseAnswersWithAValidatedTheorem2Solution) {
   const CliResult r = Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -302,9 +301,9 @@ TEST(CliSolve, Theorem1AndExplicitPointsAndTrajectory) {
   EXPECT_EQ(a["optimal_time"], 200.0);
   EXPECT_TRUE(a["c"].is_null());
   // The same instance given by its points, moved and with the labels swapped.
-  const CliResult ex = Ladder({"solve", "--a-start", "1000,0", "--b-start", "1070.7107,70.7107",
-                               "--a-goal", "1000,200", "--b-goal", "1070.7107,129.2893",
-                               "--json", "--trajectory-dt", "20"});
+  const CliResult ex =
+      Ladder({"solve", "--a-start", "1000,0", "--b-start", "1070.7107,70.7107", "--a-goal",
+              "1000,200", "--b-goal", "1070.7107,129.2893", "--json", "--trajectory-dt", "20"});
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
   const auto b = nlohmann::json::parse(ex.out);
   EXPECT_EQ(b["status"], "theorem1");
@@ -339,8 +338,8 @@ TEST(CliSolveBadInput, CoincidingPointsNonNumbersAndMixedForms) {
   ExpectBadInput(Ladder({"solve", "--a-start", "abc", "--b-start", "0,100", "--a-goal", "300,0",
                          "--b-goal", "300,100"}),
                  "--a-start 'abc' is not a point");
-  ExpectBadInput(Ladder({"solve", "--a-start", "1,2,3", "--b-start", "0,100", "--a-goal",
-                         "300,0", "--b-goal", "300,100"}),
+  ExpectBadInput(Ladder({"solve", "--a-start", "1,2,3", "--b-start", "0,100", "--a-goal", "300,0",
+                         "--b-goal", "300,100"}),
                  "is not a point");
   ExpectBadInput(Ladder({"solve", "--L", "abc", "--alpha-deg", "3"}), "--L");
   ExpectBadInput(Ladder({"solve", "--L", "nan", "--alpha-deg", "3"}), "--L nan is not allowed");
@@ -348,16 +347,15 @@ TEST(CliSolveBadInput, CoincidingPointsNonNumbersAndMixedForms) {
                  "not both");
   ExpectBadInput(Ladder({"solve", "--L", "200"}), "both --L and --alpha-deg");
   ExpectBadInput(Ladder({"solve"}), "no instance given");
-  ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param",
-                         "end_tolerance=5"}),
+  ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param", "end_tolerance=5"}),
                  "--param solver\\.end_tolerance: solver\\.end_tolerance = 5 is out of range");
   ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--solver", "nope"}),
                  "unknown solver plugin 'nope'; known solvers: chen_optimal");
 }
 
 TEST(CliSolve, UnsolvedIsARuntimeFailureWithTheReason) {
-  const CliResult r = Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param",
-                              "end_tolerance=1e-16", "--json"});
+  const CliResult r = Ladder(
+      {"solve", "--L", "200", "--alpha-deg", "1", "--param", "end_tolerance=1e-16", "--json"});
   EXPECT_EQ(r.exit_code, 1);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "unsolved");
@@ -366,8 +364,8 @@ TEST(CliSolve, UnsolvedIsARuntimeFailureWithTheReason) {
 }
 
 TEST(CliRunWithSolver, ChenOptimalAddsOptimalTimeAndRatioToTheRun) {
-  const std::string path = WriteConfig(
-      "ratio.toml", std::string(kQuickLike) + "[solver]\nplugin = \"chen_optimal\"\n");
+  const std::string path =
+      WriteConfig("ratio.toml", std::string(kQuickLike) + "[solver]\nplugin = \"chen_optimal\"\n");
   const CliResult r = Ladder({"run", path, "--json", "--set", "instance.alpha_deg=1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

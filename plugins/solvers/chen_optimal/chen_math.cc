@@ -39,31 +39,32 @@ Reduced ReducePhi(double phi) {
 
 }  // namespace
 
-double EllipticF(double phi, double k) {
+namespace {
+
+using PartIntegral = int (*)(double phi, double k, gsl_mode_t mode, gsl_sf_result* result);
+using WholeIntegral = int (*)(double k, gsl_mode_t mode, gsl_sf_result* result);
+
+double ReducedIntegral(PartIntegral part, WholeIntegral whole, const char* name, double phi,
+                       double k) {
   const Reduced p = ReducePhi(phi);
-  gsl_sf_result r, whole{0.0, 0.0};
-  const double part = Check(gsl_sf_ellint_F_e(p.r, k, GSL_PREC_DOUBLE, &r), r, "F", phi, k);
-  if (p.n == 0.0) return part;
-  const double K = Check(gsl_sf_ellint_Kcomp_e(k, GSL_PREC_DOUBLE, &whole), whole, "K", phi, k);
-  return part + 2.0 * p.n * K;
+  gsl_sf_result r, complete{0.0, 0.0};
+  const double value = Check(part(p.r, k, GSL_PREC_DOUBLE, &r), r, name, phi, k);
+  if (p.n == 0.0) return value;
+  return value + 2.0 * p.n * Check(whole(k, GSL_PREC_DOUBLE, &complete), complete, name, phi, k);
+}
+
+}  // namespace
+
+double EllipticF(double phi, double k) {
+  return ReducedIntegral(&gsl_sf_ellint_F_e, &gsl_sf_ellint_Kcomp_e, "F", phi, k);
 }
 
 double EllipticE(double phi, double k) {
-  const Reduced p = ReducePhi(phi);
-  gsl_sf_result r, whole{0.0, 0.0};
-  const double part = Check(gsl_sf_ellint_E_e(p.r, k, GSL_PREC_DOUBLE, &r), r, "E", phi, k);
-  if (p.n == 0.0) return part;
-  const double E = Check(gsl_sf_ellint_Ecomp_e(k, GSL_PREC_DOUBLE, &whole), whole, "E", phi, k);
-  return part + 2.0 * p.n * E;
+  return ReducedIntegral(&gsl_sf_ellint_E_e, &gsl_sf_ellint_Ecomp_e, "E", phi, k);
 }
 
 double EllipticD(double phi, double k) {
-  const Reduced p = ReducePhi(phi);
-  gsl_sf_result r, whole{0.0, 0.0};
-  const double part = Check(gsl_sf_ellint_D_e(p.r, k, GSL_PREC_DOUBLE, &r), r, "D", phi, k);
-  if (p.n == 0.0) return part;
-  const double D = Check(gsl_sf_ellint_Dcomp_e(k, GSL_PREC_DOUBLE, &whole), whole, "D", phi, k);
-  return part + 2.0 * p.n * D;
+  return ReducedIntegral(&gsl_sf_ellint_D_e, &gsl_sf_ellint_Dcomp_e, "D", phi, k);
 }
 
 bool Theorem1Holds(double a, double b, double L) {
@@ -130,8 +131,12 @@ namespace {
 // The unknowns of the root finder are w and delta, with c = 1 + side * e^w: the side of c = 1 is
 // fixed per start (side -1: 0 < c < 1, side +1: c > 1). Near the Theorem 1 boundary the roots
 // have 1 - c of 1e-6 or less, and the equations are smooth in log|1 - c|, not in c.
-double CFromW(double w, double side) { return 1.0 + side * std::exp(w); }
-double WFromC(double c) { return std::log(std::abs(1.0 - c)); }
+double CFromW(double w, double side) {
+  return 1.0 + side * std::exp(w);
+}
+double WFromC(double c) {
+  return std::log(std::abs(1.0 - c));
+}
 
 struct RootProblem {
   double a, b, L, side;
@@ -151,7 +156,6 @@ int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
     return GSL_EDOM;
   }
 }
-
 
 }  // namespace
 
@@ -284,7 +288,7 @@ void Velocities(const double y[5], const OdeParams& p, double dydt[5]) {
   const double s = std::sin(theta + p.delta);
   const double theta_dot = 2.0 * std::sqrt(std::max(0.0, 1.0 - p.c * p.c * s * s));  // (11)
   const double st = std::sin(theta), ct = std::cos(theta);
-  dydt[0] = 0.5 * theta_dot * st + p.c * ct * s;  // (9)
+  dydt[0] = 0.5 * theta_dot * st + p.c * ct * s;   // (9)
   dydt[1] = -0.5 * theta_dot * ct + p.c * st * s;  // (10)
   dydt[2] = theta_dot;
   dydt[3] = dydt[0] - theta_dot * st;  // A = B + (cos theta, sin theta)
@@ -306,9 +310,9 @@ void Measure(const double y[5], const double dydt[5], MotionCheck* check) {
 }
 
 void FinalError(const double y[5], double b, double L, MotionCheck* check) {
-  check->end_error = std::max({std::hypot(y[0] - L, y[1]),
-                               std::hypot(y[3] - (L + std::cos(b)), y[4] - std::sin(b)),
-                               std::abs(y[2] - b)});
+  check->end_error =
+      std::max({std::hypot(y[0] - L, y[1]),
+                std::hypot(y[3] - (L + std::cos(b)), y[4] - std::sin(b)), std::abs(y[2] - b)});
 }
 
 }  // namespace
@@ -355,8 +359,7 @@ MotionCheck SampleTheorem1(double a, double b, double L, double sample_dt,
   // theta' = 2 sin(theta) integrates to tan(theta/2) = tan(a/2) e^{2t}.
   const double turn_time = 0.5 * (std::log(std::tan(b / 2.0)) - std::log(std::tan(a / 2.0)));
   auto state = [&](double t, double out[5]) {
-    const double theta =
-        t < turn_time ? 2.0 * std::atan(std::tan(a / 2.0) * std::exp(2.0 * t)) : b;
+    const double theta = t < turn_time ? 2.0 * std::atan(std::tan(a / 2.0) * std::exp(2.0 * t)) : b;
     out[0] = t;
     out[1] = 0.0;
     out[2] = theta;

@@ -48,10 +48,10 @@ struct Extremal {
 /// Where the root finder starts: the `starts` grid points (c, delta) with the smallest residual,
 /// from a grid of the given c values times `delta_count` equally spaced deltas.
 struct SearchGrid {
-  std::vector<double> c_values = {0.02,   0.15,   0.35,   0.55,   0.75,   0.9,    0.97,
-                                  0.99,   1 - 1e-3, 1 - 1e-4, 1 - 1e-5, 1 - 1e-6, 1 - 1e-7,
-                                  1 - 1e-8, 1 + 1e-6, 1 + 1e-4, 1 + 1e-2, 1.05, 1.2, 1.5,
-                                  2.0,    3.0,    5.0,    10.0,   30.0};
+  std::vector<double> c_values = {
+      0.02,     0.15,     0.35,     0.55,     0.75,     0.9,      0.97,     0.99,     1 - 1e-3,
+      1 - 1e-4, 1 - 1e-5, 1 - 1e-6, 1 - 1e-7, 1 - 1e-8, 1 + 1e-6, 1 + 1e-4, 1 + 1e-2, 1.05,
+      1.2,      1.5,      2.0,      3.0,      5.0,      10.0,     30.0};
   int delta_count = 24;
   size_t starts = 12;
   /// Extra starts for c close to 1: 1 - c in linger_gaps, the lingering angle at

@@ -29,11 +29,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The plane seen from the paper's frame of one sense of rotation.
 struct Frame {
-  Vec2 origin;        // world position of the paper's B at the start
-  Vec2 ex, ey;        // world directions of the frame's axes (a rotation of the world's)
-  double scale;       // l: world length of one ladder unit
-  bool swapped;       // the instance's A plays the paper's B
-  bool mirrored;      // clockwise sense: frame y is -y
+  Vec2 origin;    // world position of the paper's B at the start
+  Vec2 ex, ey;    // world directions of the frame's axes (a rotation of the world's)
+  double scale;   // l: world length of one ladder unit
+  bool swapped;   // the instance's A plays the paper's B
+  bool mirrored;  // clockwise sense: frame y is -y
   Vec2 ToWorld(const Vec2& p) const {
     const double y = mirrored ? -p.y() : p.y();
     return origin + scale * (p.x() * ex + y * ey);
@@ -93,8 +93,8 @@ class ChenOptimalSolver {
     // Label the robots so that B travels farther (paper: |BB'| >= |AA'|).
     Frame frame;
     frame.scale = l;
-    frame.swapped = (instance.a_goal - instance.a_start).norm() >
-                    (instance.b_goal - instance.b_start).norm();
+    frame.swapped =
+        (instance.a_goal - instance.a_start).norm() > (instance.b_goal - instance.b_start).norm();
     const Vec2 pa = frame.swapped ? instance.b_start : instance.a_start;
     const Vec2 pb = frame.swapped ? instance.a_start : instance.b_start;
     const Vec2 ga = frame.swapped ? instance.b_goal : instance.a_goal;
@@ -135,8 +135,8 @@ class ChenOptimalSolver {
       cand.b = cand.a + gap;  // b in (a, a + 2 pi): the ladder turns counterclockwise
     }
     // Nothing beats the lower bound: if Theorem 1 holds in either sense, Theorem 2 is not needed.
-    const bool lower_bound_attained = Theorem1Holds(senses[0].a, senses[0].b, L) ||
-                                      Theorem1Holds(senses[1].a, senses[1].b, L);
+    const bool lower_bound_attained =
+        Theorem1Holds(senses[0].a, senses[0].b, L) || Theorem1Holds(senses[1].a, senses[1].b, L);
     for (Candidate& cand : senses) {
       const char* sense = cand.mirrored ? "clockwise" : "counterclockwise";
       if (lower_bound_attained && !Theorem1Holds(cand.a, cand.b, L)) continue;
@@ -163,8 +163,8 @@ class ChenOptimalSolver {
         // Turning through the direction of travel (theta = 0 or pi) over a long distance, the
         // optimal motion glides along the ladder's own axis for most of the way: 1 - c is then
         // about e^{-2L}, beyond what double precision resolves once L is more than a few l.
-        const bool passes_axis = std::floor(cand.b / kPi) > std::floor(cand.a / kPi) ||
-                                 std::fmod(cand.a, kPi) == 0.0;
+        const bool passes_axis =
+            std::floor(cand.b / kPi) > std::floor(cand.a / kPi) || std::fmod(cand.a, kPi) == 0.0;
         if (passes_axis) {
           notes += " (the ladder turns through the direction of travel over L = " + Number(L) +
                    " ladder lengths; such motions glide along the ladder's axis with 1 - c near "
@@ -183,7 +183,8 @@ class ChenOptimalSolver {
         }
         fastest_rejected = std::min(fastest_rejected, e.time);
         notes += std::string(sense) + ": c = " + Number(e.c) + ", delta = " + Number(e.delta) +
-                 " (time " + Number(e.time * time_scale) + ") rejected (" + Residuals(check) + "); ";
+                 " (time " + Number(e.time * time_scale) + ") rejected (" + Residuals(check) +
+                 "); ";
       }
     }
 
@@ -230,8 +231,8 @@ class ChenOptimalSolver {
       out.message = "Theorem 2, c = " + Number(out.c) + ", delta = " + Number(out.delta) +
                     "; integrated motion: " + Residuals(best->check);
     } else {
-      out.message = "Theorem 1: the lower bound L/v is attained; motion check: " +
-                    Residuals(best->check);
+      out.message =
+          "Theorem 1: the lower bound L/v is attained; motion check: " + Residuals(best->check);
     }
     if (sink.wanted()) {
       const FrameSampler emit = [&](double t, const Vec2& a, const Vec2& b) {
@@ -252,8 +253,8 @@ class ChenOptimalSolver {
   // The engine checks instances before any plugin sees them; a solver called through the ABI by
   // other code still refuses what it cannot mean.
   static std::string CheckInstance(const Instance& i) {
-    const double values[] = {i.a_start.x(), i.a_start.y(), i.b_start.x(), i.b_start.y(),
-                             i.a_goal.x(),  i.a_goal.y(),  i.b_goal.x(),  i.b_goal.y(),
+    const double values[] = {i.a_start.x(),   i.a_start.y(), i.b_start.x(), i.b_start.y(),
+                             i.a_goal.x(),    i.a_goal.y(),  i.b_goal.x(),  i.b_goal.y(),
                              i.ladder_length, i.max_speed};
     for (double v : values) {
       if (!std::isfinite(v)) return "the instance has a non-finite number";

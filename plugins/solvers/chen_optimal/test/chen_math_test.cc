@@ -21,7 +21,9 @@ class ChenMath : public ::testing::Test {
 
 // The paper family alpha, beta = pi - alpha is on the Theorem 1 boundary when
 // tan(alpha/2) = e^{-L} (L in ladder lengths).
-double BoundaryAlpha(double L) { return 2.0 * std::atan(std::exp(-L)); }
+double BoundaryAlpha(double L) {
+  return 2.0 * std::atan(std::exp(-L));
+}
 
 TEST_F(ChenMath, EllipticDIsFMinusEOverKSquaredForEveryPhi) {
   for (double k : {0.05, 0.3, 0.7, 0.95, 0.999}) {
