@@ -16,6 +16,7 @@ add_library(ladder_engine STATIC
   src/plugin_registry.cc
   src/reference.cc
   src/simulation.cc
+  src/sweep.cc
   src/text.cc)
 target_include_directories(ladder_engine PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src

@@ -14,6 +14,7 @@
 #include "plugin_registry.h"
 #include "reference.h"
 #include "simulation.h"
+#include "sweep.h"
 #include "text.h"
 
 namespace ladder {
@@ -105,20 +106,59 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
       if (s.type != LADDER_PARAM_BOOL) {
         line << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
       }
-      std::cout << std::left << std::setw(50) << line.str() << s.doc << "\n";
+      std::string text = line.str();
+      text.resize(std::max<size_t>(text.size() + 2, 50), ' ');
+      std::cout << text << s.doc << "\n";
     }
   }
   return 0;
 }
 
+// `ladder run CONFIG --dry-run`: every point checked, nothing run.
+int DryRun(const std::string& path, const std::string& text, const SweepPlan& plan,
+           const std::vector<std::string>& overrides, const PluginRegistry& registry, bool json) {
+  ValidateSweep(plan, text, path, overrides, registry);
+  constexpr uint64_t kShown = 5;
+  if (json) {
+    Json axes = Json::array();
+    for (const SweepAxis& a : plan.axes()) axes.push_back({{"key", a.key}, {"values", a.values}});
+    Json first = Json::array();
+    for (uint64_t i = 0; i < std::min<uint64_t>(kShown, plan.size()); ++i) {
+      first.push_back(plan.PointKey(i));
+    }
+    std::cout << Json{{"points", plan.size()}, {"axes", axes}, {"first", first}}.dump() << "\n";
+    return 0;
+  }
+  std::vector<std::string> axes;
+  for (const SweepAxis& a : plan.axes()) {
+    axes.push_back(a.key + " x " + std::to_string(a.values.size()));
+  }
+  std::cout << path << ": " << plan.size() << (plan.size() == 1 ? " point" : " points");
+  if (!axes.empty()) std::cout << " (" << Join(axes, ", ") << ")";
+  std::cout << ", all valid\n";
+  for (uint64_t i = 0; i < std::min<uint64_t>(kShown, plan.size()); ++i) {
+    std::cout << "  " << i << "  " << (plan.axes().empty() ? "(no [sweep])" : plan.PointKey(i))
+              << "\n";
+  }
+  if (plan.size() > kShown) std::cout << "  ...\n";
+  return 0;
+}
+
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
-  const ExperimentConfig config = LoadConfig(options.config_path, options.overrides, registry);
-  if (config.has_sweep) {
-    throw InputError(config.source_path +
-                     ": this config has a [sweep] section, and this version of 'ladder run' runs "
-                     "single points only; remove [sweep] or pick one point with --set");
+  const std::string text = ReadConfigText(options.config_path);
+  const SweepPlan plan = SweepPlan::Parse(text, options.config_path);
+  if (options.dry_run) {
+    return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }
+  if (!plan.axes().empty()) {
+    throw InputError(options.config_path + ": this config has a [sweep] section of " +
+                     std::to_string(plan.size()) +
+                     " points; this version of 'ladder run' checks sweeps (--dry-run) but runs "
+                     "single points only: remove [sweep] or pick one point with --set");
+  }
+  const ExperimentConfig config =
+      ParseConfig(text, options.config_path, options.overrides, registry);
   Instance instance;
   try {
     instance = BuildInstance(config.instance, config.run.dt);
@@ -169,7 +209,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
     out["solver_status"] = SolutionStatusName(reference->status);
     out["optimal_time"] = reference->ok ? Number(reference->optimal_time) : Json(nullptr);
     out["ratio"] = reference->ok && reference->optimal_time > 0.0 && m.status != RunStatus::kError
-                       ? Json(static_cast<double>(m.steps) / reference->optimal_time)
+                       ? Json(static_cast<double>(m.steps) * instance.dt / reference->optimal_time)
                        : Json(nullptr);
     out["solver_message"] = reference->message;
   }
@@ -262,7 +302,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   RequireFinite("--max-speed", options.max_speed, true);
   if (!std::isfinite(options.trajectory_dt) || options.trajectory_dt < 0.0) {
     throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) +
-                     " is not allowed; give a finite number > 0");
+                     " is not allowed; give a finite number >= 0 (0: no trajectory)");
   }
   InstanceSpec spec;
   spec.ladder_length = options.ladder_length;
@@ -293,7 +333,13 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
                                                      options.solver_params, registry);
   const ReferenceResult r =
       SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
-  const PaperFrame frame = DescribeInstance(instance);
+  // The family is reported with its own parameters; explicit points in the paper's frame.
+  PaperFrame frame = DescribeInstance(instance);
+  if (family) {
+    frame.L = spec.L;
+    frame.alpha_deg = spec.alpha_deg;
+    frame.beta_deg = 180.0 - spec.alpha_deg;
+  }
   const double lower_bound = std::max((instance.a_goal - instance.a_start).norm(),
                                       (instance.b_goal - instance.b_start).norm()) /
                              instance.max_speed;
@@ -304,8 +350,10 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   out["lower_bound"] = lower_bound;
   out["c"] = r.ok ? Number(r.c) : Json(nullptr);
   out["delta"] = r.ok ? Number(r.delta) : Json(nullptr);
-  out["b_is_robot_b"] = r.b_is_robot_b;
-  out["counterclockwise"] = r.counterclockwise;
+  out["b_is_robot_b"] = r.ok ? Json(r.b_is_robot_b) : Json(nullptr);
+  // A translation turns neither way.
+  out["counterclockwise"] =
+      r.ok && r.status != LADDER_SOLUTION_TRANSLATION ? Json(r.counterclockwise) : Json(nullptr);
   out["message"] = r.message;
   out["solver"] = solver.plugin->name();
   out["L"] = frame.L;
@@ -336,7 +384,9 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
     }
     if (r.ok) {
       row("robot_b", r.b_is_robot_b ? "B (travels farther)" : "A (travels farther, plays B)");
-      row("rotation", r.counterclockwise ? "counterclockwise" : "clockwise");
+      if (r.status != LADDER_SOLUTION_TRANSLATION) {
+        row("rotation", r.counterclockwise ? "counterclockwise" : "clockwise");
+      }
     }
     row("message", r.message);
     for (const ReferenceSample& s : r.trajectory) {

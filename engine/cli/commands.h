@@ -22,6 +22,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool json = false;
   bool quiet = false;
+  bool dry_run = false;
 };
 
 struct SolveOptions {

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
       ->type_name("KEY=VALUE");
   run->add_flag("--json", run_options.json, "Print exactly one JSON object");
   run->add_flag("-q,--quiet", run_options.quiet, "Print nothing but the result");
+  run->add_flag("--dry-run", run_options.dry_run,
+                "Check the config and every sweep point, print the number of points and the "
+                "first few, run nothing");
 
   ladder::SolveOptions solve_options;
   CLI::App* solve = app.add_subcommand(

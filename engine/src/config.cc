@@ -19,7 +19,7 @@ const std::vector<std::string> kTopLevelKeys = {"name",   "description", "world"
 const std::vector<std::string> kInstanceKeys = {
     "ladder_length", "robot_radius", "max_speed", "L",     "alpha_deg",
     "a_start",       "b_start",      "a_goal",    "b_goal"};
-const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record"};
+const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record", "max_points"};
 
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
   for (const std::string& s : list) {
@@ -290,6 +290,12 @@ class ConfigReader {
         Fail("run.max_steps", n, "run.max_steps must be in [0, 1e12]");
       }
     }
+    if (const toml::node* n = table.get("max_points")) {
+      if (!n->is_integer() || n->value<int64_t>().value() < 1) {
+        Fail("run.max_points", n, "run.max_points must be an integer >= 1");
+      }
+      run.max_points = n->value<int64_t>().value();
+    }
     if (const toml::node* n = table.get("record")) {
       run.record = String("run.record", *n);
       if (run.record.empty()) {
@@ -410,8 +416,7 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
   return config;
 }
 
-ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
-                            const PluginRegistry& registry) {
+std::string ReadConfigText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError("cannot read config file '" + path + "': " + std::strerror(errno) +
@@ -419,7 +424,12 @@ ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::stri
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return ParseConfig(buffer.str(), path, overrides, registry);
+  return buffer.str();
+}
+
+ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                            const PluginRegistry& registry) {
+  return ParseConfig(ReadConfigText(path), path, overrides, registry);
 }
 
 PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind,
@@ -430,11 +440,12 @@ PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind
   toml::table table;
   table.insert("plugin", name);
   root.insert(section, std::move(table));
-  std::set<std::string> overridden = {section + ".plugin"};
+  std::set<std::string> overridden;
   for (const std::string& kv : key_values) {
     ApplyOverride(root, kv, &overridden, "--param", section + ".");
   }
-  const ConfigReader reader("--param", overridden, "--param");
+  // Messages about the plugin name point at the --<section> flag, about parameters at --param.
+  const ConfigReader reader("--" + section, overridden, "--param");
   return reader.Plugin(root, section, kind, registry);
 }
 

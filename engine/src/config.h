@@ -23,10 +23,11 @@ struct PluginChoice {
 
 /// [run]
 struct RunSettings {
-  double tolerance = 0.5;       ///< epsilon of the arrival test |g_R - p_R| <= epsilon
-  int64_t max_steps = 100000;   ///< timeout
-  double dt = 1.0;              ///< control period
-  std::string record = "none";  ///< which runs keep full trajectories (results DB)
+  double tolerance = 0.5;           ///< epsilon of the arrival test |g_R - p_R| <= epsilon
+  int64_t max_steps = 100000;       ///< timeout
+  double dt = 1.0;                  ///< control period
+  std::string record = "none";      ///< which runs keep full trajectories (results DB)
+  int64_t max_points = 10'000'000;  ///< limit on the number of points of a sweep
 };
 
 /// One parsed, validated config.
@@ -46,6 +47,9 @@ struct ExperimentConfig {
   /// Every resolved setting: plugins with all parameters, instance, run.
   nlohmann::ordered_json ResolvedJson() const;
 };
+
+/// The text of a config file. @throws InputError if it cannot be read.
+std::string ReadConfigText(const std::string& path);
 
 /// Reads, overrides and checks a config. @throws InputError with file:line:column (or the --set
 /// argument) for malformed TOML, unknown keys, unknown plugins, bad or out-of-range values.

@@ -42,6 +42,7 @@ add_executable(engine_test
   instance_test.cc
   plugin_registry_test.cc
   simulation_test.cc
+  sweep_test.cc
   text_test.cc)
 target_link_libraries(engine_test PRIVATE ladder_testing)
 target_compile_definitions(engine_test PRIVATE LADDER_FIXTURE_ROOT="${FIXTURE_ROOT}")

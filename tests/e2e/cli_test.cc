@@ -225,7 +225,33 @@ TEST(CliBadInput, UnknownFlagAndMissingArgument) {
 TEST(CliBadInput, SweepSectionIsRefusedByTheSinglePointRunner) {
   const std::string path =
       WriteConfig("sweep.toml", std::string(kQuickLike) + "[sweep]\n\"instance.L\" = [1, 2]\n");
-  ExpectBadInput(Ladder({"run", path}), "\\[sweep\\]");
+  ExpectBadInput(Ladder({"run", path}), "\\[sweep\\] section of 2 points");
+}
+
+TEST(CliSweep, DryRunCountsAndChecksEveryPoint) {
+  const std::string path = WriteConfig(
+      "dry.toml",
+      std::string(kQuickLike) +
+          "[sweep]\n\"instance.L\" = { from = 200, to = 1600, step = 200 }\n"
+          "\"instance.alpha_deg\" = { from = 1, to = 90, step = 1 }\n"
+          "controller = [{ plugin = \"alg1\", s = 3 }, { plugin = \"alg2\", c = 0.5 }]\n");
+  const CliResult r = Ladder({"run", path, "--dry-run", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"], 2 * 8 * 90);
+  EXPECT_EQ(j["first"][0],
+            "controller={plugin = \"alg1\", s = 3}; instance.L=200; instance.alpha_deg=1");
+  const CliResult text = Ladder({"run", path, "--dry-run"});
+  EXPECT_NE(text.out.find("1440 points"), std::string::npos) << text.out;
+  // A bad value anywhere in the sweep is found before anything runs.
+  const std::string bad = WriteConfig(
+      "dry-bad.toml", std::string(kQuickLike) + "[sweep]\n\"controller.c\" = [0.5, 1, -2]\n");
+  ExpectBadInput(Ladder({"run", bad, "--dry-run"}),
+                 "sweep point controller\\.c=-2: .*controller\\.c = -2 is out of range");
+  const std::string zero = WriteConfig(
+      "dry-zero.toml",
+      std::string(kQuickLike) + "[sweep]\n\"instance.L\" = { from = 1, to = 5, step = 0 }\n");
+  ExpectBadInput(Ladder({"run", zero, "--dry-run"}), "dry-zero\\.toml:10:\\d+: .*step is 0");
 }
 
 TEST(CliBadInput, PluginOfAnotherAbiIsRefusedNamingTheFile) {
@@ -350,7 +376,8 @@ TEST(CliSolveBadInput, CoincidingPointsNonNumbersAndMixedForms) {
   ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--param", "end_tolerance=5"}),
                  "--param solver\\.end_tolerance: solver\\.end_tolerance = 5 is out of range");
   ExpectBadInput(Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--solver", "nope"}),
-                 "unknown solver plugin 'nope'; known solvers: chen_optimal");
+                 "^ladder: error: --solver: unknown solver plugin 'nope'; known solvers: "
+                 "chen_optimal");
 }
 
 TEST(CliSolve, UnsolvedIsARuntimeFailureWithTheReason) {
@@ -375,6 +402,12 @@ TEST(CliRunWithSolver, ChenOptimalAddsOptimalTimeAndRatioToTheRun) {
   EXPECT_GT(optimal, 200.0);
   EXPECT_NEAR(j["ratio"].get<double>(), j["steps"].get<double>() / optimal, 1e-12);
   EXPECT_GE(j["ratio"].get<double>(), 1.0);
+  // The ratio compares times: with dt = 0.5 each step lasts half a time unit.
+  const CliResult half =
+      Ladder({"run", path, "--json", "--set", "instance.alpha_deg=1", "--set", "run.dt=0.5"});
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  const auto h = nlohmann::json::parse(half.out);
+  EXPECT_NEAR(h["ratio"].get<double>(), 0.5 * h["steps"].get<double>() / optimal, 1e-12);
 }
 
 }  // namespace

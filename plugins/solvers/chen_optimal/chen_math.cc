@@ -246,11 +246,11 @@ std::vector<Extremal> FindExtremals(double a, double b, double L, const SearchGr
       if (gsl_multiroot_fsolver_iterate(solver.get()) != GSL_SUCCESS) break;
       status = gsl_multiroot_test_residual(solver.get()->f, tolerance);
     }
-    // Near c = 1 the equations are so steep that rounding stops the solver a little above the
-    // tight tolerance ("no progress"); such a point is still a candidate, because integrating
-    // its motion decides whether it is accepted.
+    // Near c = 1 the equations are so steep that rounding c to a double alone leaves residuals
+    // up to about 1e-7, and the solver stops there ("no progress"). Such a point is still a
+    // candidate: integrating its motion decides whether it is accepted.
     if (status != GSL_SUCCESS &&
-        gsl_multiroot_test_residual(solver.get()->f, 1e3 * tolerance) != GSL_SUCCESS) {
+        gsl_multiroot_test_residual(solver.get()->f, 1e-6 * std::max(1.0, L)) != GSL_SUCCESS) {
       continue;
     }
     Extremal e;

@@ -29,11 +29,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The plane seen from the paper's frame of one sense of rotation.
 struct Frame {
-  Vec2 origin;    // world position of the paper's B at the start
-  Vec2 ex, ey;    // world directions of the frame's axes (a rotation of the world's)
-  double scale;   // l: world length of one ladder unit
-  bool swapped;   // the instance's A plays the paper's B
-  bool mirrored;  // clockwise sense: frame y is -y
+  Vec2 origin = Vec2::Zero();  // world position of the paper's B at the start
+  Vec2 ex = Vec2::UnitX();     // world directions of the frame's axes (a rotation of the world's)
+  Vec2 ey = Vec2::UnitY();
+  double scale = 1.0;     // l: world length of one ladder unit
+  bool swapped = false;   // the instance's A plays the paper's B
+  bool mirrored = false;  // clockwise sense: frame y is -y
   Vec2 ToWorld(const Vec2& p) const {
     const double y = mirrored ? -p.y() : p.y();
     return origin + scale * (p.x() * ex + y * ey);
@@ -42,7 +43,7 @@ struct Frame {
 
 std::string Number(double v) {
   std::ostringstream s;
-  s.precision(6);
+  s.precision(10);
   s << v;
   return s.str();
 }
@@ -162,13 +163,13 @@ class ChenOptimalSolver {
         notes += std::string(sense) + ": no solution (c, delta) of equations (12)-(13) found";
         // Turning through the direction of travel (theta = 0 or pi) over a long distance, the
         // optimal motion glides along the ladder's own axis for most of the way: 1 - c is then
-        // about e^{-2L}, beyond what double precision resolves once L is more than a few l.
+        // exponentially small in L, beyond what double precision resolves once L is long.
         const bool passes_axis =
             std::floor(cand.b / kPi) > std::floor(cand.a / kPi) || std::fmod(cand.a, kPi) == 0.0;
         if (passes_axis) {
           notes += " (the ladder turns through the direction of travel over L = " + Number(L) +
-                   " ladder lengths; such motions glide along the ladder's axis with 1 - c near "
-                   "e^{-2L}, beyond double precision for long L)";
+                   " ladder lengths; such motions glide along the ladder's axis with 1 - c "
+                   "exponentially small in L, beyond double precision for long L)";
         }
         notes += "; ";
       }
@@ -176,7 +177,9 @@ class ChenOptimalSolver {
         const MotionCheck check = IntegrateTheorem2(e, cand.a, cand.b, L, 0.0, nullptr);
         if (Accepted(check)) {
           cand.status = LADDER_SOLUTION_THEOREM2;
-          cand.time = e.time;
+          // B travels L at speed 1, so no motion takes less than L; equation (14) can come out
+          // below it by rounding (about 1e-9 relative) when c is within 1e-9 of 1.
+          cand.time = std::max(e.time, L);
           cand.extremal = e;
           cand.check = check;
           break;

@@ -195,6 +195,37 @@ TEST_F(ChenOptimalSolverTest, PureRotationAboutTheMidpointIsFound) {
   EXPECT_NEAR(r.optimal_time, (kPi / 3) / 2 * 100, 1e-9);
 }
 
+// A long, small turn through the direction of travel: the motion glides along the ladder's axis
+// with 1 - c of about 1e-10, where rounding c alone leaves residuals near 1e-7.
+TEST_F(ChenOptimalSolverTest, LongGlideThroughTheDirectionOfTravelIsSolved) {
+  const double a = -5 * kPi / 180, b = 10 * kPi / 180;
+  const Instance i{100 * Vec2(std::cos(a), std::sin(a)),
+                   {0, 0},
+                   Vec2(1000, 0) + 100 * Vec2(std::cos(b), std::sin(b)),
+                   {1000, 0},
+                   100,
+                   10,
+                   1,
+                   1};
+  const ReferenceResult r = Solve(i, 5.0);
+  ASSERT_EQ(r.status, LADDER_SOLUTION_THEOREM2) << r.message;
+  EXPECT_GE(r.optimal_time, 1000.0);
+  EXPECT_LT(r.optimal_time, 1001.0);
+  EXPECT_LT((r.trajectory.back().a - i.a_goal).norm(), 1e-4);
+}
+
+// Near the Theorem 1 boundary, equation (14) can round below L/v; the answer never is.
+TEST_F(ChenOptimalSolverTest, TimeNeverRoundsBelowTheLowerBoundNearTheBoundary) {
+  for (double L : {400.0, 700.0, 1000.0}) {
+    const double edge = 2 * std::atan(std::exp(-L / 100)) * 180 / kPi;
+    for (double f : {0.5, 0.9, 0.99, 0.999}) {
+      const ReferenceResult r = Solve(Family(L, edge * f));
+      ASSERT_TRUE(r.ok) << r.message;
+      EXPECT_GE(r.optimal_time, L) << "L=" << L << " f=" << f;
+    }
+  }
+}
+
 TEST_F(ChenOptimalSolverTest, StandingStillTakesNoTime) {
   const Instance i{{0, 100}, {0, 0}, {0, 100}, {0, 0}, 100, 10, 1, 1};
   const ReferenceResult r = Solve(i);

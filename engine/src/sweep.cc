@@ -1,0 +1,210 @@
+#include "sweep.h"
+
+#include <toml++/toml.h>
+#include <cmath>
+#include <limits>
+
+#include "error.h"
+#include "text.h"
+
+namespace ladder {
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// TOML text of a value that reads back as the same value, with numbers in their shortest form
+// (integers and floats alike) and table keys sorted, so that equal values give equal text.
+std::string Canonical(const toml::node& node, const std::string& where) {
+  if (auto s = node.as_string()) return Quote(s->get());
+  if (auto i = node.as_integer()) return std::to_string(i->get());
+  if (auto f = node.as_floating_point()) return FormatNumber(f->get());
+  if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
+  if (auto a = node.as_array()) {
+    std::vector<std::string> parts;
+    for (const toml::node& e : *a) parts.push_back(Canonical(e, where));
+    return "[" + Join(parts, ", ") + "]";
+  }
+  if (auto t = node.as_table()) {
+    std::vector<std::string> parts;
+    for (auto&& [k, v] : *t) {  // toml++ keeps table keys sorted
+      const std::string key(k.str());
+      parts.push_back((IsIdentifier(key) ? key : Quote(key)) + " = " + Canonical(v, where));
+    }
+    return "{" + Join(parts, ", ") + "}";
+  }
+  throw InputError(where + ": dates and times cannot be swept");
+}
+
+std::string Location(const std::string& source, const toml::node& node) {
+  const auto& begin = node.source().begin;
+  if (begin.line == 0) return source;
+  return source + ":" + std::to_string(begin.line) + ":" + std::to_string(begin.column);
+}
+
+double RangeNumber(const toml::table& range, const char* name, const std::string& where) {
+  const toml::node* n = range.get(name);
+  if (n == nullptr || !n->is_number()) {
+    throw InputError(where +
+                     ": a range needs numbers from, to and step, e.g. { from = 200, "
+                     "to = 1600, step = 200 }; '" +
+                     name + "' is " + (n == nullptr ? "missing" : "not a number"));
+  }
+  const double v = n->value<double>().value();
+  if (!std::isfinite(v)) {
+    throw InputError(where + ": range " + name + " = " + FormatNumber(v) + " is not finite");
+  }
+  return v;
+}
+
+// from, from + step, ..., up to and including `to` (within a millionth of a step).
+std::vector<std::string> RangeValues(const toml::table& range, const std::string& where) {
+  for (auto&& [k, v] : range) {
+    const std::string key(k.str());
+    if (key != "from" && key != "to" && key != "step") {
+      throw InputError(where + ": unknown key '" + key + "' in a range; use from, to, step");
+    }
+  }
+  const double from = RangeNumber(range, "from", where);
+  const double to = RangeNumber(range, "to", where);
+  const double step = RangeNumber(range, "step", where);
+  if (step == 0.0) throw InputError(where + ": the range's step is 0; give a step != 0");
+  if ((to - from) / step < 0.0) {
+    throw InputError(where + ": the range from " + FormatNumber(from) + " to " + FormatNumber(to) +
+                     " with step " + FormatNumber(step) +
+                     " is empty (the step has the wrong sign)");
+  }
+  const double span = (to - from) / step;
+  if (span > 1e9) throw InputError(where + ": the range has more than a billion values");
+  const auto count = static_cast<uint64_t>(std::floor(span + 1e-6)) + 1;
+  std::vector<std::string> values;
+  values.reserve(count);
+  for (uint64_t i = 0; i < count; ++i) {
+    double v = from + static_cast<double>(i) * step;
+    if (i + 1 == count && std::abs(v - to) <= 1e-6 * std::abs(step)) v = to;
+    values.push_back(FormatNumber(v));
+  }
+  return values;
+}
+
+}  // namespace
+
+SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_name,
+                           uint64_t max_points) {
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name + ":" + std::to_string(e.source().begin.line) + ":" +
+                     std::to_string(e.source().begin.column) +
+                     ": malformed TOML: " + std::string(e.description()));
+  }
+  if (const toml::node* n = root.at_path("run.max_points").node()) {
+    if (!n->is_integer() || n->value<int64_t>().value() < 1) {
+      throw InputError(Location(source_name, *n) + ": run.max_points must be an integer >= 1");
+    }
+    max_points = static_cast<uint64_t>(n->value<int64_t>().value());
+  }
+  SweepPlan plan;
+  const toml::node* sweep_node = root.get("sweep");
+  if (sweep_node == nullptr) return plan;
+  const toml::table* sweep = sweep_node->as_table();
+  if (sweep == nullptr) {
+    throw InputError(Location(source_name, *sweep_node) + ": [sweep] must be a table");
+  }
+  for (auto&& [k, v] : *sweep) {
+    SweepAxis axis;
+    axis.key = std::string(k.str());
+    const std::string where = Location(source_name, v) + ": sweep key '" + axis.key + "'";
+    for (const std::string& part : Split(axis.key, '.')) {
+      if (part.empty()) throw InputError(where + " is not a dotted config key");
+    }
+    if (const toml::array* list = v.as_array()) {
+      if (list->empty()) throw InputError(where + " has an empty list of values");
+      for (const toml::node& value : *list) axis.values.push_back(Canonical(value, where));
+    } else if (const toml::table* range = v.as_table()) {
+      axis.values = RangeValues(*range, where);
+    } else {
+      throw InputError(where +
+                       " must be a list [a, b, ...], a range {from, to, step} or a list "
+                       "of tables, not a single value (use --set for that)");
+    }
+    for (size_t i = 0; i < axis.values.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (axis.values[i] == axis.values[j]) {
+          throw InputError(where + " lists the value " + axis.values[i] + " twice");
+        }
+      }
+    }
+    if (plan.size_ > max_points / axis.values.size()) {
+      throw InputError(source_name + ": the sweep has more than " + std::to_string(max_points) +
+                       " points; narrow it, split it with --shard, or raise [run] max_points");
+    }
+    plan.size_ *= axis.values.size();
+    plan.axes_.push_back(std::move(axis));
+  }
+  if (plan.size_ > max_points) {
+    throw InputError(source_name + ": the sweep has " + std::to_string(plan.size_) +
+                     " points, more than the limit of " + std::to_string(max_points) +
+                     "; narrow it, split it with --shard, or raise [run] max_points");
+  }
+  return plan;
+}
+
+std::vector<std::string> SweepPlan::Overrides(uint64_t index) const {
+  std::vector<std::string> out(axes_.size());
+  for (size_t a = axes_.size(); a-- > 0;) {
+    const uint64_t n = axes_[a].values.size();
+    out[a] = axes_[a].key + "=" + axes_[a].values[index % n];
+    index /= n;
+  }
+  return out;
+}
+
+std::string SweepPlan::PointKey(uint64_t index) const {
+  return Join(Overrides(index), "; ");
+}
+
+void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
+                   const std::vector<std::string>& overrides, const PluginRegistry& registry,
+                   uint64_t exhaustive_limit) {
+  auto check = [&](const std::vector<std::string>& point, const std::string& label) {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), point.begin(), point.end());
+    try {
+      const ExperimentConfig c = ParseConfig(text, source_name, all, registry);
+      BuildInstance(c.instance, c.run.dt);
+    } catch (const InputError& e) {
+      throw InputError("sweep point " + label + ": " + e.what());
+    }
+  };
+  if (plan.size() <= exhaustive_limit) {
+    for (uint64_t i = 0; i < plan.size(); ++i) check(plan.Overrides(i), plan.PointKey(i));
+    return;
+  }
+  const std::vector<std::string> first = plan.Overrides(0);
+  check(first, plan.PointKey(0));
+  for (size_t a = 0; a < plan.axes().size(); ++a) {
+    for (const std::string& value : plan.axes()[a].values) {
+      std::vector<std::string> point = first;
+      point[a] = plan.axes()[a].key + "=" + value;
+      check(point, Join(point, "; "));
+    }
+  }
+}
+
+}  // namespace ladder

@@ -1,0 +1,60 @@
+// The [sweep] section of a config: a cartesian product of values for dotted config keys
+// (DESIGN.md, "Configs"). A SweepPlan turns it into an indexable list of points; each point is a
+// list of "key=value" overrides applied to the base config exactly like --set.
+#ifndef LADDER_ENGINE_SWEEP_H_
+#define LADDER_ENGINE_SWEEP_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config.h"
+
+namespace ladder {
+
+/// One swept key and its values, each as canonical TOML text ("200", "\"alg1\"",
+/// "{c = 0.5, plugin = \"alg2\"}").
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// The points of a sweep, in a deterministic order: axes sorted by key, the last axis varying
+/// fastest. A config without [sweep] has exactly one point with no overrides.
+class SweepPlan {
+ public:
+  /// Default limit on the number of points ([run] max_points overrides it).
+  static constexpr uint64_t kDefaultMaxPoints = 10'000'000;
+
+  /// Reads [sweep] from a config's text. Values are a list, a range {from, to, step} (inclusive,
+  /// computed as from + i * step so that no error accumulates), or a list of tables (a whole
+  /// section per value, e.g. several [controller] tables). @throws InputError for an empty list,
+  /// an empty range, a zero or wrong-signed step, a value that is not a number in a range, or
+  /// more points than `max_points`.
+  static SweepPlan Parse(const std::string& text, const std::string& source_name,
+                         uint64_t max_points = kDefaultMaxPoints);
+
+  uint64_t size() const { return size_; }
+  const std::vector<SweepAxis>& axes() const { return axes_; }
+
+  /// The overrides of point `index` (< size()), one "key=value" per axis, in axis order.
+  std::vector<std::string> Overrides(uint64_t index) const;
+  /// Canonical text of point `index`: "key=value" per axis joined by "; ", unique within the
+  /// plan ("" for a config without [sweep]).
+  std::string PointKey(uint64_t index) const;
+
+ private:
+  std::vector<SweepAxis> axes_;
+  uint64_t size_ = 1;
+};
+
+/// Checks that every point of the plan makes a valid config (all points when there are at most
+/// `exhaustive_limit`, otherwise the first point and every value of every axis with the other axes
+/// at their first value). @throws InputError naming the point and what is wrong with it.
+void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
+                   const std::vector<std::string>& overrides, const PluginRegistry& registry,
+                   uint64_t exhaustive_limit = 100'000);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_SWEEP_H_

@@ -1,0 +1,163 @@
+#include "sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "error.h"
+#include "plugin_harness.h"
+
+namespace ladder {
+namespace {
+
+const PluginRegistry& Fixtures() {
+  return testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+}
+
+const std::string kBase = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[instance]
+L = 200
+alpha_deg = 10
+)";
+
+SweepPlan Plan(const std::string& sweep, uint64_t max_points = SweepPlan::kDefaultMaxPoints) {
+  return SweepPlan::Parse(kBase + "[sweep]\n" + sweep, "s.toml", max_points);
+}
+
+std::string ErrorOf(const std::string& sweep) {
+  try {
+    const SweepPlan plan = Plan(sweep);
+    ValidateSweep(plan, kBase + "[sweep]\n" + sweep, "s.toml", {}, Fixtures());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::vector<std::string> ValuesOf(const SweepPlan& plan, size_t axis) {
+  return plan.axes().at(axis).values;
+}
+
+TEST(SweepPlan, ConfigWithoutSweepIsOnePointWithNoOverrides) {
+  const SweepPlan plan = SweepPlan::Parse(kBase, "s.toml");
+  EXPECT_EQ(plan.size(), 1u);
+  EXPECT_TRUE(plan.Overrides(0).empty());
+  EXPECT_EQ(plan.PointKey(0), "");
+}
+
+TEST(SweepPlan, RangesAreInclusiveAndFloatingPointSafe) {
+  const std::vector<std::string> tenths =
+      ValuesOf(Plan("\"controller.gain\" = { from = 0, to = 1, step = 0.1 }"), 0);
+  ASSERT_EQ(tenths.size(), 11u);
+  EXPECT_EQ(tenths[3], "0.30000000000000004");  // 3 * 0.1, computed, not accumulated
+  EXPECT_EQ(tenths.back(), "1");                // the end is hit exactly
+  const std::vector<std::string> down =
+      ValuesOf(Plan("\"instance.L\" = { from = 10, to = 0, step = -2 }"), 0);
+  EXPECT_EQ(down, (std::vector<std::string>{"10", "8", "6", "4", "2", "0"}));
+  const std::vector<std::string> one =
+      ValuesOf(Plan("\"instance.L\" = { from = 5, to = 5, step = 1 }"), 0);
+  EXPECT_EQ(one, (std::vector<std::string>{"5"}));
+  EXPECT_EQ(ValuesOf(Plan("\"instance.alpha_deg\" = { from = 1, to = 90, step = 1 }"), 0).size(),
+            90u);
+}
+
+TEST(SweepPlan, BadRangesAndListsAreRefusedBeforeAnythingRuns) {
+  EXPECT_NE(ErrorOf("\"instance.L\" = { from = 0, to = 10, step = 0 }").find("step is 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = { from = 0, to = 10, step = -1 }").find("wrong sign"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = { from = 10, to = 0, step = 1 }").find("empty"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = { from = 0, to = 10 }").find("'step' is missing"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("\"instance.L\" = { from = 0, to = 10, step = 1, by = 2 }").find("unknown key 'by'"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = { from = \"a\", to = 10, step = 1 }").find("not a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = []").find("empty list"), std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = [1, 2, 1.0]").find("twice"), std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = 5").find("must be a list"), std::string::npos);
+  EXPECT_NE(ErrorOf("\"instance.L\" = [1, 2]").find("(no error)"), std::string::npos);
+}
+
+TEST(SweepPlan, PointsAreTheCartesianProductWithTheLastAxisFastest) {
+  const SweepPlan plan =
+      Plan("\"instance.L\" = [200, 400, 800]\n\"instance.alpha_deg\" = [1, 2]\n");
+  ASSERT_EQ(plan.size(), 6u);
+  // Axes sorted by key: instance.L, then instance.alpha_deg.
+  EXPECT_EQ(plan.axes()[0].key, "instance.L");
+  EXPECT_EQ(plan.PointKey(0), "instance.L=200; instance.alpha_deg=1");
+  EXPECT_EQ(plan.PointKey(1), "instance.L=200; instance.alpha_deg=2");
+  EXPECT_EQ(plan.PointKey(5), "instance.L=800; instance.alpha_deg=2");
+  std::set<std::string> keys;
+  for (uint64_t i = 0; i < plan.size(); ++i) keys.insert(plan.PointKey(i));
+  EXPECT_EQ(keys.size(), plan.size());
+  // The same config always gives the same order.
+  const SweepPlan again =
+      Plan("\"instance.alpha_deg\" = [1, 2]\n\"instance.L\" = [200, 400, 800]\n");
+  for (uint64_t i = 0; i < plan.size(); ++i) EXPECT_EQ(again.PointKey(i), plan.PointKey(i));
+}
+
+TEST(SweepPlan, NumbersHaveOneCanonicalTextWhateverTheirTomlType) {
+  const SweepPlan plan = Plan("\"instance.L\" = [200.0, 400]\n");
+  EXPECT_EQ(plan.axes()[0].values, (std::vector<std::string>{"200", "400"}));
+}
+
+TEST(SweepPlan, ListOfTablesReplacesTheWholeSectionPerPoint) {
+  const std::string sweep =
+      "controller = [{ plugin = \"go_to_goal\", gain = 0.5 }, { plugin = \"throws_in_compute\" "
+      "}]\n";
+  const SweepPlan plan = Plan(sweep);
+  ASSERT_EQ(plan.size(), 2u);
+  EXPECT_EQ(plan.PointKey(0), "controller={gain = 0.5, plugin = \"go_to_goal\"}");
+  const ExperimentConfig c0 = ParseConfig(kBase, "s.toml", plan.Overrides(0), Fixtures());
+  EXPECT_EQ(c0.controller.plugin->name(), "go_to_goal");
+  EXPECT_EQ(c0.controller.values[0], 0.5);
+  const ExperimentConfig c1 = ParseConfig(kBase, "s.toml", plan.Overrides(1), Fixtures());
+  EXPECT_EQ(c1.controller.plugin->name(), "throws_in_compute");
+}
+
+TEST(SweepPlan, TooManyPointsAreRefusedWithTheLimit) {
+  try {
+    Plan(
+        "\"instance.L\" = { from = 0, to = 999, step = 1 }\n\"instance.alpha_deg\" = { from = 0, "
+        "to = 99, step = 1 }\n",
+        50000);
+    FAIL() << "100000 points were accepted under a limit of 50000";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("50000"), std::string::npos) << e.what();
+  }
+  const std::string big = kBase + "[run]\nmax_points = 3\n[sweep]\n\"instance.L\" = [1, 2, 3, 4]\n";
+  EXPECT_THROW(SweepPlan::Parse(big, "s.toml"), InputError);
+  // The default limit is ten million.
+  EXPECT_EQ(SweepPlan::kDefaultMaxPoints, 10'000'000u);
+}
+
+TEST(ValidateSweep, UnknownKeysAndBadValuesNameThePoint) {
+  std::string e = ErrorOf("\"instance.speed\" = [1, 2]\n");
+  EXPECT_NE(e.find("sweep point instance.speed=1"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'instance.speed'"), std::string::npos) << e;
+  e = ErrorOf("\"controller.gain\" = [0.5, 7]\n");
+  EXPECT_NE(e.find("sweep point controller.gain=7"), std::string::npos) << e;
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  e = ErrorOf("\"instance.alpha_deg\" = [10, 200]\n");
+  EXPECT_NE(e.find("alpha_deg must be in [0, 180]"), std::string::npos) << e;
+  e = ErrorOf("\"controller.plugin\" = [\"go_to_goal\", \"nope\"]\n");
+  EXPECT_NE(e.find("unknown controller plugin 'nope'"), std::string::npos) << e;
+}
+
+TEST(ValidateSweep, LargeSweepsCheckEveryValueOfEveryAxis) {
+  const std::string sweep =
+      "\"instance.L\" = { from = 1, to = 400, step = 1 }\n\"controller.gain\" = [0.1, 0.2, 3]\n";
+  const SweepPlan plan = Plan(sweep);
+  ASSERT_EQ(plan.size(), 1200u);
+  EXPECT_THROW(ValidateSweep(plan, kBase + "[sweep]\n" + sweep, "s.toml", {}, Fixtures(), 100),
+               InputError);
+}
+
+}  // namespace
+}  // namespace ladder
