@@ -10,6 +10,7 @@
 
 #include "error.h"
 #include "text.h"
+#include "toml_document.h"
 
 namespace ladder {
 namespace {
@@ -366,14 +367,7 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
 ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
                              const std::vector<std::string>& overrides,
                              const PluginRegistry& registry) {
-  toml::table root;
-  try {
-    root = toml::parse(std::string_view(text), std::string_view(source_name));
-  } catch (const toml::parse_error& e) {
-    throw InputError(source_name + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) +
-                     ": malformed TOML: " + std::string(e.description()));
-  }
+  toml::table root = ParseTomlDocument(text, source_name);
   std::set<std::string> overridden;
   for (const std::string& o : overrides) ApplyOverride(root, o, &overridden);
 

@@ -6,6 +6,7 @@
 
 #include "error.h"
 #include "text.h"
+#include "toml_document.h"
 
 namespace ladder {
 namespace {
@@ -105,14 +106,7 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
 
 SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_name,
                            uint64_t max_points) {
-  toml::table root;
-  try {
-    root = toml::parse(std::string_view(text), std::string_view(source_name));
-  } catch (const toml::parse_error& e) {
-    throw InputError(source_name + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) +
-                     ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table root = ParseTomlDocument(text, source_name);
   if (const toml::node* n = root.at_path("run.max_points").node()) {
     if (!n->is_integer() || n->value<int64_t>().value() < 1) {
       throw InputError(Location(source_name, *n) + ": run.max_points must be an integer >= 1");
