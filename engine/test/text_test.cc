@@ -41,3 +41,20 @@ TEST(Text, SplitAndJoinAreInverse) {
 
 }  // namespace
 }  // namespace ladder
+
+#include "ladder/plugin.h"
+
+namespace ladder {
+namespace {
+
+TEST(SdkErrorBuffer, MessagesThatDoNotFitEndInAnEllipsis) {
+  char small[8];
+  internal::WriteError(small, sizeof small, "0123456789");
+  EXPECT_STREQ(small, "0123...");
+  char large[32];
+  internal::WriteError(large, sizeof large, "fits");
+  EXPECT_STREQ(large, "fits");
+}
+
+}  // namespace
+}  // namespace ladder

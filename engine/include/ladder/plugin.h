@@ -163,9 +163,14 @@ class TrajectorySink {
 
 namespace internal {
 
+// Copies `text` into a caller's buffer; a text that does not fit ends in "..." so that a reader
+// knows it was cut.
 inline void WriteError(char* buffer, size_t size, const char* text) {
   if (buffer == nullptr || size == 0) return;
-  std::snprintf(buffer, size, "%s", text);
+  const int written = std::snprintf(buffer, size, "%s", text);
+  if (written >= 0 && static_cast<size_t>(written) >= size && size > 4) {
+    std::memcpy(buffer + size - 4, "...", 4);
+  }
 }
 
 // Runs `body`, turning any exception into LADDER_ERROR plus its message.
