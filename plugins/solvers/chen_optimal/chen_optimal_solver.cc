@@ -41,9 +41,9 @@ struct Frame {
   }
 };
 
-std::string Number(double v) {
+std::string Number(double v, int digits = 10) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(digits);
   s << v;
   return s.str();
 }
@@ -281,8 +281,8 @@ class ChenOptimalSolver {
 
   static std::string Residuals(const MotionCheck& c) {
     if (!c.failure.empty()) return c.failure;
-    return "end error " + Number(c.end_error) + ", speed error " + Number(c.speed_error) +
-           ", length error " + Number(c.length_error);
+    return "end error " + Number(c.end_error, 3) + ", speed error " + Number(c.speed_error, 3) +
+           ", length error " + Number(c.length_error, 3);
   }
 
   // A translation: both robots straight at speed v.
