@@ -15,6 +15,7 @@ add_library(ladder_engine STATIC
   src/instance.cc
   src/plugin_registry.cc
   src/reference.cc
+  src/sha256.cc
   src/simulation.cc
   src/sweep.cc
   src/text.cc)
