@@ -7,6 +7,14 @@ target_include_directories(ladder_sdk INTERFACE
 target_link_libraries(ladder_sdk INTERFACE Eigen3::Eigen)
 target_compile_features(ladder_sdk INTERFACE cxx_std_17)
 
+find_package(Git QUIET)
+set(LADDER_GIT_DESCRIBE "")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE LADDER_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+endif()
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
 
 # The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
@@ -15,19 +23,21 @@ add_library(ladder_engine STATIC
   src/instance.cc
   src/plugin_registry.cc
   src/reference.cc
+  src/results_store.cc
   src/sha256.cc
   src/simulation.cc
   src/sweep.cc
+  src/sweep_runner.cc
   src/text.cc)
 target_include_directories(ladder_engine PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ladder_engine
   PUBLIC ladder_sdk nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+  PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
 add_executable(ladder cli/main.cc cli/commands.cc)
-target_link_libraries(ladder PRIVATE ladder_engine CLI11::CLI11)
+target_link_libraries(ladder PRIVATE ladder_engine CLI11::CLI11 TBB::tbb)
 
 # Test support shared by the engine's, the plugins' and the end-to-end tests.
 if(LADDER_BUILD_TESTS)

@@ -1,7 +1,10 @@
 #include "commands.h"
 
+#include <tbb/info.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -13,9 +16,12 @@
 #include "instance.h"
 #include "plugin_registry.h"
 #include "reference.h"
+#include "sha256.h"
 #include "simulation.h"
 #include "sweep.h"
+#include "sweep_runner.h"
 #include "text.h"
+#include "version.h"
 
 namespace ladder {
 namespace {
@@ -144,6 +150,59 @@ int DryRun(const std::string& path, const std::string& text, const SweepPlan& pl
   return 0;
 }
 
+// `ladder run CONFIG` for a sweep (or with --db): every point into the results DB.
+int RunSweepCommand(const RunOptions& options, const std::string& text, const SweepPlan& plan,
+                    const PluginRegistry& registry) {
+  ValidateSweep(plan, text, options.config_path, options.overrides, registry);
+  SweepInput input{text, options.config_path, options.overrides, plan};
+  std::vector<std::string> first = options.overrides;
+  for (const std::string& o : plan.Overrides(0)) first.push_back(o);
+  const ExperimentConfig config = ParseConfig(text, options.config_path, first, registry);
+  std::string db = options.db;
+  if (db.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories("results", ec);
+    db = "results/" + config.name + ".db";
+  }
+  ResultsStore store(db);
+  ExperimentRecord record;
+  record.name = config.name;
+  record.config = text;
+  std::string fingerprint = text;
+  for (const std::string& o : options.overrides) fingerprint += "\n--set " + o;
+  record.config_sha256 = Sha256Hex(fingerprint);
+  record.engine_version = LADDER_VERSION;
+  record.git_describe = LADDER_GIT_DESCRIBE;
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  record.host = host;
+  record.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int64_t id = store.BeginExperiment(record, SweepPlugins(input, registry));
+  SweepOptions sweep;
+  sweep.threads = record.threads;
+  const SweepSummary s = RunSweep(input, registry, store, id, sweep);
+  store.FinishExperiment(id, "done");
+  if (options.json) {
+    std::cout << Json{{"db", db},
+                      {"experiment_id", id},
+                      {"points", s.points},
+                      {"reached", s.reached},
+                      {"timeout", s.timeout},
+                      {"error", s.error},
+                      {"steps", s.steps},
+                      {"threads", record.threads},
+                      {"wall_s", s.wall_seconds}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
+              << " timeout, " << s.error << " error) to " << db << " as experiment " << id << " in "
+              << FormatNumber(std::round(s.wall_seconds * 1000) / 1000) << " s with "
+              << record.threads << " thread" << (record.threads == 1 ? "" : "s") << "\n";
+  }
+  return 0;
+}
+
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const std::string text = ReadConfigText(options.config_path);
@@ -151,11 +210,8 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }
-  if (!plan.axes().empty()) {
-    throw InputError(options.config_path + ": this config has a [sweep] section of " +
-                     std::to_string(plan.size()) +
-                     " points; this version of 'ladder run' checks sweeps (--dry-run) but runs "
-                     "single points only: remove [sweep] or pick one point with --set");
+  if (!plan.axes().empty() || !options.db.empty()) {
+    return RunSweepCommand(options, text, plan, registry);
   }
   const ExperimentConfig config =
       ParseConfig(text, options.config_path, options.overrides, registry);

@@ -23,6 +23,8 @@ struct RunOptions {
   bool json = false;
   bool quiet = false;
   bool dry_run = false;
+  std::string db;   ///< results DB; default results/<name>.db for sweeps
+  int threads = 0;  ///< 0: all cores
 };
 
 struct SolveOptions {

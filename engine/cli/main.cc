@@ -40,6 +40,13 @@ int main(int argc, char** argv) {
       ->type_name("KEY=VALUE");
   run->add_flag("--json", run_options.json, "Print exactly one JSON object");
   run->add_flag("-q,--quiet", run_options.quiet, "Print nothing but the result");
+  run->add_option("--db", run_options.db,
+                  "Results DB for a sweep (default results/<name>.db); a new experiment is added")
+      ->type_name("PATH");
+  run->add_option("--threads", run_options.threads,
+                  "Worker threads for a sweep (default: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->type_name("N");
   run->add_flag("--dry-run", run_options.dry_run,
                 "Check the config and every sweep point, print the number of points and the "
                 "first few, run nothing");

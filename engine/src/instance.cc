@@ -146,4 +146,13 @@ PaperFrame DescribeInstance(const Instance& inst) {
   return frame;
 }
 
+PaperFrame DescribeForRecord(const InstanceSpec& spec, const Instance& instance) {
+  if (!spec.paper_family) return DescribeInstance(instance);
+  PaperFrame frame;
+  frame.L = spec.L;
+  frame.alpha_deg = spec.alpha_deg;
+  frame.beta_deg = 180.0 - spec.alpha_deg;
+  return frame;
+}
+
 }  // namespace ladder

@@ -45,6 +45,10 @@ struct PaperFrame {
 };
 PaperFrame DescribeInstance(const Instance& instance);
 
+/// What a run reports as L, alpha_deg, beta_deg: the family's own parameters (beta = 180 - alpha),
+/// or DescribeInstance of explicit points.
+PaperFrame DescribeForRecord(const InstanceSpec& spec, const Instance& instance);
+
 }  // namespace ladder
 
 #endif  // LADDER_ENGINE_INSTANCE_H_

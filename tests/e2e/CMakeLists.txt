@@ -36,3 +36,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(cli_test PRIVATE -Wno-maybe-uninitialized)
   target_compile_options(hot_loop_allocation_test PRIVATE -Wno-mismatched-new-delete)
 endif()
+
+add_executable(sweep_db_test sweep_db_test.cc)
+target_link_libraries(sweep_db_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(sweep_db_test PRIVATE
+  LADDER_CLI="$<TARGET_FILE:ladder>"
+  LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+add_dependencies(sweep_db_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_test_fixtures)
+gtest_discover_tests(sweep_db_test)

@@ -222,12 +222,6 @@ TEST(CliBadInput, UnknownFlagAndMissingArgument) {
   ExpectBadInput(Ladder({"run"}), "config");
 }
 
-TEST(CliBadInput, SweepSectionIsRefusedByTheSinglePointRunner) {
-  const std::string path =
-      WriteConfig("sweep.toml", std::string(kQuickLike) + "[sweep]\n\"instance.L\" = [1, 2]\n");
-  ExpectBadInput(Ladder({"run", path}), "\\[sweep\\] section of 2 points");
-}
-
 TEST(CliSweep, DryRunCountsAndChecksEveryPoint) {
   const std::string path = WriteConfig(
       "dry.toml",

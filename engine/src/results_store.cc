@@ -1,0 +1,266 @@
+#include "results_store.h"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <system_error>
+
+#include "error.h"
+
+namespace ladder {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS experiments (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  config TEXT NOT NULL,
+  config_sha256 TEXT NOT NULL,
+  engine_version TEXT NOT NULL,
+  git_describe TEXT NOT NULL,
+  host TEXT NOT NULL,
+  threads INTEGER NOT NULL,
+  status TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS plugins (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  kind TEXT NOT NULL, name TEXT NOT NULL, version TEXT NOT NULL,
+  path TEXT NOT NULL, sha256 TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS runs (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  point_key TEXT NOT NULL,
+  controller TEXT NOT NULL, world TEXT NOT NULL, solver TEXT,
+  L REAL, alpha_deg REAL, beta_deg REAL,
+  params_json TEXT NOT NULL,
+  status TEXT NOT NULL,
+  steps INTEGER NOT NULL,
+  reached INTEGER NOT NULL,
+  optimal_time REAL, ratio REAL,
+  max_sigma REAL, mean_sigma REAL, path_length_a REAL, path_length_b REAL,
+  error TEXT,
+  wall_us INTEGER NOT NULL,
+  UNIQUE (experiment_id, point_key));
+CREATE TABLE IF NOT EXISTS trajectories (
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL,
+  eax REAL, eay REAL, ebx REAL, eby REAL, sigma_a REAL, sigma_b REAL);
+CREATE TABLE IF NOT EXISTS optimal_trajectories (
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL);
+CREATE INDEX IF NOT EXISTS runs_by_experiment ON runs (experiment_id, controller, L, alpha_deg);
+CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
+CREATE INDEX IF NOT EXISTS optimal_trajectories_by_run ON optimal_trajectories (run_id, t);
+)sql";
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+void BindText(sqlite3_stmt* s, int i, const std::string& v) {
+  sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+}
+void BindOptional(sqlite3_stmt* s, int i, const std::optional<double>& v) {
+  if (v) {
+    sqlite3_bind_double(s, i, *v);
+  } else {
+    sqlite3_bind_null(s, i);
+  }
+}
+
+}  // namespace
+
+ResultsStore::ResultsStore(const std::string& path) : path_(path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    throw InputError("cannot create the results DB '" + path + "': the folder '" + parent.string() +
+                     "' does not exist; create it or choose another --db");
+  }
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError("cannot open the results DB '" + path + "': " + why +
+                     "; check that the folder is writable");
+  }
+  sqlite3_busy_timeout(db_, 5000);  // a DB locked by another writer: wait, then fail clearly
+  // A file that is not SQLite fails on the first read of its header.
+  sqlite3_stmt* probe = nullptr;
+  const int rc = sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
+  const int step = rc == SQLITE_OK ? sqlite3_step(probe) : rc;
+  sqlite3_finalize(probe);
+  if (step != SQLITE_ROW) {
+    const std::string why = sqlite3_errmsg(db_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError("'" + path + "' cannot be used as a results DB: " + why +
+                     " (is it an SQLite file written by ladder?); choose another --db");
+  }
+  Exec("PRAGMA journal_mode=WAL");
+  Exec("PRAGMA synchronous=NORMAL");
+  Exec("PRAGMA foreign_keys=ON");
+  Exec("BEGIN IMMEDIATE");
+  try {
+    Exec(kSchema);
+    sqlite3_stmt* version = nullptr;
+    sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &version,
+                       nullptr);
+    int found = 0;
+    if (sqlite3_step(version) == SQLITE_ROW) {
+      found = std::atoi(reinterpret_cast<const char*>(sqlite3_column_text(version, 0)));
+    }
+    sqlite3_finalize(version);
+    if (found > kResultsSchemaVersion) {
+      throw InputError("the results DB '" + path + "' has schema version " + std::to_string(found) +
+                       ", newer than this ladder's " + std::to_string(kResultsSchemaVersion) +
+                       "; use a newer ladder or another --db");
+    }
+    if (found == 0) {
+      Exec(("INSERT INTO meta (key, value) VALUES ('schema_version', '" +
+            std::to_string(kResultsSchemaVersion) + "')")
+               .c_str());
+    }
+    Exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+  if (sqlite3_prepare_v2(
+          db_,
+          "INSERT INTO runs (experiment_id, point_key, controller, world, solver, L, alpha_deg, "
+          "beta_deg, params_json, status, steps, reached, optimal_time, ratio, max_sigma, "
+          "mean_sigma, path_length_a, path_length_b, error, wall_us) VALUES "
+          "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
+          "?20)",
+          -1, &insert_run_, nullptr) != SQLITE_OK) {
+    Fail("preparing the insert");
+  }
+}
+
+ResultsStore::~ResultsStore() {
+  sqlite3_finalize(insert_run_);
+  if (db_ != nullptr) sqlite3_close(db_);
+}
+
+void ResultsStore::Exec(const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string why = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    throw RuntimeFailure("results DB '" + path_ + "': " + why);
+  }
+}
+
+void ResultsStore::Fail(const std::string& what) const {
+  throw RuntimeFailure("results DB '" + path_ + "': " + what + ": " + sqlite3_errmsg(db_));
+}
+
+int64_t ResultsStore::BeginExperiment(const ExperimentRecord& e,
+                                      const std::vector<PluginRecord>& plugins) {
+  Exec("BEGIN IMMEDIATE");
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db_,
+                     "INSERT INTO experiments (name, created_at, config, config_sha256, "
+                     "engine_version, git_describe, host, threads, status) VALUES "
+                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 'running')",
+                     -1, &s, nullptr);
+  BindText(s, 1, e.name);
+  BindText(s, 2, NowUtc());
+  BindText(s, 3, e.config);
+  BindText(s, 4, e.config_sha256);
+  BindText(s, 5, e.engine_version);
+  BindText(s, 6, e.git_describe);
+  BindText(s, 7, e.host);
+  sqlite3_bind_int(s, 8, e.threads);
+  const int rc = sqlite3_step(s);
+  sqlite3_finalize(s);
+  if (rc != SQLITE_DONE) Fail("adding the experiment");
+  const int64_t id = sqlite3_last_insert_rowid(db_);
+  sqlite3_prepare_v2(db_,
+                     "INSERT INTO plugins (experiment_id, kind, name, version, path, sha256) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                     -1, &s, nullptr);
+  for (const PluginRecord& p : plugins) {
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, id);
+    BindText(s, 2, p.kind);
+    BindText(s, 3, p.name);
+    BindText(s, 4, p.version);
+    BindText(s, 5, p.path);
+    BindText(s, 6, p.sha256);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      sqlite3_finalize(s);
+      Fail("adding the plugins");
+    }
+  }
+  sqlite3_finalize(s);
+  Exec("COMMIT");
+  return id;
+}
+
+void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord>& runs) {
+  Exec("BEGIN IMMEDIATE");
+  for (const RunRecord& r : runs) {
+    sqlite3_stmt* s = insert_run_;
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, experiment_id);
+    BindText(s, 2, r.point_key);
+    BindText(s, 3, r.controller);
+    BindText(s, 4, r.world);
+    if (r.solver.empty()) {
+      sqlite3_bind_null(s, 5);
+    } else {
+      BindText(s, 5, r.solver);
+    }
+    sqlite3_bind_double(s, 6, r.L);
+    sqlite3_bind_double(s, 7, r.alpha_deg);
+    sqlite3_bind_double(s, 8, r.beta_deg);
+    BindText(s, 9, r.params_json);
+    BindText(s, 10, r.status);
+    sqlite3_bind_int64(s, 11, r.steps);
+    sqlite3_bind_int(s, 12, r.reached ? 1 : 0);
+    BindOptional(s, 13, r.optimal_time);
+    BindOptional(s, 14, r.ratio);
+    sqlite3_bind_double(s, 15, r.max_sigma);
+    sqlite3_bind_double(s, 16, r.mean_sigma);
+    sqlite3_bind_double(s, 17, r.path_length_a);
+    sqlite3_bind_double(s, 18, r.path_length_b);
+    if (r.error.empty()) {
+      sqlite3_bind_null(s, 19);
+    } else {
+      BindText(s, 19, r.error);
+    }
+    sqlite3_bind_int64(s, 20, r.wall_us);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(db_);
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw RuntimeFailure("results DB '" + path_ + "': storing run '" + r.point_key + "': " + why);
+    }
+  }
+  Exec("COMMIT");
+}
+
+void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& status) {
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db_, "UPDATE experiments SET status = ?1 WHERE id = ?2", -1, &s, nullptr);
+  BindText(s, 1, status);
+  sqlite3_bind_int64(s, 2, experiment_id);
+  const int rc = sqlite3_step(s);
+  sqlite3_finalize(s);
+  if (rc != SQLITE_DONE) Fail("finishing the experiment");
+}
+
+}  // namespace ladder

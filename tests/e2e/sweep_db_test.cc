@@ -1,0 +1,171 @@
+// Sweeps run by the real CLI into a results DB: one row per point, the same rows for any number
+// of threads, provenance, experiments appended, and bad DB paths refused without damage.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace ladder {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliResult;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args);
+}
+
+fs::path Dir() {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ladder-sweep-db";
+  fs::create_directories(dir);
+  return dir;
+}
+
+const char* kSweep = R"(name = "small"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg2"
+[solver]
+plugin = "chen_optimal"
+[instance]
+alpha_deg = 1
+[sweep]
+"instance.L" = [200, 400]
+"instance.alpha_deg" = { from = 1, to = 41, step = 10 }
+controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", c = 0.5 }]
+)";
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::string path = (Dir() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Rows of a query as text, one string per row.
+std::vector<std::string> Query(const std::string& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+  std::vector<std::string> rows;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    std::string row;
+    for (int c = 0; c < sqlite3_column_count(s); ++c) {
+      const unsigned char* v = sqlite3_column_text(s, c);
+      row += (c ? "|" : "") + std::string(v ? reinterpret_cast<const char*>(v) : "NULL");
+    }
+    rows.push_back(row);
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return rows;
+}
+
+const char* kRowColumns =
+    "point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, status, steps, "
+    "reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, path_length_b, error";
+
+TEST(SweepDb, OneRowPerPointWithTheSameNumbersForOneAndTwoThreads) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  const std::string db1 = (Dir() / "one.db").string(), db2 = (Dir() / "two.db").string();
+  fs::remove(db1);
+  fs::remove(db2);
+  const CliResult a = Ladder({"run", config, "--db", db1, "--threads", "1", "--json"});
+  const CliResult b = Ladder({"run", config, "--db", db2, "--threads", "2", "--json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["points"], 20);
+  const std::string select = std::string("SELECT ") + kRowColumns + " FROM runs ORDER BY id";
+  const std::vector<std::string> rows1 = Query(db1, select), rows2 = Query(db2, select);
+  ASSERT_EQ(rows1.size(), 20u);
+  EXPECT_EQ(rows1, rows2);
+  EXPECT_EQ(Query(db1, "SELECT count(DISTINCT point_key), sum(reached) FROM runs")[0], "20|20");
+  // Every run has its reference time and ratio = steps / optimal_time >= 1.
+  EXPECT_EQ(Query(db1, "SELECT count(*) FROM runs WHERE optimal_time IS NULL OR ratio < 1")[0],
+            "0");
+  EXPECT_EQ(
+      Query(db1, "SELECT count(*) FROM runs WHERE abs(ratio - steps / optimal_time) > 1e-9").at(0),
+      "0");
+}
+
+TEST(SweepDb, ExperimentsCarryProvenanceAndAreAppendedNeverOverwritten) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  const std::string db = (Dir() / "append.db").string();
+  fs::remove(db);
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "--quiet"}).exit_code, 0);
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "--set", "world.k=5"}).exit_code, 0);
+  const std::vector<std::string> e =
+      Query(db,
+            "SELECT id, name, status, length(config_sha256), engine_version != '', threads >= 1, "
+            "config = '" +
+                std::string(kSweep) + "' FROM experiments ORDER BY id");
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0], "1|small|done|64|1|1|1");
+  EXPECT_EQ(e[1], "2|small|done|64|1|1|1");
+  EXPECT_NE(Query(db, "SELECT config_sha256 FROM experiments WHERE id = 1")[0],
+            Query(db, "SELECT config_sha256 FROM experiments WHERE id = 2")[0]);
+  EXPECT_EQ(Query(db, "SELECT count(*) FROM runs GROUP BY experiment_id"),
+            (std::vector<std::string>{"20", "20"}));
+  EXPECT_EQ(Query(db,
+                  "SELECT group_concat(name, ',') FROM (SELECT name FROM plugins WHERE "
+                  "experiment_id = 1 ORDER BY name)")[0],
+            "alg1,alg2,chen_optimal,ideal_spring");
+  EXPECT_EQ(Query(db, "SELECT count(*) FROM plugins WHERE length(sha256) != 64")[0], "0");
+}
+
+TEST(SweepDb, BadDbPathsAreRefusedAndExistingFilesAreLeftAlone) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  CliResult r = Ladder({"run", config, "--db", (Dir() / "no/such/folder/x.db").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  const std::string junk = WriteFile("junk.db", "this is not a database, but it is mine\n");
+  r = Ladder({"run", config, "--db", junk});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot be used as a results DB"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::ReadWholeFile(junk), "this is not a database, but it is mine\n");
+  // A DB written by a newer ladder is refused and not touched.
+  const std::string newer = (Dir() / "newer.db").string();
+  fs::remove(newer);
+  sqlite3* h = nullptr;
+  sqlite3_open(newer.c_str(), &h);
+  sqlite3_exec(h,
+               "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+               "INSERT INTO meta VALUES ('schema_version', '99');",
+               nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  r = Ladder({"run", config, "--db", newer});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("schema version 99, newer than"), std::string::npos) << r.err;
+  EXPECT_EQ(Query(newer, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'")[0], "0");
+}
+
+TEST(SweepDb, APointThatFailsIsAnErrorRowAndTheSweepGoesOn) {
+  const std::string config = WriteFile("faulty.toml", R"(name = "faulty"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[instance]
+L = 200
+alpha_deg = 10
+[sweep]
+controller = [{ plugin = "alg1" }, { plugin = "throws_in_compute", after = 2 }]
+)");
+  const std::string db = (Dir() / "faulty.db").string();
+  fs::remove(db);
+  const CliResult r =
+      Ladder({"--plugin-path", LADDER_FIXTURE_ROOT "/plugins", "run", config, "--db", db});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Query(db,
+                  "SELECT controller, status, error LIKE '%failed on purpose%' FROM runs "
+                  "ORDER BY id"),
+            (std::vector<std::string>{"alg1|reached|NULL", "throws_in_compute|error|1"}));
+}
+
+}  // namespace
+}  // namespace ladder
