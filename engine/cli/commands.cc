@@ -16,6 +16,7 @@
 #include "instance.h"
 #include "plugin_registry.h"
 #include "reference.h"
+#include "results_query.h"
 #include "sha256.h"
 #include "simulation.h"
 #include "sweep.h"
@@ -454,6 +455,71 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   if (!r.ok) {
     std::cerr << "ladder: the solver gave no optimal time: " << r.message << "\n";
     return static_cast<int>(ExitCode::kRuntimeFailure);
+  }
+  return 0;
+}
+
+namespace {
+
+std::string CellText(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return FormatNumber(v.get<double>());
+  return v.dump();
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+int RunQueryCommand(const QueryOptions& options) {
+  const QueryResult r =
+      QueryResultsDb(options.db, options.sql.empty() ? kExperimentSummarySql : options.sql);
+  if (options.format == "json") {
+    Json rows = Json::array();
+    for (const auto& row : r.rows) {
+      Json object = Json::object();
+      for (size_t c = 0; c < r.columns.size(); ++c) object[r.columns[c]] = row[c];
+      rows.push_back(object);
+    }
+    std::cout << rows.dump() << "\n";
+  } else if (options.format == "csv") {
+    std::vector<std::string> header;
+    for (const std::string& c : r.columns) header.push_back(CsvField(c));
+    std::cout << Join(header, ",") << "\n";
+    for (const auto& row : r.rows) {
+      std::vector<std::string> cells;
+      for (const Json& v : row) cells.push_back(CsvField(CellText(v)));
+      std::cout << Join(cells, ",") << "\n";
+    }
+  } else {
+    std::vector<size_t> width;
+    for (const std::string& c : r.columns) width.push_back(c.size());
+    for (const auto& row : r.rows) {
+      for (size_t c = 0; c < row.size(); ++c) {
+        width[c] = std::max(width[c], std::min<size_t>(CellText(row[c]).size(), 60));
+      }
+    }
+    auto line = [&](const std::vector<std::string>& cells) {
+      std::string out;
+      for (size_t c = 0; c < cells.size(); ++c) {
+        std::string cell = cells[c].size() > 60 ? cells[c].substr(0, 57) + "..." : cells[c];
+        if (c + 1 < cells.size()) cell.resize(width[c] + 2, ' ');
+        out += cell;
+      }
+      std::cout << out << "\n";
+    };
+    line(r.columns);
+    for (const auto& row : r.rows) {
+      std::vector<std::string> cells;
+      for (const Json& v : row) cells.push_back(CellText(v));
+      line(cells);
+    }
   }
   return 0;
 }

@@ -38,6 +38,15 @@ struct SolveOptions {
   bool json = false;
 };
 
+struct QueryOptions {
+  std::string db;
+  std::string sql;              ///< empty: a summary of the experiments
+  std::string format = "table";  ///< table, csv or json
+};
+
+/// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
+int RunQueryCommand(const QueryOptions& options);
+
 /// `ladder plugins [--json]`. Returns the exit code.
 int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options);
 /// `ladder run CONFIG [--set K=V]... [--json]`. Returns the exit code.

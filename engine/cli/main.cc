@@ -81,6 +81,15 @@ int main(int argc, char** argv) {
       ->type_name("DT");
   solve->add_flag("--json", solve_options.json, "Print exactly one JSON object");
 
+  ladder::QueryOptions query_options;
+  CLI::App* query = app.add_subcommand("query", "Read-only SQL over a results DB");
+  query->add_option("db", query_options.db, "Results DB")->required()->type_name("DB");
+  query->add_option("sql", query_options.sql, "One SQL statement (default: the experiments)")
+      ->type_name("SQL");
+  query->add_option("--format", query_options.format, "table, csv or json")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->type_name("FORMAT");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -100,6 +109,7 @@ int main(int argc, char** argv) {
     if (plugins->parsed()) return ladder::RunPluginsCommand(global, plugins_options);
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
+    if (query->parsed()) return ladder::RunQueryCommand(query_options);
     std::cout << app.help();
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const ladder::Error& e) {

@@ -54,6 +54,14 @@ CREATE TABLE IF NOT EXISTS optimal_trajectories (
 CREATE INDEX IF NOT EXISTS runs_by_experiment ON runs (experiment_id, controller, L, alpha_deg);
 CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
 CREATE INDEX IF NOT EXISTS optimal_trajectories_by_run ON optimal_trajectories (run_id, t);
+CREATE VIEW IF NOT EXISTS run_summary AS
+  SELECT r.id, r.experiment_id, r.controller, r.world, r.solver,
+         json_extract(r.params_json, '$.controller.s') AS s,
+         json_extract(r.params_json, '$.controller.c') AS c,
+         json_extract(r.params_json, '$.world.k') AS k,
+         r.L, r.alpha_deg, r.beta_deg, r.status, r.steps, r.optimal_time, r.ratio,
+         r.max_sigma, r.mean_sigma
+  FROM runs r;
 )sql";
 
 std::string NowUtc() {

@@ -167,5 +167,54 @@ controller = [{ plugin = "alg1" }, { plugin = "throws_in_compute", after = 2 }]
             (std::vector<std::string>{"alg1|reached|NULL", "throws_in_compute|error|1"}));
 }
 
+TEST(Query, ReadsTheDbInEveryFormatAndSummarisesExperiments) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  const std::string db = (Dir() / "query.db").string();
+  fs::remove(db);
+  ASSERT_EQ(Ladder({"run", config, "--db", db}).exit_code, 0);
+  CliResult r = Ladder({"query", db});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("small"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("20"), std::string::npos) << r.out;
+  r = Ladder({"query", db, "SELECT controller, c, count(*) AS n FROM run_summary GROUP BY 1, 2",
+              "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["controller"], "alg1");
+  EXPECT_TRUE(j[0]["c"].is_null());
+  EXPECT_EQ(j[1]["c"], 0.5);
+  EXPECT_EQ(j[1]["n"], 10);
+  r = Ladder({"query", db, "SELECT point_key FROM runs ORDER BY id LIMIT 1", "--format", "csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "point_key\n\"controller={plugin = \"\"alg1\"\", s = 3}; instance.L=200; "
+            "instance.alpha_deg=1\"\n");
+}
+
+TEST(Query, WritesAreRefusedAndTheDbIsUntouched) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  const std::string db = (Dir() / "readonly.db").string();
+  fs::remove(db);
+  ASSERT_EQ(Ladder({"run", config, "--db", db}).exit_code, 0);
+  const std::string before = testing::ReadWholeFile(db);
+  for (const char* sql : {"DELETE FROM runs", "DROP TABLE runs", "UPDATE runs SET steps = 0",
+                          "SELECT 1; DELETE FROM runs"}) {
+    const CliResult r = Ladder({"query", db, sql});
+    EXPECT_EQ(r.exit_code, 2) << sql;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_EQ(testing::ReadWholeFile(db), before);
+  EXPECT_EQ(Query(db, "SELECT count(*) FROM runs")[0], "20");
+  CliResult r = Ladder({"query", db, "SELEC 1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("syntax error"), std::string::npos) << r.err;
+  r = Ladder({"query", (Dir() / "none.db").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  r = Ladder({"query", db, "--format", "xml"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace ladder
