@@ -21,6 +21,7 @@ configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h 
 add_library(ladder_engine STATIC
   src/config.cc
   src/instance.cc
+  src/interrupt.cc
   src/plugin_registry.cc
   src/reference.cc
   src/results_query.cc

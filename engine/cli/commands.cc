@@ -14,6 +14,7 @@
 #include "config.h"
 #include "error.h"
 #include "instance.h"
+#include "interrupt.h"
 #include "plugin_registry.h"
 #include "reference.h"
 #include "results_query.h"
@@ -154,6 +155,8 @@ int DryRun(const std::string& path, const std::string& text, const SweepPlan& pl
 // `ladder run CONFIG` for a sweep (or with --db): every point into the results DB.
 int RunSweepCommand(const RunOptions& options, const std::string& text, const SweepPlan& plan,
                     const PluginRegistry& registry) {
+  // Installed first: a signal during the checks below stops the sweep before its first batch.
+  InstallInterruptHandlers();
   ValidateSweep(plan, text, options.config_path, options.overrides, registry);
   SweepInput input{text, options.config_path, options.overrides, plan};
   std::vector<std::string> first = options.overrides;
@@ -182,10 +185,11 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   SweepOptions sweep;
   sweep.threads = record.threads;
   const SweepSummary s = RunSweep(input, registry, store, id, sweep);
-  store.FinishExperiment(id, "done");
+  store.FinishExperiment(id, s.interrupted ? "interrupted" : "done");
   if (options.json) {
     std::cout << Json{{"db", db},
                       {"experiment_id", id},
+                      {"status", s.interrupted ? "interrupted" : "done"},
                       {"points", s.points},
                       {"reached", s.reached},
                       {"timeout", s.timeout},
@@ -199,7 +203,13 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
     std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
               << " timeout, " << s.error << " error) to " << db << " as experiment " << id << " in "
               << FormatNumber(std::round(s.wall_seconds * 1000) / 1000) << " s with "
-              << record.threads << " thread" << (record.threads == 1 ? "" : "s") << "\n";
+              << record.threads << " thread" << (record.threads == 1 ? "" : "s")
+              << (s.interrupted ? ", interrupted" : "") << "\n";
+  }
+  if (s.interrupted) {
+    std::cerr << "ladder: interrupted; the " << s.points
+              << " runs finished so far are stored and the experiment is marked interrupted\n";
+    return static_cast<int>(ExitCode::kInterrupted);
   }
   return 0;
 }

@@ -10,6 +10,7 @@
 #include "config.h"
 #include "error.h"
 #include "instance.h"
+#include "interrupt.h"
 #include "reference.h"
 #include "sha256.h"
 #include "simulation.h"
@@ -108,6 +109,10 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   std::vector<RunRecord> rows;
   for (uint64_t begin = 0; begin < total; begin += options.batch) {
+    if (InterruptRequested()) {
+      summary.interrupted = true;
+      break;
+    }
     const uint64_t end = std::min(total, begin + options.batch);
     rows.assign(end - begin, RunRecord{});
     arena.execute([&] {

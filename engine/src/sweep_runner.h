@@ -21,6 +21,7 @@ struct SweepOptions {
 };
 
 struct SweepSummary {
+  bool interrupted = false;  ///< SIGINT/SIGTERM arrived; the batches stored so far are complete
   uint64_t points = 0, reached = 0, timeout = 0, error = 0;
   int64_t steps = 0;
   double wall_seconds = 0.0;
@@ -41,7 +42,8 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
 /// The plugins the sweep can use (from its first point and every value of every axis).
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry);
 
-/// Runs points [0, plan.size()) into `experiment_id`. @throws RuntimeFailure if the DB fails.
+/// Runs points [0, plan.size()) into `experiment_id`, stopping between batches when
+/// InterruptRequested(). @throws RuntimeFailure if the DB fails.
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
                       int64_t experiment_id, const SweepOptions& options);
 

@@ -216,5 +216,41 @@ TEST(Query, WritesAreRefusedAndTheDbIsUntouched) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// SIGINT in the middle of a long sweep: complete batches stay stored, the experiment says
+// "interrupted", the exit code is 130.
+TEST(SweepDb, InterruptStoresWhatIsFinishedAndExitsWith130) {
+  const std::string config = WriteFile("long.toml", R"(name = "long"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[instance]
+L = 1000
+alpha_deg = 1
+[sweep]
+"instance.L" = { from = 1000, to = 1599, step = 1 }
+"instance.alpha_deg" = { from = 1, to = 80, step = 1 }
+)");
+  const std::string db = (Dir() / "long.db").string();
+  fs::remove(db);
+  const std::string script = testing::ShellQuote(LADDER_CLI) + " run " +
+                             testing::ShellQuote(config) + " --db " + testing::ShellQuote(db) +
+                             " --threads 2 & pid=$!; "
+                             // Wait (at most 60 s) until a first batch is in the WAL file.
+                             "i=0; while [ $(stat -c %s " +
+                             testing::ShellQuote(db + "-wal") +
+                             " 2>/dev/null || echo 0) -lt 100000 ] && [ $i -lt 1200 ]; do "
+                             "sleep 0.05; i=$((i+1)); done; "
+                             "kill -INT $pid; wait $pid; echo \"exit=$?\"";
+  const CliResult r = testing::RunProgram("/bin/sh", {"-c", script});
+  EXPECT_NE(r.out.find("exit=130"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  EXPECT_EQ(Query(db, "SELECT status FROM experiments")[0], "interrupted");
+  const int stored = std::stoi(Query(db, "SELECT count(*) FROM runs")[0]);
+  EXPECT_GT(stored, 0);
+  EXPECT_LT(stored, 48000);
+  EXPECT_EQ(stored % 1024, 0);  // whole batches only
+}
+
 }  // namespace
 }  // namespace ladder
