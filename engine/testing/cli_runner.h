@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -37,6 +38,21 @@ inline std::string ReadWholeFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A folder for one test suite's files: <temp>/<name>, created if needed.
+inline std::string ScratchDir(const std::string& temp_root, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(temp_root) / name;
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// Writes `text` to <dir>/<name> and returns the path.
+inline std::string WriteTextFile(const std::string& dir, const std::string& name,
+                                 const std::string& text) {
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  std::ofstream(path) << text;
+  return path;
 }
 
 /// Runs `program args...` with an optional environment prefix ("VAR=value ..."); stdin is empty.

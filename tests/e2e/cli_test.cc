@@ -22,11 +22,8 @@ CliResult Ladder(const std::vector<std::string>& args, const std::string& env = 
 }
 
 std::string WriteConfig(const std::string& name, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "ladder-cli";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteTextFile(testing::ScratchDir(::testing::TempDir(), "ladder-cli"), name,
+                                text);
 }
 
 const char* kQuickLike = R"(name = "t"

@@ -20,9 +20,7 @@ CliResult Ladder(const std::vector<std::string>& args) {
 }
 
 fs::path Dir() {
-  const fs::path dir = fs::path(::testing::TempDir()) / "ladder-sweep-db";
-  fs::create_directories(dir);
-  return dir;
+  return testing::ScratchDir(::testing::TempDir(), "ladder-sweep-db");
 }
 
 const char* kSweep = R"(name = "small"
@@ -41,9 +39,7 @@ controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", c = 0.5 }]
 )";
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = (Dir() / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteTextFile(Dir().string(), name, text);
 }
 
 // Rows of a query as text, one string per row.
