@@ -219,6 +219,20 @@ TEST(CliBadInput, UnknownFlagAndMissingArgument) {
   ExpectBadInput(Ladder({"run"}), "config");
 }
 
+TEST(CliSweep, EveryShippedConfigPassesItsDryRun) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/configs")) {
+    if (entry.path().extension() != ".toml") continue;
+    const CliResult r = Ladder({"run", entry.path().string(), "--dry-run", "--json"});
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+  const CliResult sweep =
+      Ladder({"run", kSource + "/configs/sweep-l200.toml", "--dry-run", "--json"});
+  EXPECT_EQ(nlohmann::json::parse(sweep.out)["points"], 360);
+}
+
 TEST(CliSweep, DryRunCountsAndChecksEveryPoint) {
   const std::string path = WriteConfig(
       "dry.toml",
