@@ -40,7 +40,7 @@ struct SolveOptions {
 
 struct QueryOptions {
   std::string db;
-  std::string sql;              ///< empty: a summary of the experiments
+  std::string sql;               ///< empty: a summary of the experiments
   std::string format = "table";  ///< table, csv or json
 };
 
