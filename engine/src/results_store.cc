@@ -179,6 +179,17 @@ void ResultsStore::Fail(const std::string& what) const {
 int64_t ResultsStore::BeginExperiment(const ExperimentRecord& e,
                                       const std::vector<PluginRecord>& plugins) {
   Exec("BEGIN IMMEDIATE");
+  try {
+    return AddExperiment(e, plugins);
+  } catch (...) {
+    // Nothing half-written stays behind: the experiment and its plugins land together or not.
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
+                                    const std::vector<PluginRecord>& plugins) {
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db_,
                      "INSERT INTO experiments (name, created_at, config, config_sha256, "

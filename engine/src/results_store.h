@@ -67,6 +67,9 @@ class ResultsStore {
   const std::string& path() const { return path_; }
 
  private:
+  // BeginExperiment's inserts, inside its transaction.
+  int64_t AddExperiment(const ExperimentRecord& experiment,
+                        const std::vector<PluginRecord>& plugins);
   void Exec(const char* sql);
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
