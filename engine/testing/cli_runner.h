@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,11 +42,21 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
-/// A folder for one test suite's files: <temp>/<name>, created if needed.
+/// A fresh folder for this test process's files, <temp>/<name>-XXXXXX, made once per process and
+/// name. Each test runs in its own process under ctest, so tests running in parallel never share
+/// a file.
 inline std::string ScratchDir(const std::string& temp_root, const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(temp_root) / name;
-  std::filesystem::create_directories(dir);
-  return dir.string();
+  static std::map<std::string, std::string> made;
+  const std::string key = temp_root + "/" + name;
+  if (auto it = made.find(key); it != made.end()) return it->second;
+  std::filesystem::create_directories(temp_root);
+  std::string pattern = (std::filesystem::path(temp_root) / (name + "-XXXXXX")).string();
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  if (mkdtemp(buffer.data()) == nullptr) {
+    throw std::runtime_error("cannot make a scratch folder from " + pattern);
+  }
+  return made[key] = std::string(buffer.data());
 }
 
 /// Writes `text` to <dir>/<name> and returns the path.
