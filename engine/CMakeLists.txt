@@ -23,6 +23,7 @@ add_library(ladder_engine STATIC
   src/instance.cc
   src/interrupt.cc
   src/plugin_registry.cc
+  src/record_filter.cc
   src/reference.cc
   src/results_query.cc
   src/results_store.cc

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "config.h"
@@ -152,11 +153,37 @@ int DryRun(const std::string& path, const std::string& text, const SweepPlan& pl
   return 0;
 }
 
+// "I/N" of --shard: 0 <= I < N.
+std::pair<uint32_t, uint32_t> ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  auto number = [&](const std::string& part) -> std::optional<uint32_t> {
+    if (part.empty() || part.size() > 9 ||
+        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      return std::nullopt;
+    }
+    return static_cast<uint32_t>(std::stoul(part));
+  };
+  const auto i = slash == std::string::npos ? std::nullopt : number(text.substr(0, slash));
+  const auto n = slash == std::string::npos ? std::nullopt : number(text.substr(slash + 1));
+  if (!i || !n || *n == 0 || *i >= *n) {
+    throw InputError("--shard '" + text +
+                     "' is not a shard; give I/N with 0 <= I < N, e.g. --shard 0/4 for the first "
+                     "of four");
+  }
+  return {*i, *n};
+}
+
+std::string ShortSha(const std::string& sha) {
+  return sha.substr(0, 12);
+}
+
 // `ladder run CONFIG` for a sweep (or with --db): every point into the results DB.
 int RunSweepCommand(const RunOptions& options, const std::string& text, const SweepPlan& plan,
                     const PluginRegistry& registry) {
   // Installed first: a signal during the checks below stops the sweep before its first batch.
   InstallInterruptHandlers();
+  const auto [shard_index, shard_count] =
+      options.shard.empty() ? std::pair<uint32_t, uint32_t>{0, 1} : ParseShard(options.shard);
   ValidateSweep(plan, text, options.config_path, options.overrides, registry);
   SweepInput input{text, options.config_path, options.overrides, plan};
   std::vector<std::string> first = options.overrides;
@@ -164,51 +191,99 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   const ExperimentConfig config = ParseConfig(text, options.config_path, first, registry);
   std::string db = options.db;
   if (db.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories("results", ec);
     db = "results/" + config.name + ".db";
+    if (!options.resume) {
+      std::error_code ec;
+      std::filesystem::create_directories("results", ec);
+    }
   }
-  ResultsStore store(db);
+  std::error_code ec;
+  if (options.resume && !std::filesystem::is_regular_file(db, ec)) {
+    throw InputError("--resume: there is no results DB '" + db +
+                     "' to resume; check --db, or run without --resume to start the sweep");
+  }
   ExperimentRecord record;
   record.name = config.name;
   record.config = text;
   std::string fingerprint = text;
   for (const std::string& o : options.overrides) fingerprint += "\n--set " + o;
   record.config_sha256 = Sha256Hex(fingerprint);
+  record.overrides_json = Json(options.overrides).dump();
   record.engine_version = LADDER_VERSION;
   record.git_describe = LADDER_GIT_DESCRIBE;
   char host[256] = "";
   gethostname(host, sizeof host - 1);
   record.host = host;
   record.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  const int64_t id = store.BeginExperiment(record, SweepPlugins(input, registry));
+  record.points = plan.size();
+  record.shard_index = shard_index;
+  record.shard_count = shard_count;
+
+  ResultsStore store(db);
   SweepOptions sweep;
   sweep.threads = record.threads;
+  sweep.shard_index = shard_index;
+  sweep.shard_count = shard_count;
+  sweep.progress = !options.quiet && !options.json && isatty(STDERR_FILENO) == 1;
+  int64_t id = 0;
+  uint64_t already = 0;
+  if (options.resume) {
+    const std::optional<StoredExperiment> last = store.LatestExperiment(record.name);
+    if (!last) {
+      throw InputError("--resume: the results DB '" + db + "' has no experiment named '" +
+                       record.name + "'; run without --resume to start one");
+    }
+    if (last->config_sha256 != record.config_sha256) {
+      throw InputError("--resume: the config and its --set overrides differ from those experiment " +
+                       std::to_string(last->id) + " was started with (SHA-256 " +
+                       ShortSha(last->config_sha256) + "... stored, " +
+                       ShortSha(record.config_sha256) +
+                       "... now); restore them, or run without --resume to start a new experiment");
+    }
+    if (last->shard_index != shard_index || last->shard_count != shard_count) {
+      throw InputError("--resume: experiment " + std::to_string(last->id) + " is shard " +
+                       std::to_string(last->shard_index) + "/" +
+                       std::to_string(last->shard_count) + "; resume it with --shard " +
+                       std::to_string(last->shard_index) + "/" +
+                       std::to_string(last->shard_count));
+    }
+    id = last->id;
+    sweep.skip = store.StoredPoints(id);
+    already = sweep.skip.size();
+    store.FinishExperiment(id, "running");
+  } else {
+    id = store.BeginExperiment(record, SweepPlugins(input, registry));
+  }
   const SweepSummary s = RunSweep(input, registry, store, id, sweep);
-  store.FinishExperiment(id, s.interrupted ? "interrupted" : "done");
+  const char* status = s.interrupted ? "interrupted" : "done";
+  store.FinishExperiment(id, status);
   if (options.json) {
-    std::cout << Json{{"db", db},
-                      {"experiment_id", id},
-                      {"status", s.interrupted ? "interrupted" : "done"},
-                      {"points", s.points},
-                      {"reached", s.reached},
-                      {"timeout", s.timeout},
-                      {"error", s.error},
-                      {"steps", s.steps},
-                      {"threads", record.threads},
-                      {"wall_s", s.wall_seconds}}
-                     .dump()
-              << "\n";
+    Json out{{"db", db},
+             {"experiment_id", id},
+             {"status", status},
+             {"points", s.points},
+             {"reached", s.reached},
+             {"timeout", s.timeout},
+             {"error", s.error},
+             {"steps", s.steps},
+             {"threads", record.threads},
+             {"wall_s", s.wall_seconds}};
+    if (options.resume) out["already_stored"] = already;
+    if (shard_count > 1) out["shard"] = std::to_string(shard_index) + "/" + std::to_string(shard_count);
+    std::cout << out.dump() << "\n";
   } else {
     std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
-              << " timeout, " << s.error << " error) to " << db << " as experiment " << id << " in "
-              << FormatNumber(std::round(s.wall_seconds * 1000) / 1000) << " s with "
+              << " timeout, " << s.error << " error) to " << db << " as experiment " << id;
+    if (options.resume) std::cout << " (resumed; " << already << " already stored)";
+    if (shard_count > 1) std::cout << ", shard " << shard_index << "/" << shard_count;
+    std::cout << " in " << FormatNumber(std::round(s.wall_seconds * 1000) / 1000) << " s with "
               << record.threads << " thread" << (record.threads == 1 ? "" : "s")
               << (s.interrupted ? ", interrupted" : "") << "\n";
   }
   if (s.interrupted) {
     std::cerr << "ladder: interrupted; the " << s.points
-              << " runs finished so far are stored and the experiment is marked interrupted\n";
+              << " runs finished so far are stored and the experiment is marked interrupted "
+                 "(continue it with --resume)\n";
     return static_cast<int>(ExitCode::kInterrupted);
   }
   return 0;
@@ -221,7 +296,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }
-  if (!plan.axes().empty() || !options.db.empty()) {
+  if (!plan.axes().empty() || !options.db.empty() || options.resume || !options.shard.empty()) {
     return RunSweepCommand(options, text, plan, registry);
   }
   const ExperimentConfig config =

@@ -25,6 +25,8 @@ struct RunOptions {
   bool dry_run = false;
   std::string db;   ///< results DB; default results/<name>.db for sweeps
   int threads = 0;  ///< 0: all cores
+  std::string shard;  ///< "I/N" or empty
+  bool resume = false;
 };
 
 struct SolveOptions {

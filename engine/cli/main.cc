@@ -1,6 +1,7 @@
 // The `ladder` command line (DESIGN.md, "CLI"): results on stdout, one-sentence errors on stderr,
 // exit codes 0 success, 1 runtime failure, 2 bad usage or bad input, 130 interrupted.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,9 @@
 
 int main(int argc, char** argv) {
   using ladder::ExitCode;
+  // A file-size limit (ulimit -f) must fail the write with an error the results DB reports
+  // ("disk full", rows stored so far intact), not kill the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"ladder: experiments with two omnidirectional robots carrying a ladder", "ladder"};
   app.require_subcommand(0, 1);
   app.fallthrough();
@@ -39,7 +43,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
   run->add_flag("--json", run_options.json, "Print exactly one JSON object");
-  run->add_flag("-q,--quiet", run_options.quiet, "Print nothing but the result");
+  run->add_flag("-q,--quiet", run_options.quiet,
+                "Print nothing but the result (no header lines, no progress line)");
   run->add_option("--db", run_options.db,
                   "Results DB for a sweep (default results/<name>.db); a new experiment is added")
       ->type_name("PATH");
@@ -47,6 +52,11 @@ int main(int argc, char** argv) {
                   "Worker threads for a sweep (default: all cores)")
       ->check(CLI::Range(0, 1024))
       ->type_name("N");
+  run->add_option("--shard", run_options.shard,
+                  "Run only the I-th of N deterministic slices of the sweep (I = 0..N-1)")
+      ->type_name("I/N");
+  run->add_flag("--resume", run_options.resume,
+                "Continue the newest experiment of this config in the DB, skipping stored points");
   run->add_flag("--dry-run", run_options.dry_run,
                 "Check the config and every sweep point, print the number of points and the "
                 "first few, run nothing");

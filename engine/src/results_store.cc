@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <system_error>
@@ -24,7 +25,11 @@ CREATE TABLE IF NOT EXISTS experiments (
   git_describe TEXT NOT NULL,
   host TEXT NOT NULL,
   threads INTEGER NOT NULL,
-  status TEXT NOT NULL);
+  status TEXT NOT NULL,
+  overrides TEXT NOT NULL DEFAULT '[]',
+  points INTEGER NOT NULL DEFAULT 0,
+  shard_index INTEGER NOT NULL DEFAULT 0,
+  shard_count INTEGER NOT NULL DEFAULT 1);
 CREATE TABLE IF NOT EXISTS plugins (
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
   kind TEXT NOT NULL, name TEXT NOT NULL, version TEXT NOT NULL,
@@ -32,6 +37,7 @@ CREATE TABLE IF NOT EXISTS plugins (
 CREATE TABLE IF NOT EXISTS runs (
   id INTEGER PRIMARY KEY,
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  point_index INTEGER NOT NULL,
   point_key TEXT NOT NULL,
   controller TEXT NOT NULL, world TEXT NOT NULL, solver TEXT,
   L REAL, alpha_deg REAL, beta_deg REAL,
@@ -51,11 +57,12 @@ CREATE TABLE IF NOT EXISTS trajectories (
 CREATE TABLE IF NOT EXISTS optimal_trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL);
+CREATE INDEX IF NOT EXISTS runs_by_point ON runs (experiment_id, point_index);
 CREATE INDEX IF NOT EXISTS runs_by_experiment ON runs (experiment_id, controller, L, alpha_deg);
 CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
 CREATE INDEX IF NOT EXISTS optimal_trajectories_by_run ON optimal_trajectories (run_id, t);
 CREATE VIEW IF NOT EXISTS run_summary AS
-  SELECT r.id, r.experiment_id, r.controller, r.world, r.solver,
+  SELECT r.id, r.experiment_id, r.point_key, r.controller, r.world, r.solver,
          json_extract(r.params_json, '$.controller.s') AS s,
          json_extract(r.params_json, '$.controller.c') AS c,
          json_extract(r.params_json, '$.world.k') AS k,
@@ -84,7 +91,36 @@ void BindOptional(sqlite3_stmt* s, int i, const std::optional<double>& v) {
   }
 }
 
+void Finalize(sqlite3_stmt*& s) {
+  sqlite3_finalize(s);
+  s = nullptr;
+}
+
 }  // namespace
+
+int DbBusyTimeoutMs() {
+  if (const char* v = std::getenv("LADDER_DB_TIMEOUT_MS")) {
+    char* end = nullptr;
+    const long ms = std::strtol(v, &end, 10);
+    if (end != v && *end == '\0' && ms >= 0 && ms <= 3'600'000) return static_cast<int>(ms);
+  }
+  return 5000;
+}
+
+std::string DescribeSqliteError(sqlite3* db, int rc) {
+  const int primary = rc & 0xff;
+  if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
+    return "the DB is locked by another process (waited " +
+           std::to_string(DbBusyTimeoutMs() / 1000.0).substr(0, 4) +
+           " s); wait for the other writer to finish, or use another --db "
+           "(LADDER_DB_TIMEOUT_MS sets the wait)";
+  }
+  if (primary == SQLITE_FULL) {
+    return "the disk is full (" + std::string(sqlite3_errmsg(db)) +
+           "); free space and run again with --resume: what was stored is intact";
+  }
+  return sqlite3_errmsg(db);
+}
 
 ResultsStore::ResultsStore(const std::string& path) : path_(path) {
   namespace fs = std::filesystem;
@@ -102,13 +138,20 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     throw InputError("cannot open the results DB '" + path + "': " + why +
                      "; check that the folder is writable");
   }
-  sqlite3_busy_timeout(db_, 5000);  // a DB locked by another writer: wait, then fail clearly
+  sqlite3_busy_timeout(db_, DbBusyTimeoutMs());  // locked by another writer: wait, then fail
   // A file that is not SQLite fails on the first read of its header.
   sqlite3_stmt* probe = nullptr;
   const int rc = sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
   const int step = rc == SQLITE_OK ? sqlite3_step(probe) : rc;
   sqlite3_finalize(probe);
   if (step != SQLITE_ROW) {
+    const int primary = step & 0xff;
+    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
+      const std::string why = DescribeSqliteError(db_, step);
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw RuntimeFailure("results DB '" + path + "': " + why);
+    }
     const std::string why = sqlite3_errmsg(db_);
     sqlite3_close(db_);
     db_ = nullptr;
@@ -150,30 +193,45 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
           db_,
           "INSERT INTO runs (experiment_id, point_key, controller, world, solver, L, alpha_deg, "
           "beta_deg, params_json, status, steps, reached, optimal_time, ratio, max_sigma, "
-          "mean_sigma, path_length_a, path_length_b, error, wall_us) VALUES "
+          "mean_sigma, path_length_a, path_length_b, error, wall_us, point_index) VALUES "
           "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
-          "?20)",
-          -1, &insert_run_, nullptr) != SQLITE_OK) {
-    Fail("preparing the insert");
+          "?20, ?21)",
+          -1, &insert_run_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_,
+                         "INSERT INTO trajectories (run_id, t, ax, ay, bx, by, eax, eay, ebx, eby, "
+                         "sigma_a, sigma_b) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
+                         "?12)",
+                         -1, &insert_sample_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_,
+                         "INSERT INTO optimal_trajectories (run_id, t, ax, ay, bx, by) VALUES "
+                         "(?1, ?2, ?3, ?4, ?5, ?6)",
+                         -1, &insert_optimal_, nullptr) != SQLITE_OK) {
+    Fail("preparing the inserts");
   }
 }
 
 ResultsStore::~ResultsStore() {
-  sqlite3_finalize(insert_run_);
+  Finalize(insert_run_);
+  Finalize(insert_sample_);
+  Finalize(insert_optimal_);
   if (db_ != nullptr) sqlite3_close(db_);
 }
 
 void ResultsStore::Exec(const char* sql) {
   char* message = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string why = message ? message : sqlite3_errmsg(db_);
+  const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
+  if (rc != SQLITE_OK) {
+    const int primary = rc & 0xff;
+    const bool special = primary == SQLITE_BUSY || primary == SQLITE_LOCKED || primary == SQLITE_FULL;
+    const std::string why = special || message == nullptr ? DescribeSqliteError(db_, rc) : message;
     sqlite3_free(message);
     throw RuntimeFailure("results DB '" + path_ + "': " + why);
   }
 }
 
 void ResultsStore::Fail(const std::string& what) const {
-  throw RuntimeFailure("results DB '" + path_ + "': " + what + ": " + sqlite3_errmsg(db_));
+  throw RuntimeFailure("results DB '" + path_ + "': " + what + ": " +
+                       DescribeSqliteError(db_, sqlite3_errcode(db_)));
 }
 
 int64_t ResultsStore::BeginExperiment(const ExperimentRecord& e,
@@ -193,8 +251,9 @@ int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db_,
                      "INSERT INTO experiments (name, created_at, config, config_sha256, "
-                     "engine_version, git_describe, host, threads, status) VALUES "
-                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 'running')",
+                     "engine_version, git_describe, host, threads, status, overrides, points, "
+                     "shard_index, shard_count) VALUES "
+                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 'running', ?9, ?10, ?11, ?12)",
                      -1, &s, nullptr);
   BindText(s, 1, e.name);
   BindText(s, 2, NowUtc());
@@ -204,6 +263,10 @@ int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
   BindText(s, 6, e.git_describe);
   BindText(s, 7, e.host);
   sqlite3_bind_int(s, 8, e.threads);
+  BindText(s, 9, e.overrides_json);
+  sqlite3_bind_int64(s, 10, static_cast<int64_t>(e.points));
+  sqlite3_bind_int64(s, 11, e.shard_index);
+  sqlite3_bind_int64(s, 12, e.shard_count);
   const int rc = sqlite3_step(s);
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) Fail("adding the experiment");
@@ -232,6 +295,11 @@ int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
 
 void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord>& runs) {
   Exec("BEGIN IMMEDIATE");
+  auto fail = [&](const RunRecord& r) {
+    const std::string why = DescribeSqliteError(db_, sqlite3_errcode(db_));
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw RuntimeFailure("results DB '" + path_ + "': storing run '" + r.point_key + "': " + why);
+  };
   for (const RunRecord& r : runs) {
     sqlite3_stmt* s = insert_run_;
     sqlite3_reset(s);
@@ -263,10 +331,26 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
       BindText(s, 19, r.error);
     }
     sqlite3_bind_int64(s, 20, r.wall_us);
-    if (sqlite3_step(s) != SQLITE_DONE) {
-      const std::string why = sqlite3_errmsg(db_);
-      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw RuntimeFailure("results DB '" + path_ + "': storing run '" + r.point_key + "': " + why);
+    sqlite3_bind_int64(s, 21, static_cast<int64_t>(r.point_index));
+    if (sqlite3_step(s) != SQLITE_DONE) fail(r);
+    if (r.trajectory.empty() && r.optimal.empty()) continue;
+    const int64_t run_id = sqlite3_last_insert_rowid(db_);
+    for (const TrajectorySample& p : r.trajectory) {
+      sqlite3_stmt* t = insert_sample_;
+      sqlite3_reset(t);
+      sqlite3_bind_int64(t, 1, run_id);
+      const double v[] = {p.t,       p.a.x(),   p.a.y(),   p.b.x(),   p.b.y(),  p.end_a.x(),
+                          p.end_a.y(), p.end_b.x(), p.end_b.y(), p.sigma_a, p.sigma_b};
+      for (int i = 0; i < 11; ++i) sqlite3_bind_double(t, i + 2, v[i]);
+      if (sqlite3_step(t) != SQLITE_DONE) fail(r);
+    }
+    for (const ReferenceSample& p : r.optimal) {
+      sqlite3_stmt* t = insert_optimal_;
+      sqlite3_reset(t);
+      sqlite3_bind_int64(t, 1, run_id);
+      const double v[] = {p.t, p.a.x(), p.a.y(), p.b.x(), p.b.y()};
+      for (int i = 0; i < 5; ++i) sqlite3_bind_double(t, i + 2, v[i]);
+      if (sqlite3_step(t) != SQLITE_DONE) fail(r);
     }
   }
   Exec("COMMIT");
@@ -280,6 +364,56 @@ void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& st
   const int rc = sqlite3_step(s);
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) Fail("finishing the experiment");
+}
+
+std::optional<StoredExperiment> ResultsStore::LatestExperiment(const std::string& name) {
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT id, name, config, config_sha256, overrides, status, host, threads, "
+                         "points, shard_index, shard_count FROM experiments WHERE name = ?1 "
+                         "ORDER BY id DESC LIMIT 1",
+                         -1, &s, nullptr) != SQLITE_OK) {
+    Fail("reading the experiments");
+  }
+  BindText(s, 1, name);
+  std::optional<StoredExperiment> out;
+  const int rc = sqlite3_step(s);
+  if (rc == SQLITE_ROW) {
+    auto text = [&](int c) { return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, c))); };
+    StoredExperiment e;
+    e.id = sqlite3_column_int64(s, 0);
+    e.name = text(1);
+    e.config = text(2);
+    e.config_sha256 = text(3);
+    e.overrides_json = text(4);
+    e.status = text(5);
+    e.host = text(6);
+    e.threads = sqlite3_column_int(s, 7);
+    e.points = static_cast<uint64_t>(sqlite3_column_int64(s, 8));
+    e.shard_index = static_cast<uint32_t>(sqlite3_column_int64(s, 9));
+    e.shard_count = static_cast<uint32_t>(sqlite3_column_int64(s, 10));
+    out = e;
+  }
+  sqlite3_finalize(s);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) Fail("reading the experiments");
+  return out;
+}
+
+std::vector<uint64_t> ResultsStore::StoredPoints(int64_t experiment_id) {
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT point_index FROM runs WHERE experiment_id = ?1", -1, &s,
+                         nullptr) != SQLITE_OK) {
+    Fail("reading the stored runs");
+  }
+  sqlite3_bind_int64(s, 1, experiment_id);
+  std::vector<uint64_t> out;
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    out.push_back(static_cast<uint64_t>(sqlite3_column_int64(s, 0)));
+  }
+  sqlite3_finalize(s);
+  if (rc != SQLITE_DONE) Fail("reading the stored runs");
+  return out;
 }
 
 }  // namespace ladder

@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "reference.h"
+#include "simulation.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -15,6 +18,14 @@ namespace ladder {
 
 /// Schema version written into new DBs; a DB from a newer version is refused.
 inline constexpr int kResultsSchemaVersion = 1;
+
+/// How long a writer waits for a DB locked by another process before failing: 5 s, or the
+/// environment variable LADDER_DB_TIMEOUT_MS.
+int DbBusyTimeoutMs();
+
+/// A sentence for an SQLite failure: "database is locked" becomes what to do about it, a full
+/// disk says so.
+std::string DescribeSqliteError(sqlite3* db, int rc);
 
 /// Provenance of one experiment.
 struct ExperimentRecord {
@@ -25,6 +36,19 @@ struct ExperimentRecord {
   std::string git_describe;  ///< of the source tree the engine was built from, or ""
   std::string host;
   int threads = 1;
+  std::string overrides_json = "[]";  ///< the --set overrides, a JSON array of "key=value"
+  uint64_t points = 0;                ///< points of the whole sweep (all shards)
+  uint32_t shard_index = 0;           ///< this experiment runs points i with i % count == index
+  uint32_t shard_count = 1;
+};
+
+/// An experiment as stored, for --resume and merge.
+struct StoredExperiment {
+  int64_t id = 0;
+  std::string name, config, config_sha256, overrides_json, status, host;
+  int threads = 1;
+  uint64_t points = 0;
+  uint32_t shard_index = 0, shard_count = 1;
 };
 
 struct PluginRecord {
@@ -33,6 +57,7 @@ struct PluginRecord {
 
 /// One row of `runs`.
 struct RunRecord {
+  uint64_t point_index = 0;  ///< position of the point in the sweep's order
   std::string point_key;
   std::string controller, world, solver;
   double L = 0.0, alpha_deg = 0.0, beta_deg = 0.0;
@@ -44,6 +69,8 @@ struct RunRecord {
   double max_sigma = 0.0, mean_sigma = 0.0, path_length_a = 0.0, path_length_b = 0.0;
   std::string error;
   int64_t wall_us = 0;
+  std::vector<TrajectorySample> trajectory;  ///< recorded runs only
+  std::vector<ReferenceSample> optimal;      ///< recorded runs with a solved reference only
 };
 
 /// An open results DB. Non-copyable; closes the file on destruction.
@@ -59,10 +86,21 @@ class ResultsStore {
   /// Adds an experiment with status "running" and its plugins; returns its id.
   int64_t BeginExperiment(const ExperimentRecord& experiment,
                           const std::vector<PluginRecord>& plugins);
-  /// Appends runs in one transaction.
+  /// Appends runs (and their trajectories) in one transaction.
   void InsertRuns(int64_t experiment_id, const std::vector<RunRecord>& runs);
-  /// Sets the experiment's status ("done", "interrupted", ...).
+  /// Sets the experiment's status ("running", "done", "interrupted", ...).
   void FinishExperiment(int64_t experiment_id, const std::string& status);
+
+  /// The newest experiment called `name`, if any.
+  std::optional<StoredExperiment> LatestExperiment(const std::string& name);
+  /// The point_index of every run stored for the experiment.
+  std::vector<uint64_t> StoredPoints(int64_t experiment_id);
+
+  /// The underlying connection (for merge, which copies between DBs).
+  sqlite3* handle() const { return db_; }
+  /// Runs one SQL script. @throws RuntimeFailure naming the DB (a clear sentence when the DB
+  /// stays locked by another process beyond the wait).
+  void Exec(const char* sql);
 
   const std::string& path() const { return path_; }
 
@@ -70,11 +108,12 @@ class ResultsStore {
   // BeginExperiment's inserts, inside its transaction.
   int64_t AddExperiment(const ExperimentRecord& experiment,
                         const std::vector<PluginRecord>& plugins);
-  void Exec(const char* sql);
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insert_run_ = nullptr;
+  sqlite3_stmt* insert_sample_ = nullptr;
+  sqlite3_stmt* insert_optimal_ = nullptr;
 };
 
 }  // namespace ladder

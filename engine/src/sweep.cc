@@ -1,10 +1,13 @@
 #include "sweep.h"
 
 #include <toml++/toml.h>
+
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "error.h"
+#include "record_filter.h"
 #include "text.h"
 #include "toml_document.h"
 
@@ -173,30 +176,71 @@ std::string SweepPlan::PointKey(uint64_t index) const {
   return Join(Overrides(index), "; ");
 }
 
+namespace {
+
+// Whether the dotted `key` names a value in `resolved`.
+bool HasKey(const nlohmann::ordered_json& resolved, const std::string& key) {
+  const nlohmann::ordered_json* node = &resolved;
+  size_t begin = 0;
+  while (begin <= key.size()) {
+    const size_t dot = std::min(key.find('.', begin), key.size());
+    if (!node->is_object()) return false;
+    const auto it = node->find(key.substr(begin, dot - begin));
+    if (it == node->end()) return false;
+    node = &*it;
+    begin = dot + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
 void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
                    const std::vector<std::string>& overrides, const PluginRegistry& registry,
                    uint64_t exhaustive_limit) {
+  // Keys of each distinct [run] record filter, and whether some checked point has them.
+  std::map<std::string, std::map<std::string, bool>> filter_keys;
   auto check = [&](const std::vector<std::string>& point, const std::string& label) {
     std::vector<std::string> all = overrides;
     all.insert(all.end(), point.begin(), point.end());
     try {
       const ExperimentConfig c = ParseConfig(text, source_name, all, registry);
       BuildInstance(c.instance, c.run.dt);
+      auto [it, is_new] = filter_keys.try_emplace(c.run.record);
+      if (is_new) {
+        for (const std::string& key : RecordFilter::Parse(c.run.record).Keys()) {
+          it->second[key] = false;
+        }
+      }
+      if (!it->second.empty()) {
+        const nlohmann::ordered_json resolved = c.ResolvedJson();
+        for (auto& [key, seen] : it->second) seen = seen || HasKey(resolved, key);
+      }
     } catch (const InputError& e) {
       throw InputError("sweep point " + label + ": " + e.what());
     }
   };
   if (plan.size() <= exhaustive_limit) {
     for (uint64_t i = 0; i < plan.size(); ++i) check(plan.Overrides(i), plan.PointKey(i));
-    return;
+  } else {
+    const std::vector<std::string> first = plan.Overrides(0);
+    check(first, plan.PointKey(0));
+    for (size_t a = 0; a < plan.axes().size(); ++a) {
+      for (const std::string& value : plan.axes()[a].values) {
+        std::vector<std::string> point = first;
+        point[a] = plan.axes()[a].key + "=" + value;
+        check(point, Join(point, "; "));
+      }
+    }
   }
-  const std::vector<std::string> first = plan.Overrides(0);
-  check(first, plan.PointKey(0));
-  for (size_t a = 0; a < plan.axes().size(); ++a) {
-    for (const std::string& value : plan.axes()[a].values) {
-      std::vector<std::string> point = first;
-      point[a] = plan.axes()[a].key + "=" + value;
-      check(point, Join(point, "; "));
+  for (const auto& [filter, keys] : filter_keys) {
+    for (const auto& [key, seen] : keys) {
+      if (!seen) {
+        throw InputError(source_name + ": [run] record: no point of the sweep has the key '" + key +
+                         "' (in \"" + filter +
+                         "\"); use keys of the resolved config such as instance.L, "
+                         "instance.alpha_deg, controller.plugin, controller.s");
+      }
     }
   }
 }

@@ -1,16 +1,21 @@
 #include "sweep_runner.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/concurrent_hash_map.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <set>
 
 #include "config.h"
 #include "error.h"
 #include "instance.h"
 #include "interrupt.h"
+#include "record_filter.h"
 #include "reference.h"
 #include "sha256.h"
 #include "simulation.h"
@@ -25,10 +30,48 @@ std::vector<std::string> PointOverrides(const SweepInput& input, uint64_t index)
   return all;
 }
 
+template <typename T>
+void AppendBytes(std::string& key, const T& value) {
+  key.append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
 }  // namespace
 
-RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry) {
+struct ReferenceCache::Impl {
+  tbb::concurrent_hash_map<std::string, ReferenceResult> solved;
+};
+
+ReferenceCache::ReferenceCache() : impl_(std::make_unique<Impl>()) {}
+ReferenceCache::~ReferenceCache() = default;
+
+ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const std::vector<double>& values,
+                                      const Instance& instance) {
+  std::string key;
+  AppendBytes(key, &solver);
+  for (double v : values) AppendBytes(key, v);
+  for (const Vec2& p : {instance.a_start, instance.b_start, instance.a_goal, instance.b_goal}) {
+    AppendBytes(key, p.x());
+    AppendBytes(key, p.y());
+  }
+  AppendBytes(key, instance.ladder_length);
+  AppendBytes(key, instance.robot_radius);
+  AppendBytes(key, instance.max_speed);
+  AppendBytes(key, instance.dt);
+  {
+    tbb::concurrent_hash_map<std::string, ReferenceResult>::const_accessor found;
+    if (impl_->solved.find(found, key)) return found->second;
+  }
+  // Two threads may solve the same instance at once; the solver is deterministic, so either
+  // answer is the answer.
+  ReferenceResult r = SolveReference(solver, values, instance);
+  impl_->solved.insert({key, r});
+  return r;
+}
+
+RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
+                   ReferenceCache* cache) {
   RunRecord row;
+  row.point_index = index;
   row.point_key = input.plan.PointKey(index);
   try {
     const ExperimentConfig config =
@@ -36,7 +79,10 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     row.controller = config.controller.plugin->name();
     row.world = config.world.plugin->name();
     if (config.solver) row.solver = config.solver->plugin->name();
-    row.params_json = config.ResolvedJson().dump();
+    const nlohmann::ordered_json resolved = config.ResolvedJson();
+    row.params_json = resolved.dump();
+    const bool record = config.run.record != "none" &&
+                        RecordFilter::Parse(config.run.record).Matches(resolved);
     const Instance instance = BuildInstance(config.instance, config.run.dt);
     const PaperFrame frame = DescribeForRecord(config.instance, instance);
     row.L = frame.L;
@@ -44,11 +90,24 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     row.beta_deg = frame.beta_deg;
     std::optional<ReferenceResult> reference;
     if (config.solver) {
-      reference = SolveReference(*config.solver->plugin, config.solver->values, instance);
+      const PluginInfo& solver = *config.solver->plugin;
+      const std::vector<double>& values = config.solver->values;
+      if (record) {
+        reference = SolveReference(solver, values, instance, instance.dt);
+        if (reference->ok) {
+          row.optimal.reserve(reference->trajectory.size());
+          for (const ReferenceSample& p : reference->trajectory) row.optimal.push_back(p);
+        }
+      } else if (cache != nullptr) {
+        reference = cache->Solve(solver, values, instance);
+      } else {
+        reference = SolveReference(solver, values, instance);
+      }
     }
     const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
                                   *config.controller.plugin, config.controller.values, instance,
-                                  SimulationOptions{config.run.tolerance, config.run.max_steps});
+                                  SimulationOptions{config.run.tolerance, config.run.max_steps},
+                                  record ? &row.trajectory : nullptr);
     row.status = RunStatusName(m.status);
     row.steps = m.steps;
     row.reached = m.reached;
@@ -101,43 +160,141 @@ std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegi
   return out;
 }
 
+namespace {
+
+// The in-place progress line: points done, rate, ETA.
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, uint64_t planned) : enabled_(enabled), planned_(planned) {}
+  void Update(uint64_t done, double elapsed_s, bool force) {
+    if (!enabled_ || (!force && elapsed_s - last_s_ < 0.25)) return;
+    last_s_ = elapsed_s;
+    const double rate = elapsed_s > 0.0 ? static_cast<double>(done) / elapsed_s : 0.0;
+    const double pct = planned_ > 0 ? 100.0 * static_cast<double>(done) / planned_ : 100.0;
+    char eta[32] = "?";
+    if (rate > 0.0) {
+      const double left = static_cast<double>(planned_ - done) / rate;
+      std::snprintf(eta, sizeof eta, "%.0f s", std::ceil(left));
+    }
+    std::fprintf(stderr, "\r\033[Kladder: %llu/%llu points (%.1f %%), %.0f points/s, ETA %s",
+                 static_cast<unsigned long long>(done), static_cast<unsigned long long>(planned_),
+                 pct, rate, eta);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+  void Finish() {
+    if (drawn_) {
+      std::fprintf(stderr, "\r\033[K");
+      std::fflush(stderr);
+    }
+  }
+
+ private:
+  bool enabled_;
+  uint64_t planned_;
+  double last_s_ = -1.0;
+  bool drawn_ = false;
+};
+
+struct Chunk {
+  std::vector<uint64_t> points;
+  std::vector<RunRecord> rows;
+};
+
+}  // namespace
+
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
                       int64_t experiment_id, const SweepOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  SweepSummary summary;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   const uint64_t total = input.plan.size();
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  std::vector<RunRecord> rows;
-  for (uint64_t begin = 0; begin < total; begin += options.batch) {
-    if (InterruptRequested()) {
-      summary.interrupted = true;
-      break;
-    }
-    const uint64_t end = std::min(total, begin + options.batch);
-    rows.assign(end - begin, RunRecord{});
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 1),
-                        [&](const tbb::blocked_range<uint64_t>& r) {
-                          for (uint64_t i = r.begin(); i != r.end(); ++i) {
-                            rows[i - begin] = RunPoint(input, i, registry);
-                          }
-                        });
-    });
-    store.InsertRuns(experiment_id, rows);
-    for (const RunRecord& row : rows) {
-      ++summary.points;
-      summary.steps += row.steps;
-      if (row.status == "reached") {
-        ++summary.reached;
-      } else if (row.status == "timeout") {
-        ++summary.timeout;
-      } else {
-        ++summary.error;
-      }
-    }
+  const uint64_t shards = std::max<uint32_t>(1, options.shard_count);
+  std::vector<bool> stored(total, false);
+  for (uint64_t i : options.skip) {
+    if (i < total) stored[i] = true;
   }
-  summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  SweepSummary summary;
+  for (uint64_t i = options.shard_index; i < total; i += shards) {
+    if (!stored[i]) ++summary.planned;
+  }
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  // Small chunks keep the threads busy to the end; each is a handful of points at most.
+  const uint64_t chunk_size =
+      std::clamp<uint64_t>(summary.planned / (static_cast<uint64_t>(threads) * 64), 1, 32);
+  ReferenceCache cache;
+  ProgressLine progress(options.progress, summary.planned);
+  std::vector<RunRecord> pending;
+  auto last_commit = std::chrono::steady_clock::now();
+  auto commit = [&] {
+    if (pending.empty()) return;
+    store.InsertRuns(experiment_id, pending);
+    pending.clear();
+    last_commit = std::chrono::steady_clock::now();
+  };
+  uint64_t next = options.shard_index;
+  tbb::task_arena arena(threads);
+  try {
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        static_cast<size_t>(threads) * 4,
+        tbb::make_filter<void, std::shared_ptr<Chunk>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
+              if (InterruptRequested()) summary.interrupted = true;
+              auto chunk = std::make_shared<Chunk>();
+              while (!summary.interrupted && next < total && chunk->points.size() < chunk_size) {
+                if (!stored[next]) chunk->points.push_back(next);
+                next += shards;
+              }
+              if (chunk->points.empty()) {
+                flow.stop();
+                return nullptr;
+              }
+              return chunk;
+            }) &
+            tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<Chunk> chunk) {
+                  chunk->rows.reserve(chunk->points.size());
+                  for (uint64_t i : chunk->points) {
+                    chunk->rows.push_back(RunPoint(input, i, registry, &cache));
+                  }
+                  return chunk;
+                }) &
+            tbb::make_filter<std::shared_ptr<Chunk>, void>(
+                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
+                  for (RunRecord& row : chunk->rows) {
+                    ++summary.points;
+                    summary.steps += row.steps;
+                    if (row.status == "reached") {
+                      ++summary.reached;
+                    } else if (row.status == "timeout") {
+                      ++summary.timeout;
+                    } else {
+                      ++summary.error;
+                    }
+                    pending.push_back(std::move(row));
+                  }
+                  // Commit by size, and at least every second so that a killed sweep loses
+                  // little.
+                  if (pending.size() >= options.commit_rows ||
+                      std::chrono::steady_clock::now() - last_commit > std::chrono::seconds(1)) {
+                    commit();
+                  }
+                  progress.Update(summary.points, elapsed(), false);
+                }));
+  });
+  commit();
+  } catch (...) {
+    progress.Finish();
+    throw;
+  }
+  progress.Finish();
+  if (InterruptRequested() && summary.points < summary.planned) summary.interrupted = true;
+  summary.wall_seconds = elapsed();
   return summary;
 }
 

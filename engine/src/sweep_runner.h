@@ -1,11 +1,13 @@
 // Running every point of a sweep on all cores and storing one row per point in the results DB.
-// Parallelism lives here and only here (oneTBB); each task builds its own plugin objects, and the
-// rows of a batch are written by the calling thread in one transaction, in point order, so the
-// DB holds the same rows whatever the number of threads (wall_us aside, which is a measurement).
+// Parallelism lives here and only here (oneTBB): a pipeline hands small chunks of points to the
+// worker threads (each point builds its own plugin objects) and one serial, in-order stage writes
+// the rows, so the DB holds the same rows in the same order whatever the number of threads
+// (wall_us aside, which is a measurement), and computing overlaps writing.
 #ifndef LADDER_ENGINE_SWEEP_RUNNER_H_
 #define LADDER_ENGINE_SWEEP_RUNNER_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,12 +18,17 @@
 namespace ladder {
 
 struct SweepOptions {
-  int threads = 0;        ///< 0: all cores
-  uint64_t batch = 1024;  ///< points per transaction
+  int threads = 0;             ///< 0: all cores
+  uint64_t commit_rows = 1024; ///< rows per transaction (the last one may be smaller)
+  uint32_t shard_index = 0;    ///< run only points i with i % shard_count == shard_index
+  uint32_t shard_count = 1;
+  std::vector<uint64_t> skip;  ///< points already stored (--resume), any order
+  bool progress = false;       ///< a progress line on stderr, redrawn in place
 };
 
 struct SweepSummary {
-  bool interrupted = false;  ///< SIGINT/SIGTERM arrived; the batches stored so far are complete
+  bool interrupted = false;  ///< SIGINT/SIGTERM arrived; the rows stored so far are complete
+  uint64_t planned = 0;      ///< points this call had to run (shard and resume applied)
   uint64_t points = 0, reached = 0, timeout = 0, error = 0;
   int64_t steps = 0;
   double wall_seconds = 0.0;
@@ -35,15 +42,34 @@ struct SweepInput {
   SweepPlan plan;
 };
 
-/// One point: config, instance, reference solve (if [solver]) and simulation, as a DB row. A
-/// point that fails in any way is a row with status "error" and the message; it never throws.
-RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry);
+/// Reference solves shared by the points of a sweep: the optimal time depends only on the
+/// instance and the solver's parameters, so each is solved once (thread-safe).
+class ReferenceCache {
+ public:
+  ReferenceCache();
+  ~ReferenceCache();
+  ReferenceCache(const ReferenceCache&) = delete;
+  ReferenceCache& operator=(const ReferenceCache&) = delete;
+  /// The solver's answer for the instance (without trajectory), solved on first use.
+  ReferenceResult Solve(const PluginInfo& solver, const std::vector<double>& values,
+                        const Instance& instance);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One point: config, instance, reference solve (if [solver]) and simulation, as a DB row, with
+/// the trajectories when [run] record selects it. A point that fails in any way is a row with
+/// status "error" and the message; it never throws. `cache` may be null.
+RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
+                   ReferenceCache* cache = nullptr);
 
 /// The plugins the sweep can use (from its first point and every value of every axis).
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry);
 
-/// Runs points [0, plan.size()) into `experiment_id`, stopping between batches when
-/// InterruptRequested(). @throws RuntimeFailure if the DB fails.
+/// Runs the selected points into `experiment_id`, stopping early when InterruptRequested().
+/// @throws RuntimeFailure if the DB fails (what was committed before stays).
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
                       int64_t experiment_id, const SweepOptions& options);
 

@@ -41,6 +41,7 @@ add_executable(engine_test
   config_test.cc
   instance_test.cc
   plugin_registry_test.cc
+  record_filter_test.cc
   sha256_test.cc
   simulation_test.cc
   sweep_test.cc

@@ -1,0 +1,38 @@
+// The [run] record setting (DESIGN.md, "Configs"): which runs of a sweep keep full trajectories.
+// "none", "all", or a filter over the point's resolved config, e.g.
+//   instance.L == 200 && instance.alpha_deg in [1, 45]
+// The grammar is documented in docs/user-guide.md ("Recording trajectories").
+#ifndef LADDER_ENGINE_RECORD_FILTER_H_
+#define LADDER_ENGINE_RECORD_FILTER_H_
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ladder {
+
+class RecordFilter {
+ public:
+  /// Parses "none", "all" or a filter expression. @throws InputError saying what is wrong, at
+  /// which column of `text`, and what was expected.
+  static RecordFilter Parse(const std::string& text);
+
+  /// Whether the run whose resolved config is `resolved` (ExperimentConfig::ResolvedJson())
+  /// keeps its trajectory.
+  bool Matches(const nlohmann::ordered_json& resolved) const;
+
+  bool records_nothing() const;
+  /// The dotted keys the filter reads, in order of first appearance, without repeats.
+  std::vector<std::string> Keys() const;
+
+  struct Node;  // the parsed expression (defined in the .cc)
+
+ private:
+  std::shared_ptr<const Node> root_;  // null: "none"
+  bool all_ = false;
+};
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_RECORD_FILTER_H_
