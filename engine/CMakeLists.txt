@@ -25,6 +25,7 @@ add_library(ladder_engine STATIC
   src/plugin_registry.cc
   src/record_filter.cc
   src/reference.cc
+  src/results_merge.cc
   src/results_query.cc
   src/results_store.cc
   src/sha256.cc

@@ -18,6 +18,7 @@
 #include "interrupt.h"
 #include "plugin_registry.h"
 #include "reference.h"
+#include "results_merge.h"
 #include "results_query.h"
 #include "sha256.h"
 #include "simulation.h"
@@ -234,17 +235,16 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
                        record.name + "'; run without --resume to start one");
     }
     if (last->config_sha256 != record.config_sha256) {
-      throw InputError("--resume: the config and its --set overrides differ from those experiment " +
-                       std::to_string(last->id) + " was started with (SHA-256 " +
-                       ShortSha(last->config_sha256) + "... stored, " +
-                       ShortSha(record.config_sha256) +
-                       "... now); restore them, or run without --resume to start a new experiment");
+      throw InputError(
+          "--resume: the config and its --set overrides differ from those experiment " +
+          std::to_string(last->id) + " was started with (SHA-256 " + ShortSha(last->config_sha256) +
+          "... stored, " + ShortSha(record.config_sha256) +
+          "... now); restore them, or run without --resume to start a new experiment");
     }
     if (last->shard_index != shard_index || last->shard_count != shard_count) {
       throw InputError("--resume: experiment " + std::to_string(last->id) + " is shard " +
-                       std::to_string(last->shard_index) + "/" +
-                       std::to_string(last->shard_count) + "; resume it with --shard " +
-                       std::to_string(last->shard_index) + "/" +
+                       std::to_string(last->shard_index) + "/" + std::to_string(last->shard_count) +
+                       "; resume it with --shard " + std::to_string(last->shard_index) + "/" +
                        std::to_string(last->shard_count));
     }
     id = last->id;
@@ -269,7 +269,8 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
              {"threads", record.threads},
              {"wall_s", s.wall_seconds}};
     if (options.resume) out["already_stored"] = already;
-    if (shard_count > 1) out["shard"] = std::to_string(shard_index) + "/" + std::to_string(shard_count);
+    if (shard_count > 1)
+      out["shard"] = std::to_string(shard_index) + "/" + std::to_string(shard_count);
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
@@ -561,6 +562,24 @@ std::string CsvField(const std::string& s) {
 }
 
 }  // namespace
+
+int RunMergeCommand(const MergeOptions& options) {
+  const MergeSummary s = MergeShards(options.out, options.inputs);
+  if (options.json) {
+    std::cout << Json{{"db", options.out},  {"experiment_id", s.experiment_id},
+                      {"status", s.status}, {"runs", s.runs},
+                      {"points", s.points}, {"notes", s.notes}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << "merged " << s.runs << " runs of " << s.points << " points from "
+              << options.inputs.size() << " shard" << (options.inputs.size() == 1 ? "" : "s")
+              << " into " << options.out << " as experiment " << s.experiment_id << " (" << s.status
+              << ")\n";
+  }
+  for (const std::string& note : s.notes) std::cerr << "ladder: warning: " << note << "\n";
+  return 0;
+}
 
 int RunQueryCommand(const QueryOptions& options) {
   const QueryResult r =

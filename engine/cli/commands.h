@@ -23,8 +23,8 @@ struct RunOptions {
   bool json = false;
   bool quiet = false;
   bool dry_run = false;
-  std::string db;   ///< results DB; default results/<name>.db for sweeps
-  int threads = 0;  ///< 0: all cores
+  std::string db;     ///< results DB; default results/<name>.db for sweeps
+  int threads = 0;    ///< 0: all cores
   std::string shard;  ///< "I/N" or empty
   bool resume = false;
 };
@@ -45,6 +45,15 @@ struct QueryOptions {
   std::string sql;               ///< empty: a summary of the experiments
   std::string format = "table";  ///< table, csv or json
 };
+
+struct MergeOptions {
+  std::string out;
+  std::vector<std::string> inputs;
+  bool json = false;
+};
+
+/// `ladder merge OUT.db IN.db... [--json]`. Returns the exit code.
+int RunMergeCommand(const MergeOptions& options);
 
 /// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
 int RunQueryCommand(const QueryOptions& options);

@@ -100,6 +100,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->type_name("FORMAT");
 
+  ladder::MergeOptions merge_options;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Merge the shards of one sweep (--shard I/N) into one experiment of OUT.db");
+  merge->add_option("out", merge_options.out, "Output results DB (created if missing)")
+      ->required()
+      ->type_name("OUT.db");
+  merge->add_option("inputs", merge_options.inputs, "Shard DBs; the newest experiment of each")
+      ->required()
+      ->type_name("IN.db...");
+  merge->add_flag("--json", merge_options.json, "Print exactly one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -120,6 +131,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     if (query->parsed()) return ladder::RunQueryCommand(query_options);
+    if (merge->parsed()) return ladder::RunMergeCommand(merge_options);
     std::cout << app.help();
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const ladder::Error& e) {

@@ -10,6 +10,20 @@
 #include "error.h"
 #include "text.h"
 
+// Grammar (whitespace is free between tokens; at most 4096 characters, and at most 64 levels of
+// nested '(' and '!'):
+//   filter     := or
+//   or         := and ( "||" and )*
+//   and        := unary ( "&&" unary )*
+//   unary      := "!" unary | "(" or ")" | comparison
+//   comparison := key op value | key "in" list | key "not" "in" list
+//   list       := "[" value ( "," value )* "]"
+//   op         := "==" | "!=" | "<" | "<=" | ">" | ">="
+//   key        := identifier ( "." identifier )+
+//   value      := number | string | "true" | "false"
+// A number is [+-]digits[.digits][(e|E)[+-]digits] and must be finite; a string is in double
+// quotes, with \" and \\ as its only escapes. "none" and "all" are special only as the whole text.
+//
 // Semantics of a filter, evaluated against a run's resolved config:
 //  - A key is a dotted path (instance.L, controller.s) walked through the JSON objects.
 //  - A comparison whose key is absent from the config (or leads through a non-object) is false,
@@ -93,7 +107,8 @@ bool ApproxEqual(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
 }
 
-// Builds the messages and reads the tokens of one filter text.
+// A recursive-descent parser of one filter text: reads its tokens one at a time and builds its
+// tree, or throws an InputError naming the column of the first problem.
 class Parser {
  public:
   explicit Parser(const std::string& text) : text_(text) {}
@@ -432,7 +447,7 @@ class Parser {
       }
       Advance();
       const Token at = token_;
-      node->values.push_back(ParseValue(*node, op_text));
+      node->values.push_back(ParseValue(*node, op_text, op_text, false));
       if (node->op != Node::Op::kEq && node->op != Node::Op::kNe &&
           !std::holds_alternative<double>(node->values[0])) {
         const bool is_bool = std::holds_alternative<bool>(node->values[0]);
@@ -471,7 +486,7 @@ class Parser {
     }
     std::string after = op_text + " [";
     while (true) {
-      node->values.push_back(ParseValue(*node, after));
+      node->values.push_back(ParseValue(*node, after, op_text, true));
       if (token_.kind == TokenKind::kCloseList) break;
       if (token_.kind != TokenKind::kComma) {
         Fail(
@@ -486,11 +501,14 @@ class Parser {
     return node;
   }
 
-  // Reads a value, the current token; `after` names what precedes it, for messages.
-  Node::Literal ParseValue(const Node& node, const std::string& after) {
+  // Reads a value, the current token, of `node`'s comparison with operator `op_text` (in a list
+  // if `in_list`); `after` is the text just before it, for messages.
+  Node::Literal ParseValue(const Node& node, const std::string& after, const std::string& op_text,
+                           bool in_list) {
     const Token t = token_;
-    const std::string example = "write e.g. " + node.key + " == 200 or " + node.key +
-                                " == \"name\"; a value is a number, a \"string\", true or false";
+    const std::string example = "write e.g. " + node.key + " " + op_text +
+                                (in_list ? " [200, 400]" : " 200") +
+                                "; a value is a number, a \"string\", true or false";
     switch (t.kind) {
       case TokenKind::kNumber:
         Advance();
@@ -508,7 +526,8 @@ class Parser {
                "numbers must be finite, e.g. instance.L < 1e6");
         }
         Fail(t.begin, "expected a value after '" + after + "' but found '" + t.text + "'",
-             "strings are written in double quotes, e.g. " + node.key + " == \"" + t.text + "\"");
+             "strings are written in double quotes, e.g. " + node.key + " " + op_text +
+                 (in_list ? " [\"" + t.text + "\"]" : " \"" + t.text + "\""));
       case TokenKind::kKey:
         Fail(t.begin, "expected a value after '" + after + "' but found " + Describe(t),
              "a comparison has a key on its left and a value on its right; comparing two keys "

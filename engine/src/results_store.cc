@@ -222,7 +222,8 @@ void ResultsStore::Exec(const char* sql) {
   const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
   if (rc != SQLITE_OK) {
     const int primary = rc & 0xff;
-    const bool special = primary == SQLITE_BUSY || primary == SQLITE_LOCKED || primary == SQLITE_FULL;
+    const bool special =
+        primary == SQLITE_BUSY || primary == SQLITE_LOCKED || primary == SQLITE_FULL;
     const std::string why = special || message == nullptr ? DescribeSqliteError(db_, rc) : message;
     sqlite3_free(message);
     throw RuntimeFailure("results DB '" + path_ + "': " + why);
@@ -238,7 +239,9 @@ int64_t ResultsStore::BeginExperiment(const ExperimentRecord& e,
                                       const std::vector<PluginRecord>& plugins) {
   Exec("BEGIN IMMEDIATE");
   try {
-    return AddExperiment(e, plugins);
+    const int64_t id = InsertExperiment(e, plugins);
+    Exec("COMMIT");
+    return id;
   } catch (...) {
     // Nothing half-written stays behind: the experiment and its plugins land together or not.
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -246,8 +249,8 @@ int64_t ResultsStore::BeginExperiment(const ExperimentRecord& e,
   }
 }
 
-int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
-                                    const std::vector<PluginRecord>& plugins) {
+int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
+                                       const std::vector<PluginRecord>& plugins) {
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db_,
                      "INSERT INTO experiments (name, created_at, config, config_sha256, "
@@ -289,7 +292,6 @@ int64_t ResultsStore::AddExperiment(const ExperimentRecord& e,
     }
   }
   sqlite3_finalize(s);
-  Exec("COMMIT");
   return id;
 }
 
@@ -339,7 +341,7 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
       sqlite3_stmt* t = insert_sample_;
       sqlite3_reset(t);
       sqlite3_bind_int64(t, 1, run_id);
-      const double v[] = {p.t,       p.a.x(),   p.a.y(),   p.b.x(),   p.b.y(),  p.end_a.x(),
+      const double v[] = {p.t,         p.a.x(),     p.a.y(),     p.b.x(),   p.b.y(),  p.end_a.x(),
                           p.end_a.y(), p.end_b.x(), p.end_b.y(), p.sigma_a, p.sigma_b};
       for (int i = 0; i < 11; ++i) sqlite3_bind_double(t, i + 2, v[i]);
       if (sqlite3_step(t) != SQLITE_DONE) fail(r);
@@ -368,18 +370,21 @@ void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& st
 
 std::optional<StoredExperiment> ResultsStore::LatestExperiment(const std::string& name) {
   sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT id, name, config, config_sha256, overrides, status, host, threads, "
-                         "points, shard_index, shard_count FROM experiments WHERE name = ?1 "
-                         "ORDER BY id DESC LIMIT 1",
-                         -1, &s, nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(
+          db_,
+          "SELECT id, name, config, config_sha256, overrides, status, host, threads, "
+          "points, shard_index, shard_count FROM experiments WHERE name = ?1 "
+          "ORDER BY id DESC LIMIT 1",
+          -1, &s, nullptr) != SQLITE_OK) {
     Fail("reading the experiments");
   }
   BindText(s, 1, name);
   std::optional<StoredExperiment> out;
   const int rc = sqlite3_step(s);
   if (rc == SQLITE_ROW) {
-    auto text = [&](int c) { return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, c))); };
+    auto text = [&](int c) {
+      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, c)));
+    };
     StoredExperiment e;
     e.id = sqlite3_column_int64(s, 0);
     e.name = text(1);

@@ -96,6 +96,10 @@ class ResultsStore {
   /// The point_index of every run stored for the experiment.
   std::vector<uint64_t> StoredPoints(int64_t experiment_id);
 
+  /// BeginExperiment's inserts without its transaction, for a caller that opened one.
+  int64_t InsertExperiment(const ExperimentRecord& experiment,
+                           const std::vector<PluginRecord>& plugins);
+
   /// The underlying connection (for merge, which copies between DBs).
   sqlite3* handle() const { return db_; }
   /// Runs one SQL script. @throws RuntimeFailure naming the DB (a clear sentence when the DB
@@ -105,9 +109,6 @@ class ResultsStore {
   const std::string& path() const { return path_; }
 
  private:
-  // BeginExperiment's inserts, inside its transaction.
-  int64_t AddExperiment(const ExperimentRecord& experiment,
-                        const std::vector<PluginRecord>& plugins);
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
   sqlite3* db_ = nullptr;

@@ -81,8 +81,8 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     if (config.solver) row.solver = config.solver->plugin->name();
     const nlohmann::ordered_json resolved = config.ResolvedJson();
     row.params_json = resolved.dump();
-    const bool record = config.run.record != "none" &&
-                        RecordFilter::Parse(config.run.record).Matches(resolved);
+    const bool record =
+        config.run.record != "none" && RecordFilter::Parse(config.run.record).Matches(resolved);
     const Instance instance = BuildInstance(config.instance, config.run.dt);
     const PaperFrame frame = DescribeForRecord(config.instance, instance);
     row.L = frame.L;
@@ -237,57 +237,57 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
   uint64_t next = options.shard_index;
   tbb::task_arena arena(threads);
   try {
-  arena.execute([&] {
-    tbb::parallel_pipeline(
-        static_cast<size_t>(threads) * 4,
-        tbb::make_filter<void, std::shared_ptr<Chunk>>(
-            tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
-              if (InterruptRequested()) summary.interrupted = true;
-              auto chunk = std::make_shared<Chunk>();
-              while (!summary.interrupted && next < total && chunk->points.size() < chunk_size) {
-                if (!stored[next]) chunk->points.push_back(next);
-                next += shards;
-              }
-              if (chunk->points.empty()) {
-                flow.stop();
-                return nullptr;
-              }
-              return chunk;
-            }) &
-            tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
-                tbb::filter_mode::parallel,
-                [&](std::shared_ptr<Chunk> chunk) {
-                  chunk->rows.reserve(chunk->points.size());
-                  for (uint64_t i : chunk->points) {
-                    chunk->rows.push_back(RunPoint(input, i, registry, &cache));
-                  }
-                  return chunk;
-                }) &
-            tbb::make_filter<std::shared_ptr<Chunk>, void>(
-                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
-                  for (RunRecord& row : chunk->rows) {
-                    ++summary.points;
-                    summary.steps += row.steps;
-                    if (row.status == "reached") {
-                      ++summary.reached;
-                    } else if (row.status == "timeout") {
-                      ++summary.timeout;
-                    } else {
-                      ++summary.error;
+    arena.execute([&] {
+      tbb::parallel_pipeline(
+          static_cast<size_t>(threads) * 4,
+          tbb::make_filter<void, std::shared_ptr<Chunk>>(
+              tbb::filter_mode::serial_in_order,
+              [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
+                if (InterruptRequested()) summary.interrupted = true;
+                auto chunk = std::make_shared<Chunk>();
+                while (!summary.interrupted && next < total && chunk->points.size() < chunk_size) {
+                  if (!stored[next]) chunk->points.push_back(next);
+                  next += shards;
+                }
+                if (chunk->points.empty()) {
+                  flow.stop();
+                  return nullptr;
+                }
+                return chunk;
+              }) &
+              tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
+                  tbb::filter_mode::parallel,
+                  [&](std::shared_ptr<Chunk> chunk) {
+                    chunk->rows.reserve(chunk->points.size());
+                    for (uint64_t i : chunk->points) {
+                      chunk->rows.push_back(RunPoint(input, i, registry, &cache));
                     }
-                    pending.push_back(std::move(row));
-                  }
-                  // Commit by size, and at least every second so that a killed sweep loses
-                  // little.
-                  if (pending.size() >= options.commit_rows ||
-                      std::chrono::steady_clock::now() - last_commit > std::chrono::seconds(1)) {
-                    commit();
-                  }
-                  progress.Update(summary.points, elapsed(), false);
-                }));
-  });
-  commit();
+                    return chunk;
+                  }) &
+              tbb::make_filter<std::shared_ptr<Chunk>, void>(
+                  tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
+                    for (RunRecord& row : chunk->rows) {
+                      ++summary.points;
+                      summary.steps += row.steps;
+                      if (row.status == "reached") {
+                        ++summary.reached;
+                      } else if (row.status == "timeout") {
+                        ++summary.timeout;
+                      } else {
+                        ++summary.error;
+                      }
+                      pending.push_back(std::move(row));
+                    }
+                    // Commit by size, and at least every second so that a killed sweep loses
+                    // little.
+                    if (pending.size() >= options.commit_rows ||
+                        std::chrono::steady_clock::now() - last_commit > std::chrono::seconds(1)) {
+                      commit();
+                    }
+                    progress.Update(summary.points, elapsed(), false);
+                  }));
+    });
+    commit();
   } catch (...) {
     progress.Finish();
     throw;

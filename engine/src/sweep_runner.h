@@ -18,9 +18,9 @@
 namespace ladder {
 
 struct SweepOptions {
-  int threads = 0;             ///< 0: all cores
-  uint64_t commit_rows = 1024; ///< rows per transaction (the last one may be smaller)
-  uint32_t shard_index = 0;    ///< run only points i with i % shard_count == shard_index
+  int threads = 0;              ///< 0: all cores
+  uint64_t commit_rows = 1024;  ///< rows per transaction (the last one may be smaller)
+  uint32_t shard_index = 0;     ///< run only points i with i % shard_count == shard_index
   uint32_t shard_count = 1;
   std::vector<uint64_t> skip;  ///< points already stored (--resume), any order
   bool progress = false;       ///< a progress line on stderr, redrawn in place

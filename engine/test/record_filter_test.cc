@@ -368,8 +368,10 @@ TEST(RecordFilter, MalformedInputsNameColumnAndRecord) {
 TEST(RecordFilter, MessagesSayWhatIsWrongAndWhatWasExpected) {
   EXPECT_EQ(ErrorOf("instance.L == && x"),
             "[run] record: expected a value after '==' but found '&&' at column 15 of "
-            "\"instance.L == && x\"; write e.g. instance.L == 200 or instance.L == \"name\"; a "
-            "value is a number, a \"string\", true or false");
+            "\"instance.L == && x\"; write e.g. instance.L == 200; a value is a number, a "
+            "\"string\", true or false");
+  EXPECT_NE(ErrorOf("instance.L in [1,]").find("write e.g. instance.L in [200, 400]"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("L == 200")
                 .find("keys are dotted config keys such as instance.L or "
                       "controller.s"),

@@ -246,8 +246,9 @@ alpha_deg = 1
   EXPECT_GT(stored, 0);
   EXPECT_LT(stored, 48000);
   // Rows are committed in point order: what is stored is exactly the first `stored` points.
-  EXPECT_EQ(Query(db, "SELECT count(DISTINCT point_index), min(point_index), max(point_index) "
-                      "FROM runs")[0],
+  EXPECT_EQ(Query(db,
+                  "SELECT count(DISTINCT point_index), min(point_index), max(point_index) "
+                  "FROM runs")[0],
             std::to_string(stored) + "|0|" + std::to_string(stored - 1));
 }
 

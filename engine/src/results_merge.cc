@@ -1,0 +1,330 @@
+#include "results_merge.h"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <queue>
+#include <set>
+#include <system_error>
+
+#include "error.h"
+#include "results_store.h"
+
+namespace ladder {
+namespace {
+
+// The columns of `runs` a merge copies (id and experiment_id are the output's own).
+constexpr const char* kRunColumns =
+    "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
+    "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
+    "path_length_b, error, wall_us";
+constexpr int kRunColumnCount = 20;
+constexpr const char* kSampleColumns = "t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b";
+constexpr const char* kOptimalColumns = "t, ax, ay, bx, by";
+
+struct Statement {
+  sqlite3_stmt* s = nullptr;
+  Statement() = default;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(s); }
+};
+
+// One input shard DB, opened read-only.
+struct Shard {
+  std::string path;
+  sqlite3* db = nullptr;
+  StoredExperiment experiment;
+  std::string engine_version, git_describe;
+  std::vector<PluginRecord> plugins;
+  Statement runs;  // its runs in point order: run id, then kRunColumns
+  bool has_row = false;
+  ~Shard() {
+    sqlite3_finalize(runs.s);
+    runs.s = nullptr;
+    sqlite3_close(db);
+  }
+};
+
+std::string Text(sqlite3_stmt* s, int c) {
+  const unsigned char* v = sqlite3_column_text(s, c);
+  return v ? reinterpret_cast<const char*>(v) : "";
+}
+
+[[noreturn]] void Refuse(const std::string& message) {
+  throw InputError("merge: " + message);
+}
+
+void Prepare(sqlite3* db, const std::string& sql, Statement& st, const std::string& path) {
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK) {
+    Refuse("'" + path + "' is not a results DB written by ladder (" + sqlite3_errmsg(db) + ")");
+  }
+}
+
+std::unique_ptr<Shard> OpenShard(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    Refuse("the input '" + path + "' does not exist; check the path");
+  }
+  auto shard = std::make_unique<Shard>();
+  shard->path = path;
+  if (sqlite3_open_v2(path.c_str(), &shard->db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    Refuse("cannot open '" + path + "': " + sqlite3_errmsg(shard->db));
+  }
+  sqlite3_busy_timeout(shard->db, DbBusyTimeoutMs());
+  {
+    Statement v;
+    Prepare(shard->db, "SELECT value FROM meta WHERE key = 'schema_version'", v, path);
+    const int version = sqlite3_step(v.s) == SQLITE_ROW ? sqlite3_column_int(v.s, 0) : 0;
+    if (version == 0 || version > kResultsSchemaVersion) {
+      Refuse("'" + path + "' has results schema version " + std::to_string(version) +
+             "; this ladder reads version " + std::to_string(kResultsSchemaVersion));
+    }
+  }
+  {
+    Statement e;
+    Prepare(shard->db,
+            "SELECT id, name, config, config_sha256, overrides, status, host, threads, points, "
+            "shard_index, shard_count, engine_version, git_describe FROM experiments "
+            "ORDER BY id DESC LIMIT 1",
+            e, path);
+    if (sqlite3_step(e.s) != SQLITE_ROW) Refuse("'" + path + "' holds no experiment");
+    StoredExperiment& x = shard->experiment;
+    x.id = sqlite3_column_int64(e.s, 0);
+    x.name = Text(e.s, 1);
+    x.config = Text(e.s, 2);
+    x.config_sha256 = Text(e.s, 3);
+    x.overrides_json = Text(e.s, 4);
+    x.status = Text(e.s, 5);
+    x.host = Text(e.s, 6);
+    x.threads = sqlite3_column_int(e.s, 7);
+    x.points = static_cast<uint64_t>(sqlite3_column_int64(e.s, 8));
+    x.shard_index = static_cast<uint32_t>(sqlite3_column_int64(e.s, 9));
+    x.shard_count = static_cast<uint32_t>(sqlite3_column_int64(e.s, 10));
+    shard->engine_version = Text(e.s, 11);
+    shard->git_describe = Text(e.s, 12);
+  }
+  {
+    Statement p;
+    Prepare(shard->db,
+            "SELECT kind, name, version, path, sha256 FROM plugins WHERE experiment_id = ?1 "
+            "ORDER BY kind, name",
+            p, path);
+    sqlite3_bind_int64(p.s, 1, shard->experiment.id);
+    while (sqlite3_step(p.s) == SQLITE_ROW) {
+      shard->plugins.push_back(
+          {Text(p.s, 0), Text(p.s, 1), Text(p.s, 2), Text(p.s, 3), Text(p.s, 4)});
+    }
+  }
+  Prepare(shard->db,
+          std::string("SELECT id, ") + kRunColumns +
+              " FROM runs WHERE experiment_id = ?1 ORDER BY point_index",
+          shard->runs, path);
+  sqlite3_bind_int64(shard->runs.s, 1, shard->experiment.id);
+  return shard;
+}
+
+void Advance(Shard& shard) {
+  const int rc = sqlite3_step(shard.runs.s);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+    Refuse("reading the runs of '" + shard.path + "' failed: " + sqlite3_errmsg(shard.db));
+  }
+  shard.has_row = rc == SQLITE_ROW;
+}
+
+std::string ShardName(const StoredExperiment& e) {
+  return std::to_string(e.shard_index) + "/" + std::to_string(e.shard_count);
+}
+
+// Every input is a shard of the same sweep, each shard once, with the same plugin libraries.
+void CheckCompatible(const std::vector<std::unique_ptr<Shard>>& shards) {
+  const Shard& first = *shards.front();
+  std::map<uint32_t, std::string> seen;
+  for (const auto& s : shards) {
+    const StoredExperiment& e = s->experiment;
+    if (e.config_sha256 != first.experiment.config_sha256) {
+      Refuse("'" + s->path + "' holds experiment '" + e.name + "' of another config (SHA-256 " +
+             e.config_sha256.substr(0, 12) + "...) than '" + first.path + "' ('" +
+             first.experiment.name + "', " + first.experiment.config_sha256.substr(0, 12) +
+             "...); merge only shards of one config and --set overrides");
+    }
+    if (e.shard_count != first.experiment.shard_count || e.points != first.experiment.points) {
+      Refuse("'" + s->path + "' is shard " + ShardName(e) + " but '" + first.path + "' is shard " +
+             ShardName(first.experiment) + "; merge shards of one split (the same N)");
+    }
+    if (auto [it, fresh] = seen.emplace(e.shard_index, s->path); !fresh) {
+      Refuse("'" + it->second + "' and '" + s->path + "' are both shard " + ShardName(e) +
+             "; give each shard once");
+    }
+    std::map<std::string, std::string> hashes;
+    for (const PluginRecord& p : first.plugins) hashes[p.kind + " " + p.name] = p.sha256;
+    for (const PluginRecord& p : s->plugins) {
+      const auto it = hashes.find(p.kind + " " + p.name);
+      if (it != hashes.end() && it->second != p.sha256) {
+        Refuse("the " + p.kind + " plugin '" + p.name + "' of '" + s->path +
+               "' is another library (SHA-256 " + p.sha256.substr(0, 12) + "...) than that of '" +
+               first.path + "' (" + it->second.substr(0, 12) +
+               "...); run every shard with the same build");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+MergeSummary MergeShards(const std::string& out, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  if (inputs.empty()) Refuse("give at least one input DB: ladder merge OUT.db IN.db...");
+  std::error_code ec;
+  const bool out_existed = fs::exists(out, ec);
+  std::set<std::string> canonical;
+  for (const std::string& in : inputs) {
+    const std::string c = fs::weakly_canonical(in, ec).string();
+    if (!canonical.insert(c).second) Refuse("the input '" + in + "' is given twice");
+  }
+  if (out_existed && canonical.count(fs::weakly_canonical(out, ec).string()) > 0) {
+    Refuse("the output '" + out + "' is also an input; write the merge to a new file");
+  }
+  std::vector<std::unique_ptr<Shard>> shards;
+  for (const std::string& in : inputs) shards.push_back(OpenShard(in));
+  CheckCompatible(shards);
+
+  const StoredExperiment& first = shards.front()->experiment;
+  ExperimentRecord record;
+  record.name = first.name;
+  record.config = first.config;
+  record.config_sha256 = first.config_sha256;
+  record.overrides_json = first.overrides_json;
+  record.engine_version = shards.front()->engine_version;
+  record.git_describe = shards.front()->git_describe;
+  std::set<std::string> hosts;
+  for (const auto& s : shards) {
+    if (hosts.insert(s->experiment.host).second) {
+      record.host += (record.host.empty() ? "" : ",") + s->experiment.host;
+    }
+  }
+  record.threads = first.threads;
+  record.points = first.points;
+  std::map<std::string, PluginRecord> plugins;
+  for (const auto& s : shards) {
+    for (const PluginRecord& p : s->plugins) plugins.emplace(p.kind + " " + p.name, p);
+  }
+  std::vector<PluginRecord> plugin_list;
+  for (const auto& [key, p] : plugins) plugin_list.push_back(p);
+
+  MergeSummary summary;
+  summary.points = first.points;
+  try {
+    ResultsStore store(out);
+    sqlite3* db = store.handle();
+    store.Exec("BEGIN IMMEDIATE");
+    try {
+      const int64_t id = store.InsertExperiment(record, plugin_list);
+      summary.experiment_id = id;
+      Statement insert_run, insert_sample, insert_optimal;
+      std::string params;
+      for (int i = 0; i < kRunColumnCount; ++i) params += ", ?" + std::to_string(i + 2);
+      auto prepare = [&](const std::string& sql, Statement& st) {
+        if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK) {
+          throw RuntimeFailure("merge: results DB '" + out + "': " + sqlite3_errmsg(db));
+        }
+      };
+      prepare(std::string("INSERT INTO runs (experiment_id, ") + kRunColumns + ") VALUES (?1" +
+                  params + ")",
+              insert_run);
+      prepare(std::string("INSERT INTO trajectories (run_id, ") + kSampleColumns +
+                  ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+              insert_sample);
+      prepare(std::string("INSERT INTO optimal_trajectories (run_id, ") + kOptimalColumns +
+                  ") VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+              insert_optimal);
+      auto step = [&](sqlite3_stmt* s, const std::string& what) {
+        const int rc = sqlite3_step(s);
+        if (rc != SQLITE_DONE) {
+          throw RuntimeFailure("merge: results DB '" + out + "': " + what + ": " +
+                               DescribeSqliteError(db, rc));
+        }
+      };
+      // Copies the samples of one input run to the new run, in their stored order.
+      auto copy_samples = [&](Shard& shard, int64_t from, int64_t to, const char* table,
+                              const char* columns, int count, Statement& insert) {
+        Statement select;
+        Prepare(shard.db,
+                std::string("SELECT ") + columns + " FROM " + table +
+                    " WHERE run_id = ?1 ORDER BY rowid",
+                select, shard.path);
+        sqlite3_bind_int64(select.s, 1, from);
+        while (sqlite3_step(select.s) == SQLITE_ROW) {
+          sqlite3_reset(insert.s);
+          sqlite3_bind_int64(insert.s, 1, to);
+          for (int c = 0; c < count; ++c) {
+            sqlite3_bind_value(insert.s, c + 2, sqlite3_column_value(select.s, c));
+          }
+          step(insert.s, std::string("copying ") + table);
+        }
+      };
+      // A k-way merge of the inputs' runs by point_index gives the single-run order.
+      using Head = std::pair<int64_t, size_t>;  // (point_index, shard)
+      std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
+      for (size_t i = 0; i < shards.size(); ++i) {
+        Advance(*shards[i]);
+        if (shards[i]->has_row) heads.push({sqlite3_column_int64(shards[i]->runs.s, 1), i});
+      }
+      int64_t previous = -1;
+      while (!heads.empty()) {
+        const auto [point, i] = heads.top();
+        heads.pop();
+        Shard& shard = *shards[i];
+        if (point == previous) {
+          Refuse("point " + std::to_string(point) + " ('" + Text(shard.runs.s, 2) +
+                 "') is stored in more than one input; merge shards that do not overlap");
+        }
+        previous = point;
+        sqlite3_stmt* row = shard.runs.s;
+        sqlite3_reset(insert_run.s);
+        sqlite3_bind_int64(insert_run.s, 1, id);
+        for (int c = 0; c < kRunColumnCount; ++c) {
+          sqlite3_bind_value(insert_run.s, c + 2, sqlite3_column_value(row, c + 1));
+        }
+        step(insert_run.s, "copying a run");
+        const int64_t new_id = sqlite3_last_insert_rowid(db);
+        const int64_t old_id = sqlite3_column_int64(row, 0);
+        copy_samples(shard, old_id, new_id, "trajectories", kSampleColumns, 11, insert_sample);
+        copy_samples(shard, old_id, new_id, "optimal_trajectories", kOptimalColumns, 5,
+                     insert_optimal);
+        ++summary.runs;
+        Advance(shard);
+        if (shard.has_row) heads.push({sqlite3_column_int64(shard.runs.s, 1), i});
+      }
+      for (const auto& s : shards) {
+        if (s->experiment.status != "done") {
+          summary.notes.push_back("'" + s->path + "' (shard " + ShardName(s->experiment) + ") is " +
+                                  s->experiment.status +
+                                  "; finish it with ladder run --resume --shard " +
+                                  ShardName(s->experiment) + " and merge again");
+        }
+      }
+      if (summary.runs < summary.points) {
+        summary.notes.push_back(std::to_string(summary.points - summary.runs) + " of the " +
+                                std::to_string(summary.points) +
+                                " points are in none of the inputs (shards missing or unfinished)");
+      }
+      summary.status = summary.notes.empty() ? "done" : "partial";
+      store.FinishExperiment(id, summary.status);
+      store.Exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  } catch (...) {
+    if (!out_existed) {
+      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(out + suffix, ec);
+    }
+    throw;
+  }
+  return summary;
+}
+
+}  // namespace ladder
