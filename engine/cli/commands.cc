@@ -184,7 +184,7 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   // Installed first: a signal during the checks below stops the sweep before its first batch.
   InstallInterruptHandlers();
   const auto [shard_index, shard_count] =
-      options.shard.empty() ? std::pair<uint32_t, uint32_t>{0, 1} : ParseShard(options.shard);
+      options.shard ? ParseShard(*options.shard) : std::pair<uint32_t, uint32_t>{0, 1};
   ValidateSweep(plan, text, options.config_path, options.overrides, registry);
   SweepInput input{text, options.config_path, options.overrides, plan};
   std::vector<std::string> first = options.overrides;
@@ -297,7 +297,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }
-  if (!plan.axes().empty() || !options.db.empty() || options.resume || !options.shard.empty()) {
+  if (!plan.axes().empty() || !options.db.empty() || options.resume || options.shard) {
     return RunSweepCommand(options, text, plan, registry);
   }
   const ExperimentConfig config =

@@ -23,9 +23,9 @@ struct RunOptions {
   bool json = false;
   bool quiet = false;
   bool dry_run = false;
-  std::string db;     ///< results DB; default results/<name>.db for sweeps
-  int threads = 0;    ///< 0: all cores
-  std::string shard;  ///< "I/N" or empty
+  std::string db;                    ///< results DB; default results/<name>.db for sweeps
+  int threads = 0;                   ///< 0: all cores
+  std::optional<std::string> shard;  ///< "I/N"
   bool resume = false;
 };
 

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -9,6 +10,7 @@
 #include <system_error>
 
 #include "error.h"
+#include "text.h"
 
 namespace ladder {
 namespace {
@@ -111,11 +113,14 @@ std::string DescribeSqliteError(sqlite3* db, int rc) {
   const int primary = rc & 0xff;
   if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
     return "the DB is locked by another process (waited " +
-           std::to_string(DbBusyTimeoutMs() / 1000.0).substr(0, 4) +
+           FormatNumber(DbBusyTimeoutMs() / 1000.0) +
            " s); wait for the other writer to finish, or use another --db "
            "(LADDER_DB_TIMEOUT_MS sets the wait)";
   }
-  if (primary == SQLITE_FULL) {
+  const int system_errno = sqlite3_system_errno(db);
+  if (primary == SQLITE_FULL ||
+      (primary == SQLITE_IOERR &&
+       (system_errno == ENOSPC || system_errno == EFBIG || system_errno == EDQUOT))) {
     return "the disk is full (" + std::string(sqlite3_errmsg(db)) +
            "); free space and run again with --resume: what was stored is intact";
   }

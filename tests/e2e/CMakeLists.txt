@@ -46,3 +46,11 @@ target_compile_definitions(sweep_db_test PRIVATE
 add_dependencies(sweep_db_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_test_fixtures)
 gtest_discover_tests(sweep_db_test)
+
+add_executable(sweep_resume_test sweep_resume_test.cc)
+target_link_libraries(sweep_resume_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(sweep_resume_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+add_dependencies(sweep_resume_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+gtest_discover_tests(sweep_resume_test PROPERTIES TIMEOUT 600)

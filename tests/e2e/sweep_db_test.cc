@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "sqlite_rows.h"
 
 namespace ladder {
 namespace {
@@ -44,22 +45,7 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 
 // Rows of a query as text, one string per row.
 std::vector<std::string> Query(const std::string& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* s = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
-  std::vector<std::string> rows;
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    std::string row;
-    for (int c = 0; c < sqlite3_column_count(s); ++c) {
-      const unsigned char* v = sqlite3_column_text(s, c);
-      row += (c ? "|" : "") + std::string(v ? reinterpret_cast<const char*>(v) : "NULL");
-    }
-    rows.push_back(row);
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(h);
-  return rows;
+  return testing::QueryRows(db, sql);
 }
 
 const char* kRowColumns =
