@@ -51,7 +51,7 @@ CREATE TABLE IF NOT EXISTS runs (
   max_sigma REAL, mean_sigma REAL, path_length_a REAL, path_length_b REAL,
   error TEXT,
   wall_us INTEGER NOT NULL,
-  UNIQUE (experiment_id, point_key));
+  UNIQUE (experiment_id, point_index));
 CREATE TABLE IF NOT EXISTS trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL,
@@ -59,8 +59,6 @@ CREATE TABLE IF NOT EXISTS trajectories (
 CREATE TABLE IF NOT EXISTS optimal_trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL);
-CREATE INDEX IF NOT EXISTS runs_by_point ON runs (experiment_id, point_index);
-CREATE INDEX IF NOT EXISTS runs_by_experiment ON runs (experiment_id, controller, L, alpha_deg);
 CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
 CREATE INDEX IF NOT EXISTS optimal_trajectories_by_run ON optimal_trajectories (run_id, t);
 CREATE VIEW IF NOT EXISTS run_summary AS
@@ -84,6 +82,10 @@ std::string NowUtc() {
 
 void BindText(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+}
+// For strings that outlive the statement's next step (the fields of a RunRecord): no copy.
+void BindStaticText(sqlite3_stmt* s, int i, const std::string& v) {
+  sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_STATIC);
 }
 void BindOptional(sqlite3_stmt* s, int i, const std::optional<double>& v) {
   if (v) {
@@ -135,8 +137,10 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     throw InputError("cannot create the results DB '" + path + "': the folder '" + parent.string() +
                      "' does not exist; create it or choose another --db");
   }
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-      SQLITE_OK) {
+  // NOMUTEX: one connection per store, used by one thread at a time (the sweep's writer stage).
+  if (sqlite3_open_v2(path.c_str(), &db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                      nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
@@ -163,8 +167,14 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     throw InputError("'" + path + "' cannot be used as a results DB: " + why +
                      " (is it an SQLite file written by ladder?); choose another --db");
   }
+  // Larger pages mean fewer page writes per row (set only while the file is still empty).
+  Exec("PRAGMA page_size=16384");
   Exec("PRAGMA journal_mode=WAL");
   Exec("PRAGMA synchronous=NORMAL");
+  // A sweep writes long runs of rows: keep the pages it touches in memory (64 MB at most)
+  // instead of reading them back from the file.
+  Exec("PRAGMA cache_size=-65536");
+  Exec("PRAGMA wal_autocheckpoint=4096");
   Exec("PRAGMA foreign_keys=ON");
   Exec("BEGIN IMMEDIATE");
   try {
@@ -311,19 +321,19 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
     sqlite3_stmt* s = insert_run_;
     sqlite3_reset(s);
     sqlite3_bind_int64(s, 1, experiment_id);
-    BindText(s, 2, r.point_key);
-    BindText(s, 3, r.controller);
-    BindText(s, 4, r.world);
+    BindStaticText(s, 2, r.point_key);
+    BindStaticText(s, 3, r.controller);
+    BindStaticText(s, 4, r.world);
     if (r.solver.empty()) {
       sqlite3_bind_null(s, 5);
     } else {
-      BindText(s, 5, r.solver);
+      BindStaticText(s, 5, r.solver);
     }
     sqlite3_bind_double(s, 6, r.L);
     sqlite3_bind_double(s, 7, r.alpha_deg);
     sqlite3_bind_double(s, 8, r.beta_deg);
-    BindText(s, 9, r.params_json);
-    BindText(s, 10, r.status);
+    BindStaticText(s, 9, r.params_json);
+    BindStaticText(s, 10, r.status);
     sqlite3_bind_int64(s, 11, r.steps);
     sqlite3_bind_int(s, 12, r.reached ? 1 : 0);
     BindOptional(s, 13, r.optimal_time);
@@ -335,7 +345,7 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
     if (r.error.empty()) {
       sqlite3_bind_null(s, 19);
     } else {
-      BindText(s, 19, r.error);
+      BindStaticText(s, 19, r.error);
     }
     sqlite3_bind_int64(s, 20, r.wall_us);
     sqlite3_bind_int64(s, 21, static_cast<int64_t>(r.point_index));
@@ -366,7 +376,7 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
 void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& status) {
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db_, "UPDATE experiments SET status = ?1 WHERE id = ?2", -1, &s, nullptr);
-  BindText(s, 1, status);
+  BindStaticText(s, 1, status);
   sqlite3_bind_int64(s, 2, experiment_id);
   const int rc = sqlite3_step(s);
   sqlite3_finalize(s);

@@ -79,10 +79,12 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     row.controller = config.controller.plugin->name();
     row.world = config.world.plugin->name();
     if (config.solver) row.solver = config.solver->plugin->name();
-    const nlohmann::ordered_json resolved = config.ResolvedJson();
-    row.params_json = resolved.dump();
+    nlohmann::ordered_json resolved = config.ResolvedJson();
     const bool record =
         config.run.record != "none" && RecordFilter::Parse(config.run.record).Matches(resolved);
+    // What to store is not a parameter of the run (and would repeat the filter in every row).
+    resolved["run"].erase("record");
+    row.params_json = resolved.dump();
     const Instance instance = BuildInstance(config.instance, config.run.dt);
     const PaperFrame frame = DescribeForRecord(config.instance, instance);
     row.L = frame.L;

@@ -20,3 +20,14 @@ add_dependencies(solver_bench ladder_plugin_chen_optimal)
 if(LADDER_BUILD_TESTS)
   add_test(NAME solver_bench_smoke COMMAND solver_bench --benchmark_min_time=0.01)
 endif()
+
+add_executable(sweep_bench sweep_bench.cc)
+target_link_libraries(sweep_bench PRIVATE ladder_engine benchmark::benchmark)
+target_compile_definitions(sweep_bench PRIVATE LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_bench ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_ideal_spring
+                 ladder_plugin_chen_optimal)
+if(LADDER_BUILD_TESTS)
+  add_test(NAME sweep_bench_smoke
+           COMMAND sweep_bench --benchmark_filter=InsertRuns --benchmark_min_time=0.01)
+endif()

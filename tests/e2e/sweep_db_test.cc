@@ -215,15 +215,16 @@ alpha_deg = 1
 )");
   const std::string db = (Dir() / "long.db").string();
   fs::remove(db);
-  const std::string script = testing::ShellQuote(LADDER_CLI) + " run " +
-                             testing::ShellQuote(config) + " --db " + testing::ShellQuote(db) +
-                             " --threads 2 & pid=$!; "
-                             // Wait (at most 60 s) until a first batch is in the WAL file.
-                             "i=0; while [ $(stat -c %s " +
-                             testing::ShellQuote(db + "-wal") +
-                             " 2>/dev/null || echo 0) -lt 100000 ] && [ $i -lt 1200 ]; do "
-                             "sleep 0.05; i=$((i+1)); done; "
-                             "kill -INT $pid; wait $pid; echo \"exit=$?\"";
+  const std::string cli = testing::ShellQuote(LADDER_CLI);
+  const std::string script =
+      cli + " run " + testing::ShellQuote(config) + " --db " + testing::ShellQuote(db) +
+      " --threads 2 & pid=$!; "
+      // Wait (at most 60 s) until some rows are committed.
+      "i=0; while [ \"$(" +
+      cli + " query " + testing::ShellQuote(db) +
+      " 'SELECT count(*) > 0 FROM runs' --format csv 2>/dev/null | tail -n 1)\" != 1 ] && "
+      "[ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
+      "kill -INT $pid; wait $pid; echo \"exit=$?\"";
   const CliResult r = testing::RunProgram("/bin/sh", {"-c", script});
   EXPECT_NE(r.out.find("exit=130"), std::string::npos) << r.out << r.err;
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;

@@ -76,14 +76,16 @@ record = "instance.alpha_deg == 7 && instance.L in [1000, 1200]"
 "instance.alpha_deg" = { from = 1, to = 30, step = 1 }
 )";
 
-// Starts `ladder run CONFIG --db DB ARGS` in the background, waits (at most 60 s) until its first
-// rows are committed, then sends `signal`; prints "exit=<code>".
+// Starts `ladder run CONFIG --db DB ARGS` in the background, waits (at most 60 s) until some of
+// its rows are committed (as `ladder query` sees them), then sends `signal`; prints
+// "exit=<code>".
 std::string StopMidway(const std::string& config, const std::string& db, const std::string& args,
                        const char* signal) {
-  return ShellQuote(LADDER_CLI) + " run " + ShellQuote(config) + " --db " + ShellQuote(db) + " " +
-         args + " & pid=$!; i=0; while [ $(stat -c %s " + ShellQuote(db + "-wal") +
-         " 2>/dev/null || echo 0) -lt 100000 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); "
-         "done; kill -" +
+  const std::string cli = ShellQuote(LADDER_CLI);
+  return cli + " run " + ShellQuote(config) + " --db " + ShellQuote(db) + " " + args +
+         " & pid=$!; i=0; while [ \"$(" + cli + " query " + ShellQuote(db) +
+         " 'SELECT count(*) > 0 FROM runs' --format csv 2>/dev/null | tail -n 1)\" != 1 ] && "
+         "[ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; kill -" +
          signal + " $pid; wait $pid; echo \"exit=$?\"";
 }
 
