@@ -50,7 +50,8 @@ gtest_discover_tests(sweep_db_test)
 add_executable(sweep_resume_test sweep_resume_test.cc)
 target_link_libraries(sweep_resume_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
                       SQLite::SQLite3)
-target_compile_definitions(sweep_resume_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+target_compile_definitions(sweep_resume_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_resume_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(sweep_resume_test PROPERTIES TIMEOUT 600)

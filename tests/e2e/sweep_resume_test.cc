@@ -258,6 +258,43 @@ TEST(Shards, SeveralProcessesThenMergeGiveTheSingleMachineDb) {
             QueryRows(single, "SELECT kind, name, sha256 FROM plugins ORDER BY kind, name"));
 }
 
+// configs/slurm/paper-array.sbatch as a job array would run it (the Slurm variables set by hand,
+// three tasks at once), on a small config, then merged.
+TEST(Shards, TheSlurmArrayScriptRunsShardsThatMergeIntoTheSingleRun) {
+  const std::string config = WriteFile("small.toml", kSmall);
+  const std::string single = Fresh("slurm-single.db");
+  ASSERT_EQ(Ladder({"run", config, "--db", single, "-q"}).exit_code, 0);
+  const fs::path out_dir = Dir() / "slurm";
+  fs::remove_all(out_dir);
+  std::string script;
+  for (int task = 0; task < 3; ++task) {
+    script += "SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+              " SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_MIN=0 SLURM_CPUS_PER_TASK=1 LADDER=" +
+              ShellQuote(LADDER_CLI) + " CONFIG=" + ShellQuote(config) +
+              " OUT_DIR=" + ShellQuote(out_dir.string()) + " bash " +
+              ShellQuote(LADDER_SOURCE_DIR "/configs/slurm/paper-array.sbatch") + " & ";
+  }
+  script += "wait";
+  const CliResult r = Shell(script);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // A resubmitted task finds its DB and resumes it: nothing is run twice.
+  ASSERT_EQ(
+      Shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 LADDER=" + ShellQuote(LADDER_CLI) +
+            " CONFIG=" + ShellQuote(config) + " OUT_DIR=" + ShellQuote(out_dir.string()) +
+            " bash " + ShellQuote(LADDER_SOURCE_DIR "/configs/slurm/paper-array.sbatch"))
+          .exit_code,
+      0);
+  std::vector<std::string> parts;
+  for (int task = 0; task < 3; ++task) {
+    parts.push_back((out_dir / ("paper-" + std::to_string(task) + "-of-3.db")).string());
+  }
+  EXPECT_EQ(StoredRuns(parts[1]), 10);
+  const std::string merged = Fresh("slurm-merged.db");
+  const CliResult m = Ladder({"merge", merged, parts[0], parts[1], parts[2]});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  ExpectSameRuns(single, merged);
+}
+
 TEST(Shards, MergeRefusesMixedConfigsAndRepeatedShardsAndSaysWhatIsMissing) {
   const std::string config = WriteFile("small.toml", kSmall);
   std::vector<std::string> parts;
