@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include <tbb/info.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -185,7 +186,9 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   InstallInterruptHandlers();
   const auto [shard_index, shard_count] =
       options.shard ? ParseShard(*options.shard) : std::pair<uint32_t, uint32_t>{0, 1};
-  ValidateSweep(plan, text, options.config_path, options.overrides, registry);
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::task_arena(threads).execute(
+      [&] { ValidateSweep(plan, text, options.config_path, options.overrides, registry); });
   SweepInput input{text, options.config_path, options.overrides, plan};
   std::vector<std::string> first = options.overrides;
   for (const std::string& o : plan.Overrides(0)) first.push_back(o);
@@ -215,7 +218,7 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   char host[256] = "";
   gethostname(host, sizeof host - 1);
   record.host = host;
-  record.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  record.threads = threads;
   record.points = plan.size();
   record.shard_index = shard_index;
   record.shard_count = shard_count;

@@ -1,10 +1,14 @@
 #include "sweep.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <toml++/toml.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 
 #include "error.h"
 #include "record_filter.h"
@@ -198,40 +202,67 @@ bool HasKey(const nlohmann::ordered_json& resolved, const std::string& key) {
 void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
                    const std::vector<std::string>& overrides, const PluginRegistry& registry,
                    uint64_t exhaustive_limit) {
-  // Keys of each distinct [run] record filter, and whether some checked point has them.
-  std::map<std::string, std::map<std::string, bool>> filter_keys;
-  auto check = [&](const std::vector<std::string>& point, const std::string& label) {
+  auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
     std::vector<std::string> all = overrides;
     all.insert(all.end(), point.begin(), point.end());
     try {
-      const ExperimentConfig c = ParseConfig(text, source_name, all, registry);
+      ExperimentConfig c = ParseConfig(text, source_name, all, registry);
       BuildInstance(c.instance, c.run.dt);
-      auto [it, is_new] = filter_keys.try_emplace(c.run.record);
-      if (is_new) {
-        for (const std::string& key : RecordFilter::Parse(c.run.record).Keys()) {
-          it->second[key] = false;
-        }
-      }
-      if (!it->second.empty()) {
-        const nlohmann::ordered_json resolved = c.ResolvedJson();
-        for (auto& [key, seen] : it->second) seen = seen || HasKey(resolved, key);
-      }
+      return c;
     } catch (const InputError& e) {
       throw InputError("sweep point " + label + ": " + e.what());
     }
   };
-  if (plan.size() <= exhaustive_limit) {
-    for (uint64_t i = 0; i < plan.size(); ++i) check(plan.Overrides(i), plan.PointKey(i));
-  } else {
-    const std::vector<std::string> first = plan.Overrides(0);
-    check(first, plan.PointKey(0));
-    for (size_t a = 0; a < plan.axes().size(); ++a) {
-      for (const std::string& value : plan.axes()[a].values) {
-        std::vector<std::string> point = first;
-        point[a] = plan.axes()[a].key + "=" + value;
-        check(point, Join(point, "; "));
+  // The first point and every value of every axis: each plugin and each [run] record filter of
+  // the sweep appears in one of them. The filters' keys must exist in some point.
+  std::map<std::string, std::map<std::string, bool>> filter_keys;
+  auto check_sample = [&](const std::vector<std::string>& point, const std::string& label) {
+    const ExperimentConfig c = parse(point, label);
+    auto [it, is_new] = filter_keys.try_emplace(c.run.record);
+    if (is_new) {
+      try {
+        for (const std::string& key : RecordFilter::Parse(c.run.record).Keys()) {
+          it->second[key] = false;
+        }
+      } catch (const InputError& e) {
+        throw InputError(source_name + ": " + e.what());
       }
     }
+    if (!it->second.empty()) {
+      const nlohmann::ordered_json resolved = c.ResolvedJson();
+      for (auto& [key, seen] : it->second) seen = seen || HasKey(resolved, key);
+    }
+  };
+  const std::vector<std::string> first = plan.Overrides(0);
+  check_sample(first, plan.PointKey(0));
+  for (size_t a = 0; a < plan.axes().size(); ++a) {
+    for (const std::string& value : plan.axes()[a].values) {
+      std::vector<std::string> point = first;
+      point[a] = plan.axes()[a].key + "=" + value;
+      check_sample(point, Join(point, "; "));
+    }
+  }
+  // Then every point, on all cores; the first bad point in sweep order is the one reported.
+  if (plan.size() <= exhaustive_limit) {
+    const uint64_t n = plan.size();
+    std::atomic<uint64_t> first_bad{n};
+    std::mutex mutex;
+    std::string message;
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, n, 64),
+                      [&](const tbb::blocked_range<uint64_t>& r) {
+                        for (uint64_t i = r.begin(); i != r.end() && i < first_bad.load(); ++i) {
+                          try {
+                            parse(plan.Overrides(i), plan.PointKey(i));
+                          } catch (const InputError& e) {
+                            const std::lock_guard<std::mutex> lock(mutex);
+                            if (i < first_bad.load()) {
+                              first_bad = i;
+                              message = e.what();
+                            }
+                          }
+                        }
+                      });
+    if (first_bad.load() < n) throw InputError(message);
   }
   for (const auto& [filter, keys] : filter_keys) {
     for (const auto& [key, seen] : keys) {
