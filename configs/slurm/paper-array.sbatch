@@ -7,12 +7,14 @@
 #   # when all tasks are done (or chain it: sbatch --dependency=afterok:<jobid> ...):
 #   ladder merge results/paper.db results/shards/paper-*.db
 #
-# A task that was killed (time limit, preemption) is continued by resubmitting the same index:
-# it runs with --resume and skips the points its DB already holds.
+# A task that was killed (time limit, preemption) continues with --resume, skipping the points its
+# DB already holds: `scontrol requeue <jobid>_<index>`, or resubmit only that index with the shard
+# count given, e.g. `sbatch --array=5 --export=ALL,SHARDS=8 configs/slurm/paper-array.sbatch`.
 #
 # Environment: LADDER (default: ladder on PATH), CONFIG (default configs/paper.toml), OUT_DIR
-# (default results/shards). Run from the project folder (or set CONFIG and OUT_DIR to absolute
-# paths).
+# (default results/shards), SHARDS (default: the size of the array). Run from the project folder
+# (or set CONFIG and OUT_DIR to absolute paths); create results/shards first, Slurm writes the
+# task logs there.
 #SBATCH --job-name=ladder-paper
 #SBATCH --array=0-7
 #SBATCH --cpus-per-task=4
@@ -26,8 +28,13 @@ LADDER=${LADDER:-ladder}
 CONFIG=${CONFIG:-configs/paper.toml}
 OUT_DIR=${OUT_DIR:-results/shards}
 : "${SLURM_ARRAY_TASK_ID:?run this with sbatch as a job array}"
-COUNT=${SLURM_ARRAY_TASK_COUNT:-$(( ${SLURM_ARRAY_TASK_MAX:-0} - ${SLURM_ARRAY_TASK_MIN:-0} + 1 ))}
-INDEX=$(( SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-0} ))
+if [ -n "${SHARDS:-}" ]; then
+  COUNT=$SHARDS      # given: the task id is the shard index
+  INDEX=$SLURM_ARRAY_TASK_ID
+else
+  COUNT=${SLURM_ARRAY_TASK_COUNT:-$(( ${SLURM_ARRAY_TASK_MAX:-0} - ${SLURM_ARRAY_TASK_MIN:-0} + 1 ))}
+  INDEX=$(( SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-0} ))
+fi
 mkdir -p "$OUT_DIR"
 DB="$OUT_DIR/paper-$INDEX-of-$COUNT.db"
 

@@ -2,7 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -119,12 +118,15 @@ std::string DescribeSqliteError(sqlite3* db, int rc) {
            " s); wait for the other writer to finish, or use another --db "
            "(LADDER_DB_TIMEOUT_MS sets the wait)";
   }
-  const int system_errno = sqlite3_system_errno(db);
-  if (primary == SQLITE_FULL ||
-      (primary == SQLITE_IOERR &&
-       (system_errno == ENOSPC || system_errno == EFBIG || system_errno == EDQUOT))) {
+  if (primary == SQLITE_FULL) {
     return "the disk is full (" + std::string(sqlite3_errmsg(db)) +
            "); free space and run again with --resume: what was stored is intact";
+  }
+  if (primary == SQLITE_IOERR) {
+    // SQLite does not always keep the errno (ENOSPC, EFBIG, EIO) by the time it reports.
+    return "the DB file could not be written (" + std::string(sqlite3_errmsg(db)) +
+           ": the disk may be full, a file-size limit reached, or the device failing); fix "
+           "that and run again with --resume: what was stored is intact";
   }
   return sqlite3_errmsg(db);
 }
@@ -167,6 +169,24 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     throw InputError("'" + path + "' cannot be used as a results DB: " + why +
                      " (is it an SQLite file written by ladder?); choose another --db");
   }
+  try {
+    Initialize();
+  } catch (...) {
+    // Nothing may stay open when the constructor fails (a locked DB, a newer schema, ...).
+    Close();
+    throw;
+  }
+}
+
+void ResultsStore::Close() {
+  Finalize(insert_run_);
+  Finalize(insert_sample_);
+  Finalize(insert_optimal_);
+  if (db_ != nullptr) sqlite3_close(db_);
+  db_ = nullptr;
+}
+
+void ResultsStore::Initialize() {
   // Larger pages mean fewer page writes per row (set only while the file is still empty).
   Exec("PRAGMA page_size=16384");
   Exec("PRAGMA journal_mode=WAL");
@@ -188,8 +208,9 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     }
     sqlite3_finalize(version);
     if (found > kResultsSchemaVersion) {
-      throw InputError("the results DB '" + path + "' has schema version " + std::to_string(found) +
-                       ", newer than this ladder's " + std::to_string(kResultsSchemaVersion) +
+      throw InputError("the results DB '" + path_ + "' has schema version " +
+                       std::to_string(found) + ", newer than this ladder's " +
+                       std::to_string(kResultsSchemaVersion) +
                        "; use a newer ladder or another --db");
     }
     if (found == 0) {
@@ -200,8 +221,6 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     Exec("COMMIT");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    sqlite3_close(db_);
-    db_ = nullptr;
     throw;
   }
   if (sqlite3_prepare_v2(
@@ -226,20 +245,16 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
 }
 
 ResultsStore::~ResultsStore() {
-  Finalize(insert_run_);
-  Finalize(insert_sample_);
-  Finalize(insert_optimal_);
-  if (db_ != nullptr) sqlite3_close(db_);
+  Close();
 }
 
 void ResultsStore::Exec(const char* sql) {
   char* message = nullptr;
   const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
   if (rc != SQLITE_OK) {
-    const int primary = rc & 0xff;
-    const bool special =
-        primary == SQLITE_BUSY || primary == SQLITE_LOCKED || primary == SQLITE_FULL;
-    const std::string why = special || message == nullptr ? DescribeSqliteError(db_, rc) : message;
+    // A locked DB or a full disk gets its own sentence; otherwise SQLite's message.
+    std::string why = DescribeSqliteError(db_, rc);
+    if (message != nullptr && why == sqlite3_errmsg(db_)) why = message;
     sqlite3_free(message);
     throw RuntimeFailure("results DB '" + path_ + "': " + why);
   }

@@ -109,6 +109,8 @@ class ResultsStore {
   const std::string& path() const { return path_; }
 
  private:
+  void Initialize();  // pragmas, schema, version check, prepared statements
+  void Close();
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
   sqlite3* db_ = nullptr;

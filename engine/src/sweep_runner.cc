@@ -5,10 +5,12 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <set>
 
 #include "config.h"
@@ -237,37 +239,48 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
     last_commit = std::chrono::steady_clock::now();
   };
   uint64_t next = options.shard_index;
+  // No exception may cross the pipeline: oneTBB would drop the chunks in flight without
+  // destroying them. A failure (the DB, mostly) is kept here, the input stage stops, the chunks
+  // still in flight drain through, and it is rethrown after the pipeline has ended.
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
   tbb::task_arena arena(threads);
-  try {
-    arena.execute([&] {
-      tbb::parallel_pipeline(
-          static_cast<size_t>(threads) * 4,
-          tbb::make_filter<void, std::shared_ptr<Chunk>>(
-              tbb::filter_mode::serial_in_order,
-              [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
-                if (InterruptRequested()) summary.interrupted = true;
-                auto chunk = std::make_shared<Chunk>();
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        static_cast<size_t>(threads) * 4,
+        tbb::make_filter<void, std::shared_ptr<Chunk>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
+              if (InterruptRequested()) summary.interrupted = true;
+              std::shared_ptr<Chunk> chunk;
+              if (!failed.load()) {
+                chunk = std::make_shared<Chunk>();
                 while (!summary.interrupted && next < total && chunk->points.size() < chunk_size) {
                   if (!stored[next]) chunk->points.push_back(next);
                   next += shards;
                 }
-                if (chunk->points.empty()) {
-                  flow.stop();
-                  return nullptr;
-                }
-                return chunk;
-              }) &
-              tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
-                  tbb::filter_mode::parallel,
-                  [&](std::shared_ptr<Chunk> chunk) {
-                    chunk->rows.reserve(chunk->points.size());
-                    for (uint64_t i : chunk->points) {
-                      chunk->rows.push_back(RunPoint(input, i, registry, &cache));
-                    }
-                    return chunk;
-                  }) &
-              tbb::make_filter<std::shared_ptr<Chunk>, void>(
-                  tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
+              }
+              if (chunk == nullptr || chunk->points.empty()) {
+                flow.stop();
+                return nullptr;
+              }
+              return chunk;
+            }) &
+            tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<Chunk> chunk) {
+                  if (failed.load()) return chunk;
+                  chunk->rows.reserve(chunk->points.size());
+                  for (uint64_t i : chunk->points) {
+                    // RunPoint turns every failure of a point into an error row.
+                    chunk->rows.push_back(RunPoint(input, i, registry, &cache));
+                  }
+                  return chunk;
+                }) &
+            tbb::make_filter<std::shared_ptr<Chunk>, void>(
+                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
+                  if (failed.load()) return;
+                  try {
                     for (RunRecord& row : chunk->rows) {
                       ++summary.points;
                       summary.steps += row.steps;
@@ -287,14 +300,21 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
                       commit();
                     }
                     progress.Update(summary.points, elapsed(), false);
-                  }));
-    });
-    commit();
-  } catch (...) {
-    progress.Finish();
-    throw;
+                  } catch (...) {
+                    failure = std::current_exception();
+                    failed = true;
+                  }
+                }));
+  });
+  if (!failed.load()) {
+    try {
+      commit();
+    } catch (...) {
+      failure = std::current_exception();
+    }
   }
   progress.Finish();
+  if (failure) std::rethrow_exception(failure);
   if (InterruptRequested() && summary.points < summary.planned) summary.interrupted = true;
   summary.wall_seconds = elapsed();
   return summary;

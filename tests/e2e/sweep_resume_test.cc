@@ -152,6 +152,29 @@ record = 'instance.alpha_deg == 31 && controller.plugin == "alg2"'
 controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", c = 0.5 }]
 )";
 
+TEST(Progress, ALineOnATerminalNothingOtherwise) {
+  const std::string config = WriteFile("small.toml", kSmall);
+  // Not a terminal: stderr stays empty, the summary is on stdout.
+  CliResult r = Ladder({"run", config, "--db", Fresh("progress.db")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("wrote 30 runs (30 reached, 0 timeout, 0 error)"), std::string::npos)
+      << r.out;
+  if (Shell("command -v script").exit_code != 0) GTEST_SKIP() << "script(1) is missing";
+  // On a terminal (script(1) gives the command one): the line is drawn and cleared in place.
+  const std::string command = ShellQuote(LADDER_CLI) + " run " + ShellQuote(config) + " --db " +
+                              ShellQuote(Fresh("progress-tty.db"));
+  r = Shell("script -qfec " + ShellQuote(command) + " /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("\r\033[Kladder: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/30 points ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("points/s, ETA"), std::string::npos) << r.out;
+  // --quiet: no progress line even on a terminal.
+  r = Shell("script -qfec " + ShellQuote(command + " --quiet") + " /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.find("points/s"), std::string::npos) << r.out;
+}
+
 TEST(Resume, RefusesAnotherConfigAnotherShardOrAMissingDbAndChangesNothing) {
   const std::string config = WriteFile("small.toml", kSmall);
   const std::string db = Fresh("refuse.db");
@@ -277,13 +300,15 @@ TEST(Shards, TheSlurmArrayScriptRunsShardsThatMergeIntoTheSingleRun) {
   script += "wait";
   const CliResult r = Shell(script);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // A resubmitted task finds its DB and resumes it: nothing is run twice.
-  ASSERT_EQ(
-      Shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 LADDER=" + ShellQuote(LADDER_CLI) +
-            " CONFIG=" + ShellQuote(config) + " OUT_DIR=" + ShellQuote(out_dir.string()) +
-            " bash " + ShellQuote(LADDER_SOURCE_DIR "/configs/slurm/paper-array.sbatch"))
-          .exit_code,
-      0);
+  // Task 1 resubmitted alone (an array of one, the shard count given) finds its DB and resumes
+  // it: nothing is run twice.
+  ASSERT_EQ(Shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=1 SLURM_ARRAY_TASK_MIN=1 SHARDS=3 "
+                  "LADDER=" +
+                  ShellQuote(LADDER_CLI) + " CONFIG=" + ShellQuote(config) +
+                  " OUT_DIR=" + ShellQuote(out_dir.string()) + " bash " +
+                  ShellQuote(LADDER_SOURCE_DIR "/configs/slurm/paper-array.sbatch"))
+                .exit_code,
+            0);
   std::vector<std::string> parts;
   for (int task = 0; task < 3; ++task) {
     parts.push_back((out_dir / ("paper-" + std::to_string(task) + "-of-3.db")).string());
@@ -381,7 +406,11 @@ TEST(DbFaults, AFullDiskStopsTheSweepClearlyAndWhatWasStoredStaysIntact) {
                              " -q --set 'run.record=\"all\"'";
   const CliResult r = Shell(script);
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("the disk is full"), std::string::npos) << r.err;
+  // SQLite reports it as a full disk or as a failed write, depending on where the limit falls.
+  EXPECT_TRUE(r.err.find("the disk is full") != std::string::npos ||
+              r.err.find("the disk may be full") != std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--resume: what was stored is intact"), std::string::npos) << r.err;
   EXPECT_EQ(QueryRows(db, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
   EXPECT_EQ(QueryRows(db, std::string(kRunRows).replace(std::string(kRunRows).find("FROM runs"), 9,
                                                         "FROM runs WHERE experiment_id = 1")),
