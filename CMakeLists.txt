@@ -44,6 +44,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+add_subdirectory(reports)
 if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()

@@ -13,3 +13,24 @@ endif()
 if(LADDER_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# OpenCV, only the four modules the reports use (Debian's libopencv-{core,imgproc,imgcodecs,
+# videoio}-dev). Those packages ship headers and libraries but no CMake package (that comes with
+# libopencv-dev and its ninety other packages), so the targets OpenCV::<module> are made here.
+find_path(LADDER_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
+if(NOT LADDER_OPENCV_INCLUDE_DIR)
+  message(FATAL_ERROR "OpenCV headers not found: run scripts/deps "
+                      "(apt-get install libopencv-core-dev libopencv-imgproc-dev "
+                      "libopencv-imgcodecs-dev libopencv-videoio-dev)")
+endif()
+foreach(module core imgproc imgcodecs videoio)
+  find_library(LADDER_OPENCV_${module}_LIBRARY opencv_${module})
+  if(NOT LADDER_OPENCV_${module}_LIBRARY)
+    message(FATAL_ERROR "OpenCV's ${module} library not found: run scripts/deps "
+                        "(apt-get install libopencv-${module}-dev)")
+  endif()
+  add_library(OpenCV::${module} UNKNOWN IMPORTED)
+  set_target_properties(OpenCV::${module} PROPERTIES
+    IMPORTED_LOCATION ${LADDER_OPENCV_${module}_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${LADDER_OPENCV_INCLUDE_DIR})
+endforeach()

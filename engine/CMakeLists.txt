@@ -41,7 +41,8 @@ target_link_libraries(ladder_engine
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
 add_executable(ladder cli/main.cc cli/commands.cc)
-target_link_libraries(ladder PRIVATE ladder_engine CLI11::CLI11 TBB::tbb)
+# The CLI also drives the reports (reports/, on OpenCV); the engine library itself does not.
+target_link_libraries(ladder PRIVATE ladder_engine ladder_reports CLI11::CLI11 TBB::tbb)
 
 # Test support shared by the engine's, the plugins' and the end-to-end tests.
 if(LADDER_BUILD_TESTS)

@@ -19,6 +19,7 @@
 #include "interrupt.h"
 #include "plugin_registry.h"
 #include "reference.h"
+#include "report.h"
 #include "results_merge.h"
 #include "results_query.h"
 #include "sha256.h"
@@ -581,6 +582,41 @@ int RunMergeCommand(const MergeOptions& options) {
               << ")\n";
   }
   for (const std::string& note : s.notes) std::cerr << "ladder: warning: " << note << "\n";
+  return 0;
+}
+
+int RunReportCommand(const ReportCommandOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options.db, ec)) {
+    throw InputError("results DB '" + options.db + "' does not exist; check the path");
+  }
+  reports::ReportOptions r;
+  r.db = options.db;
+  r.out_dir = options.out_dir;
+  r.spec = options.spec;
+  r.experiment_id = options.experiment_id;
+  const reports::ReportSummary s = reports::WriteReport(r);
+  std::cout << "wrote " << s.index_html << ": " << s.figures << " figures (" << s.no_data
+            << " without data), claims: " << s.claims_hold << " hold, " << s.claims_fail
+            << " do not hold, " << s.claims_no_data << " without data; experiment "
+            << s.experiment_id << ", " << FormatNumber(std::round(s.seconds * 100) / 100) << " s\n";
+  return 0;
+}
+
+int RunRenderCommand(const RenderCommandOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options.db, ec)) {
+    throw InputError("results DB '" + options.db + "' does not exist; check the path");
+  }
+  reports::RenderOptions r;
+  r.db = options.db;
+  r.run_id = options.run_id;
+  r.out = options.out;
+  r.optimal = options.optimal;
+  r.fps = options.fps;
+  r.seconds = options.seconds;
+  reports::RenderRun(r);
+  std::cout << "wrote " << options.out << "\n";
   return 0;
 }
 

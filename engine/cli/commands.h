@@ -2,6 +2,7 @@
 #ifndef LADDER_CLI_COMMANDS_H_
 #define LADDER_CLI_COMMANDS_H_
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,22 @@ struct MergeOptions {
 
 /// `ladder merge OUT.db IN.db... [--json]`. Returns the exit code.
 int RunMergeCommand(const MergeOptions& options);
+
+struct ReportCommandOptions {
+  std::string db, out_dir, spec;
+  int64_t experiment_id = 0;
+};
+/// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`. Returns the exit code.
+int RunReportCommand(const ReportCommandOptions& options);
+
+struct RenderCommandOptions {
+  std::string db, out;
+  int64_t run_id = 0;
+  bool optimal = false;
+  double fps = 30.0, seconds = 10.0;
+};
+/// `ladder render DB --run ID -o FILE [--optimal]`. Returns the exit code.
+int RunRenderCommand(const RenderCommandOptions& options);
 
 /// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
 int RunQueryCommand(const QueryOptions& options);

@@ -111,6 +111,39 @@ int main(int argc, char** argv) {
       ->type_name("IN.db...");
   merge->add_flag("--json", merge_options.json, "Print exactly one JSON object");
 
+  ladder::ReportCommandOptions report_options;
+  CLI::App* report = app.add_subcommand(
+      "report", "Render a results DB as the paper's figures and claims table (PNGs + index.html)");
+  report->add_option("db", report_options.db, "Results DB")->required()->type_name("DB");
+  report->add_option("-o,--out", report_options.out_dir, "Output folder (created if missing)")
+      ->required()
+      ->type_name("DIR");
+  report
+      ->add_option("--spec", report_options.spec, "Report spec (default: reports/specs/paper.toml)")
+      ->type_name("FILE");
+  report
+      ->add_option("--experiment", report_options.experiment_id,
+                   "Experiment to report (default: the newest)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("ID");
+
+  ladder::RenderCommandOptions render_options;
+  CLI::App* render =
+      app.add_subcommand("render", "Draw one run's motion as a PNG, or animate it (.mp4, .avi)");
+  render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");
+  render->add_option("--run", render_options.run_id, "Run id (runs.id)")
+      ->required()
+      ->check(CLI::PositiveNumber)
+      ->type_name("ID");
+  render->add_option("-o,--out", render_options.out, "Output file: .png, .mp4 or .avi")
+      ->required()
+      ->type_name("FILE");
+  render->add_flag("--optimal", render_options.optimal, "Overlay the reference (optimal) motion");
+  render->add_option("--fps", render_options.fps, "Frames per second of an animation (30)")
+      ->type_name("N");
+  render->add_option("--seconds", render_options.seconds, "Length of an animation (10)")
+      ->type_name("S");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -132,6 +165,8 @@ int main(int argc, char** argv) {
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     if (query->parsed()) return ladder::RunQueryCommand(query_options);
     if (merge->parsed()) return ladder::RunMergeCommand(merge_options);
+    if (report->parsed()) return ladder::RunReportCommand(report_options);
+    if (render->parsed()) return ladder::RunRenderCommand(render_options);
     std::cout << app.help();
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const ladder::Error& e) {

@@ -55,3 +55,13 @@ target_compile_definitions(sweep_resume_test PRIVATE LADDER_CLI="$<TARGET_FILE:l
 add_dependencies(sweep_resume_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(sweep_resume_test PROPERTIES TIMEOUT 600)
+
+add_executable(report_cli_test report_cli_test.cc)
+target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs)
+target_compile_definitions(report_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+add_dependencies(report_cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(report_cli_test PRIVATE -Wno-maybe-uninitialized)  # std::regex, GCC 12
+endif()
+gtest_discover_tests(report_cli_test PROPERTIES TIMEOUT 300)

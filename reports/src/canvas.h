@@ -1,0 +1,88 @@
+// The drawing basics every report image shares: an image sized from inches and DPI, text at a
+// size in points, the colour-blind-safe palette, markers, and PNG output that records the DPI.
+// Built on OpenCV (core, imgproc, imgcodecs); everything anti-aliased.
+#ifndef LADDER_REPORTS_CANVAS_H_
+#define LADDER_REPORTS_CANVAS_H_
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace ladder::reports {
+
+/// An RGB colour (stored as OpenCV's BGR when drawn).
+struct Color {
+  uint8_t r = 0, g = 0, b = 0;
+  cv::Scalar Bgr() const { return cv::Scalar(b, g, r); }
+  bool operator==(const Color&) const = default;
+};
+
+inline constexpr Color kBlack{0, 0, 0};
+inline constexpr Color kWhite{255, 255, 255};
+inline constexpr Color kGrid{225, 225, 225};
+inline constexpr Color kAxis{60, 60, 60};
+
+/// Okabe and Ito's eight colours, safe for the common colour-vision deficiencies; black first is
+/// left out (it is the axes' colour). Series take them in order, then repeat.
+const std::vector<Color>& Palette();
+Color PaletteColor(size_t i);
+
+enum class Marker { kNone, kCircle, kSquare, kTriangle, kDiamond, kCross };
+/// The marker of series i (cycles through the five shapes), so that lines differ by shape as well
+/// as by colour.
+Marker PaletteMarker(size_t i);
+
+/// Size of the output: width and height in inches at `dpi` dots per inch.
+struct ImageSize {
+  double width_in = 8.0;
+  double height_in = 5.0;
+  double dpi = 150.0;
+  int width_px() const { return static_cast<int>(width_in * dpi + 0.5); }
+  int height_px() const { return static_cast<int>(height_in * dpi + 0.5); }
+  /// Pixels of a length given in points (1/72 inch).
+  double Px(double points) const { return points * dpi / 72.0; }
+};
+
+enum class Align { kLeft, kCenter, kRight };
+enum class VAlign { kTop, kMiddle, kBottom };
+
+/// An image being drawn: white background, sizes in points converted with the DPI.
+class Canvas {
+ public:
+  explicit Canvas(const ImageSize& size);
+
+  const ImageSize& size() const { return size_; }
+  cv::Mat& image() { return image_; }
+  const cv::Mat& image() const { return image_; }
+
+  /// Text of height `points` (cap height), anchored at `at` (pixels) as aligned.
+  void Text(const std::string& text, cv::Point2d at, double points, Color color,
+            Align align = Align::kLeft, VAlign valign = VAlign::kBottom, double angle_deg = 0.0);
+  /// Width and height in pixels that Text() would use.
+  cv::Size2d TextSize(const std::string& text, double points) const;
+
+  void Line(cv::Point2d a, cv::Point2d b, Color color, double width_pt, bool dashed = false);
+  void Polyline(const std::vector<cv::Point2d>& points, Color color, double width_pt,
+                bool dashed = false);
+  void Circle(cv::Point2d center, double radius_px, Color color, double width_pt, bool filled);
+  void Rect(cv::Rect2d r, Color color, double width_pt, bool filled);
+  void DrawMarker(cv::Point2d at, Marker marker, Color color, double size_pt);
+
+  /// Writes a PNG that records the DPI (pHYs chunk). @throws std::runtime_error naming the file.
+  void WritePng(const std::string& path) const;
+
+ private:
+  ImageSize size_;
+  cv::Mat image_;
+};
+
+/// PNG bytes of `image` with a pHYs chunk for `dpi`. @throws std::runtime_error
+std::vector<unsigned char> EncodePng(const cv::Mat& image, double dpi);
+
+/// The DPI recorded in PNG bytes (0 if none): for tests and checks.
+double PngDpi(const std::vector<unsigned char>& png);
+
+}  // namespace ladder::reports
+
+#endif  // LADDER_REPORTS_CANVAS_H_

@@ -1,0 +1,118 @@
+// A small, general plotting layer on the Canvas: line plots of x/y series (linear or log axes,
+// gaps at non-finite points, a legend placed away from the data), heat maps on a viridis scale
+// with a colour bar, and a placeholder figure for missing data. Everything is laid out from text
+// sizes in points, so figures stay legible and unclipped at any reasonable size and DPI.
+#ifndef LADDER_REPORTS_PLOT_H_
+#define LADDER_REPORTS_PLOT_H_
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "canvas.h"
+
+namespace ladder::reports {
+
+/// Font sizes and lengths of the plots, in points (they scale with the DPI).
+inline constexpr double kTitlePt = 13.0;
+inline constexpr double kAxisLabelPt = 11.0;
+inline constexpr double kTickLabelPt = 9.0;
+inline constexpr double kLegendPt = 9.0;
+inline constexpr double kMarkerPt = 5.0;
+/// At most about this many markers are drawn on a series' line (dense series are thinned).
+inline constexpr size_t kMaxMarkersPerSeries = 30;
+
+struct AxisSpec {
+  std::string label;
+  bool log = false;                ///< log10 axis (non-positive values are skipped, not drawn)
+  std::optional<double> min, max;  ///< fixed range; otherwise from the data with a small margin
+};
+
+struct Series {
+  std::string label;             ///< legend text ("" = not in the legend)
+  std::vector<double> x, y;      ///< same length; NaN/inf points break the line (gap)
+  std::optional<Color> color;    ///< default PaletteColor(index of the series)
+  std::optional<Marker> marker;  ///< default PaletteMarker(index) when markers are on
+  double line_width_pt = 1.5;
+  bool dashed = false;
+  bool line = true;  ///< draw the connecting line
+  /// Draw markers: on a line, thinned to at most ~30 per series so dense series stay readable;
+  /// without a line (a scatter), one per point.
+  bool markers = true;
+};
+
+enum class LegendPlace { kBest, kUpperRight, kUpperLeft, kLowerRight, kLowerLeft, kOutsideRight };
+
+struct LinePlot {
+  std::string title;
+  AxisSpec x, y;
+  std::vector<Series> series;
+  /// kBest: the inside corner covering the fewest data points. An inside legend too big for the
+  /// plot area goes outside to the right, as does a kBest one over 40% of the area's width or
+  /// height that would cover data in every corner.
+  LegendPlace legend = LegendPlace::kBest;
+};
+
+/// Where data lands on the image: the plot area (pixels) and the axis ranges after layout.
+struct PlotFrame {
+  cv::Rect2d area;
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;  ///< data units (log axis: values, not log10)
+  bool x_log = false, y_log = false;
+  /// Pixel of a data point (y grows upwards); NaN coordinates for a non-positive value on a log
+  /// axis. Points outside the ranges map outside `area`.
+  cv::Point2d ToPixel(double x, double y) const;
+  cv::Rect2d legend;     ///< the legend box in pixels (empty if no legend)
+  cv::Rect2d color_bar;  ///< heat maps: the colour bar in pixels (empty otherwise)
+};
+
+/// A tick of an axis: its value (data units), its label ("" for a minor tick) and whether major.
+struct Tick {
+  double value = 0;
+  std::string label;
+  bool major = true;
+};
+
+/// "Nice" ticks over [lo, hi] (data units; for a log axis lo > 0): 1/2/5 x 10^k steps with at
+/// most `max_major` majors on a linear axis; decades with minor ticks at 2..9 on a log axis.
+std::vector<Tick> AxisTicks(double lo, double hi, bool log, int max_major = 8);
+
+/// A tick label: the shortest decimal that reads back as `v` (to 1e-9 relative), without trailing
+/// zeros; exponent form ("1.5e6", "1e-3") when `exponent` is set.
+std::string FormatNumber(double v, bool exponent = false);
+
+/// Throws std::invalid_argument if a series' x and y differ in length.
+PlotFrame LayoutLinePlot(const LinePlot& plot, const ImageSize& size);
+Canvas RenderLinePlot(const LinePlot& plot, const ImageSize& size);  // uses LayoutLinePlot
+
+struct HeatMap {
+  std::string title;
+  AxisSpec x, y;  ///< x and y labels (log ignored); min/max, if set, crop the cells shown
+  /// Cell centres, ascending (need not be evenly spaced; cells span the midpoints).
+  std::vector<double> xs, ys;
+  /// ys.size() * xs.size(), row-major by y then x; NaN = missing (drawn as a light grey hatch).
+  std::vector<double> z;
+  std::string z_label;                 ///< colour bar label
+  std::optional<double> z_min, z_max;  ///< colour range; otherwise the data's
+};
+
+/// The colour range a heat map uses (z_min/z_max, else the finite data's; widened if empty).
+std::pair<double, double> HeatMapRange(const HeatMap& map);
+
+/// Throws std::invalid_argument if z.size() != xs.size() * ys.size().
+PlotFrame LayoutHeatMap(const HeatMap& map, const ImageSize& size);
+Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size);
+
+/// t in [0, 1] (clamped) -> matplotlib's viridis: perceptually uniform, colour-blind safe,
+/// lightness increasing. Interpolated linearly between ten control points.
+Color Viridis(double t);
+
+/// A figure whose data is missing: title and a centred message (e.g. "no data: no runs of alg1
+/// with L = 200") in the same frame as a line plot.
+Canvas RenderMessage(const std::string& title, const std::string& message, const ImageSize& size);
+
+}  // namespace ladder::reports
+
+#endif  // LADDER_REPORTS_PLOT_H_

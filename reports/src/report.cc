@@ -1,0 +1,731 @@
+#include "report.h"
+
+#include <unistd.h>
+
+#include <toml++/toml.h>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "claims.h"
+#include "error.h"
+#include "instance.h"
+#include "plot.h"
+#include "results_query.h"
+#include "text.h"
+#include "trajectory_render.h"
+
+namespace ladder::reports {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+const std::vector<std::string> kFigureTypes = {"lines", "heatmap", "trajectory"};
+const std::vector<std::string> kFigureKeys = {
+    "id",      "title",           "caption",   "type",     "query",     "x_label",
+    "y_label", "x_log",           "y_log",     "x_min",    "x_max",     "y_min",
+    "y_max",   "reference",       "markers",   "z_label",  "z_min",     "z_max",
+    "source",  "overlay_optimal", "snapshots", "width_in", "height_in", "dpi"};
+const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure",
+                                           "width_in", "height_in", "dpi"};
+
+// One figure of a spec, as read from the file.
+struct FigureSpec {
+  std::string id, title, caption, type, query;
+  std::string x_label, y_label, z_label, reference = "optimal", source = "run";
+  bool x_log = false, y_log = false, markers = true, overlay_optimal = false;
+  std::optional<double> x_min, x_max, y_min, y_max, z_min, z_max;
+  int snapshots = 12;
+  ImageSize size;
+  std::string where;  // "<spec>: figure '<id>'" for messages
+};
+
+struct Spec {
+  std::string path, title, intro;
+  std::vector<FigureSpec> figures;
+};
+
+[[noreturn]] void SpecError(const std::string& where, const std::string& what) {
+  throw InputError(where + ": " + what);
+}
+
+std::string Location(const std::string& path, const toml::node& node) {
+  const toml::source_region& r = node.source();
+  return path + ":" + std::to_string(r.begin.line);
+}
+
+std::string StringKey(const toml::table& t, const char* key, const std::string& where,
+                      bool required) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) {
+    if (required) SpecError(where, "the key '" + std::string(key) + "' is missing");
+    return "";
+  }
+  if (!n->is_string()) SpecError(where, "'" + std::string(key) + "' must be a string");
+  return n->as_string()->get();
+}
+
+std::optional<double> NumberKey(const toml::table& t, const char* key, const std::string& where) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return std::nullopt;
+  if (const auto v = n->value<double>()) {
+    if (std::isfinite(*v)) return v;
+  }
+  SpecError(where, "'" + std::string(key) + "' must be a finite number");
+}
+
+bool BoolKey(const toml::table& t, const char* key, const std::string& where, bool fallback) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return fallback;
+  if (!n->is_boolean()) SpecError(where, "'" + std::string(key) + "' must be true or false");
+  return n->as_boolean()->get();
+}
+
+ImageSize SizeKeys(const toml::table& t, const std::string& where, ImageSize fallback) {
+  if (auto w = NumberKey(t, "width_in", where)) fallback.width_in = *w;
+  if (auto h = NumberKey(t, "height_in", where)) fallback.height_in = *h;
+  if (auto d = NumberKey(t, "dpi", where)) fallback.dpi = *d;
+  if (fallback.width_in <= 0 || fallback.height_in <= 0 || fallback.dpi < 20 ||
+      fallback.dpi > 1200 || fallback.width_px() > 20000 || fallback.height_px() > 20000 ||
+      fallback.width_px() < 100 || fallback.height_px() < 100) {
+    SpecError(where, "the image size " + ladder::FormatNumber(fallback.width_in) + " x " +
+                         ladder::FormatNumber(fallback.height_in) + " in at " +
+                         ladder::FormatNumber(fallback.dpi) +
+                         " dpi is out of range (100 to 20000 pixels a side, 20 to 1200 dpi)");
+  }
+  return fallback;
+}
+
+void CheckKeys(const toml::table& t, const std::vector<std::string>& allowed,
+               const std::string& where) {
+  for (const auto& [key, node] : t) {
+    if (std::find(allowed.begin(), allowed.end(), std::string(key.str())) == allowed.end()) {
+      SpecError(where, "unknown key '" + std::string(key.str()) + "'; the keys are " +
+                           Join(allowed, ", "));
+    }
+  }
+}
+
+Spec ReadSpec(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError("report spec '" + path + "' does not exist; give --spec FILE");
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
+                     std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
+  }
+  Spec spec;
+  spec.path = path;
+  CheckKeys(root, kTopKeys, path);
+  spec.title = StringKey(root, "title", path, false);
+  spec.intro = StringKey(root, "intro", path, false);
+  const ImageSize size = SizeKeys(root, path, ImageSize{8.0, 5.0, 150.0});
+  const toml::array* figures = root["figure"].as_array();
+  if (figures == nullptr || figures->empty()) {
+    SpecError(path, "no figures: add [[figure]] tables with id, type and query");
+  }
+  std::set<std::string> ids;
+  for (const toml::node& node : *figures) {
+    const toml::table* t = node.as_table();
+    if (t == nullptr) SpecError(Location(path, node), "each [[figure]] must be a table");
+    const std::string at = Location(path, node);
+    FigureSpec f;
+    f.id = StringKey(*t, "id", at, true);
+    f.where = at + ": figure '" + f.id + "'";
+    if (f.id.empty() || f.id.find_first_not_of(
+                            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_") !=
+                            std::string::npos) {
+      SpecError(f.where, "an id is letters, digits, '-' and '_' (it names the PNG)");
+    }
+    if (!ids.insert(f.id).second) SpecError(f.where, "the id is used twice");
+    CheckKeys(*t, kFigureKeys, f.where);
+    f.type = StringKey(*t, "type", f.where, true);
+    if (std::find(kFigureTypes.begin(), kFigureTypes.end(), f.type) == kFigureTypes.end()) {
+      SpecError(f.where,
+                "unknown plot type '" + f.type + "'; the types are " + Join(kFigureTypes, ", "));
+    }
+    f.query = StringKey(*t, "query", f.where, true);
+    f.title = StringKey(*t, "title", f.where, false);
+    f.caption = StringKey(*t, "caption", f.where, false);
+    f.x_label = StringKey(*t, "x_label", f.where, false);
+    f.y_label = StringKey(*t, "y_label", f.where, false);
+    f.z_label = StringKey(*t, "z_label", f.where, false);
+    if (t->contains("reference")) f.reference = StringKey(*t, "reference", f.where, false);
+    if (t->contains("source")) f.source = StringKey(*t, "source", f.where, false);
+    if (f.source != "run" && f.source != "optimal") {
+      SpecError(f.where,
+                "source must be \"run\" (the recorded motion) or \"optimal\" (the "
+                "solver's motion), not '" +
+                    f.source + "'");
+    }
+    f.x_log = BoolKey(*t, "x_log", f.where, false);
+    f.y_log = BoolKey(*t, "y_log", f.where, false);
+    f.markers = BoolKey(*t, "markers", f.where, true);
+    f.overlay_optimal = BoolKey(*t, "overlay_optimal", f.where, false);
+    f.x_min = NumberKey(*t, "x_min", f.where);
+    f.x_max = NumberKey(*t, "x_max", f.where);
+    f.y_min = NumberKey(*t, "y_min", f.where);
+    f.y_max = NumberKey(*t, "y_max", f.where);
+    f.z_min = NumberKey(*t, "z_min", f.where);
+    f.z_max = NumberKey(*t, "z_max", f.where);
+    if (auto s = NumberKey(*t, "snapshots", f.where)) {
+      if (*s < 2 || *s > 500 || *s != std::floor(*s)) {
+        SpecError(f.where, "snapshots must be a whole number from 2 to 500");
+      }
+      f.snapshots = static_cast<int>(*s);
+    }
+    f.size = SizeKeys(*t, f.where, size);
+    spec.figures.push_back(std::move(f));
+  }
+  return spec;
+}
+
+// The query with :experiment replaced by the experiment's id.
+std::string Bind(const std::string& query, int64_t experiment) {
+  std::string out = query;
+  const std::string name = ":experiment";
+  for (size_t at = out.find(name); at != std::string::npos; at = out.find(name, at)) {
+    out.replace(at, name.size(), std::to_string(experiment));
+  }
+  return out;
+}
+
+QueryResult RunQuery(const std::string& db, const std::string& sql, const std::string& where) {
+  try {
+    return QueryResultsDb(db, sql);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+size_t Column(const QueryResult& r, const std::string& name, const std::string& where,
+              const std::string& needed) {
+  for (size_t c = 0; c < r.columns.size(); ++c) {
+    if (r.columns[c] == name) return c;
+  }
+  throw InputError(where + ": the query has no column '" + name + "' (it returns " +
+                   (r.columns.empty() ? std::string("nothing") : Join(r.columns, ", ")) + "); a " +
+                   needed);
+}
+
+double Number(const Json& v) {
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+
+std::string Text(const Json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_null()) return "";
+  if (v.is_number_float()) return ladder::FormatNumber(v.get<double>());
+  return v.dump();
+}
+
+Canvas LinesFigure(const FigureSpec& f, const QueryResult& r) {
+  const std::string need = "lines figure needs columns x and y, and optionally series";
+  const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need);
+  std::optional<size_t> series;
+  for (size_t c = 0; c < r.columns.size(); ++c) {
+    if (r.columns[c] == "series") series = c;
+  }
+  std::vector<Series> all;
+  std::map<std::string, size_t> index;
+  for (const auto& row : r.rows) {
+    const std::string name = series ? Text(row[*series]) : "";
+    auto [it, fresh] = index.try_emplace(name, all.size());
+    if (fresh) {
+      Series s;
+      s.label = name;
+      s.markers = f.markers;
+      all.push_back(s);
+    }
+    all[it->second].x.push_back(Number(row[x]));
+    all[it->second].y.push_back(Number(row[y]));
+  }
+  LinePlot plot;
+  plot.title = f.title;
+  plot.x = AxisSpec{f.x_label, f.x_log, f.x_min, f.x_max};
+  plot.y = AxisSpec{f.y_label, f.y_log, f.y_min, f.y_max};
+  // The reference series (the optimal time, say) in black, dashed, last.
+  size_t colour = 0;
+  std::optional<Series> reference;
+  for (Series& s : all) {
+    if (!f.reference.empty() && s.label == f.reference) {
+      s.color = kBlack;
+      s.dashed = true;
+      s.markers = false;
+      s.line_width_pt = 1.5;
+      reference = s;
+      continue;
+    }
+    s.color = PaletteColor(colour);
+    s.marker = PaletteMarker(colour);
+    // Past the palette's seven colours the lines repeat a colour: dash them (and the marker
+    // shapes cycle on a different period), so that no two look alike.
+    s.dashed = colour >= Palette().size();
+    ++colour;
+    plot.series.push_back(s);
+  }
+  if (reference) plot.series.push_back(*reference);
+  return RenderLinePlot(plot, f.size);
+}
+
+Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
+  const std::string need = "heatmap figure needs columns x, y and z";
+  const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need),
+               z = Column(r, "z", f.where, need);
+  std::set<double> xs, ys;
+  for (const auto& row : r.rows) {
+    if (std::isfinite(Number(row[x])) && std::isfinite(Number(row[y]))) {
+      xs.insert(Number(row[x]));
+      ys.insert(Number(row[y]));
+    }
+  }
+  HeatMap map;
+  map.title = f.title;
+  map.x = AxisSpec{f.x_label, false, std::nullopt, std::nullopt};
+  map.y = AxisSpec{f.y_label, false, std::nullopt, std::nullopt};
+  map.xs.assign(xs.begin(), xs.end());
+  map.ys.assign(ys.begin(), ys.end());
+  map.z.assign(map.xs.size() * map.ys.size(), std::nan(""));
+  map.z_label = f.z_label;
+  map.z_min = f.z_min;
+  map.z_max = f.z_max;
+  for (const auto& row : r.rows) {
+    const double vx = Number(row[x]), vy = Number(row[y]);
+    if (!std::isfinite(vx) || !std::isfinite(vy)) continue;
+    const size_t i =
+        std::distance(map.xs.begin(), std::lower_bound(map.xs.begin(), map.xs.end(), vx));
+    const size_t j =
+        std::distance(map.ys.begin(), std::lower_bound(map.ys.begin(), map.ys.end(), vy));
+    map.z[j * map.xs.size() + i] = Number(row[z]);
+  }
+  return RenderHeatMap(map, f.size);
+}
+
+// What is known of one run for drawing it.
+struct RunInfo {
+  int64_t id = 0;
+  std::string controller, status;
+  Json params;
+  int64_t steps = 0;
+  std::optional<double> optimal_time;
+  double L = 0, alpha_deg = 0, max_sigma = 0;
+};
+
+RunInfo ReadRun(const std::string& db, int64_t run_id, const std::string& where) {
+  const QueryResult r = RunQuery(db,
+                                 "SELECT id, controller, status, params_json, steps, "
+                                 "optimal_time, L, alpha_deg, max_sigma FROM runs WHERE id = " +
+                                     std::to_string(run_id),
+                                 where);
+  if (r.rows.empty()) {
+    throw InputError(where + ": there is no run " + std::to_string(run_id) + " in '" + db +
+                     "'; list them with: ladder query " + db +
+                     " \"SELECT id, point_key FROM runs\"");
+  }
+  const auto& row = r.rows[0];
+  RunInfo info;
+  info.id = run_id;
+  info.controller = Text(row[1]);
+  info.status = Text(row[2]);
+  try {
+    info.params = Json::parse(Text(row[3]));
+  } catch (const std::exception&) {
+    info.params = Json::object();
+  }
+  info.steps = row[4].is_number() ? row[4].get<int64_t>() : 0;
+  if (row[5].is_number()) info.optimal_time = row[5].get<double>();
+  info.L = Number(row[6]);
+  info.alpha_deg = Number(row[7]);
+  info.max_sigma = Number(row[8]);
+  return info;
+}
+
+// The goals of a run's instance, from its resolved parameters.
+std::pair<cv::Point2d, cv::Point2d> Goals(const RunInfo& run) {
+  const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
+  auto number = [&](const char* key, double fallback) {
+    return inst.contains(key) && inst[key].is_number() ? inst[key].get<double>() : fallback;
+  };
+  if (inst.contains("a_goal") && inst.contains("b_goal")) {
+    return {{inst["a_goal"][0].get<double>(), inst["a_goal"][1].get<double>()},
+            {inst["b_goal"][0].get<double>(), inst["b_goal"][1].get<double>()}};
+  }
+  const Instance i = PaperFamilyInstance(
+      number("L", run.L), number("alpha_deg", run.alpha_deg), number("ladder_length", 100.0),
+      number("robot_radius", 10.0), number("max_speed", 1.0), 1.0);
+  return {{i.a_goal.x(), i.a_goal.y()}, {i.b_goal.x(), i.b_goal.y()}};
+}
+
+double RobotRadius(const RunInfo& run) {
+  const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
+  return inst.contains("robot_radius") && inst["robot_radius"].is_number()
+             ? inst["robot_radius"].get<double>()
+             : 10.0;
+}
+
+Motion ReadMotion(const std::string& db, int64_t run_id, bool optimal, const std::string& where) {
+  const std::string sql =
+      optimal ? "SELECT t, ax, ay, bx, by FROM optimal_trajectories WHERE run_id = " +
+                    std::to_string(run_id) + " ORDER BY t"
+              : "SELECT t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b FROM trajectories "
+                "WHERE run_id = " +
+                    std::to_string(run_id) + " ORDER BY t";
+  const QueryResult r = RunQuery(db, sql, where);
+  Motion m;
+  for (const auto& row : r.rows) {
+    m.t.push_back(Number(row[0]));
+    m.a.emplace_back(Number(row[1]), Number(row[2]));
+    m.b.emplace_back(Number(row[3]), Number(row[4]));
+    if (!optimal) {
+      m.end_a.emplace_back(Number(row[5]), Number(row[6]));
+      m.end_b.emplace_back(Number(row[7]), Number(row[8]));
+      m.sigma_a.push_back(Number(row[9]));
+      m.sigma_b.push_back(Number(row[10]));
+    }
+  }
+  return m;
+}
+
+std::string ControllerLabel(const RunInfo& run) {
+  const Json& c = run.params.contains("controller") ? run.params["controller"] : Json::object();
+  std::string label = run.controller == "alg1"   ? "ALG1"
+                      : run.controller == "alg2" ? "ALG2"
+                                                 : run.controller;
+  for (auto it = c.begin(); it != c.end(); ++it) {
+    if (it.key() == "plugin" || !it->is_number()) continue;
+    label += " " + it.key() + " = " + ladder::FormatNumber(it->get<double>());
+  }
+  return label;
+}
+
+// A run's motion (or its optimal motion) as a view; nullopt with the reason when not recorded.
+std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run, bool optimal,
+                                      bool overlay_optimal, const std::string& where,
+                                      std::string* missing) {
+  TrajectoryView v;
+  v.motion = ReadMotion(db, run.id, optimal, where);
+  if (v.motion.size() == 0) {
+    *missing = optimal ? "run " + std::to_string(run.id) + " has no optimal motion stored"
+                       : "run " + std::to_string(run.id) + " has no recorded trajectory";
+    return std::nullopt;
+  }
+  std::tie(v.goal_a, v.goal_b) = Goals(run);
+  v.robot_radius = RobotRadius(run);
+  const std::string instance = "L = " + ladder::FormatNumber(run.L) +
+                               ", alpha = " + ladder::FormatNumber(run.alpha_deg) + " deg";
+  if (optimal) {
+    v.notes.push_back("optimal motion, " + instance + ": time " +
+                      (run.optimal_time
+                           ? ladder::FormatNumber(std::round(*run.optimal_time * 100) / 100)
+                           : std::string("?")));
+  } else {
+    std::string note =
+        ControllerLabel(run) + ", " + instance + ": N = " + std::to_string(run.steps) + " steps";
+    if (run.optimal_time) {
+      note += " (optimal " + ladder::FormatNumber(std::round(*run.optimal_time * 100) / 100) + ")";
+    }
+    v.notes.push_back(note);
+  }
+  if (overlay_optimal && !optimal) {
+    Motion o = ReadMotion(db, run.id, true, where);
+    if (o.size() > 0) v.overlay = std::move(o);
+  }
+  return v;
+}
+
+std::string HtmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M UTC", &tm);
+  return buffer;
+}
+
+struct RenderedFigure {
+  const FigureSpec* spec;
+  std::string file;
+  std::string no_data;  // the reason when drawn as "no data"
+};
+
+void WriteIndex(const std::string& path, const Spec& spec, const std::string& db,
+                const Json& experiment, const std::vector<RenderedFigure>& figures,
+                const std::vector<ClaimResult>& claims) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<title>" << HtmlEscape(spec.title.empty() ? "ladder report" : spec.title) << "</title>\n"
+    << "<style>\n"
+       "body{font-family:sans-serif;margin:2em auto;max-width:1400px;padding:0 1em;color:#222}\n"
+       "h1{font-size:1.6em} h2{font-size:1.25em;margin-top:2em}\n"
+       ".meta{color:#555;font-size:.9em} .meta code{font-size:.95em}\n"
+       ".grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(560px,1fr));gap:1.5em}\n"
+       "figure{margin:0} figure img{width:100%;height:auto;border:1px solid #ddd}\n"
+       "figcaption{font-size:.9em;color:#333;margin-top:.3em}\n"
+       ".nodata{color:#a33}\n"
+       "table{border-collapse:collapse;font-size:.92em}\n"
+       "th,td{border:1px solid #ccc;padding:.35em .6em;vertical-align:top;text-align:left}\n"
+       "th{background:#f3f3f3} .holds{background:#e3f4e8} .fails{background:#fbe3e0}\n"
+       ".nodatarow{background:#eee}\n"
+       "</style>\n</head>\n<body>\n";
+  h << "<h1>" << HtmlEscape(spec.title.empty() ? "ladder report" : spec.title) << "</h1>\n";
+  if (!spec.intro.empty()) h << "<p>" << HtmlEscape(spec.intro) << "</p>\n";
+  h << "<p class=\"meta\">Results DB <code>" << HtmlEscape(db) << "</code>, experiment "
+    << HtmlEscape(Text(experiment["id"])) << " (<code>" << HtmlEscape(Text(experiment["name"]))
+    << "</code>, " << HtmlEscape(Text(experiment["status"])) << ", created "
+    << HtmlEscape(Text(experiment["created_at"])) << ", " << HtmlEscape(Text(experiment["runs"]))
+    << " runs, config SHA-256 <code>" << HtmlEscape(Text(experiment["config_sha256"]).substr(0, 16))
+    << "</code>, engine " << HtmlEscape(Text(experiment["engine_version"]))
+    << "). Report spec <code>" << HtmlEscape(fs::path(spec.path).filename().string())
+    << "</code>, written " << NowUtc() << ".</p>\n";
+  h << "<h2 id=\"claims\">The paper's claims, checked against this DB</h2>\n"
+    << "<table>\n<tr><th>#</th><th>claim</th><th>verdict</th><th>the numbers</th><th>figure</th>"
+       "</tr>\n";
+  for (const ClaimResult& c : claims) {
+    const char* cls = c.verdict == Verdict::kHolds         ? "holds"
+                      : c.verdict == Verdict::kDoesNotHold ? "fails"
+                                                           : "nodatarow";
+    h << "<tr class=\"" << cls << "\"><td>" << c.number << "</td><td>" << HtmlEscape(c.statement)
+      << "</td><td>" << VerdictName(c.verdict) << "</td><td>" << HtmlEscape(c.evidence)
+      << "</td><td><a href=\"#" << HtmlEscape(c.figure) << "\">" << HtmlEscape(c.figure)
+      << "</a></td></tr>\n";
+  }
+  h << "</table>\n<h2>Figures</h2>\n<div class=\"grid\">\n";
+  for (const RenderedFigure& f : figures) {
+    h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"><img src=\"" << HtmlEscape(f.file)
+      << "\" alt=\"" << HtmlEscape(f.spec->title) << "\"><figcaption><b>" << HtmlEscape(f.spec->id)
+      << "</b>. " << HtmlEscape(f.spec->caption);
+    if (!f.no_data.empty())
+      h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
+    h << "</figcaption></figure>\n";
+  }
+  h << "</div>\n</body>\n</html>\n";
+  std::ofstream out(path);
+  out << h.str();
+  out.close();
+  if (!out) throw InputError("cannot write '" + path + "'; check that the folder is writable");
+}
+
+}  // namespace
+
+std::string DefaultSpecPath() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/ladder/reports/paper.toml";
+    if (fs::is_regular_file(installed, ec)) return installed.string();
+  }
+  return std::string(LADDER_REPORT_SPEC_DIR) + "/paper.toml";
+}
+
+ReportSummary WriteReport(const ReportOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const Spec spec = ReadSpec(options.spec.empty() ? DefaultSpecPath() : options.spec);
+  // The experiment: the one asked for, or the newest.
+  const QueryResult experiments = QueryResultsDb(
+      options.db,
+      "SELECT e.id, e.name, e.status, e.created_at, e.config_sha256, e.engine_version, "
+      "(SELECT count(*) FROM runs r WHERE r.experiment_id = e.id) AS runs FROM experiments e "
+      "ORDER BY e.id DESC");
+  if (experiments.rows.empty()) {
+    throw InputError("the results DB '" + options.db +
+                     "' holds no experiment; run a sweep into it "
+                     "first (ladder run configs/paper.toml --db " +
+                     options.db + ")");
+  }
+  Json experiment;
+  for (const auto& row : experiments.rows) {
+    if (options.experiment_id == 0 || row[0].get<int64_t>() == options.experiment_id) {
+      for (size_t c = 0; c < experiments.columns.size(); ++c)
+        experiment[experiments.columns[c]] = row[c];
+      break;
+    }
+  }
+  if (experiment.is_null()) {
+    throw InputError("the results DB '" + options.db + "' has no experiment " +
+                     std::to_string(options.experiment_id) + "; see them with: ladder query " +
+                     options.db);
+  }
+  const int64_t id = experiment["id"].get<int64_t>();
+  // Every query is prepared (and so checked) before anything is drawn or written.
+  std::vector<QueryResult> results;
+  for (const FigureSpec& f : spec.figures) {
+    results.push_back(RunQuery(options.db, Bind(f.query, id), f.where));
+    const QueryResult& r = results.back();
+    if (f.type == "trajectory")
+      Column(r, "run_id", f.where, "trajectory figure needs a column run_id");
+    if (f.type == "lines") {
+      Column(r, "x", f.where, "lines figure needs columns x and y, and optionally series");
+      Column(r, "y", f.where, "lines figure needs columns x and y, and optionally series");
+    }
+    if (f.type == "heatmap") {
+      for (const char* c : {"x", "y", "z"})
+        Column(r, c, f.where, "heatmap figure needs columns x, y and z");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir, ec) || access(options.out_dir.c_str(), W_OK) != 0) {
+    throw InputError("cannot write the report into '" + options.out_dir +
+                     "': the folder cannot be created or is not writable; choose another -o");
+  }
+  ReportSummary summary;
+  summary.experiment_id = id;
+  std::vector<RenderedFigure> rendered;
+  for (size_t k = 0; k < spec.figures.size(); ++k) {
+    const FigureSpec& f = spec.figures[k];
+    const QueryResult& r = results[k];
+    RenderedFigure out{&f, f.id + ".png", ""};
+    std::optional<Canvas> canvas;
+    if (r.rows.empty()) {
+      out.no_data = "the query returned no rows for experiment " + std::to_string(id);
+    } else if (f.type == "lines") {
+      canvas = LinesFigure(f, r);
+    } else if (f.type == "heatmap") {
+      canvas = HeatMapFigure(f, r);
+    } else {
+      const Json& cell = r.rows[0][Column(r, "run_id", f.where, "")];
+      if (!cell.is_number_integer()) {
+        out.no_data = "the query's run_id is not a run id";
+      } else {
+        const RunInfo run = ReadRun(options.db, cell.get<int64_t>(), f.where);
+        const std::optional<TrajectoryView> view = RunView(
+            options.db, run, f.source == "optimal", f.overlay_optimal, f.where, &out.no_data);
+        if (view) {
+          TrajectoryView v = *view;
+          v.title = f.title;
+          v.snapshots = f.snapshots;
+          canvas = RenderTrajectory(v, f.size);
+        }
+      }
+    }
+    if (!canvas) {
+      canvas = RenderMessage(f.title, "no data: " + out.no_data, f.size);
+      ++summary.no_data;
+    }
+    const std::string file = (fs::path(options.out_dir) / out.file).string();
+    try {
+      canvas->WritePng(file);
+    } catch (const std::exception& e) {
+      throw InputError(std::string(e.what()) + "; check that '" + options.out_dir +
+                       "' is writable");
+    }
+    rendered.push_back(out);
+    ++summary.figures;
+  }
+  std::vector<ClaimResult> claims;
+  try {
+    claims = EvaluateClaims(options.db, id);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("evaluating the paper's claims: ") + e.what());
+  }
+  for (const ClaimResult& c : claims) {
+    if (c.verdict == Verdict::kHolds) ++summary.claims_hold;
+    if (c.verdict == Verdict::kDoesNotHold) ++summary.claims_fail;
+    if (c.verdict == Verdict::kNoData) ++summary.claims_no_data;
+  }
+  summary.index_html = (fs::path(options.out_dir) / "index.html").string();
+  WriteIndex(summary.index_html, spec, options.db, experiment, rendered, claims);
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return summary;
+}
+
+void RenderRun(const RenderOptions& options) {
+  const std::string where = "ladder render";
+  const RunInfo run = ReadRun(options.db, options.run_id, where);
+  std::string missing;
+  std::optional<TrajectoryView> view =
+      RunView(options.db, run, false, options.optimal, where, &missing);
+  if (!view) {
+    throw InputError(missing +
+                     "; keep it with [run] record (e.g. --set 'run.record=\"all\"') "
+                     "and run the sweep again");
+  }
+  if (options.optimal && !view->overlay) {
+    throw InputError("run " + std::to_string(run.id) +
+                     " has no optimal motion stored (no [solver], or the solver did not solve it); "
+                     "render without --optimal");
+  }
+  view->title = "run " + std::to_string(run.id);
+  const std::string ext = fs::path(options.out).extension().string();
+  const fs::path parent = fs::path(options.out).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    throw InputError("cannot write '" + options.out + "': the folder '" + parent.string() +
+                     "' does not exist");
+  }
+  if (ext == ".png") {
+    try {
+      RenderTrajectory(*view, ImageSize{8.0, 6.0, 150.0}).WritePng(options.out);
+    } catch (const std::runtime_error& e) {
+      throw InputError(std::string(e.what()) + "; check that the folder is writable");
+    }
+    return;
+  }
+  if (ext != ".mp4" && ext != ".avi") {
+    throw InputError("cannot render to '" + options.out +
+                     "': give a file ending in .png (a picture), .mp4 or .avi (an animation)");
+  }
+  if (!(options.fps > 0 && options.fps <= 240) ||
+      !(options.seconds > 0 && options.seconds <= 600)) {
+    throw InputError("--fps must be in (0, 240] and --seconds in (0, 600]");
+  }
+  const ImageSize size{8.0, 6.0, 120.0};
+  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                   : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  cv::VideoWriter writer(options.out, fourcc, options.fps,
+                         cv::Size(size.width_px(), size.height_px()));
+  if (!writer.isOpened()) {
+    throw RuntimeFailure("cannot write the animation '" + options.out + "': OpenCV has no " +
+                         (ext == ".mp4" ? "MPEG-4 ('mp4v')" : "Motion-JPEG") +
+                         " encoder here or the file cannot be created; try " +
+                         (ext == ".mp4" ? ".avi" : ".png") + " instead");
+  }
+  const size_t samples = view->motion.size();
+  const size_t frames = std::max<size_t>(
+      2, std::min<size_t>(samples, static_cast<size_t>(options.fps * options.seconds)));
+  for (size_t k = 0; k < frames; ++k) {
+    const size_t i = (samples - 1) * k / (frames - 1);
+    writer.write(RenderTrajectoryFrame(*view, i, size).image());
+  }
+  writer.release();
+}
+
+}  // namespace ladder::reports

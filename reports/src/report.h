@@ -1,0 +1,56 @@
+// `ladder report DB -o DIR [--spec FILE]` and `ladder render DB --run ID -o FILE`: a results DB
+// turned into pictures. A report spec (TOML, reports/specs/paper.toml by default) declares the
+// figures, each an SQL query plus a plot type; the report writes one PNG per figure, the claims
+// table, and a self-contained index.html beside them.
+#ifndef LADDER_REPORTS_REPORT_H_
+#define LADDER_REPORTS_REPORT_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "canvas.h"
+
+namespace ladder::reports {
+
+struct ReportOptions {
+  std::string db;
+  std::string out_dir;
+  std::string spec;           ///< empty: DefaultSpecPath()
+  int64_t experiment_id = 0;  ///< 0: the newest experiment in the DB
+};
+
+struct ReportSummary {
+  std::string index_html;
+  int64_t experiment_id = 0;
+  int figures = 0;
+  int no_data = 0;  ///< figures drawn as "no data"
+  int claims_hold = 0, claims_fail = 0, claims_no_data = 0;
+  double seconds = 0.0;
+};
+
+/// The spec used when none is given: paper.toml beside the executable's share folder if
+/// installed, else the source tree's reports/specs/paper.toml.
+std::string DefaultSpecPath();
+
+/// Writes the report. @throws InputError (exit 2) for a missing or unreadable DB, an unknown
+/// experiment, a bad spec (unknown plot type, bad query, missing column: naming the spec file, the
+/// figure and the column), an output folder that cannot be created or written.
+ReportSummary WriteReport(const ReportOptions& options);
+
+struct RenderOptions {
+  std::string db;
+  int64_t run_id = 0;
+  std::string out;       ///< .png, .mp4 or .avi
+  bool optimal = false;  ///< overlay the reference motion
+  double fps = 30.0;
+  double seconds = 10.0;  ///< length of an animation (frames spread evenly over the motion)
+};
+
+/// `ladder render`. @throws InputError for an unknown run, a run without a recorded trajectory, an
+/// unsupported extension, a missing codec, an unwritable output.
+void RenderRun(const RenderOptions& options);
+
+}  // namespace ladder::reports
+
+#endif  // LADDER_REPORTS_REPORT_H_

@@ -1,0 +1,236 @@
+#include "trajectory_render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace ladder::reports {
+namespace {
+
+// World coordinates to pixels: equal scale on both axes, y up, the scene centred in `area`.
+struct View {
+  double scale = 1.0;
+  cv::Point2d world_center, pixel_center;
+  cv::Point2d operator()(cv::Point2d p) const {
+    return {pixel_center.x + (p.x - world_center.x) * scale,
+            pixel_center.y - (p.y - world_center.y) * scale};
+  }
+};
+
+void CheckMotion(const Motion& m, const char* what) {
+  if (m.size() == 0) throw std::invalid_argument(std::string(what) + " has no samples");
+  if (m.a.size() != m.size() || m.b.size() != m.size() ||
+      (!m.end_a.empty() && (m.end_a.size() != m.size() || m.end_b.size() != m.size())) ||
+      (!m.sigma_a.empty() && (m.sigma_a.size() != m.size() || m.sigma_b.size() != m.size()))) {
+    throw std::invalid_argument(std::string(what) + ": its columns have different lengths");
+  }
+}
+
+cv::Point2d EndA(const Motion& m, size_t i) {
+  return m.end_a.empty() ? m.a[i] : m.end_a[i];
+}
+cv::Point2d EndB(const Motion& m, size_t i) {
+  return m.end_b.empty() ? m.b[i] : m.end_b[i];
+}
+
+std::string Format(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+// The layout shared by the picture and its animation frames.
+struct Layout {
+  View view;
+  cv::Rect2d area;
+  double title_bottom = 0.0;
+};
+
+Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& canvas) {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  auto grow = [&](cv::Point2d p, double r) {
+    x0 = std::min(x0, p.x - r), x1 = std::max(x1, p.x + r);
+    y0 = std::min(y0, p.y - r), y1 = std::max(y1, p.y + r);
+  };
+  auto grow_motion = [&](const Motion& m) {
+    for (size_t i = 0; i < m.size(); ++i) {
+      grow(m.a[i], v.robot_radius);
+      grow(m.b[i], v.robot_radius);
+      grow(EndA(m, i), 0.0);
+      grow(EndB(m, i), 0.0);
+    }
+  };
+  grow_motion(v.motion);
+  if (v.overlay) grow_motion(*v.overlay);
+  grow(v.goal_a, v.robot_radius);
+  grow(v.goal_b, v.robot_radius);
+  Layout layout;
+  const double pad = size.Px(10);
+  double top = pad;
+  if (!v.title.empty()) top += canvas.TextSize(v.title, 13).height + size.Px(4);
+  for (const std::string& note : v.notes) top += canvas.TextSize(note, 9).height + size.Px(3);
+  layout.title_bottom = top;
+  const double legend_h = canvas.TextSize("Ag", 9).height + size.Px(8);
+  layout.area = cv::Rect2d(pad, top + size.Px(6), size.width_px() - 2 * pad,
+                           size.height_px() - top - size.Px(6) - pad - legend_h);
+  const double w = std::max(x1 - x0, 1e-9), h = std::max(y1 - y0, 1e-9);
+  layout.view.scale = std::min(layout.area.width / w, layout.area.height / h);
+  layout.view.world_center = {(x0 + x1) / 2, (y0 + y1) / 2};
+  layout.view.pixel_center = {layout.area.x + layout.area.width / 2,
+                              layout.area.y + layout.area.height / 2};
+  return layout;
+}
+
+void DrawHeader(Canvas& c, const TrajectoryView& v) {
+  const ImageSize& size = c.size();
+  double y = size.Px(10);
+  if (!v.title.empty()) {
+    c.Text(v.title, {size.width_px() / 2.0, y}, 13, kBlack, Align::kCenter, VAlign::kTop);
+    y += c.TextSize(v.title, 13).height + size.Px(4);
+  }
+  for (const std::string& note : v.notes) {
+    c.Text(note, {size.width_px() / 2.0, y}, 9, kAxis, Align::kCenter, VAlign::kTop);
+    y += c.TextSize(note, 9).height + size.Px(3);
+  }
+}
+
+// A scale bar of one ladder length (the distance between the first ladder ends) and the legend.
+void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
+  const ImageSize& size = c.size();
+  const double y = size.height_px() - size.Px(10) - c.TextSize("Ag", 9).height / 2;
+  double x = size.Px(12);
+  const double seg = size.Px(22);
+  auto item = [&](const std::string& label, Color color, bool dashed) {
+    c.Line({x, y}, {x + seg, y}, color, 1.5, dashed);
+    x += seg + size.Px(4);
+    c.Text(label, {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize(label, 9).width + size.Px(14);
+  };
+  item("path of A", RobotColor(0), false);
+  item("path of B", RobotColor(1), false);
+  if (v.overlay) item(v.overlay_label, kAxis, true);
+  c.Circle({x + size.Px(5), y}, size.Px(4), kAxis, 1.0, false);
+  x += size.Px(14);
+  c.Text("start", {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
+  x += c.TextSize("start", 9).width + size.Px(10);
+  c.Circle({x + size.Px(5), y}, size.Px(4), kAxis, 1.0, true);
+  x += size.Px(14);
+  c.Text("goal", {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
+  x += c.TextSize("goal", 9).width + size.Px(14);
+  // A scale bar of one ladder length at the right, when it fits beside the legend.
+  const double world = cv::norm(EndA(v.motion, 0) - EndB(v.motion, 0));
+  const double length = world * layout.view.scale;
+  const double right = size.width_px() - size.Px(12);
+  const std::string label = Format("%.4g", world) + " (ladder)";
+  const double label_w = c.TextSize(label, 9).width;
+  if (length > 0.0 && right - length - size.Px(6) - label_w > x) {
+    c.Line({right - length, y}, {right, y}, kBlack, 1.5);
+    c.Line({right - length, y - size.Px(3)}, {right - length, y + size.Px(3)}, kBlack, 1.0);
+    c.Line({right, y - size.Px(3)}, {right, y + size.Px(3)}, kBlack, 1.0);
+    c.Text(label, {right - length - size.Px(6) - label_w, y}, 9, kBlack, Align::kLeft,
+           VAlign::kMiddle);
+  }
+}
+
+std::vector<cv::Point2d> Path(const std::vector<cv::Point2d>& points, size_t upto,
+                              const View& view) {
+  std::vector<cv::Point2d> out;
+  out.reserve(upto + 1);
+  for (size_t i = 0; i <= upto && i < points.size(); ++i) out.push_back(view(points[i]));
+  return out;
+}
+
+// The ladder at sample i, grey from light (early) to dark (late) unless `color` is given.
+void DrawLadder(Canvas& c, const Motion& m, size_t i, const View& view, Color color,
+                double width_pt) {
+  c.Line(view(EndA(m, i)), view(EndB(m, i)), color, width_pt);
+}
+
+Color Shade(double fraction) {
+  const auto g = static_cast<uint8_t>(std::lround(215.0 - 185.0 * fraction));
+  return {g, g, g};
+}
+
+void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t upto, bool frame) {
+  const View& view = layout.view;
+  const Motion& m = v.motion;
+  const double r = v.robot_radius * view.scale;
+  // Start and goal disks.
+  for (int robot = 0; robot < 2; ++robot) {
+    const cv::Point2d start = robot == 0 ? m.a.front() : m.b.front();
+    const cv::Point2d goal = robot == 0 ? v.goal_a : v.goal_b;
+    const Color color = RobotColor(robot);
+    const Color light{static_cast<uint8_t>((color.r + 2 * 255) / 3),
+                      static_cast<uint8_t>((color.g + 2 * 255) / 3),
+                      static_cast<uint8_t>((color.b + 2 * 255) / 3)};
+    c.Circle(view(goal), r, light, 1.0, true);
+    c.Circle(view(goal), r, color, 1.0, false);
+    c.Circle(view(start), r, color, 1.0, false);
+    c.Text(robot == 0 ? "A" : "B", view(start) + cv::Point2d(r + c.size().Px(2), 0), 9, color,
+           Align::kLeft, VAlign::kMiddle);
+  }
+  // Ladder snapshots, evenly spaced in time up to `upto`.
+  const int n = std::max(2, v.snapshots);
+  const double t0 = m.t.front(), t1 = m.t.back();
+  size_t next = 0;
+  for (int k = 0; k < n; ++k) {
+    const double t = t0 + (t1 - t0) * k / (n - 1);
+    while (next + 1 < m.size() && m.t[next] < t - 1e-9) ++next;
+    if (next > upto) break;
+    DrawLadder(c, m, next, view, Shade(static_cast<double>(k) / (n - 1)), 1.0);
+  }
+  if (v.overlay) {
+    const Motion& o = *v.overlay;
+    c.Polyline(Path(o.a, o.size(), view), kAxis, 1.0, true);
+    c.Polyline(Path(o.b, o.size(), view), kAxis, 1.0, true);
+  }
+  c.Polyline(Path(m.a, upto, view), RobotColor(0), 1.5);
+  c.Polyline(Path(m.b, upto, view), RobotColor(1), 1.5);
+  if (frame) {
+    DrawLadder(c, m, upto, view, kBlack, 2.5);
+    for (int robot = 0; robot < 2; ++robot) {
+      const cv::Point2d p = robot == 0 ? m.a[upto] : m.b[upto];
+      c.Circle(view(p), r, RobotColor(robot), 1.0, true);
+    }
+  }
+}
+
+}  // namespace
+
+Color RobotColor(int robot) {
+  return PaletteColor(robot == 0 ? 0 : 1);
+}
+
+Canvas RenderTrajectory(const TrajectoryView& v, const ImageSize& size) {
+  CheckMotion(v.motion, "the motion");
+  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  Canvas c(size);
+  const Layout layout = MakeLayout(v, size, c);
+  DrawHeader(c, v);
+  DrawScene(c, v, layout, v.motion.size() - 1, false);
+  DrawFooter(c, v, layout);
+  return c;
+}
+
+Canvas RenderTrajectoryFrame(const TrajectoryView& v, size_t index, const ImageSize& size) {
+  CheckMotion(v.motion, "the motion");
+  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  Canvas c(size);
+  const size_t i = std::min(index, v.motion.size() - 1);
+  const Layout layout = MakeLayout(v, size, c);
+  DrawHeader(c, v);
+  DrawScene(c, v, layout, i, true);
+  std::string stamp = "t = " + Format("%.1f", v.motion.t[i]);
+  if (!v.motion.sigma_a.empty()) {
+    stamp += "   sigma_A = " + Format("%.2f", v.motion.sigma_a[i]) +
+             " %   sigma_B = " + Format("%.2f", v.motion.sigma_b[i]) + " %";
+  }
+  c.Text(stamp, {layout.area.x + size.Px(4), layout.area.y + size.Px(4)}, 10, kBlack, Align::kLeft,
+         VAlign::kTop);
+  DrawFooter(c, v, layout);
+  return c;
+}
+
+}  // namespace ladder::reports

@@ -1,0 +1,115 @@
+// The trajectory pictures: the scene fits the image at equal scale, robots are drawn at start and
+// goal in their colours, the ladder snapshots get darker with time, frames show the state at
+// their time.
+#include "trajectory_render.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ladder::reports {
+namespace {
+
+// A ladder of length 100 carried 300 to the right while turning from 90 to 45 degrees.
+TrajectoryView Turning() {
+  TrajectoryView v;
+  v.title = "test motion";
+  v.notes = {"N = 300 steps"};
+  for (int i = 0; i <= 300; ++i) {
+    const double t = i, angle = M_PI / 2 - M_PI / 4 * i / 300.0;
+    const cv::Point2d b(i, 0);
+    v.motion.t.push_back(t);
+    v.motion.b.push_back(b);
+    v.motion.a.push_back(b + cv::Point2d(100 * std::cos(angle), 100 * std::sin(angle)));
+    v.motion.sigma_a.push_back(1.0);
+    v.motion.sigma_b.push_back(2.0);
+  }
+  v.goal_a = v.motion.a.back();
+  v.goal_b = v.motion.b.back();
+  v.robot_radius = 10;
+  return v;
+}
+
+int CountColor(const cv::Mat& image, Color c, int tolerance = 40) {
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - c.r) + std::abs(p[1] - c.g) + std::abs(p[0] - c.b) <= tolerance) ++n;
+    }
+  }
+  return n;
+}
+
+TEST(TrajectoryRender, SizeAndBothRobotsInTheirColours) {
+  const Canvas c = RenderTrajectory(Turning(), ImageSize{6.0, 4.0, 100.0});
+  EXPECT_EQ(c.image().cols, 600);
+  EXPECT_EQ(c.image().rows, 400);
+  EXPECT_GT(CountColor(c.image(), RobotColor(0)), 200);
+  EXPECT_GT(CountColor(c.image(), RobotColor(1)), 200);
+  EXPECT_NE(RobotColor(0), RobotColor(1));
+}
+
+TEST(TrajectoryRender, LadderSnapshotsGetDarkerWithTime) {
+  TrajectoryView v = Turning();
+  v.snapshots = 2;  // the first and the last position only
+  const Canvas c = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  // Strictly grey pixels (r = g = b, neither white nor black) are the ladder snapshots: the
+  // first lies in the left third of the image, the last in the right third. Only the middle
+  // band of rows is read: the title, the notes and the legend (anti-aliased, so also grey) are
+  // above and below it.
+  int early = 0, late = 0;
+  long early_sum = 0, late_sum = 0;
+  for (int y = c.image().rows * 3 / 10; y < c.image().rows * 8 / 10; ++y) {
+    for (int x = 0; x < c.image().cols; ++x) {
+      const cv::Vec3b p = c.image().at<cv::Vec3b>(y, x);
+      if (p[0] != p[1] || p[1] != p[2] || p[0] == 255 || p[0] < 20) continue;
+      if (x < c.image().cols / 3) {
+        ++early, early_sum += p[0];
+      } else if (x > 2 * c.image().cols / 3) {
+        ++late, late_sum += p[0];
+      }
+    }
+  }
+  ASSERT_GT(early, 10);
+  ASSERT_GT(late, 10);
+  EXPECT_GT(static_cast<double>(early_sum) / early, static_cast<double>(late_sum) / late + 30)
+      << "the first ladder should be lighter than the last";
+}
+
+TEST(TrajectoryRender, AnOverlayAddsItsDashedPaths) {
+  TrajectoryView v = Turning();
+  const Canvas plain = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  Motion o = v.motion;
+  for (cv::Point2d& p : o.b) p.y -= 30;  // a path well apart from the motion's
+  for (cv::Point2d& p : o.a) p.y -= 30;
+  o.sigma_a.clear();
+  o.sigma_b.clear();
+  v.overlay = o;
+  const Canvas with = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  EXPECT_GT(CountColor(with.image(), kAxis, 20), CountColor(plain.image(), kAxis, 20) + 50);
+}
+
+TEST(TrajectoryRender, FramesShowTheStateAtTheirTime) {
+  const TrajectoryView v = Turning();
+  const Canvas first = RenderTrajectoryFrame(v, 0, ImageSize{6.0, 4.0, 100.0});
+  const Canvas last = RenderTrajectoryFrame(v, 300, ImageSize{6.0, 4.0, 100.0});
+  EXPECT_GT(cv::norm(first.image(), last.image(), cv::NORM_L1), 0.0);
+  // Later frames have drawn more of both paths.
+  EXPECT_GT(CountColor(last.image(), RobotColor(1)), CountColor(first.image(), RobotColor(1)));
+  // An index past the end is the last frame.
+  EXPECT_EQ(cv::norm(RenderTrajectoryFrame(v, 10000, ImageSize{6.0, 4.0, 100.0}).image(),
+                     last.image(), cv::NORM_INF),
+            0.0);
+}
+
+TEST(TrajectoryRender, BadMotionsAreRefused) {
+  TrajectoryView v;
+  EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
+  v = Turning();
+  v.motion.a.pop_back();
+  EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ladder::reports

@@ -1,0 +1,227 @@
+// `ladder report` and `ladder render` through the real CLI: every figure of the paper spec is
+// written and linked from index.html, missing data is said and does not stop the report, bad
+// specs, runs and output paths are refused with the place and the reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <set>
+
+#include "cli_runner.h"
+
+namespace ladder {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliResult;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args);
+}
+
+fs::path Dir() {
+  return testing::ScratchDir(::testing::TempDir(), "ladder-report");
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  return testing::WriteTextFile(Dir().string(), name, text);
+}
+
+// The instances of the paper's trajectory figures, for ALG1 s = 3 and ALG2 c = 0.5, with the
+// optimal motion: everything the paper spec draws, on a small grid.
+const char* kSmallPaper = R"(name = "small-paper"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[solver]
+plugin = "chen_optimal"
+[instance]
+L = 200
+alpha_deg = 1
+[run]
+record = "instance.alpha_deg in [1, 45]"
+[sweep]
+controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", s = 3, c = 0.5 }]
+"instance.L" = [200, 400]
+"instance.alpha_deg" = [1, 20, 45, 70]
+)";
+
+std::string SmallPaperDb() {
+  static const std::string db = [] {
+    const std::string path = (Dir() / "small-paper.db").string();
+    const CliResult r =
+        Ladder({"run", WriteFile("small-paper.toml", kSmallPaper), "--db", path, "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return path;
+  }();
+  return db;
+}
+
+std::vector<std::string> ImagesOf(const std::string& html) {
+  std::vector<std::string> out;
+  const std::regex img(R"re(<img src="([^"]+)")re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
+       ++it) {
+    out.push_back((*it)[1]);
+  }
+  return out;
+}
+
+TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
+  const fs::path out = Dir() / "report";
+  fs::remove_all(out);
+  const CliResult r = Ladder({"report", SmallPaperDb(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("18 figures (0 without data)"), std::string::npos) << r.out;
+  const std::string html = testing::ReadWholeFile((out / "index.html").string());
+  const std::vector<std::string> images = ImagesOf(html);
+  EXPECT_EQ(images.size(), 18u);
+  for (const char* id :
+       {"fig02-L200", "fig05", "fig06", "fig08", "fig09-L200", "fig10", "fig11-L200", "fig12",
+        "fig13", "fig14-L400", "fig15", "fig16", "heat-alg1", "heat-alg2", "best-s", "best-c"}) {
+    EXPECT_NE(std::find(images.begin(), images.end(), std::string(id) + ".png"), images.end())
+        << id;
+  }
+  for (const std::string& image : images) {
+    // Self-contained: images beside the page, nothing fetched from elsewhere.
+    EXPECT_EQ(image.find('/'), std::string::npos) << image;
+    const cv::Mat png = cv::imread((out / image).string());
+    ASSERT_FALSE(png.empty()) << image;
+    EXPECT_EQ(png.cols, 1200) << image;
+    EXPECT_EQ(png.rows, 750) << image;
+  }
+  EXPECT_EQ(html.find("http"), std::string::npos) << "the page must not load anything";
+  // The claims table: ten rows, each with a verdict.
+  const std::regex row(R"re(<tr class="(holds|fails|nodatarow)"><td>(\d+)</td>)re");
+  std::set<int> claims;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator();
+       ++it) {
+    claims.insert(std::stoi((*it)[2]));
+  }
+  EXPECT_EQ(claims, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+}
+
+TEST(Report, MissingDataIsSaidAndTheReportStillRenders) {
+  const std::string config = WriteFile("alg1-only.toml", R"(name = "alg1-only"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[instance]
+L = 600
+alpha_deg = 30
+[sweep]
+"instance.alpha_deg" = [30, 60]
+)");
+  const std::string db = (Dir() / "alg1-only.db").string();
+  fs::remove(db);
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "-q"}).exit_code, 0);
+  const fs::path out = Dir() / "sparse";
+  fs::remove_all(out);
+  const CliResult r = Ladder({"report", db, "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Only the best-s map has data (ALG1 runs, no solver, no trajectories, no ALG2).
+  EXPECT_NE(r.out.find("18 figures (17 without data)"), std::string::npos) << r.out;
+  const std::string html = testing::ReadWholeFile((out / "index.html").string());
+  EXPECT_NE(html.find("No data: "), std::string::npos);
+  EXPECT_NE(html.find("no data"), std::string::npos);
+  for (const std::string& image : ImagesOf(html)) {
+    EXPECT_FALSE(cv::imread((out / image).string()).empty()) << image;
+  }
+}
+
+TEST(Report, BadSpecsNameTheFileTheFigureAndWhatIsWrong) {
+  const std::string db = SmallPaperDb();
+  const fs::path out = Dir() / "bad-spec";
+  struct Case {
+    const char* name;
+    const char* figure;
+    const char* pattern;
+  } cases[] = {
+      {"type.toml", "id = \"a\"\ntype = \"pie\"\nquery = \"SELECT 1 AS x, 2 AS y\"",
+       R"(type\.toml:\d+: figure 'a': unknown plot type 'pie'; the types are lines, heatmap)"},
+      {"sql.toml", "id = \"b\"\ntype = \"lines\"\nquery = \"SELECT x FROM nowhere\"",
+       R"(sql\.toml:\d+: figure 'b': .*no such table: nowhere)"},
+      {"column.toml", "id = \"c\"\ntype = \"lines\"\nquery = \"SELECT alpha_deg, steps FROM runs\"",
+       R"(column\.toml:\d+: figure 'c': the query has no column 'x' \(it returns alpha_deg, steps\))"},
+      {"write.toml", "id = \"d\"\ntype = \"lines\"\nquery = \"DELETE FROM runs\"",
+       R"(write\.toml:\d+: figure 'd': .*read-only)"},
+      {"key.toml", "id = \"e\"\ntype = \"lines\"\nquery = \"SELECT 1 AS x, 1 AS y\"\ncolour = 1",
+       R"(key\.toml:\d+: figure 'e': unknown key 'colour')"},
+  };
+  for (const Case& c : cases) {
+    const std::string spec = WriteFile(c.name, std::string("[[figure]]\n") + c.figure + "\n");
+    const CliResult r = Ladder({"report", db, "-o", out.string(), "--spec", spec});
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex(c.pattern))) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out / "index.html")) << "nothing is written for a bad spec";
+  const std::string broken = WriteFile("broken.toml", "[[figure]\n");
+  const CliResult r = Ladder({"report", db, "-o", out.string(), "--spec", broken});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(broken\.toml:1:\d+: )"))) << r.err;
+}
+
+TEST(Report, BadDbsExperimentsAndOutputFoldersAreRefused) {
+  CliResult r = Ladder({"report", (Dir() / "none.db").string(), "-o", (Dir() / "x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  r = Ladder({"report", SmallPaperDb(), "-o", (Dir() / "x").string(), "--experiment", "99"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has no experiment 99"), std::string::npos) << r.err;
+  const std::string file = WriteFile("a-file", "not a folder\n");
+  r = Ladder({"report", SmallPaperDb(), "-o", file + "/inside"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot be created or is not writable"), std::string::npos) << r.err;
+}
+
+int RunId(const std::string& db, const std::string& where) {
+  const CliResult r =
+      Ladder({"query", db, "SELECT id FROM run_summary WHERE " + where, "--format", "csv"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return std::stoi(r.out.substr(r.out.find('\n') + 1));
+}
+
+TEST(Render, APngAndAnAnimationOfARecordedRun) {
+  const std::string db = SmallPaperDb();
+  const int id = RunId(db, "controller = 'alg2' AND L = 200 AND alpha_deg = 1");
+  const std::string png = (Dir() / "run.png").string();
+  CliResult r = Ladder({"render", db, "--run", std::to_string(id), "-o", png, "--optimal"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = cv::imread(png);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1200);
+  EXPECT_EQ(image.rows, 900);
+  const std::string avi = (Dir() / "run.avi").string();
+  fs::remove(avi);
+  r = Ladder(
+      {"render", db, "--run", std::to_string(id), "-o", avi, "--seconds", "1", "--fps", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(fs::file_size(avi), 10000u);
+}
+
+TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
+  const std::string db = SmallPaperDb();
+  CliResult r = Ladder({"render", db, "--run", "123456", "-o", (Dir() / "x.png").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("there is no run 123456"), std::string::npos) << r.err;
+  const int unrecorded = RunId(db, "controller = 'alg1' AND L = 400 AND alpha_deg = 20");
+  r = Ladder({"render", db, "--run", std::to_string(unrecorded), "-o", (Dir() / "x.png").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has no recorded trajectory"), std::string::npos) << r.err;
+  const int recorded = RunId(db, "controller = 'alg1' AND L = 400 AND alpha_deg = 45");
+  r = Ladder({"render", db, "--run", std::to_string(recorded), "-o", (Dir() / "x.gif").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(".png (a picture), .mp4 or .avi"), std::string::npos) << r.err;
+  r = Ladder({"render", db, "--run", std::to_string(recorded), "-o",
+              (Dir() / "no/such/folder/x.png").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace ladder
