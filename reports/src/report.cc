@@ -535,7 +535,15 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
       h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
     h << "</figcaption></figure>\n";
   }
-  h << "</div>\n</body>\n</html>\n";
+  // Marks the page once loaded with how many of its images the browser could show (read by the
+  // headless-browser test); nothing is fetched from anywhere.
+  h << "</div>\n<script>\nwindow.addEventListener('load', function () {\n"
+       "  var images = document.images, shown = 0;\n"
+       "  for (var i = 0; i < images.length; ++i) {\n"
+       "    if (images[i].complete && images[i].naturalWidth > 0) ++shown;\n"
+       "  }\n"
+       "  document.body.setAttribute('data-images-shown', shown + '/' + images.length);\n"
+       "});\n</script>\n</body>\n</html>\n";
   std::ofstream out(path);
   out << h.str();
   out.close();

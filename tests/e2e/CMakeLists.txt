@@ -57,7 +57,8 @@ add_dependencies(sweep_resume_test ladder ladder_plugin_alg1 ladder_plugin_alg2
 gtest_discover_tests(sweep_resume_test PROPERTIES TIMEOUT 600)
 
 add_executable(report_cli_test report_cli_test.cc)
-target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs)
+target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs
+                      OpenCV::videoio)
 target_compile_definitions(report_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
 add_dependencies(report_cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)

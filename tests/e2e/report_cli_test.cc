@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <regex>
 #include <set>
 
@@ -102,6 +103,25 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
     claims.insert(std::stoi((*it)[2]));
   }
   EXPECT_EQ(claims, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+}
+
+// The page as a browser shows it: Debian's chromium, headless, loads index.html from the disk and
+// the page's own load handler counts the images it could show.
+TEST(Report, AHeadlessBrowserShowsEveryImage) {
+  if (testing::RunProgram("/bin/sh", {"-c", "command -v chromium"}).exit_code != 0) {
+    GTEST_SKIP() << "chromium is not installed (scripts/deps installs it)";
+  }
+  const fs::path out = Dir() / "browser";
+  fs::remove_all(out);
+  ASSERT_EQ(Ladder({"report", SmallPaperDb(), "-o", out.string()}).exit_code, 0);
+  const CliResult r = testing::RunProgram(
+      "/bin/sh",
+      {"-c",
+       "timeout 120 chromium --headless --no-sandbox --disable-gpu "
+       "--virtual-time-budget=10000 --dump-dom " +
+           testing::ShellQuote("file://" + (out / "index.html").string()) + " 2>/dev/null"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("data-images-shown=\"18/18\""), std::string::npos) << r.out.substr(0, 2000);
 }
 
 TEST(Report, MissingDataIsSaidAndTheReportStillRenders) {
@@ -201,7 +221,15 @@ TEST(Render, APngAndAnAnimationOfARecordedRun) {
   r = Ladder(
       {"render", db, "--run", std::to_string(id), "-o", avi, "--seconds", "1", "--fps", "10"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(fs::file_size(avi), 10000u);
+  // Read back: 10 frames of 960 x 720, the first and the last different.
+  cv::VideoCapture video(avi);
+  ASSERT_TRUE(video.isOpened());
+  std::vector<cv::Mat> frames;
+  for (cv::Mat f; video.read(f);) frames.push_back(f.clone());
+  ASSERT_EQ(frames.size(), 10u);
+  EXPECT_EQ(frames[0].cols, 960);
+  EXPECT_EQ(frames[0].rows, 720);
+  EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
 }
 
 TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
