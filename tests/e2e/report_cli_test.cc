@@ -249,6 +249,14 @@ TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
               (Dir() / "no/such/folder/x.png").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  // A folder no file can be made in (not even by root): the video writer does not open.
+  r = Ladder({"render", db, "--run", std::to_string(recorded), "-o", "/proc/ladder-test.avi"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot write the animation '/proc/ladder-test.avi'"), std::string::npos)
+      << r.err;
+  r = Ladder({"render", db, "--run", std::to_string(recorded), "-o", "/proc/ladder-test.png"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
 }
 
 }  // namespace
