@@ -3,4 +3,5 @@
 add_subdirectory(controllers/alg1)
 add_subdirectory(controllers/alg2)
 add_subdirectory(worlds/ideal_spring)
+add_subdirectory(worlds/spring_damper)
 add_subdirectory(solvers/chen_optimal)
