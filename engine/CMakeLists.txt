@@ -20,6 +20,7 @@ configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h 
 # The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
 add_library(ladder_engine STATIC
   src/config.cc
+  src/crc32.cc
   src/instance.cc
   src/interrupt.cc
   src/plugin_registry.cc

@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "crc32.h"
+
 namespace ladder::reports {
 namespace {
 
@@ -31,21 +33,6 @@ double FontScale(const ImageSize& size, double points) {
 
 int FontThickness(double scale) {
   return std::max(1, static_cast<int>(std::lround(scale * 1.7)));
-}
-
-uint32_t Crc32(const unsigned char* data, size_t n) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
 }
 
 void PutBigEndian(std::vector<unsigned char>& out, uint32_t v) {
