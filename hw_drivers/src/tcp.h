@@ -1,0 +1,82 @@
+// Just enough TCP for the robot link, on POSIX sockets: a listening socket, connect with a
+// deadline, and framed send/receive with deadlines. Everything fails with LinkError and a sentence.
+#ifndef LADDER_HW_DRIVERS_TCP_H_
+#define LADDER_HW_DRIVERS_TCP_H_
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "robot_link.h"
+
+namespace ladder::link {
+
+class LinkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// "host:port" (IPv4 dotted quad or "localhost"). @throws LinkError naming what is wrong.
+struct Endpoint {
+  std::string host;
+  uint16_t port = 0;
+  static Endpoint Parse(const std::string& text);
+  std::string ToString() const { return host + ":" + std::to_string(port); }
+};
+
+/// A connected stream socket carrying frames. Move-only; closes on destruction.
+class Connection {
+ public:
+  explicit Connection(int fd) : fd_(fd) {}
+  Connection(Connection&& other) noexcept;
+  Connection& operator=(Connection&& other) noexcept;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+  ~Connection();
+
+  /// Connects within `timeout`. @throws LinkError ("connection refused", "timed out", ...)
+  static Connection Connect(const Endpoint& to, std::chrono::milliseconds timeout);
+
+  /// Sends one message with the next sequence number. @throws LinkError if the peer is gone.
+  void Send(const Message& m);
+  /// The next valid frame within `timeout`, nullopt when the time is up. A malformed frame is
+  /// skipped and counted (malformed()); the peer closing the connection throws LinkError.
+  std::optional<Frame> Receive(std::chrono::milliseconds timeout);
+
+  int fd() const { return fd_; }
+  uint64_t malformed() const { return malformed_; }
+  /// Why the first malformed frame was refused (the later ones are often its debris).
+  const std::string& first_malformed() const { return first_malformed_; }
+  bool open() const { return fd_ >= 0; }
+  void Close();
+
+ private:
+  int fd_ = -1;
+  uint32_t sequence_ = 0;
+  Decoder decoder_;
+  uint64_t malformed_ = 0;
+  std::string first_malformed_;
+};
+
+/// A socket listening on 127.0.0.1:port (port 0: any free port).
+class Listener {
+ public:
+  explicit Listener(uint16_t port);
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
+  ~Listener();
+  uint16_t port() const { return port_; }
+  int fd() const { return fd_; }
+  /// The next connection within `timeout`, nullopt when the time is up.
+  std::optional<Connection> Accept(std::chrono::milliseconds timeout);
+
+ private:
+  int fd_ = -1;
+  uint16_t port_ = 0;
+};
+
+}  // namespace ladder::link
+
+#endif  // LADDER_HW_DRIVERS_TCP_H_
