@@ -4,8 +4,22 @@ add_library(ladder_robot_link STATIC src/robot_link.cc src/robot_driver.cc src/t
 target_include_directories(ladder_robot_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ladder_robot_link PUBLIC ladder_engine)
 
+# The emulator uses the spring-damper world's physics (a header of that plugin).
+add_library(ladder_robot_emulator STATIC src/emulator.cc)
+target_include_directories(ladder_robot_emulator PRIVATE
+  ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
+target_link_libraries(ladder_robot_emulator PUBLIC ladder_robot_link PRIVATE GSL::gsl)
+
+add_executable(ladder-robotd robotd/main.cc)
+target_link_libraries(ladder-robotd PRIVATE ladder_robot_emulator CLI11::CLI11)
+
 if(LADDER_BUILD_TESTS)
-  add_executable(robot_link_test test/robot_link_test.cc test/robot_driver_test.cc)
-  target_link_libraries(robot_link_test PRIVATE ladder_robot_link ladder_testing)
+  add_executable(robot_link_test test/robot_link_test.cc test/robot_driver_test.cc
+                 test/emulator_test.cc)
+  target_link_libraries(robot_link_test PRIVATE ladder_robot_emulator ladder_testing GSL::gsl)
+  target_include_directories(robot_link_test PRIVATE
+    ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
+  target_compile_definitions(robot_link_test PRIVATE LADDER_ROBOTD="$<TARGET_FILE:ladder-robotd>")
+  add_dependencies(robot_link_test ladder-robotd)
   gtest_discover_tests(robot_link_test)
 endif()

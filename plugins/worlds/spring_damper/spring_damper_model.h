@@ -76,6 +76,7 @@ class Model {
     ladder_.angle = std::atan2(between.y(), between.x());
     ladder_.velocity = Vec2::Zero();
     ladder_.angular_velocity = 0.0;
+    braking_ = {false, false};
     time_ = 0.0;
     if (driver_ != nullptr) gsl_odeiv2_driver_free(driver_);
     system_ = gsl_odeiv2_system{&Model::Derivatives, nullptr, 6, this};
@@ -88,7 +89,10 @@ class Model {
   void Step(const Vec2& command_a, const Vec2& command_b) {
     // What each robot asks of its drive for this step: command plus admittance, limited.
     std::array<Vec2, 2> w;
-    for (int r = 0; r < 2; ++r) w[r] = (r == 0 ? command_a : command_b) + p_.admittance * Sensed(r);
+    for (int r = 0; r < 2; ++r) {
+      w[r] = braking_[r] ? Vec2::Zero()
+                         : Vec2((r == 0 ? command_a : command_b) + p_.admittance * Sensed(r));
+    }
     const double fastest = std::max(w[0].norm(), w[1].norm());
     for (int r = 0; r < 2; ++r) {
       const double n = w[r].norm();
@@ -127,6 +131,12 @@ class Model {
       throw std::runtime_error("spring_damper: the ladder's state is not finite");
     }
   }
+
+  /// A braking robot ignores its command and the sensed force and comes to rest within its
+  /// acceleration limit (a stop, or a watchdog that saw no command).
+  void SetBraking(int r, bool braking) { braking_[r] = braking; }
+  bool braking(int r) const { return braking_[r]; }
+  double time() const { return time_; }
 
   const Ladder& ladder() const { return ladder_; }
   Ladder& mutable_ladder() { return ladder_; }  ///< for tests: set an initial motion
@@ -213,6 +223,7 @@ class Model {
   std::array<Vec2, 2> ramp_from_{Vec2::Zero(), Vec2::Zero()};
   std::array<Vec2, 2> ramp_accel_{Vec2::Zero(), Vec2::Zero()};
   std::array<double, 2> ramp_time_{0.0, 0.0};
+  std::array<bool, 2> braking_{false, false};
   gsl_odeiv2_system system_{};
   gsl_odeiv2_driver* driver_ = nullptr;
 };
