@@ -31,3 +31,12 @@ if(LADDER_BUILD_TESTS)
   add_test(NAME sweep_bench_smoke
            COMMAND sweep_bench --benchmark_filter=InsertRuns --benchmark_min_time=0.01)
 endif()
+
+add_executable(robot_link_bench robot_link_bench.cc)
+target_link_libraries(robot_link_bench PRIVATE ladder_robot_emulator benchmark::benchmark GSL::gsl)
+target_include_directories(robot_link_bench PRIVATE
+  ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
+if(LADDER_BUILD_TESTS)
+  add_test(NAME robot_link_bench_smoke
+           COMMAND robot_link_bench --benchmark_filter=SpringDamper --benchmark_min_time=0.01)
+endif()
