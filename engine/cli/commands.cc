@@ -586,10 +586,6 @@ int RunMergeCommand(const MergeOptions& options) {
 }
 
 int RunReportCommand(const ReportCommandOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(options.db, ec)) {
-    throw InputError("results DB '" + options.db + "' does not exist; check the path");
-  }
   reports::ReportOptions r;
   r.db = options.db;
   r.out_dir = options.out_dir;
@@ -604,10 +600,6 @@ int RunReportCommand(const ReportCommandOptions& options) {
 }
 
 int RunRenderCommand(const RenderCommandOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(options.db, ec)) {
-    throw InputError("results DB '" + options.db + "' does not exist; check the path");
-  }
   reports::RenderOptions r;
   r.db = options.db;
   r.run_id = options.run_id;

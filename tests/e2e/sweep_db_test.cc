@@ -198,46 +198,5 @@ TEST(Query, WritesAreRefusedAndTheDbIsUntouched) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
-// SIGINT in the middle of a long sweep: complete batches stay stored, the experiment says
-// "interrupted", the exit code is 130.
-TEST(SweepDb, InterruptStoresWhatIsFinishedAndExitsWith130) {
-  const std::string config = WriteFile("long.toml", R"(name = "long"
-[world]
-plugin = "ideal_spring"
-[controller]
-plugin = "alg1"
-[instance]
-L = 1000
-alpha_deg = 1
-[sweep]
-"instance.L" = { from = 1000, to = 1599, step = 1 }
-"instance.alpha_deg" = { from = 1, to = 80, step = 1 }
-)");
-  const std::string db = (Dir() / "long.db").string();
-  fs::remove(db);
-  const std::string cli = testing::ShellQuote(LADDER_CLI);
-  const std::string script =
-      cli + " run " + testing::ShellQuote(config) + " --db " + testing::ShellQuote(db) +
-      " --threads 2 & pid=$!; "
-      // Wait (at most 60 s) until some rows are committed.
-      "i=0; while [ \"$(" +
-      cli + " query " + testing::ShellQuote(db) +
-      " 'SELECT count(*) > 0 FROM runs' --format csv 2>/dev/null | tail -n 1)\" != 1 ] && "
-      "[ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
-      "kill -INT $pid; wait $pid; echo \"exit=$?\"";
-  const CliResult r = testing::RunProgram("/bin/sh", {"-c", script});
-  EXPECT_NE(r.out.find("exit=130"), std::string::npos) << r.out << r.err;
-  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
-  EXPECT_EQ(Query(db, "SELECT status FROM experiments")[0], "interrupted");
-  const int stored = std::stoi(Query(db, "SELECT count(*) FROM runs")[0]);
-  EXPECT_GT(stored, 0);
-  EXPECT_LT(stored, 48000);
-  // Rows are committed in point order: what is stored is exactly the first `stored` points.
-  EXPECT_EQ(Query(db,
-                  "SELECT count(DISTINCT point_index), min(point_index), max(point_index) "
-                  "FROM runs")[0],
-            std::to_string(stored) + "|0|" + std::to_string(stored - 1));
-}
-
 }  // namespace
 }  // namespace ladder

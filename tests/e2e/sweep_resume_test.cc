@@ -121,10 +121,20 @@ TEST(Resume, AfterCtrlCTheResumedDbEqualsAnUninterruptedRun) {
   const std::string config = WriteFile("long.toml", kLong);
   const std::string whole = Fresh("whole-int.db"), stopped = Fresh("interrupted.db");
   ASSERT_EQ(Ladder({"run", config, "--db", whole, "-q"}).exit_code, 0);
-  const CliResult r = Shell(StopMidway(config, stopped, "--threads 1", "INT"));
+  const CliResult r = Shell(StopMidway(config, stopped, "--threads 2", "INT"));
   ASSERT_NE(r.out.find("exit=130"), std::string::npos) << r.out << r.err;
-  ASSERT_LT(StoredRuns(stopped), 9000);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  const int stored = StoredRuns(stopped);
+  ASSERT_GT(stored, 0);
+  ASSERT_LT(stored, 9000) << "the sweep ended before it was interrupted; make it longer";
   EXPECT_EQ(QueryRows(stopped, "SELECT status FROM experiments")[0], "interrupted");
+  // Rows are committed in point order, whatever the threads: what is stored is exactly the first
+  // `stored` points.
+  EXPECT_EQ(QueryRows(stopped,
+                      "SELECT count(DISTINCT point_index), min(point_index), max(point_index) "
+                      "FROM runs")[0],
+            std::to_string(stored) + "|0|" + std::to_string(stored - 1));
   ASSERT_EQ(Ladder({"run", config, "--db", stopped, "--resume", "--threads", "2"}).exit_code, 0);
   ExpectSameRuns(whole, stopped);
   // Resuming a finished experiment adds nothing.
