@@ -171,7 +171,7 @@ RunRecord ToRecord(const Spec& x, uint64_t index) {
 }
 
 std::string Dir() {
-  return testing::ScratchDir("/tmp", "ladder-claims-test");
+  return testing::ScratchDir(::testing::TempDir(), "ladder-claims-test");
 }
 
 /// Writes `experiments` (each a list of runs) into a new DB; returns its path.
