@@ -215,7 +215,12 @@ struct Emulator::Impl {
     }
     if (!s.connection) return;
     try {
-      while (std::optional<Frame> f = s.connection->Receive(0ms)) Handle(r, *f);
+      // An answer that fails drops the session (and its connection) inside Handle.
+      while (s.connection) {
+        std::optional<Frame> f = s.connection->Receive(0ms);
+        if (!f) break;
+        Handle(r, *f);
+      }
       if (s.connection && s.connection->malformed() > s.malformed_seen) {
         log(std::string(kRobotNames[r]) + ": " +
             std::to_string(s.connection->malformed() - s.malformed_seen) +
