@@ -585,13 +585,8 @@ int RunMergeCommand(const MergeOptions& options) {
   return 0;
 }
 
-int RunReportCommand(const ReportCommandOptions& options) {
-  reports::ReportOptions r;
-  r.db = options.db;
-  r.out_dir = options.out_dir;
-  r.spec = options.spec;
-  r.experiment_id = options.experiment_id;
-  const reports::ReportSummary s = reports::WriteReport(r);
+int RunReportCommand(const reports::ReportOptions& options) {
+  const reports::ReportSummary s = reports::WriteReport(options);
   std::cout << "wrote " << s.index_html << ": " << s.figures << " figures (" << s.no_data
             << " without data), claims: " << s.claims_hold << " hold, " << s.claims_fail
             << " do not hold, " << s.claims_no_data << " without data; experiment "
@@ -599,15 +594,8 @@ int RunReportCommand(const ReportCommandOptions& options) {
   return 0;
 }
 
-int RunRenderCommand(const RenderCommandOptions& options) {
-  reports::RenderOptions r;
-  r.db = options.db;
-  r.run_id = options.run_id;
-  r.out = options.out;
-  r.optimal = options.optimal;
-  r.fps = options.fps;
-  r.seconds = options.seconds;
-  reports::RenderRun(r);
+int RunRenderCommand(const reports::RenderOptions& options) {
+  reports::RenderRun(options);
   std::cout << "wrote " << options.out << "\n";
   return 0;
 }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "report.h"
+
 namespace ladder {
 
 struct GlobalOptions {
@@ -56,21 +58,10 @@ struct MergeOptions {
 /// `ladder merge OUT.db IN.db... [--json]`. Returns the exit code.
 int RunMergeCommand(const MergeOptions& options);
 
-struct ReportCommandOptions {
-  std::string db, out_dir, spec;
-  int64_t experiment_id = 0;
-};
 /// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`. Returns the exit code.
-int RunReportCommand(const ReportCommandOptions& options);
-
-struct RenderCommandOptions {
-  std::string db, out;
-  int64_t run_id = 0;
-  bool optimal = false;
-  double fps = 30.0, seconds = 10.0;
-};
+int RunReportCommand(const reports::ReportOptions& options);
 /// `ladder render DB --run ID -o FILE [--optimal]`. Returns the exit code.
-int RunRenderCommand(const RenderCommandOptions& options);
+int RunRenderCommand(const reports::RenderOptions& options);
 
 /// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
 int RunQueryCommand(const QueryOptions& options);

@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
       ->type_name("IN.db...");
   merge->add_flag("--json", merge_options.json, "Print exactly one JSON object");
 
-  ladder::ReportCommandOptions report_options;
+  ladder::reports::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report", "Render a results DB as the paper's figures and claims table (PNGs + index.html)");
   report->add_option("db", report_options.db, "Results DB")->required()->type_name("DB");
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->type_name("ID");
 
-  ladder::RenderCommandOptions render_options;
+  ladder::reports::RenderOptions render_options;
   CLI::App* render =
       app.add_subcommand("render", "Draw one run's motion as a PNG, or animate it (.mp4, .avi)");
   render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");

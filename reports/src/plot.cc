@@ -142,7 +142,7 @@ bool UseExponent(const std::vector<Tick>& ticks) {
 
 void LabelLinear(std::vector<Tick>& ticks) {
   const bool exponent = UseExponent(ticks);
-  for (Tick& t : ticks) t.label = t.major ? FormatNumber(t.value, exponent) : "";
+  for (Tick& t : ticks) t.label = t.major ? FormatTickLabel(t.value, exponent) : "";
 }
 
 // Labels of a log axis: plain numbers when all majors are in [0.01, 1e6), else exponent form
@@ -157,7 +157,7 @@ void LabelLog(std::vector<Tick>& ticks) {
   const bool plain = lo >= 0.01 * (1 - 1e-9) && hi < 1e6 * (1 - 1e-9);
   for (Tick& t : ticks) {
     const bool exponent = !plain && !(t.value >= 0.01 * (1 - 1e-9) && t.value <= 1e4 * (1 + 1e-9));
-    t.label = t.major ? FormatNumber(t.value, exponent) : "";
+    t.label = t.major ? FormatTickLabel(t.value, exponent) : "";
   }
 }
 
@@ -1037,7 +1037,7 @@ void DrawColorBar(Canvas& c, const HeatLayout& l) {
 
 // -----------------------------------------------------------------------------------------------
 
-std::string FormatNumber(double v, bool exponent) {
+std::string FormatTickLabel(double v, bool exponent) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == 0.0) return "0";

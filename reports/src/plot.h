@@ -80,8 +80,9 @@ struct Tick {
 std::vector<Tick> AxisTicks(double lo, double hi, bool log, int max_major = 8);
 
 /// A tick label: the shortest decimal that reads back as `v` (to 1e-9 relative), without trailing
-/// zeros; exponent form ("1.5e6", "1e-3") when `exponent` is set.
-std::string FormatNumber(double v, bool exponent = false);
+/// zeros; exponent form ("1.5e6", "1e-3") when `exponent` is set. Not ladder::FormatNumber, which
+/// is exact to the last bit (0.1 + 0.2 would read 0.30000000000000004).
+std::string FormatTickLabel(double v, bool exponent = false);
 
 /// Throws std::invalid_argument if a series' x and y differ in length.
 PlotFrame LayoutLinePlot(const LinePlot& plot, const ImageSize& size);

@@ -98,9 +98,8 @@ ImageSize SizeKeys(const toml::table& t, const std::string& where, ImageSize fal
   if (fallback.width_in <= 0 || fallback.height_in <= 0 || fallback.dpi < 20 ||
       fallback.dpi > 1200 || fallback.width_px() > 20000 || fallback.height_px() > 20000 ||
       fallback.width_px() < 100 || fallback.height_px() < 100) {
-    SpecError(where, "the image size " + ladder::FormatNumber(fallback.width_in) + " x " +
-                         ladder::FormatNumber(fallback.height_in) + " in at " +
-                         ladder::FormatNumber(fallback.dpi) +
+    SpecError(where, "the image size " + FormatNumber(fallback.width_in) + " x " +
+                         FormatNumber(fallback.height_in) + " in at " + FormatNumber(fallback.dpi) +
                          " dpi is out of range (100 to 20000 pixels a side, 20 to 1200 dpi)");
   }
   return fallback;
@@ -229,7 +228,7 @@ double Number(const Json& v) {
 std::string Text(const Json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_null()) return "";
-  if (v.is_number_float()) return ladder::FormatNumber(v.get<double>());
+  if (v.is_number_float()) return FormatNumber(v.get<double>());
   return v.dump();
 }
 
@@ -407,7 +406,7 @@ std::string ControllerLabel(const RunInfo& run) {
                                                  : run.controller;
   for (auto it = c.begin(); it != c.end(); ++it) {
     if (it.key() == "plugin" || !it->is_number()) continue;
-    label += " " + it.key() + " = " + ladder::FormatNumber(it->get<double>());
+    label += " " + it.key() + " = " + FormatNumber(it->get<double>());
   }
   return label;
 }
@@ -425,18 +424,17 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
   }
   std::tie(v.goal_a, v.goal_b) = Goals(run);
   v.robot_radius = RobotRadius(run);
-  const std::string instance = "L = " + ladder::FormatNumber(run.L) +
-                               ", alpha = " + ladder::FormatNumber(run.alpha_deg) + " deg";
+  const std::string instance =
+      "L = " + FormatNumber(run.L) + ", alpha = " + FormatNumber(run.alpha_deg) + " deg";
   if (optimal) {
     v.notes.push_back("optimal motion, " + instance + ": time " +
-                      (run.optimal_time
-                           ? ladder::FormatNumber(std::round(*run.optimal_time * 100) / 100)
-                           : std::string("?")));
+                      (run.optimal_time ? FormatNumber(std::round(*run.optimal_time * 100) / 100)
+                                        : std::string("?")));
   } else {
     std::string note =
         ControllerLabel(run) + ", " + instance + ": N = " + std::to_string(run.steps) + " steps";
     if (run.optimal_time) {
-      note += " (optimal " + ladder::FormatNumber(std::round(*run.optimal_time * 100) / 100) + ")";
+      note += " (optimal " + FormatNumber(std::round(*run.optimal_time * 100) / 100) + ")";
     }
     v.notes.push_back(note);
   }

@@ -298,13 +298,13 @@ TEST(LinePlot, LinearTicksAreNice) {
       }
     }
   }
-  EXPECT_EQ(FormatNumber(0.5), "0.5");
-  EXPECT_EQ(FormatNumber(2.0), "2");
-  EXPECT_EQ(FormatNumber(0.1 + 0.2), "0.3");
-  EXPECT_EQ(FormatNumber(120000.0), "120000");
-  EXPECT_EQ(FormatNumber(-0.0), "0");
-  EXPECT_EQ(FormatNumber(0.001, true), "1e-3");
-  EXPECT_EQ(FormatNumber(1.5e6, true), "1.5e6");
+  EXPECT_EQ(FormatTickLabel(0.5), "0.5");
+  EXPECT_EQ(FormatTickLabel(2.0), "2");
+  EXPECT_EQ(FormatTickLabel(0.1 + 0.2), "0.3");
+  EXPECT_EQ(FormatTickLabel(120000.0), "120000");
+  EXPECT_EQ(FormatTickLabel(-0.0), "0");
+  EXPECT_EQ(FormatTickLabel(0.001, true), "1e-3");
+  EXPECT_EQ(FormatTickLabel(1.5e6, true), "1.5e6");
 }
 
 TEST(LinePlot, NanBreaksTheLine) {
