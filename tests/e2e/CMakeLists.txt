@@ -66,3 +66,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(report_cli_test PRIVATE -Wno-maybe-uninitialized)  # std::regex, GCC 12
 endif()
 gtest_discover_tests(report_cli_test PROPERTIES TIMEOUT 300)
+
+add_executable(spring_damper_report_test spring_damper_report_test.cc)
+target_link_libraries(spring_damper_report_test PRIVATE ladder_testing OpenCV::core
+                      OpenCV::imgcodecs)
+target_compile_definitions(spring_damper_report_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(spring_damper_report_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_spring_damper ladder_plugin_chen_optimal)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(spring_damper_report_test PRIVATE -Wno-maybe-uninitialized)  # std::regex
+endif()
+gtest_discover_tests(spring_damper_report_test PROPERTIES TIMEOUT 300)
