@@ -17,10 +17,14 @@ if(GIT_FOUND)
 endif()
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
 
+# CRC-32, shared by the engine (result files) and the robot link (frames), which a world plugin
+# links without the rest of the engine.
+add_library(ladder_crc32 STATIC src/crc32.cc)
+target_include_directories(ladder_crc32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
 # The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
 add_library(ladder_engine STATIC
   src/config.cc
-  src/crc32.cc
   src/instance.cc
   src/interrupt.cc
   src/plugin_registry.cc
@@ -38,7 +42,7 @@ target_include_directories(ladder_engine PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ladder_engine
-  PUBLIC ladder_sdk nlohmann_json::nlohmann_json
+  PUBLIC ladder_sdk ladder_crc32 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
 add_executable(ladder cli/main.cc cli/commands.cc)

@@ -1,14 +1,15 @@
-# The robot link (wire protocol and, later, the driver library and ladder-robotd, the emulator of
-# the two robots behind it). docs/hardware.md describes the protocol.
+# The robot link: the wire protocol, the driver library (linked by the hardware world plugin, so it
+# needs nothing of the engine but CRC-32) and ladder-robotd, the emulator of the two robots behind
+# it. docs/hardware.md describes the protocol.
 add_library(ladder_robot_link STATIC src/robot_link.cc src/robot_driver.cc src/tcp.cc)
 target_include_directories(ladder_robot_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ladder_robot_link PUBLIC ladder_engine)
+target_link_libraries(ladder_robot_link PRIVATE ladder_crc32)
 
 # The emulator uses the spring-damper world's physics (a header of that plugin).
 add_library(ladder_robot_emulator STATIC src/emulator.cc)
 target_include_directories(ladder_robot_emulator PRIVATE
   ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
-target_link_libraries(ladder_robot_emulator PUBLIC ladder_robot_link PRIVATE GSL::gsl)
+target_link_libraries(ladder_robot_emulator PUBLIC ladder_robot_link ladder_sdk PRIVATE GSL::gsl)
 
 add_executable(ladder-robotd robotd/main.cc)
 target_link_libraries(ladder-robotd PRIVATE ladder_robot_emulator CLI11::CLI11)

@@ -55,10 +55,24 @@ Json SchemaValue(const ladder_param_spec& p, double v) {
   return v;
 }
 
+// The default of parameter `i` as JSON: its text for a string parameter.
+Json DefaultJson(const PluginInfo& info, uint32_t i) {
+  const ladder_param_spec& p = info.table->params[i];
+  if (p.type == LADDER_PARAM_STRING) return info.DefaultText(i);
+  return SchemaValue(p, p.default_value);
+}
+
 Json PluginJson(const PluginInfo& info) {
   Json params = Json::array();
   for (uint32_t i = 0; i < info.table->param_count; ++i) {
     const ladder_param_spec& p = info.table->params[i];
+    if (p.type == LADDER_PARAM_STRING) {
+      params.push_back({{"name", p.name},
+                        {"type", ParamTypeName(p.type)},
+                        {"default", DefaultJson(info, i)},
+                        {"doc", p.doc}});
+      continue;
+    }
     params.push_back({{"name", p.name},
                       {"type", ParamTypeName(p.type)},
                       {"default", SchemaValue(p, p.default_value)},
@@ -114,8 +128,8 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
       const ladder_param_spec& s = p->table->params[i];
       std::ostringstream line;
       line << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
-           << SchemaValue(s, s.default_value).dump();
-      if (s.type != LADDER_PARAM_BOOL) {
+           << DefaultJson(*p, i).dump();
+      if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
         line << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
       }
       std::string text = line.str();

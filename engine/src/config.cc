@@ -40,9 +40,11 @@ std::string Describe(const toml::node& node) {
   return "a date or time";
 }
 
-std::string DescribeSpec(const ladder_param_spec& p) {
+std::string DescribeSpec(const ladder_param_spec& p, const char* default_text) {
   std::string out = std::string(p.name) + " (" + ParamTypeName(p.type);
-  if (p.type == LADDER_PARAM_BOOL) {
+  if (p.type == LADDER_PARAM_STRING) {
+    out += std::string(", default \"") + (default_text != nullptr ? default_text : "") + "\"";
+  } else if (p.type == LADDER_PARAM_BOOL) {
     out += std::string(", default ") + (p.default_value != 0.0 ? "true" : "false");
   } else {
     out += ", default " + FormatNumber(p.default_value) + ", range [" + FormatNumber(p.min_value) +
@@ -123,8 +125,7 @@ class ConfigReader {
   }
 
   double ParamValue(const std::string& key, const toml::node& node, const ladder_param_spec& spec,
-                    const std::string& owner) const {
-    const std::string allowed = owner + " declares " + DescribeSpec(spec);
+                    const std::string& allowed) const {
     double v = 0.0;
     switch (spec.type) {
       case LADDER_PARAM_BOOL:
@@ -158,6 +159,20 @@ class ConfigReader {
     return v;
   }
 
+  std::string TextValue(const std::string& key, const toml::node& node,
+                        const std::string& allowed) const {
+    if (!node.is_string()) {
+      Fail(key, &node,
+           key + " must be a string, not " + Describe(node) + " (write it in quotes, e.g. " + key +
+               " = \"text\"); " + allowed);
+    }
+    std::string text = node.value<std::string>().value();
+    if (text.find('\0') != std::string::npos) {
+      Fail(key, &node, key + " must not contain a NUL character; " + allowed);
+    }
+    return text;
+  }
+
   PluginChoice Plugin(const toml::table& root, const std::string& section, ladder_kind kind,
                       const PluginRegistry& registry) const {
     const toml::node* node = root.get(section);
@@ -182,7 +197,7 @@ class ConfigReader {
     const std::string owner = std::string(KindName(kind)) + " '" + name + "'";
     std::vector<std::string> declared;
     for (uint32_t i = 0; i < info.table->param_count; ++i) {
-      declared.push_back(DescribeSpec(info.table->params[i]));
+      declared.push_back(DescribeSpec(info.table->params[i], info.DefaultText(i)));
     }
     for (auto&& [k, v] : table) {
       const std::string key(k.str());
@@ -195,12 +210,23 @@ class ConfigReader {
       }
     }
     choice.params["plugin"] = name;
+    choice.values.texts.resize(info.table->param_count);
     for (uint32_t i = 0; i < info.table->param_count; ++i) {
       const ladder_param_spec& spec = info.table->params[i];
       const std::string key = section + "." + spec.name;
       const toml::node* value = table.get(spec.name);
-      const double v = value == nullptr ? spec.default_value : ParamValue(key, *value, spec, owner);
-      choice.values.push_back(v);
+      const std::string allowed = owner + " declares " + declared[i];
+      if (spec.type == LADDER_PARAM_STRING) {
+        std::string text = info.DefaultText(i);
+        if (value != nullptr) text = TextValue(key, *value, allowed);
+        choice.values.numbers.push_back(0.0);
+        choice.params[spec.name] = text;
+        choice.values.texts[i] = std::move(text);
+        continue;
+      }
+      const double v =
+          value == nullptr ? spec.default_value : ParamValue(key, *value, spec, allowed);
+      choice.values.numbers.push_back(v);
       if (spec.type == LADDER_PARAM_BOOL) {
         choice.params[spec.name] = v != 0.0;
       } else if (spec.type == LADDER_PARAM_INT) {

@@ -17,8 +17,8 @@ namespace ladder {
 /// A plugin chosen by a config section, with its resolved parameter values (schema order).
 struct PluginChoice {
   const PluginInfo* plugin = nullptr;
-  std::vector<double> values;
-  nlohmann::ordered_json params;  ///< name -> value, typed (bool/int/double), every parameter
+  ParamArguments values;          ///< numbers and texts, one per parameter
+  nlohmann::ordered_json params;  ///< name -> value, typed (bool/int/double/string), every one
 };
 
 /// [run]

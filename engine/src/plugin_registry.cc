@@ -46,6 +46,8 @@ const char* ParamTypeName(int32_t type) {
       return "int";
     case LADDER_PARAM_BOOL:
       return "bool";
+    case LADDER_PARAM_STRING:
+      return "string";
     default:
       return "unknown";
   }
@@ -75,10 +77,30 @@ const ladder_param_spec* PluginInfo::FindParam(std::string_view name) const {
   return nullptr;
 }
 
+bool PluginInfo::HasTextTable() const {
+  return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_1;
+}
+
+const char* PluginInfo::DefaultText(uint32_t index) const {
+  if (!HasTextTable() || table->param_default_texts == nullptr || index >= table->param_count) {
+    return nullptr;
+  }
+  return table->param_default_texts[index];
+}
+
+std::vector<std::string> PluginInfo::DefaultTexts() const {
+  std::vector<std::string> texts(table->param_count);
+  for (uint32_t i = 0; i < table->param_count; ++i) {
+    if (const char* t = DefaultText(i)) texts[i] = t;
+  }
+  return texts;
+}
+
 std::vector<double> PluginInfo::DefaultValues() const {
   std::vector<double> values;
   for (uint32_t i = 0; i < table->param_count; ++i)
-    values.push_back(table->params[i].default_value);
+    values.push_back(table->params[i].type == LADDER_PARAM_STRING ? 0.0
+                                                                  : table->params[i].default_value);
   return values;
 }
 
@@ -88,16 +110,28 @@ bool IsIntegral(double v) {
   return std::isfinite(v) && v == std::floor(v);
 }
 
-std::optional<std::string> ValidateParam(const ladder_param_spec& p, uint32_t index) {
+// `has_text_table`: the table has the ABI 1.1 fields; `default_text`: its default text for this
+// parameter (nullptr if none).
+std::optional<std::string> ValidateParam(const ladder_param_spec& p, uint32_t index,
+                                         bool has_text_table, const char* default_text) {
   const std::string where = "parameter #" + std::to_string(index);
   if (p.name == nullptr || !IsIdentifier(p.name)) {
     return where + " has a name that is not an identifier";
   }
   const std::string name = std::string("parameter '") + p.name + "'";
-  if (p.type != LADDER_PARAM_DOUBLE && p.type != LADDER_PARAM_INT && p.type != LADDER_PARAM_BOOL) {
+  if (p.type != LADDER_PARAM_DOUBLE && p.type != LADDER_PARAM_INT && p.type != LADDER_PARAM_BOOL &&
+      p.type != LADDER_PARAM_STRING) {
     return name + " has unknown type code " + std::to_string(p.type);
   }
   if (p.doc == nullptr) return name + " has no doc string";
+  if (p.type == LADDER_PARAM_STRING) {
+    if (!has_text_table) {
+      return name + " is a string, which needs plugin ABI 1.1, but the plugin table has the 1.0 " +
+             "size; rebuild the plugin against this ladder's SDK";
+    }
+    if (default_text == nullptr) return name + " is a string but has no default text";
+    return std::nullopt;
+  }
   if (std::isnan(p.min_value) || std::isnan(p.max_value) || p.min_value > p.max_value) {
     return name + " has an empty or invalid range";
   }
@@ -206,9 +240,23 @@ std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
   if (table->param_count > 0 && table->params == nullptr) {
     return who + " declares " + std::to_string(table->param_count) + " parameters but no schema";
   }
+  const bool has_text_table = table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_1;
+  bool any_string = false;
+  for (uint32_t i = 0; i < table->param_count; ++i) {
+    any_string = any_string || table->params[i].type == LADDER_PARAM_STRING;
+  }
+  if (any_string && has_text_table &&
+      (table->param_default_texts == nullptr || table->create_with_texts == nullptr)) {
+    return who + " declares string parameters but no default texts or no create_with_texts";
+  }
   std::set<std::string> seen;
   for (uint32_t i = 0; i < table->param_count; ++i) {
-    if (auto problem = ValidateParam(table->params[i], i)) return who + ": " + *problem;
+    const char* default_text = has_text_table && table->param_default_texts != nullptr
+                                   ? table->param_default_texts[i]
+                                   : nullptr;
+    if (auto problem = ValidateParam(table->params[i], i, has_text_table, default_text)) {
+      return who + ": " + *problem;
+    }
     if (!seen.insert(table->params[i].name).second) {
       return who + " declares parameter '" + std::string(table->params[i].name) + "' twice";
     }

@@ -16,7 +16,7 @@ namespace ladder {
 const char* KindName(int32_t kind);
 /// Inverse of KindName; nullopt for anything else.
 std::optional<ladder_kind> KindFromName(std::string_view name);
-/// "double", "int" or "bool".
+/// "double", "int", "bool" or "string".
 const char* ParamTypeName(int32_t type);
 
 /// An open shared library; dlclose()d when the last PluginInfo referring to it goes away.
@@ -47,8 +47,28 @@ struct PluginInfo {
   std::string_view version() const { return table->version; }
   std::string_view description() const { return table->description; }
   const ladder_param_spec* FindParam(std::string_view name) const;
-  /// Every parameter's default, in schema order.
+  /// Every parameter's default, in schema order (0 for string parameters).
   std::vector<double> DefaultValues() const;
+  /// Every parameter's default text, in schema order ("" for the parameters that are not strings).
+  std::vector<std::string> DefaultTexts() const;
+  /// The default text of string parameter `index`; nullptr for the others.
+  const char* DefaultText(uint32_t index) const;
+  /// Whether the table is large enough to have the ABI 1.1 fields (string parameters).
+  bool HasTextTable() const;
+};
+
+/// The validated parameter values of one plugin, in schema order: `numbers[i]` is the value of a
+/// double, int or bool parameter (0 for a string parameter), `texts[i]` the value of a string
+/// parameter ("" for the others). `texts` may be empty when no parameter is a string.
+struct ParamArguments {
+  ParamArguments() = default;
+  // Implicit on purpose: a plugin without string parameters is given its numbers alone.
+  ParamArguments(std::vector<double> numbers_in)  // NOLINT(google-explicit-constructor)
+      : numbers(std::move(numbers_in)) {}
+  ParamArguments(std::vector<double> numbers_in, std::vector<std::string> texts_in)
+      : numbers(std::move(numbers_in)), texts(std::move(texts_in)) {}
+  std::vector<double> numbers;
+  std::vector<std::string> texts;
 };
 
 /// Why a library on the search path is not in the registry.

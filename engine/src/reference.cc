@@ -19,7 +19,7 @@ const char* SolutionStatusName(int32_t status) {
   }
 }
 
-ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
+ReferenceResult SolveReference(const PluginInfo& solver, const ParamArguments& values,
                                const Instance& instance, double sample_dt) {
   PluginObject object(solver, values);
   const ladder_instance c_instance = ToC(instance);

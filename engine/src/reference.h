@@ -34,7 +34,7 @@ const char* SolutionStatusName(int32_t status);
 /// Runs the solver once; failures are reported in the result, never thrown (except a solver
 /// that cannot be created, which throws RuntimeFailure). With sample_dt > 0 the solver is asked
 /// for its motion sampled every sample_dt (world time units).
-ReferenceResult SolveReference(const PluginInfo& solver, const std::vector<double>& values,
+ReferenceResult SolveReference(const PluginInfo& solver, const ParamArguments& values,
                                const Instance& instance, double sample_dt = 0.0);
 
 }  // namespace ladder

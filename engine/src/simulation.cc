@@ -21,10 +21,26 @@ const char* RunStatusName(RunStatus status) {
   }
 }
 
-PluginObject::PluginObject(const PluginInfo& info, const std::vector<double>& values)
+PluginObject::PluginObject(const PluginInfo& info, const ParamArguments& arguments)
     : table_(info.table) {
   char error[512] = "";
-  self_ = table_->create(values.data(), static_cast<uint32_t>(values.size()), error, sizeof error);
+  const auto count = static_cast<uint32_t>(arguments.numbers.size());
+  if (info.HasTextTable() && table_->create_with_texts != nullptr) {
+    // One pointer per parameter: the text of a string parameter, NULL for the others.
+    std::vector<const char*> texts(count, nullptr);
+    for (uint32_t i = 0; i < count && i < arguments.texts.size(); ++i) {
+      if (table_->params[i].type == LADDER_PARAM_STRING) texts[i] = arguments.texts[i].c_str();
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+      if (table_->params[i].type == LADDER_PARAM_STRING && texts[i] == nullptr) {
+        texts[i] = info.DefaultText(i) != nullptr ? info.DefaultText(i) : "";
+      }
+    }
+    self_ = table_->create_with_texts(arguments.numbers.data(), texts.data(), count, error,
+                                      sizeof error);
+  } else {
+    self_ = table_->create(arguments.numbers.data(), count, error, sizeof error);
+  }
   if (self_ == nullptr) {
     throw RuntimeFailure(std::string(KindName(table_->kind)) + " '" + table_->name +
                          "' could not be created: " + (error[0] ? error : "no reason given"));
@@ -54,8 +70,8 @@ std::string VecText(const ladder_vec2& v) {
 
 }  // namespace
 
-RunMetrics Simulate(const PluginInfo& world_info, const std::vector<double>& world_values,
-                    const PluginInfo& controller_info, const std::vector<double>& controller_values,
+RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_values,
+                    const PluginInfo& controller_info, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory) {
   RunMetrics m;

@@ -43,8 +43,9 @@ struct TrajectorySample {
 /// An instance of a plugin, destroyed with it. Non-copyable.
 class PluginObject {
  public:
-  /// @throws RuntimeFailure with the plugin's message if create() fails.
-  PluginObject(const PluginInfo& info, const std::vector<double>& values);
+  /// Calls create_with_texts when the plugin has it (ABI 1.1), create otherwise.
+  /// @throws RuntimeFailure with the plugin's message if creation fails.
+  PluginObject(const PluginInfo& info, const ParamArguments& arguments);
   ~PluginObject();
   PluginObject(const PluginObject&) = delete;
   PluginObject& operator=(const PluginObject&) = delete;
@@ -65,8 +66,8 @@ struct SimulationOptions {
 /// Runs one instance. Plugin failures (create, reset, step, a throwing or non-finite controller)
 /// end the run with status kError and a message; they never throw. `trajectory`, if given,
 /// receives every state (it is the only thing that allocates during the loop).
-RunMetrics Simulate(const PluginInfo& world, const std::vector<double>& world_values,
-                    const PluginInfo& controller, const std::vector<double>& controller_values,
+RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
+                    const PluginInfo& controller, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory = nullptr);
 

@@ -46,11 +46,15 @@ struct ReferenceCache::Impl {
 ReferenceCache::ReferenceCache() : impl_(std::make_unique<Impl>()) {}
 ReferenceCache::~ReferenceCache() = default;
 
-ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const std::vector<double>& values,
+ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArguments& values,
                                       const Instance& instance) {
   std::string key;
   AppendBytes(key, &solver);
-  for (double v : values) AppendBytes(key, v);
+  for (double v : values.numbers) AppendBytes(key, v);
+  for (const std::string& text : values.texts) {
+    AppendBytes(key, text.size());
+    key += text;
+  }
   for (const Vec2& p : {instance.a_start, instance.b_start, instance.a_goal, instance.b_goal}) {
     AppendBytes(key, p.x());
     AppendBytes(key, p.y());
@@ -95,7 +99,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     std::optional<ReferenceResult> reference;
     if (config.solver) {
       const PluginInfo& solver = *config.solver->plugin;
-      const std::vector<double>& values = config.solver->values;
+      const ParamArguments& values = config.solver->values;
       if (record) {
         reference = SolveReference(solver, values, instance, instance.dt);
         if (reference->ok) {

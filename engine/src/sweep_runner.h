@@ -51,7 +51,7 @@ class ReferenceCache {
   ReferenceCache(const ReferenceCache&) = delete;
   ReferenceCache& operator=(const ReferenceCache&) = delete;
   /// The solver's answer for the instance (without trajectory), solved on first use.
-  ReferenceResult Solve(const PluginInfo& solver, const std::vector<double>& values,
+  ReferenceResult Solve(const PluginInfo& solver, const ParamArguments& values,
                         const Instance& instance);
 
  private:

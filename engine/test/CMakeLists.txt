@@ -23,7 +23,13 @@ ladder_fixture(throws_in_compute plugins faulty_controller.cc
                DEFINES FIXTURE_NAME="throws_in_compute" FAULT_MODE=2)
 ladder_fixture(nan_velocity plugins faulty_controller.cc
                DEFINES FIXTURE_NAME="nan_velocity" FAULT_MODE=3)
+ladder_fixture(text_param plugins text_param_controller.cc)
+# A plugin built against ABI 1.0 (its table ends at solver_solve): still usable.
+ladder_fixture(abi_1_0 abi_1_0 raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=LADDER_PLUGIN_MIN_SIZE_V1_0)
 # Libraries the loader must refuse, each in a folder of its own.
+ladder_fixture(string_on_1_0 string_on_1_0 raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=LADDER_PLUGIN_MIN_SIZE_V1_0 RAW_STRING_PARAM=1)
 ladder_fixture(other_abi abi_mismatch raw_table_plugin.c DEFINES RAW_ABI_MAJOR=2
                RAW_STRUCT_SIZE=0)
 ladder_fixture(small_table small_table raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1

@@ -41,13 +41,50 @@ tolerance = 0.25
   }
 };
 
+constexpr const char* kTextConfig = R"(
+[world]
+plugin = "kinematic"
+[instance]
+L = 400
+alpha_deg = 45
+[controller]
+plugin = "text_param"
+)";
+
+TEST_F(ConfigTest, StringParametersTakeTheirDefaultsAndQuotedTexts) {
+  const ExperimentConfig d = Parse(kTextConfig);
+  EXPECT_EQ(d.controller.values.texts, (std::vector<std::string>{"", "direct", "unnamed"}));
+  EXPECT_EQ(d.controller.values.numbers, (std::vector<double>{1.0, 0.0, 0.0}));
+  EXPECT_EQ(d.controller.params["route"], "direct");
+  const ExperimentConfig c =
+      Parse(std::string(kTextConfig) + "label = \"Ümlaut: 127.0.0.1:7400\"\n");
+  EXPECT_EQ(c.controller.values.texts[2], "Ümlaut: 127.0.0.1:7400");
+  EXPECT_EQ(c.ResolvedJson()["controller"]["label"], "Ümlaut: 127.0.0.1:7400");
+}
+
+TEST_F(ConfigTest, SetGivesAStringParameterABareOrQuotedText) {
+  EXPECT_EQ(Parse(kTextConfig, {"controller.label=10.0.0.2:7400"}).controller.values.texts[2],
+            "10.0.0.2:7400");
+  EXPECT_EQ(Parse(kTextConfig, {"controller.route=\"stay\""}).controller.values.texts[1], "stay");
+}
+
+TEST_F(ConfigTest, RefusesANonStringValueForAStringParameterSayingHowToQuoteIt) {
+  const std::string e = ErrorOf(std::string(kTextConfig) + "route = 7400\n");
+  EXPECT_NE(e.find("cfg.toml:9:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.route must be a string, not integer 7400"), std::string::npos) << e;
+  EXPECT_NE(e.find("write it in quotes"), std::string::npos) << e;
+  EXPECT_NE(e.find("route (string, default \"direct\")"), std::string::npos) << e;
+  const std::string s = ErrorOf(kTextConfig, {"controller.route=7400"});
+  EXPECT_NE(s.find("--set controller.route"), std::string::npos) << s;
+}
+
 TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
   const ExperimentConfig c = Parse(kGood);
   EXPECT_EQ(c.name, "t");
   EXPECT_EQ(c.controller.plugin->name(), "go_to_goal");
-  ASSERT_EQ(c.controller.values.size(), 3u);
-  EXPECT_EQ(c.controller.values[0], 0.5);
-  EXPECT_EQ(c.controller.values[1], 5.0);  // default of count
+  ASSERT_EQ(c.controller.values.numbers.size(), 3u);
+  EXPECT_EQ(c.controller.values.numbers[0], 0.5);
+  EXPECT_EQ(c.controller.values.numbers[1], 5.0);  // default of count
   EXPECT_EQ(c.controller.params["flag"], false);
   EXPECT_EQ(c.instance.L, 400);
   EXPECT_EQ(c.instance.ladder_length, 100);  // paper default
@@ -62,8 +99,8 @@ TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
 TEST_F(ConfigTest, SetOverridesAnyKeyWithTypedValues) {
   const ExperimentConfig c = Parse(kGood, {"controller.gain=0.25", "controller.flag=true",
                                            "instance.L=800", "run.max_steps=7", "name=renamed"});
-  EXPECT_EQ(c.controller.values[0], 0.25);
-  EXPECT_EQ(c.controller.values[2], 1.0);
+  EXPECT_EQ(c.controller.values.numbers[0], 0.25);
+  EXPECT_EQ(c.controller.values.numbers[2], 1.0);
   EXPECT_EQ(c.instance.L, 800);
   EXPECT_EQ(c.run.max_steps, 7);
   EXPECT_EQ(c.name, "renamed");

@@ -47,7 +47,7 @@ TEST(PluginRegistry, RefusesALibraryOfAnotherAbiMajorNamingTheFileAndBothVersion
   const std::string e = LoadError(file);
   EXPECT_NE(e.find(file), std::string::npos) << e;
   EXPECT_NE(e.find("ABI 2.0"), std::string::npos) << e;
-  EXPECT_NE(e.find("ABI 1.0"), std::string::npos) << e;
+  EXPECT_NE(e.find("ABI 1." + std::to_string(LADDER_ABI_MINOR)), std::string::npos) << e;
   PluginRegistry r;
   r.Scan({kRoot + "/abi_mismatch"});
   EXPECT_TRUE(r.plugins().empty());
@@ -59,6 +59,38 @@ TEST(PluginRegistry, RefusesALibraryOfAnotherAbiMajorNamingTheFileAndBothVersion
 TEST(PluginRegistry, RefusesATooSmallTable) {
   const std::string e = LoadError(kRoot + "/small_table/small_table.so");
   EXPECT_NE(e.find("24 bytes"), std::string::npos) << e;
+}
+
+TEST(PluginRegistry, StringParametersCarryTheirDefaultTexts) {
+  PluginRegistry r;
+  r.Scan({kRoot + "/plugins"});
+  const PluginInfo* c = r.Find(LADDER_KIND_CONTROLLER, "text_param");
+  ASSERT_NE(c, nullptr);
+  ASSERT_EQ(c->table->param_count, 3u);
+  EXPECT_TRUE(c->HasTextTable());
+  EXPECT_EQ(c->table->params[1].type, LADDER_PARAM_STRING);
+  EXPECT_STREQ(ParamTypeName(c->table->params[1].type), "string");
+  EXPECT_EQ(c->DefaultText(0), nullptr);
+  EXPECT_STREQ(c->DefaultText(1), "direct");
+  EXPECT_STREQ(c->DefaultText(2), "unnamed");
+  EXPECT_EQ(c->DefaultTexts(), (std::vector<std::string>{"", "direct", "unnamed"}));
+  EXPECT_EQ(c->DefaultValues(), (std::vector<double>{1.0, 0.0, 0.0}));
+}
+
+// A plugin built against ABI 1.0 has a table that ends at solver_solve; it keeps working, and the
+// host never reads the 1.1 fields past its end.
+TEST(PluginRegistry, AcceptsAnAbi10TableWithoutStringParameters) {
+  const PluginInfo info = LoadPluginLibrary(kRoot + "/abi_1_0/abi_1_0.so");
+  EXPECT_EQ(info.table->struct_size, LADDER_PLUGIN_MIN_SIZE_V1_0);
+  EXPECT_FALSE(info.HasTextTable());
+  EXPECT_EQ(info.DefaultText(0), nullptr);
+}
+
+TEST(PluginRegistry, RefusesAStringParameterInAnAbi10Table) {
+  const std::string e = LoadError(kRoot + "/string_on_1_0/string_on_1_0.so");
+  EXPECT_NE(e.find("'endpoint' is a string"), std::string::npos) << e;
+  EXPECT_NE(e.find("ABI 1.1"), std::string::npos) << e;
+  EXPECT_NE(e.find("rebuild the plugin"), std::string::npos) << e;
 }
 
 TEST(PluginRegistry, SkipsLibrariesWithoutTheEntrySymbolAndNonElfFilesQuietly) {
@@ -149,6 +181,29 @@ TEST(ValidatePluginTable, RefusesEachKindOfMalformedTable) {
   EXPECT_TRUE(broken([](ladder_plugin&, ladder_param_spec* p) { p[0].type = 7; }));
   EXPECT_TRUE(broken([](ladder_plugin&, ladder_param_spec* p) { p[0].name = "plugin"; }));
   EXPECT_FALSE(broken([](ladder_plugin&, ladder_param_spec*) {}));
+}
+
+TEST(ValidatePluginTable, RefusesStringParametersWithoutTheirAbi11Fields) {
+  const PluginInfo good = LoadPluginLibrary(kRoot + "/plugins/text_param.so");
+  ASSERT_FALSE(ValidatePluginTable(good.table).has_value());
+  auto problem = [&](auto mutate) {
+    ladder_plugin t = *good.table;
+    const char* texts[3] = {nullptr, "direct", "unnamed"};
+    t.param_default_texts = texts;
+    mutate(t, texts);
+    return ValidatePluginTable(&t).value_or("");
+  };
+  EXPECT_EQ(problem([](ladder_plugin&, const char**) {}), "");
+  EXPECT_NE(problem([](ladder_plugin& t, const char**) { t.param_default_texts = nullptr; }), "");
+  EXPECT_NE(problem([](ladder_plugin& t, const char**) { t.create_with_texts = nullptr; }), "");
+  EXPECT_NE(problem([](ladder_plugin&, const char** texts) {
+              texts[1] = nullptr;
+            }).find("'route' is a string but has no default text"),
+            std::string::npos);
+  EXPECT_NE(problem([](ladder_plugin& t, const char**) {
+              t.struct_size = LADDER_PLUGIN_MIN_SIZE_V1_0;
+            }).find("needs plugin ABI 1.1"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -87,5 +87,33 @@ TEST_F(SimulationTest, ControllerThatCannotBeCreatedIsAnErrorRun) {
   EXPECT_NE(m.error.find("constructor refused on purpose"), std::string::npos) << m.error;
 }
 
+// The texts of string parameters reach the plugin's constructor unchanged, and a plugin of ABI 1.0
+// (no create_with_texts) is still created through create.
+TEST_F(SimulationTest, StringParametersReachThePluginAndSteerIt) {
+  const Instance i{{0, 100}, {0, 0}, {50, 100}, {50, 0}, 100, 10, 1, 1};
+  const PluginInfo& w = registry().Require(LADDER_KIND_WORLD, "kinematic");
+  const PluginInfo& c = registry().Require(LADDER_KIND_CONTROLLER, "text_param");
+  auto run = [&](const std::string& route, const std::string& label) {
+    const ParamArguments args({1.0, 0.0, 0.0}, {"", route, label});
+    return Simulate(w, testing::ParamVector(w), c, args, i, SimulationOptions{20, 100});
+  };
+  EXPECT_EQ(run("direct", "x").status, RunStatus::kReached);
+  EXPECT_EQ(run("stay", "x").status, RunStatus::kTimeout);
+  const RunMetrics bad = run("sideways", "a label with \"quotes\" and ünïcode");
+  EXPECT_EQ(bad.status, RunStatus::kError);
+  EXPECT_NE(
+      bad.error.find("unknown route 'sideways' (label 'a label with \"quotes\" and ünïcode')"),
+      std::string::npos)
+      << bad.error;
+  // Without texts the plugin sees its defaults.
+  EXPECT_EQ(Simulate(w, testing::ParamVector(w), c, testing::ParamVector(c), i, {20, 100}).status,
+            RunStatus::kReached);
+  const PluginInfo old =
+      LoadPluginLibrary(std::string(LADDER_FIXTURE_ROOT) + "/abi_1_0/abi_1_0.so");
+  EXPECT_EQ(
+      Simulate(w, testing::ParamVector(w), old, testing::ParamVector(old), i, {20, 100}).status,
+      RunStatus::kTimeout);  // raw_table stands still
+}
+
 }  // namespace
 }  // namespace ladder

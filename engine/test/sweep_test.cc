@@ -116,7 +116,7 @@ TEST(SweepPlan, ListOfTablesReplacesTheWholeSectionPerPoint) {
   EXPECT_EQ(plan.PointKey(0), "controller={gain = 0.5, plugin = \"go_to_goal\"}");
   const ExperimentConfig c0 = ParseConfig(kBase, "s.toml", plan.Overrides(0), Fixtures());
   EXPECT_EQ(c0.controller.plugin->name(), "go_to_goal");
-  EXPECT_EQ(c0.controller.values[0], 0.5);
+  EXPECT_EQ(c0.controller.values.numbers[0], 0.5);
   const ExperimentConfig c1 = ParseConfig(kBase, "s.toml", plan.Overrides(1), Fixtures());
   EXPECT_EQ(c1.controller.plugin->name(), "throws_in_compute");
 }

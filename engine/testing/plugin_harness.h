@@ -33,6 +33,25 @@ inline std::vector<double> ParamVector(const PluginInfo& info,
   return values;
 }
 
+/// As ParamVector, plus the texts of string parameters (their defaults, some replaced by name).
+/// @throws std::invalid_argument for a name that is not a declared string parameter.
+inline ParamArguments ParamArgs(const PluginInfo& info,
+                                const std::map<std::string, double>& numbers = {},
+                                const std::map<std::string, std::string>& texts = {}) {
+  ParamArguments args(ParamVector(info, numbers), info.DefaultTexts());
+  for (const auto& [name, text] : texts) {
+    bool found = false;
+    for (uint32_t i = 0; i < info.table->param_count; ++i) {
+      if (name == info.table->params[i].name && info.table->params[i].type == LADDER_PARAM_STRING) {
+        args.texts[i] = text;
+        found = true;
+      }
+    }
+    if (!found) throw std::invalid_argument("no string parameter " + name);
+  }
+  return args;
+}
+
 inline ladder_observation Observe(const Vec2& self, const Vec2& other, const Vec2& self_goal,
                                   const Vec2& other_goal, double ladder_length = 100.0,
                                   double max_speed = 1.0, double dt = 1.0) {
@@ -90,9 +109,10 @@ class ControllerUnderTest {
 /// One world instance created from a library file.
 class WorldUnderTest {
  public:
-  explicit WorldUnderTest(const std::string& path, const std::map<std::string, double>& params = {})
+  explicit WorldUnderTest(const std::string& path, const std::map<std::string, double>& params = {},
+                          const std::map<std::string, std::string>& texts = {})
       : info_(LoadPluginLibrary(path)),
-        values_(ParamVector(info_, params)),
+        values_(ParamArgs(info_, params, texts)),
         object_(info_, values_) {}
 
   ladder_world_state Reset(const Instance& instance) {
@@ -108,14 +128,15 @@ class WorldUnderTest {
     return state;
   }
   const PluginInfo& info() const { return info_; }
-  const std::vector<double>& values() const { return values_; }
+  const std::vector<double>& values() const { return values_.numbers; }
+  const ParamArguments& arguments() const { return values_; }
 
  private:
   void Check(int32_t rc) {
     if (rc != LADDER_OK) throw std::runtime_error(error_);
   }
   PluginInfo info_;
-  std::vector<double> values_;
+  ParamArguments values_;
   PluginObject object_;
   char error_[512] = "";
 };

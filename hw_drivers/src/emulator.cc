@@ -116,8 +116,12 @@ struct Emulator::Impl {
   }
 
   void OnConfigure(int r, const link::Configure& c) {
-    const bool same = instance && SameInstance(*instance, c);
-    if (!same) {
+    // Both robots of one run configure the same instance and must share one model; anything else
+    // (another instance, a robot configuring again, or no partner configured: a new run) starts
+    // the physics afresh.
+    const bool joins_partner = instance && SameInstance(*instance, c) && !sessions[r].configured &&
+                               sessions[1 - r].configured;
+    if (!joins_partner) {
       Instance i;
       i.a_start = Vec2(c.a_start[0], c.a_start[1]);
       i.b_start = Vec2(c.b_start[0], c.b_start[1]);
@@ -204,6 +208,9 @@ struct Emulator::Impl {
   void AcceptAndRead(int r) {
     Listener& listener = r == 0 ? listener_a : listener_b;
     Session& s = sessions[r];
+    // The current engine's frames first, so that an engine that hung up and connects again (the
+    // next run of a sweep) finds its old session dropped rather than "already connected".
+    ReadFrames(r);
     if (std::optional<Connection> c = listener.Accept(0ms)) {
       if (s.connection) {
         c->Send(Error{6, std::string(kRobotNames[r]) + " already has an engine connected"});
@@ -211,8 +218,13 @@ struct Emulator::Impl {
         s = Session{};
         s.connection = std::move(*c);
         log(std::string(kRobotNames[r]) + ": connected");
+        ReadFrames(r);
       }
     }
+  }
+
+  void ReadFrames(int r) {
+    Session& s = sessions[r];
     if (!s.connection) return;
     try {
       // An answer that fails drops the session (and its connection) inside Handle.

@@ -88,7 +88,10 @@ Frame RobotDriver::Expect(const char* waiting_for) {
 }
 
 State RobotDriver::ExpectState(const char* waiting_for) {
-  const Frame f = Expect(waiting_for);
+  return Accept(Expect(waiting_for));
+}
+
+State RobotDriver::Accept(const Frame& f) {
   const auto* s = std::get_if<State>(&f.message);
   if (s == nullptr) {
     Fail(std::string("sent a ") + MessageTypeName(TypeOf(f.message)) + " where a state was due");
@@ -133,6 +136,26 @@ void RobotDriver::Write(const Velocity& command) {
 State RobotDriver::Read() {
   Require(Lifecycle::kActive, "read");
   return ExpectState("a state report");
+}
+
+State RobotDriver::ReadLatest() {
+  Require(Lifecycle::kActive, "read");
+  State latest = ExpectState("a state report");
+  for (;;) {
+    std::optional<Frame> f;
+    try {
+      f = connection_->Receive(std::chrono::milliseconds(0));
+    } catch (const LinkError& e) {
+      Fail(std::string("stopped answering while the engine read its state reports (") + e.what() +
+           ")");
+    }
+    if (!f) return latest;
+    if (std::holds_alternative<Heartbeat>(f->message)) continue;
+    if (const auto* e = std::get_if<Error>(&f->message)) {
+      Fail("reports error " + std::to_string(e->code) + ": " + e->text);
+    }
+    latest = Accept(*f);
+  }
 }
 
 State RobotDriver::Deactivate() {

@@ -35,6 +35,9 @@ class RobotDriver {
   void Write(const Velocity& command);
   /// The robot's next state report. @throws LinkError (timeout, error report, garbage only)
   State Read();
+  /// The newest state report: waits for one (as Read), then takes every report already received
+  /// and returns the last, so a free-running robot's queue never lags the engine. @throws LinkError
+  State ReadLatest();
   /// Stop and deactivate; the robot answers with a state. @throws LinkError
   State Deactivate();
   /// Stop now, never throws (used on every failure path).
@@ -49,6 +52,8 @@ class RobotDriver {
   // The next frame that is not a heartbeat; error reports and timeouts throw.
   Frame Expect(const char* waiting_for);
   State ExpectState(const char* waiting_for);
+  // Checks a state report's status and returns it.
+  State Accept(const Frame& f);
   void Require(Lifecycle state, const char* call) const;
 
   std::string name_;

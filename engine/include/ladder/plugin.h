@@ -6,7 +6,8 @@
 //     static constexpr const char* kVersion = "1.0.0";
 //     static constexpr const char* kDescription = "One line saying what it does";
 //     static constexpr ladder::ParamSpec kParams[] = {
-//         ladder::DoubleParam("gain", 1.0, 0.0, 10.0, "rotation gain (1/rad)")};
+//         ladder::DoubleParam("gain", 1.0, 0.0, 10.0, "rotation gain (1/rad)"),
+//         ladder::StringParam("log_file", "", "where to log (empty: nowhere)")};
 //     explicit MyController(const ladder::ParamValues& params);
 //     ladder::Vec2 Compute(const ladder::Observation& observation);  // target velocity
 //   };
@@ -44,30 +45,37 @@ namespace ladder {
 
 /// The one geometry type of the project: a 2-D vector in world units.
 using Vec2 = Eigen::Vector2d;
-using ParamSpec = ladder_param_spec;
+/// One declared parameter: the C schema entry plus, for a string parameter, its default text.
+/// Build them with DoubleParam, IntParam, BoolParam and StringParam.
+struct ParamSpec {
+  ladder_param_spec spec;
+  const char* default_text = nullptr;  ///< string parameters only
+};
 
 constexpr ParamSpec DoubleParam(const char* name, double default_value, double min_value,
                                 double max_value, const char* doc) {
-  return ParamSpec{name, LADDER_PARAM_DOUBLE, default_value, min_value, max_value, doc};
+  return ParamSpec{{name, LADDER_PARAM_DOUBLE, default_value, min_value, max_value, doc}};
 }
 constexpr ParamSpec IntParam(const char* name, long long default_value, long long min_value,
                              long long max_value, const char* doc) {
-  return ParamSpec{name,
-                   LADDER_PARAM_INT,
-                   static_cast<double>(default_value),
-                   static_cast<double>(min_value),
-                   static_cast<double>(max_value),
-                   doc};
+  return ParamSpec{{name, LADDER_PARAM_INT, static_cast<double>(default_value),
+                    static_cast<double>(min_value), static_cast<double>(max_value), doc}};
 }
 constexpr ParamSpec BoolParam(const char* name, bool default_value, const char* doc) {
-  return ParamSpec{name, LADDER_PARAM_BOOL, default_value ? 1.0 : 0.0, 0.0, 1.0, doc};
+  return ParamSpec{{name, LADDER_PARAM_BOOL, default_value ? 1.0 : 0.0, 0.0, 1.0, doc}};
+}
+/// A text parameter (ABI 1.1), e.g. a network endpoint or a file name.
+constexpr ParamSpec StringParam(const char* name, const char* default_text, const char* doc) {
+  return ParamSpec{{name, LADDER_PARAM_STRING, 0.0, 0.0, 0.0, doc}, default_text};
 }
 
 /// Read-only view of the validated parameter values handed to a plugin's constructor.
 class ParamValues {
  public:
-  ParamValues(const ParamSpec* specs, uint32_t count, const double* values)
-      : specs_(specs), count_(count), values_(values) {}
+  /// `texts` may be NULL (a host of ABI 1.0); then string parameters read as their defaults.
+  ParamValues(const ParamSpec* specs, uint32_t count, const double* values,
+              const char* const* texts = nullptr)
+      : specs_(specs), count_(count), values_(values), texts_(texts) {}
 
   /// @throws std::invalid_argument if `name` is not a declared parameter.
   double Double(std::string_view name) const { return values_[IndexOf(name)]; }
@@ -75,11 +83,21 @@ class ParamValues {
     return static_cast<long long>(values_[IndexOf(name)]);
   }
   bool Bool(std::string_view name) const { return values_[IndexOf(name)] != 0.0; }
+  /// @throws std::invalid_argument if `name` is not a declared string parameter.
+  std::string String(std::string_view name) const {
+    const uint32_t i = IndexOf(name);
+    if (specs_[i].spec.type != LADDER_PARAM_STRING) {
+      throw std::invalid_argument("plugin asked for parameter '" + std::string(name) +
+                                  "' as a string, but it is not declared as one");
+    }
+    if (texts_ != nullptr && texts_[i] != nullptr) return texts_[i];
+    return specs_[i].default_text != nullptr ? specs_[i].default_text : "";
+  }
 
  private:
   uint32_t IndexOf(std::string_view name) const {
     for (uint32_t i = 0; i < count_; ++i) {
-      if (name == specs_[i].name) return i;
+      if (name == specs_[i].spec.name) return i;
     }
     throw std::invalid_argument("plugin asked for undeclared parameter '" + std::string(name) +
                                 "'");
@@ -87,6 +105,7 @@ class ParamValues {
   const ParamSpec* specs_;
   uint32_t count_;
   const double* values_;
+  const char* const* texts_;
 };
 
 inline Vec2 ToVec2(const ladder_vec2& v) {
@@ -214,14 +233,35 @@ inline void WriteState(const WorldState& s, ladder_world_state* out) {
   }
 }
 
+// The C schema of a class's kParams: its ladder_param_spec entries and default texts, as the
+// table's two parallel arrays.
+template <class T>
+struct Schema {
+  static constexpr size_t kCount = std::size(T::kParams);
+  static constexpr std::array<ladder_param_spec, kCount> kSpecs = [] {
+    std::array<ladder_param_spec, kCount> out{};
+    for (size_t i = 0; i < kCount; ++i) out[i] = T::kParams[i].spec;
+    return out;
+  }();
+  static constexpr std::array<const char*, kCount> kTexts = [] {
+    std::array<const char*, kCount> out{};
+    for (size_t i = 0; i < kCount; ++i) out[i] = T::kParams[i].default_text;
+    return out;
+  }();
+};
+
 template <class T>
 struct Common {
-  static void* Create(const double* values, uint32_t count, char* error, size_t error_size) {
+  static void* CreateWithTexts(const double* values, const char* const* texts, uint32_t count,
+                               char* error, size_t error_size) {
     T* created = nullptr;
     const int32_t rc = Guard(error, error_size, [&] {
-      created = new T(ParamValues(std::data(T::kParams), count, values));
+      created = new T(ParamValues(std::data(T::kParams), count, values, texts));
     });
     return rc == LADDER_OK ? created : nullptr;
+  }
+  static void* Create(const double* values, uint32_t count, char* error, size_t error_size) {
+    return CreateWithTexts(values, nullptr, count, error, error_size);
   }
   static void Destroy(void* self) { delete static_cast<T*>(self); }
 
@@ -234,10 +274,13 @@ struct Common {
     table.name = T::kName;
     table.version = T::kVersion;
     table.description = T::kDescription;
-    table.params = std::size(T::kParams) == 0 ? nullptr : std::data(T::kParams);
-    table.param_count = static_cast<uint32_t>(std::size(T::kParams));
+    constexpr size_t count = Schema<T>::kCount;
+    table.params = count == 0 ? nullptr : Schema<T>::kSpecs.data();
+    table.param_count = static_cast<uint32_t>(count);
     table.create = &Create;
     table.destroy = &Destroy;
+    table.param_default_texts = count == 0 ? nullptr : Schema<T>::kTexts.data();
+    table.create_with_texts = &CreateWithTexts;
     return table;
   }
 };

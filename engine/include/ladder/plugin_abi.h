@@ -31,7 +31,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 0u
+#define LADDER_ABI_MINOR 1u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Result codes of every fallible function of the table. */
@@ -46,8 +46,12 @@ typedef enum ladder_kind {
 
 typedef enum ladder_param_type {
   LADDER_PARAM_DOUBLE = 1,
-  LADDER_PARAM_INT = 2, /* passed as a double holding an integer value */
-  LADDER_PARAM_BOOL = 3 /* passed as a double, 0.0 or 1.0 */
+  LADDER_PARAM_INT = 2,  /* passed as a double holding an integer value */
+  LADDER_PARAM_BOOL = 3, /* passed as a double, 0.0 or 1.0 */
+  /* ABI 1.1: a text, e.g. a network endpoint. Its default is in the table's param_default_texts;
+   * the spec's default, min and max are unused (0). A plugin with a string parameter needs a
+   * table of at least LADDER_PLUGIN_MIN_SIZE_V1_1 and create_with_texts. */
+  LADDER_PARAM_STRING = 4
 } ladder_param_type;
 
 /* One declared parameter. The engine checks type and range before create() is called, so a
@@ -164,12 +168,26 @@ typedef struct ladder_plugin {
   /* --- solver (required when kind == LADDER_KIND_SOLVER) --- */
   int32_t (*solver_solve)(void* self, const ladder_instance* instance, ladder_solution* solution,
                           char* error, size_t error_size);
-  /* ABI 1.1+ fields go here, and only here. */
+
+  /* --- ABI 1.1: string parameters --- */
+  /* param_count entries: the default text of each string parameter, NULL for the others. May be
+   * NULL when no parameter is a string. */
+  const char* const* param_default_texts;
+  /* Like create, with the values of string parameters in texts[i] (NUL-terminated UTF-8, NULL for
+   * the other parameters; values[i] is 0 for a string parameter). The texts live only for the
+   * call: copy what you keep. A host of ABI >= 1.1 calls it instead of create when it is set. */
+  void* (*create_with_texts)(const double* values, const char* const* texts, uint32_t count,
+                             char* error, size_t error_size);
+  /* ABI 1.2+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */
 #define LADDER_PLUGIN_MIN_SIZE_V1_0 \
   ((uint32_t)(offsetof(ladder_plugin, solver_solve) + sizeof(void*)))
+
+/* The smallest table that may declare string parameters: everything up to create_with_texts. */
+#define LADDER_PLUGIN_MIN_SIZE_V1_1 \
+  ((uint32_t)(offsetof(ladder_plugin, create_with_texts) + sizeof(void*)))
 
 /* The entry point. `host_abi_major` lets a plugin that supports several majors pick a table;
  * returning NULL means "I cannot serve this host". */
