@@ -78,3 +78,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(spring_damper_report_test PRIVATE -Wno-maybe-uninitialized)  # std::regex
 endif()
 gtest_discover_tests(spring_damper_report_test PROPERTIES TIMEOUT 300)
+
+add_executable(hardware_cli_test hardware_cli_test.cc)
+target_link_libraries(hardware_cli_test PRIVATE ladder_testing ladder_robot_link SQLite::SQLite3)
+target_include_directories(hardware_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/hw_drivers/test)
+target_compile_definitions(hardware_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_ROBOTD="$<TARGET_FILE:ladder-robotd>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hardware_cli_test ladder ladder-robotd ladder_plugin_hardware ladder_plugin_alg2
+                 ladder_plugin_spring_damper ladder_plugin_chen_optimal)
+gtest_discover_tests(hardware_cli_test PROPERTIES TIMEOUT 300)
