@@ -602,9 +602,15 @@ int RunMergeCommand(const MergeOptions& options) {
 int RunReportCommand(const reports::ReportOptions& options) {
   const reports::ReportSummary s = reports::WriteReport(options);
   std::cout << "wrote " << s.index_html << ": " << s.figures << " figures (" << s.no_data
-            << " without data), claims: " << s.claims_hold << " hold, " << s.claims_fail
-            << " do not hold, " << s.claims_no_data << " without data; experiment "
-            << s.experiment_id << ", " << FormatNumber(std::round(s.seconds * 100) / 100) << " s\n";
+            << " without data), claims: ";
+  if (s.claims_checked) {
+    std::cout << s.claims_hold << " hold, " << s.claims_fail << " do not hold, " << s.claims_no_data
+              << " without data";
+  } else {
+    std::cout << "not checked (the spec sets claims = false)";
+  }
+  std::cout << "; experiment " << s.experiment_id << ", "
+            << FormatNumber(std::round(s.seconds * 100) / 100) << " s\n";
   return 0;
 }
 

@@ -359,6 +359,12 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
   if (value.empty()) {
     throw InputError(flag + " '" + argument + "' has no value after '='");
   }
+  if (parts.front() == "sweep") {
+    throw InputError(flag + " '" + argument +
+                     "': the [sweep] section is read from the config file and cannot be changed "
+                     "with " +
+                     flag + "; edit [sweep] in a copy of the config");
+  }
   toml::table* table = &root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* child = table->get(parts[i]);

@@ -210,6 +210,8 @@ void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::st
       BuildInstance(c.instance, c.run.dt);
       return c;
     } catch (const InputError& e) {
+      // A config without [sweep] has one point and nothing to name.
+      if (plan.axes().empty()) throw;
       throw InputError("sweep point " + label + ": " + e.what());
     }
   };

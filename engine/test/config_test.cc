@@ -78,6 +78,16 @@ TEST_F(ConfigTest, RefusesANonStringValueForAStringParameterSayingHowToQuoteIt) 
   EXPECT_NE(s.find("--set controller.route"), std::string::npos) << s;
 }
 
+// The points of a sweep come from the file; a --set that tries to change them is refused rather
+// than silently ignored.
+TEST_F(ConfigTest, RefusesASetOfTheSweepSection) {
+  for (const char* set : {"sweep.x=[1, 2]", "sweep=1"}) {
+    const std::string e = ErrorOf(kGood, {set});
+    EXPECT_NE(e.find("the [sweep] section is read from the config file"), std::string::npos) << e;
+    EXPECT_NE(e.find(set), std::string::npos) << e;
+  }
+}
+
 TEST_F(ConfigTest, ReadsEverySectionAndFillsDefaults) {
   const ExperimentConfig c = Parse(kGood);
   EXPECT_EQ(c.name, "t");

@@ -36,7 +36,7 @@ const std::vector<std::string> kFigureKeys = {
     "y_label", "x_log",           "y_log",     "x_min",    "x_max",     "y_min",
     "y_max",   "reference",       "markers",   "z_label",  "z_min",     "z_max",
     "source",  "overlay_optimal", "snapshots", "width_in", "height_in", "dpi"};
-const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure",
+const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure", "claims",
                                            "width_in", "height_in", "dpi"};
 
 // One figure of a spec, as read from the file.
@@ -52,6 +52,7 @@ struct FigureSpec {
 
 struct Spec {
   std::string path, title, intro;
+  bool claims = true;  ///< check the paper's claims (a spec for another experiment turns it off)
   std::vector<FigureSpec> figures;
 };
 
@@ -132,6 +133,7 @@ Spec ReadSpec(const std::string& path) {
   CheckKeys(root, kTopKeys, path);
   spec.title = StringKey(root, "title", path, false);
   spec.intro = StringKey(root, "intro", path, false);
+  spec.claims = BoolKey(root, "claims", path, true);
   const ImageSize size = SizeKeys(root, path, ImageSize{8.0, 5.0, 150.0});
   const toml::array* figures = root["figure"].as_array();
   if (figures == nullptr || figures->empty()) {
@@ -483,6 +485,23 @@ struct RenderedFigure {
   std::string no_data;  // the reason when drawn as "no data"
 };
 
+// The table of the paper's claims with their verdicts.
+void WriteClaims(std::ostream& h, const std::vector<ClaimResult>& claims) {
+  h << "<h2 id=\"claims\">The paper's claims, checked against this DB</h2>\n"
+    << "<table>\n<tr><th>#</th><th>claim</th><th>verdict</th><th>the numbers</th><th>figure</th>"
+       "</tr>\n";
+  for (const ClaimResult& c : claims) {
+    const char* cls = c.verdict == Verdict::kHolds         ? "holds"
+                      : c.verdict == Verdict::kDoesNotHold ? "fails"
+                                                           : "nodatarow";
+    h << "<tr class=\"" << cls << "\"><td>" << c.number << "</td><td>" << HtmlEscape(c.statement)
+      << "</td><td>" << VerdictName(c.verdict) << "</td><td>" << HtmlEscape(c.evidence)
+      << "</td><td><a href=\"#" << HtmlEscape(c.figure) << "\">" << HtmlEscape(c.figure)
+      << "</a></td></tr>\n";
+  }
+  h << "</table>\n";
+}
+
 void WriteIndex(const std::string& path, const Spec& spec, const std::string& db,
                 const Json& experiment, const std::vector<RenderedFigure>& figures,
                 const std::vector<ClaimResult>& claims) {
@@ -512,19 +531,8 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
     << "</code>, engine " << HtmlEscape(Text(experiment["engine_version"]))
     << "). Report spec <code>" << HtmlEscape(fs::path(spec.path).filename().string())
     << "</code>, written " << NowUtc() << ".</p>\n";
-  h << "<h2 id=\"claims\">The paper's claims, checked against this DB</h2>\n"
-    << "<table>\n<tr><th>#</th><th>claim</th><th>verdict</th><th>the numbers</th><th>figure</th>"
-       "</tr>\n";
-  for (const ClaimResult& c : claims) {
-    const char* cls = c.verdict == Verdict::kHolds         ? "holds"
-                      : c.verdict == Verdict::kDoesNotHold ? "fails"
-                                                           : "nodatarow";
-    h << "<tr class=\"" << cls << "\"><td>" << c.number << "</td><td>" << HtmlEscape(c.statement)
-      << "</td><td>" << VerdictName(c.verdict) << "</td><td>" << HtmlEscape(c.evidence)
-      << "</td><td><a href=\"#" << HtmlEscape(c.figure) << "\">" << HtmlEscape(c.figure)
-      << "</a></td></tr>\n";
-  }
-  h << "</table>\n<h2>Figures</h2>\n<div class=\"grid\">\n";
+  if (spec.claims) WriteClaims(h, claims);
+  h << "<h2>Figures</h2>\n<div class=\"grid\">\n";
   for (const RenderedFigure& f : figures) {
     h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"><img src=\"" << HtmlEscape(f.file)
       << "\" alt=\"" << HtmlEscape(f.spec->title) << "\"><figcaption><b>" << HtmlEscape(f.spec->id)
@@ -656,8 +664,9 @@ ReportSummary WriteReport(const ReportOptions& options) {
     ++summary.figures;
   }
   std::vector<ClaimResult> claims;
+  summary.claims_checked = spec.claims;
   try {
-    claims = EvaluateClaims(options.db, id);
+    if (spec.claims) claims = EvaluateClaims(options.db, id);
   } catch (const std::runtime_error& e) {
     throw InputError(std::string("evaluating the paper's claims: ") + e.what());
   }

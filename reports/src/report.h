@@ -24,7 +24,8 @@ struct ReportSummary {
   std::string index_html;
   int64_t experiment_id = 0;
   int figures = 0;
-  int no_data = 0;  ///< figures drawn as "no data"
+  int no_data = 0;             ///< figures drawn as "no data"
+  bool claims_checked = true;  ///< false when the spec sets claims = false
   int claims_hold = 0, claims_fail = 0, claims_no_data = 0;
   double seconds = 0.0;
 };

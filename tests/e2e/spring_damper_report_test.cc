@@ -78,8 +78,12 @@ TEST(SpringDamperReport, EveryFigureOfTheSpecIsDrawnFromAReducedSweep) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find(std::to_string(ids.size()) + " figures (0 without data)"), std::string::npos)
       << r.out;
+  // The paper's claims are about the ideal-spring sweep; this spec turns their table off.
+  EXPECT_NE(r.out.find("claims: not checked (the spec sets claims = false)"), std::string::npos)
+      << r.out;
   const std::string html = testing::ReadWholeFile((out / "index.html").string());
   EXPECT_EQ(html.find("No data: "), std::string::npos) << "a figure has no data";
+  EXPECT_EQ(html.find("id=\"claims\""), std::string::npos) << "the claims table is shown";
   const std::vector<std::string> images = ImagesOf(html);
   EXPECT_EQ(images.size(), ids.size());
   for (const std::string& id : ids) {
