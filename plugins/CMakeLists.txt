@@ -2,6 +2,7 @@
 # outside its folder except the line here that includes it.
 add_subdirectory(controllers/alg1)
 add_subdirectory(controllers/alg2)
+add_subdirectory(controllers/alg3)
 add_subdirectory(worlds/ideal_spring)
 add_subdirectory(worlds/spring_damper)
 add_subdirectory(worlds/hardware)

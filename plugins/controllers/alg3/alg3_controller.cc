@@ -1,0 +1,181 @@
+// ALG3: a distributed, memoryless controller that turns the ladder only as much as the remaining
+// path still requires (docs/alg3.md). Each robot names the robot farther from its goal the
+// leader. While Theorem 1 of Asahiro et al. says the current state can still finish in the
+// leader's remaining distance / v, the leader heads straight for its goal at v and the follower
+// adds the rotation about the leader that spreads the remaining log-tan angle evenly over that
+// distance. Where the test fails, the ladder turns about its midpoint while the midpoint slides
+// along the ladder (the shape of Theorem 2's optimal motion). Written against the public SDK only;
+// no state between calls.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ladder/plugin.h"
+
+namespace ladder::alg3 {
+namespace {
+
+double Cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// The signed angle from `from` to `to`, in (-pi, pi] (radians).
+double AngleFromTo(const Vec2& from, const Vec2& to) {
+  const double a = std::atan2(Cross(from, to), from.dot(to));
+  return a <= -std::numbers::pi ? std::numbers::pi : a;
+}
+
+double Wrap(double a) {
+  while (a > std::numbers::pi) a -= 2 * std::numbers::pi;
+  while (a <= -std::numbers::pi) a += 2 * std::numbers::pi;
+  return a;
+}
+
+Vec2 Perp(const Vec2& a) {
+  return Vec2(-a.y(), a.x());
+}
+
+/// Never command a step longer than the remaining distance `d`.
+Vec2 ArrivalRule(const Vec2& out, double d, double dt) {
+  const double step = out.norm() * dt;
+  return step > d ? Vec2(out * (d / step)) : out;
+}
+
+/// ALG1's vector for a robot at distance `d` from its goal (direction `to_goal`), partner at `dq`.
+Vec2 Alg1Vector(const Vec2& to_goal, double d, double dq, double s, double v) {
+  if (d == 0.0) return Vec2::Zero();
+  const double speed = d >= dq ? v : v * std::pow(d / dq, s);
+  return to_goal * (speed / d);
+}
+
+}  // namespace
+
+class Alg3Controller {
+ public:
+  static constexpr const char* kName = "alg3";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "ALG3: the leader heads straight for its goal and the ladder turns as fast as Theorem 1's "
+      "budget requires; rotation about the midpoint where the budget is short";
+  static constexpr ParamSpec kParams[] = {
+      DoubleParam("lead", 1.0, 1.0, 1e6,
+                  "rotation schedule: multiple of the uniform (just-in-time) rate, capped at the "
+                  "capacity (1: just in time; large: at full rate)"),
+      DoubleParam("capacity", 1.0, 1e-3, 1.0,
+                  "fraction kappa of Theorem 1's rotation capacity 2/l (log-tan units per unit "
+                  "distance of the leader) that is used and tested"),
+      DoubleParam("along", 0.9, 0.0, 1.0,
+                  "midpoint law: translation speed along the ladder as a fraction of v, times "
+                  "the cosine between the ladder and the midpoint's way to its goal"),
+      BoolParam("midpoint", true,
+                "where Theorem 1's test fails: true = midpoint law, false = ALG2 (s, c)"),
+      DoubleParam("s", 3.0, 0.0, 100.0, "ALG2 fallback: exponent of ALG1's slow-down (d_R/d_Q)^s"),
+      DoubleParam("c", 0.5, 0.0, 100.0,
+                  "ALG2 fallback: rotation gain, speed units per radian of remaining rotation")};
+
+  explicit Alg3Controller(const ParamValues& params)
+      : lead_(params.Double("lead")),
+        capacity_(params.Double("capacity")),
+        along_(params.Double("along")),
+        midpoint_(params.Bool("midpoint")),
+        s_(params.Double("s")),
+        c_(params.Double("c")) {}
+
+  Vec2 Compute(const Observation& o) const {
+    const Vec2 to_self = o.self_goal - o.self_position;
+    const Vec2 to_other = o.other_goal - o.other_position;
+    const double d_self = to_self.norm(), d_other = to_other.norm();
+    if (d_self == 0.0) return Vec2::Zero();
+    Vec2 out;
+    if (!TheoremOneLaw(o, d_self, d_other, &out) &&
+        !(midpoint_ && MidpointLaw(o, to_self, to_other, &out))) {
+      out = Alg2Law(o, to_self, to_other, d_self, d_other);
+    }
+    return ArrivalRule(out, d_self, o.dt);
+  }
+
+ private:
+  // The leader (the robot farther from its goal) heads for its goal at v; the follower adds the
+  // rotation about the leader that keeps Theorem 1's condition satisfiable. Returns false when
+  // the condition fails for the current state (or the frame is undefined).
+  bool TheoremOneLaw(const Observation& o, double d_self, double d_other, Vec2* out) const {
+    const double v = o.max_speed, ell = o.ladder_length;
+    // Ties go to the lexicographically smaller position, so both robots name the same leader.
+    const bool self_leads =
+        d_self > d_other || (d_self == d_other && (o.self_position.x() < o.other_position.x() ||
+                                                   (o.self_position.x() == o.other_position.x() &&
+                                                    o.self_position.y() < o.other_position.y())));
+    const Vec2& lead_p = self_leads ? o.self_position : o.other_position;
+    const Vec2& lead_g = self_leads ? o.self_goal : o.other_goal;
+    const Vec2& foll_p = self_leads ? o.other_position : o.self_position;
+    const Vec2& foll_g = self_leads ? o.other_goal : o.self_goal;
+    const Vec2 to_lead = lead_g - lead_p;
+    const double D = to_lead.norm();
+    const Vec2 e = foll_p - lead_p, e_goal = foll_g - lead_g;
+    const double length = e.norm();
+    if (D == 0.0 || length == 0.0) return false;
+    const Vec2 h = to_lead / D;
+    const double theta = AngleFromTo(h, e), beta = AngleFromTo(h, e_goal);
+    const double delta = Wrap(beta - theta);
+    double omega = 0.0;  // the ladder's rotation rate about the leader, radians per time unit
+    if (delta != 0.0) {
+      // In the frame mirrored so that the ladder turns counterclockwise, from th to be.
+      const double sign = delta > 0.0 ? 1.0 : -1.0;
+      const double th = sign * theta, be = th + std::abs(delta);
+      if (!(th > 0.0 && be < std::numbers::pi)) return false;
+      const double need = std::log(std::tan(be / 2)) - std::log(std::tan(th / 2));
+      const double per_distance = capacity_ * 2.0 / ell;
+      if (need > per_distance * D) return false;
+      omega = sign * std::min(v * std::sin(th) * std::min(per_distance, lead_ * need / D),
+                              std::abs(delta) / o.dt);
+    }
+    const Vec2 lead_v = v * h;
+    *out = self_leads ? lead_v : Vec2(lead_v + ell * omega * Perp(e / length));
+    return true;
+  }
+
+  // Theorem 2's shape: the midpoint moves along the ladder, towards its goal's side, and the
+  // ladder turns about the midpoint with the speed left; both robots move at v.
+  bool MidpointLaw(const Observation& o, const Vec2& to_self, const Vec2& to_other,
+                   Vec2* out) const {
+    const double v = o.max_speed;
+    const Vec2 ladder = o.self_position - o.other_position;
+    const double n = ladder.norm();
+    const Vec2 mid_to_goal = 0.5 * (to_self + to_other);
+    const double m = mid_to_goal.norm();
+    if (n == 0.0 || m == 0.0) return false;
+    const Vec2 axis = ladder / n;
+    const double u = along_ * v * axis.dot(mid_to_goal / m);
+    const double delta = AngleFromTo(ladder, o.self_goal - o.other_goal);
+    const double w = std::min(std::sqrt(std::max(0.0, v * v - u * u)),  // perpendicular speed
+                              std::abs(delta) * n / (2 * o.dt));        // no overshoot
+    *out = u * axis + (delta >= 0.0 ? w : -w) * Perp(axis);
+    return true;
+  }
+
+  // ALG2 (paper section 3) with this plugin's s and c.
+  Vec2 Alg2Law(const Observation& o, const Vec2& to_self, const Vec2& to_other, double d_self,
+               double d_other) const {
+    const double v = o.max_speed;
+    const Vec2 v_self = Alg1Vector(to_self, d_self, d_other, s_, v);
+    const Vec2 v_other = Alg1Vector(to_other, d_other, d_self, s_, v);
+    const Vec2 ladder = o.self_position - o.other_position;
+    const double n = ladder.norm();
+    const Vec2 r_self =
+        n > 0.0 ? Vec2(c_ * AngleFromTo(ladder, o.self_goal - o.other_goal) * Perp(ladder / n))
+                : Vec2(Vec2::Zero());
+    const double a = std::max((v_self + r_self).norm(), (v_other - r_self).norm());
+    return a == 0.0 ? Vec2(Vec2::Zero()) : Vec2((v_self + r_self) * (v / a));
+  }
+
+  double lead_;
+  double capacity_;
+  double along_;
+  bool midpoint_;
+  double s_;
+  double c_;
+};
+
+}  // namespace ladder::alg3
+
+LADDER_EXPORT_CONTROLLER(ladder::alg3::Alg3Controller)
