@@ -49,3 +49,32 @@ add_subdirectory(hw_drivers)
 if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
+
+# Install layout (DESIGN.md): <prefix>/bin, <prefix>/lib/ladder/plugins (each plugin installs
+# itself, see cmake/LadderPlugin.cmake), <prefix>/include/ladder, <prefix>/lib/cmake/Ladder, and
+# the report specs and shipped configs under <prefix>/share/ladder.
+set(CMAKE_INSTALL_INCLUDEDIR include)
+install(TARGETS ladder ladder-robotd RUNTIME DESTINATION bin)
+install(TARGETS ladder_sdk EXPORT LadderTargets)
+install(DIRECTORY engine/include/ladder DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY reports/specs/ DESTINATION share/ladder/reports FILES_MATCHING PATTERN "*.toml")
+install(DIRECTORY configs/ DESTINATION share/ladder/configs)
+install(EXPORT LadderTargets NAMESPACE Ladder:: DESTINATION lib/cmake/Ladder)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/LadderConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/cmake/LadderConfig.cmake
+  INSTALL_DESTINATION lib/cmake/Ladder
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+# The package's version is the plugin ABI's: a project asking for Ladder 1 gets any ABI 1.x.
+file(STRINGS engine/include/ladder/plugin_abi.h _abi_lines REGEX "#define LADDER_ABI_M(AJOR|INOR)")
+string(REGEX MATCH "MAJOR ([0-9]+)u" _ignored "${_abi_lines}")
+set(LADDER_ABI_MAJOR ${CMAKE_MATCH_1})
+string(REGEX MATCH "MINOR ([0-9]+)u" _ignored "${_abi_lines}")
+set(LADDER_ABI_MINOR ${CMAKE_MATCH_1})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/LadderConfigVersion.cmake
+  VERSION ${LADDER_ABI_MAJOR}.${LADDER_ABI_MINOR} COMPATIBILITY SameMajorVersion
+  ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/cmake/LadderConfig.cmake
+              ${PROJECT_BINARY_DIR}/cmake/LadderConfigVersion.cmake
+              cmake/LadderPlugin.cmake
+        DESTINATION lib/cmake/Ladder)

@@ -1,11 +1,14 @@
-# ladder_add_plugin(<name> KIND <controller|world|solver> SOURCES <src>... [LINK <targets>...])
+# ladder_add_plugin(<name> KIND <controller|world|solver> SOURCES <src>... [LINK <targets>...]
+#                   [OUTPUT_DIRECTORY <dir>] [NO_INSTALL])
 #
 # Builds one plugin as a shared library named <name>.so in the plugin folder of the build tree
-# (<build>/lib/ladder/plugins), compiled against the SDK headers only. The CMake target is
+# (<build>/lib/ladder/plugins unless OUTPUT_DIRECTORY is given), compiled against the SDK headers
+# only, and installs it into <prefix>/lib/ladder/plugins (unless NO_INSTALL). The CMake target is
 # ladder_plugin_<name>. Only the entry symbol is exported (hidden visibility), so plugins never
-# clash with each other or with the host when loaded with RTLD_LOCAL.
+# clash with each other or with the host when loaded with RTLD_LOCAL. The same function serves the
+# ladder tree and, through find_package(Ladder), a user's own project.
 function(ladder_add_plugin name)
-  cmake_parse_arguments(ARG "" "KIND;OUTPUT_DIRECTORY" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "KIND;OUTPUT_DIRECTORY" "SOURCES;LINK" ${ARGN})
   if(NOT name MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
     message(FATAL_ERROR "ladder_add_plugin: '${name}' is not an identifier")
   endif()
@@ -24,11 +27,7 @@ function(ladder_add_plugin name)
   endif()
   set(target ladder_plugin_${name})
   add_library(${target} MODULE ${ARG_SOURCES})
-  if(TARGET ladder::sdk)
-    target_link_libraries(${target} PRIVATE ladder::sdk ${ARG_LINK})
-  else()
-    target_link_libraries(${target} PRIVATE ladder_sdk ${ARG_LINK})
-  endif()
+  target_link_libraries(${target} PRIVATE Ladder::sdk ${ARG_LINK})
   set_target_properties(${target} PROPERTIES
     PREFIX ""
     OUTPUT_NAME ${name}
@@ -37,4 +36,7 @@ function(ladder_add_plugin name)
     VISIBILITY_INLINES_HIDDEN ON
     LADDER_PLUGIN_KIND ${ARG_KIND})
   target_compile_definitions(${target} PRIVATE LADDER_PLUGIN_KIND_NAME="${ARG_KIND}")
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION lib/ladder/plugins COMPONENT plugins)
+  endif()
 endfunction()

@@ -1,6 +1,7 @@
 # The SDK: headers a plugin author includes (C ABI + header-only C++ adapter). Header-only.
 add_library(ladder_sdk INTERFACE)
-add_library(ladder::sdk ALIAS ladder_sdk)
+add_library(Ladder::sdk ALIAS ladder_sdk)
+set_target_properties(ladder_sdk PROPERTIES EXPORT_NAME sdk)
 target_include_directories(ladder_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -45,7 +46,7 @@ target_link_libraries(ladder_engine
   PUBLIC ladder_sdk ladder_crc32 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
-add_executable(ladder cli/main.cc cli/commands.cc)
+add_executable(ladder cli/main.cc cli/commands.cc cli/new_plugin.cc)
 # The CLI also drives the reports (reports/, on OpenCV); the engine library itself does not.
 target_link_libraries(ladder PRIVATE ladder_engine ladder_reports CLI11::CLI11 TBB::tbb)
 

@@ -101,7 +101,42 @@ Json Number(double v) {
 
 }  // namespace
 
+// `ladder plugins --check LIB.so`: one library, loaded exactly as the search path would.
+static int CheckPluginLibrary(const PluginsOptions& options) {
+  const PluginInfo info = LoadPluginLibrary(options.check);
+  const ladder_plugin& t = *info.table;
+  if (options.json) {
+    Json j = PluginJson(info);
+    j["entry_point"] = LADDER_ENTRY_SYMBOL;
+    j["abi"] = std::to_string(t.abi_major) + "." + std::to_string(t.abi_minor);
+    j["struct_size"] = t.struct_size;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << info.path << ": a usable ladder plugin\n"
+            << "  entry point  " << LADDER_ENTRY_SYMBOL << "\n"
+            << "  ABI          " << t.abi_major << "." << t.abi_minor << " (table of "
+            << t.struct_size << " bytes; this ladder speaks " << LADDER_ABI_MAJOR << "."
+            << LADDER_ABI_MINOR << ")\n"
+            << "  kind         " << KindName(t.kind) << "\n"
+            << "  name         " << t.name << "\n"
+            << "  version      " << t.version << "\n"
+            << "  description  " << t.description << "\n"
+            << "  parameters" << (t.param_count == 0 ? "   none" : "") << "\n";
+  for (uint32_t i = 0; i < t.param_count; ++i) {
+    const ladder_param_spec& s = t.params[i];
+    std::cout << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
+              << DefaultJson(info, i).dump();
+    if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
+      std::cout << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
+    }
+    std::cout << "  " << s.doc << "\n";
+  }
+  return 0;
+}
+
 int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options) {
+  if (!options.check.empty()) return CheckPluginLibrary(options);
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/true);
   std::vector<const PluginInfo*> sorted;
   for (const PluginInfo& p : registry.plugins()) sorted.push_back(&p);

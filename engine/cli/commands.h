@@ -18,6 +18,13 @@ struct GlobalOptions {
 
 struct PluginsOptions {
   bool json = false;
+  std::string check;  ///< --check LIB.so: inspect one library instead of listing
+};
+
+struct NewPluginOptions {
+  std::string kind;     ///< controller, world or solver
+  std::string name;     ///< the plugin's name, an identifier
+  std::string out_dir;  ///< default: ./<name>
 };
 
 struct RunOptions {
@@ -66,7 +73,10 @@ int RunRenderCommand(const reports::RenderOptions& options);
 /// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
 int RunQueryCommand(const QueryOptions& options);
 
-/// `ladder plugins [--json]`. Returns the exit code.
+/// `ladder new-plugin KIND NAME [-o DIR]`. Returns the exit code.
+int RunNewPluginCommand(const GlobalOptions& global, const NewPluginOptions& options);
+
+/// `ladder plugins [--json] [--check LIB.so]`. Returns the exit code.
 int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options);
 /// `ladder run CONFIG [--set K=V]... [--json]`. Returns the exit code.
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options);

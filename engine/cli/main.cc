@@ -33,6 +33,22 @@ int main(int argc, char** argv) {
   ladder::PluginsOptions plugins_options;
   CLI::App* plugins = app.add_subcommand("plugins", "List the plugins found on the search path");
   plugins->add_flag("--json", plugins_options.json, "Print a JSON array instead of a table");
+  plugins
+      ->add_option("--check", plugins_options.check,
+                   "Load one library and report its plugin table, or why it is not a plugin")
+      ->type_name("LIB.so");
+
+  ladder::NewPluginOptions new_plugin_options;
+  CLI::App* new_plugin = app.add_subcommand(
+      "new-plugin", "Write a plugin project (CMake, source, test, config) for the installed SDK");
+  new_plugin->add_option("kind", new_plugin_options.kind, "controller, world or solver")
+      ->required()
+      ->type_name("KIND");
+  new_plugin->add_option("name", new_plugin_options.name, "The plugin's name (an identifier)")
+      ->required()
+      ->type_name("NAME");
+  new_plugin->add_option("-o,--out", new_plugin_options.out_dir, "Project folder (default ./NAME)")
+      ->type_name("DIR");
 
   ladder::RunOptions run_options;
   CLI::App* run = app.add_subcommand("run", "Run a config and print its metrics");
@@ -162,6 +178,7 @@ int main(int argc, char** argv) {
     }
     if (plugins->parsed()) return ladder::RunPluginsCommand(global, plugins_options);
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
+    if (new_plugin->parsed()) return ladder::RunNewPluginCommand(global, new_plugin_options);
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     if (query->parsed()) return ladder::RunQueryCommand(query_options);
     if (merge->parsed()) return ladder::RunMergeCommand(merge_options);

@@ -6,7 +6,7 @@ set(FIXTURE_ROOT ${PROJECT_BINARY_DIR}/test-fixtures)
 function(ladder_fixture name folder source)
   cmake_parse_arguments(ARG "" "" "DEFINES" ${ARGN})
   ladder_add_plugin(fixture_${name} KIND controller SOURCES fixtures/${source}
-                    OUTPUT_DIRECTORY ${FIXTURE_ROOT}/${folder})
+                    OUTPUT_DIRECTORY ${FIXTURE_ROOT}/${folder} NO_INSTALL)
   set_target_properties(ladder_plugin_fixture_${name} PROPERTIES OUTPUT_NAME ${name})
   target_compile_definitions(ladder_plugin_fixture_${name} PRIVATE ${ARG_DEFINES})
   set(LADDER_FIXTURE_TARGETS ${LADDER_FIXTURE_TARGETS} ladder_plugin_fixture_${name} PARENT_SCOPE)

@@ -88,3 +88,16 @@ target_compile_definitions(hardware_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:l
 add_dependencies(hardware_cli_test ladder ladder-robotd ladder_plugin_hardware ladder_plugin_alg2
                  ladder_plugin_spring_damper ladder_plugin_chen_optimal)
 gtest_discover_tests(hardware_cli_test PROPERTIES TIMEOUT 300)
+
+# Installs this build into a scratch prefix and builds scaffolded plugins out of tree against it.
+add_executable(plugin_sdk_test plugin_sdk_test.cc)
+target_link_libraries(plugin_sdk_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(plugin_sdk_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LADDER_BUILD_DIR="${PROJECT_BINARY_DIR}"
+                           LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+add_dependencies(plugin_sdk_test ladder ladder-robotd ladder_test_fixtures ladder_plugin_alg1
+                 ladder_plugin_alg2 ladder_plugin_ideal_spring ladder_plugin_spring_damper
+                 ladder_plugin_hardware ladder_plugin_chen_optimal)
+gtest_discover_tests(plugin_sdk_test PROPERTIES TIMEOUT 600)
