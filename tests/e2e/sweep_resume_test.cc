@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "cli_runner.h"
 #include "sqlite_rows.h"
@@ -112,6 +115,64 @@ TEST(Resume, AfterKillNineTheResumedDbEqualsAnUninterruptedRun) {
   EXPECT_EQ(j["already_stored"], before);
   EXPECT_EQ(j["points"], 9000 - before);
   EXPECT_EQ(j["experiment_id"], 1);
+  EXPECT_EQ(QueryRows(killed, "SELECT count(*), status FROM experiments"),
+            std::vector<std::string>{"1|done"});
+  ExpectSameRuns(whole, killed);
+}
+
+// Crash safety: the same sweep killed with SIGKILL at several seeded random moments (before the DB
+// exists, while the experiment is created, mid-transaction, while resuming), each time continued
+// with --resume (or started again if no experiment was stored yet), ends with exactly the rows of
+// an uninterrupted run and a DB that passes integrity_check after every kill.
+TEST(Resume, KilledAtSeededRandomMomentsAndResumedEqualsAnUninterruptedRun) {
+  const std::string config = WriteFile("long.toml", kLong);
+  const std::string whole = Fresh("whole-random.db"), killed = Fresh("killed-random.db");
+  const auto started = std::chrono::steady_clock::now();
+  ASSERT_EQ(Ladder({"run", config, "--db", whole, "--threads", "2", "-q"}).exit_code, 0);
+  // The moments are drawn over the time the whole sweep takes on this machine (on two threads; the
+  // killed runs use one, so each gets through at most about a third of it), so that they fall in
+  // every phase however fast or loaded the machine is.
+  const double duration =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> moment(0.1 * duration, 0.6 * duration);
+  int kills = 0, finished = 0;
+  for (int attempt = 0; attempt < 5 && finished == 0; ++attempt) {
+    const bool has_experiment =
+        fs::exists(killed) &&
+        QueryRows(killed, "SELECT count(*) FROM experiments") != std::vector<std::string>{"0"};
+    const double seconds = moment(rng);
+    const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " +
+                                ShellQuote(LADDER_CLI) + " run " + ShellQuote(config) + " --db " +
+                                ShellQuote(killed) + " --threads 1 -q" +
+                                (has_experiment ? " --resume" : "") + "; echo \"exit=$?\"";
+    const CliResult r = Shell(command);
+    SCOPED_TRACE("attempt " + std::to_string(attempt) + ", killed after " +
+                 std::to_string(seconds) + " s: " + r.out + r.err);
+    if (r.out.find("exit=137") != std::string::npos) {
+      ++kills;
+      const bool exists = fs::exists(killed);
+      if (exists) {
+        EXPECT_EQ(QueryRows(killed, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+      }
+      std::cout << "kill " << kills << " after " << seconds << " s: "
+                << (exists ? std::to_string(StoredRuns(killed)) + " runs stored"
+                           : std::string("no DB yet"))
+                << "\n";
+    } else {
+      ASSERT_NE(r.out.find("exit=0"), std::string::npos);
+      ++finished;
+    }
+  }
+  EXPECT_GE(kills, 3) << "the kills came too late; make the sweep longer";
+  if (finished == 0) {
+    const bool has_experiment =
+        fs::exists(killed) &&
+        QueryRows(killed, "SELECT count(*) FROM experiments") != std::vector<std::string>{"0"};
+    std::vector<std::string> args = {"run", config, "--db", killed, "-q"};
+    if (has_experiment) args.push_back("--resume");
+    ASSERT_EQ(Ladder(args).exit_code, 0);
+  }
   EXPECT_EQ(QueryRows(killed, "SELECT count(*), status FROM experiments"),
             std::vector<std::string>{"1|done"});
   ExpectSameRuns(whole, killed);
