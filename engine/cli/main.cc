@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
   report
       ->add_option("--experiment", report_options.experiment_id,
                    "Experiment to report (default: the newest)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
 
   ladder::reports::RenderOptions render_options;
@@ -149,7 +150,7 @@ int main(int argc, char** argv) {
   render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");
   render->add_option("--run", render_options.run_id, "Run id (runs.id)")
       ->required()
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
   render->add_option("-o,--out", render_options.out, "Output file: .png, .mp4 or .avi")
       ->required()

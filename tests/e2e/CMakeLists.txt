@@ -101,3 +101,24 @@ add_dependencies(plugin_sdk_test ladder ladder-robotd ladder_test_fixtures ladde
                  ladder_plugin_alg2 ladder_plugin_ideal_spring ladder_plugin_spring_damper
                  ladder_plugin_hardware ladder_plugin_chen_optimal)
 gtest_discover_tests(plugin_sdk_test PROPERTIES TIMEOUT 600)
+
+# The bad-input corpus (tests/bad_inputs/README.md): one test per case file. The binary reads the
+# case files when it runs; it is relinked when one is added or changed, so that the list of tests
+# ctest knows is rediscovered.
+file(GLOB LADDER_BAD_INPUT_CASES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/tests/bad_inputs/cases/*.toml)
+add_executable(bad_inputs_test bad_inputs_test.cc)
+set_target_properties(bad_inputs_test PROPERTIES LINK_DEPENDS "${LADDER_BAD_INPUT_CASES}")
+target_link_libraries(bad_inputs_test PRIVATE ladder_testing tomlplusplus::tomlplusplus
+                      SQLite::SQLite3)
+target_compile_definitions(bad_inputs_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_ROBOTD="$<TARGET_FILE:ladder-robotd>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+add_dependencies(bad_inputs_test ladder ladder-robotd ladder_test_fixtures ladder_plugin_alg1
+                 ladder_plugin_alg2 ladder_plugin_alg3 ladder_plugin_ideal_spring
+                 ladder_plugin_spring_damper ladder_plugin_hardware ladder_plugin_chen_optimal)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(bad_inputs_test PRIVATE -Wno-maybe-uninitialized)  # std::regex, GCC 12
+endif()
+gtest_discover_tests(bad_inputs_test PROPERTIES TIMEOUT 120)
