@@ -5,10 +5,13 @@
 #include <toml++/toml.h>
 
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <string_view>
+#include <unordered_set>
 
 #include "error.h"
 #include "record_filter.h"
@@ -18,9 +21,12 @@
 namespace ladder {
 namespace {
 
+// A TOML basic string: quotes and backslashes escaped, and every control character too (TOML
+// refuses them raw, and --set would then take the text for a bare string, quotes included).
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    const auto byte = static_cast<unsigned char>(c);
     if (c == '"' || c == '\\') {
       out += '\\';
       out += c;
@@ -28,6 +34,11 @@ std::string Quote(const std::string& s) {
       out += "\\n";
     } else if (c == '\t') {
       out += "\\t";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      static const char* kHex = "0123456789ABCDEF";
+      out += "\\u00";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
     } else {
       out += c;
     }
@@ -35,12 +46,26 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
+// FormatNumber's text of a float, which is TOML's too, except that FormatNumber writes a float of
+// 2^63 or more without a fraction or an exponent ("12345678901234567168"): TOML reads that as an
+// integer too large to hold, so --set would take it for a bare string. Those get ".0".
+std::string CanonicalFloat(double v) {
+  std::string text = FormatNumber(v);
+  if (text.find_first_not_of("-0123456789") == std::string::npos) {
+    int64_t integer = 0;
+    if (std::from_chars(text.data(), text.data() + text.size(), integer).ec != std::errc()) {
+      text += ".0";
+    }
+  }
+  return text;
+}
+
 // TOML text of a value that reads back as the same value, with numbers in their shortest form
 // (integers and floats alike) and table keys sorted, so that equal values give equal text.
 std::string Canonical(const toml::node& node, const std::string& where) {
   if (auto s = node.as_string()) return Quote(s->get());
   if (auto i = node.as_integer()) return std::to_string(i->get());
-  if (auto f = node.as_floating_point()) return FormatNumber(f->get());
+  if (auto f = node.as_floating_point()) return CanonicalFloat(f->get());
   if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
   if (auto a = node.as_array()) {
     std::vector<std::string> parts;
@@ -72,15 +97,18 @@ double RangeNumber(const toml::table& range, const char* name, const std::string
                      "to = 1600, step = 200 }; '" +
                      name + "' is " + (n == nullptr ? "missing" : "not a number"));
   }
-  const double v = n->value<double>().value();
+  const double v = NumberValue(*n);
   if (!std::isfinite(v)) {
     throw InputError(where + ": range " + name + " = " + FormatNumber(v) + " is not finite");
   }
   return v;
 }
 
-// from, from + step, ..., up to and including `to` (within a millionth of a step).
-std::vector<std::string> RangeValues(const toml::table& range, const std::string& where) {
+// from, from + step, ..., up to and including `to` (within a millionth of a step). A range of more
+// than `most` values throws `too_many` before any value is made (a billion would not fit in
+// memory).
+std::vector<std::string> RangeValues(const toml::table& range, const std::string& where,
+                                     uint64_t most, const InputError& too_many) {
   for (auto&& [k, v] : range) {
     const std::string key(k.str());
     if (key != "from" && key != "to" && key != "step") {
@@ -99,12 +127,13 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
   const double span = (to - from) / step;
   if (span > 1e9) throw InputError(where + ": the range has more than a billion values");
   const auto count = static_cast<uint64_t>(std::floor(span + 1e-6)) + 1;
+  if (count > most) throw too_many;
   std::vector<std::string> values;
   values.reserve(count);
   for (uint64_t i = 0; i < count; ++i) {
     double v = from + static_cast<double>(i) * step;
     if (i + 1 == count && std::abs(v - to) <= 1e-6 * std::abs(step)) v = to;
-    values.push_back(FormatNumber(v));
+    values.push_back(CanonicalFloat(v));
   }
   return values;
 }
@@ -120,6 +149,9 @@ SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_na
     }
     max_points = static_cast<uint64_t>(n->value<int64_t>().value());
   }
+  const InputError too_many(source_name + ": the sweep has more than " +
+                            std::to_string(max_points) +
+                            " points; narrow it, split it with --shard, or raise [run] max_points");
   SweepPlan plan;
   const toml::node* sweep_node = root.get("sweep");
   if (sweep_node == nullptr) return plan;
@@ -138,23 +170,20 @@ SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_na
       if (list->empty()) throw InputError(where + " has an empty list of values");
       for (const toml::node& value : *list) axis.values.push_back(Canonical(value, where));
     } else if (const toml::table* range = v.as_table()) {
-      axis.values = RangeValues(*range, where);
+      axis.values = RangeValues(*range, where, max_points / plan.size_, too_many);
     } else {
       throw InputError(where +
                        " must be a list [a, b, ...], a range {from, to, step} or a list "
                        "of tables, not a single value (use --set for that)");
     }
-    for (size_t i = 0; i < axis.values.size(); ++i) {
-      for (size_t j = 0; j < i; ++j) {
-        if (axis.values[i] == axis.values[j]) {
-          throw InputError(where + " lists the value " + axis.values[i] + " twice");
-        }
+    // In a hash set: comparing every pair takes some 18 minutes for a range of a million values.
+    std::unordered_set<std::string_view> seen;
+    for (const std::string& value : axis.values) {
+      if (!seen.insert(value).second) {
+        throw InputError(where + " lists the value " + value + " twice");
       }
     }
-    if (plan.size_ > max_points / axis.values.size()) {
-      throw InputError(source_name + ": the sweep has more than " + std::to_string(max_points) +
-                       " points; narrow it, split it with --shard, or raise [run] max_points");
-    }
+    if (plan.size_ > max_points / axis.values.size()) throw too_many;
     plan.size_ *= axis.values.size();
     plan.axes_.push_back(std::move(axis));
   }

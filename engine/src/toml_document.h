@@ -22,6 +22,14 @@ inline toml::table ParseTomlDocument(const std::string& text, const std::string&
   }
 }
 
+/// The value of a number node (node.is_number()) as a double. An integer beyond 2^53 is rounded to
+/// the nearest double, as the same number written as a float would be; toml++'s value<double>()
+/// gives no value for those, so it is not used on integers.
+inline double NumberValue(const toml::node& node) {
+  if (const toml::value<int64_t>* i = node.as_integer()) return static_cast<double>(i->get());
+  return node.as_floating_point()->get();
+}
+
 }  // namespace ladder
 
 #endif  // LADDER_ENGINE_TOML_DOCUMENT_H_

@@ -223,5 +223,35 @@ TEST_F(ConfigTest, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadConfig("/nonexistent/x.toml", {}, registry()), InputError);
 }
 
+// Found by tests/fuzz (config_loader, set_parser): toml++'s value<double>() gives no value for an
+// integer beyond 2^53, and std::bad_optional_access escaped instead of the number being read.
+TEST_F(ConfigTest, IntegersBeyondTwoToThe53AreReadAsTheNearestDouble) {
+  const std::string points =
+      "[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n";
+  EXPECT_EQ(Parse(points + "[instance]\nL = 9007199254740993\nalpha_deg = 1\n").instance.L,
+            9007199254740992.0);
+  EXPECT_EQ(Parse(kGood, {"instance.L=-9223372036854775808"}).instance.L, -9223372036854775808.0);
+  const std::string e = ErrorOf(kGood, {"controller.gain=9007199254740993"});
+  EXPECT_NE(e.find("controller.gain = 9007199254740992 is out of range"), std::string::npos) << e;
+}
+
+// Found by tests/fuzz (set_parser): a bare --set value that is not UTF-8 was accepted, and the
+// resolved config holding it could not be written as JSON (nlohmann's type_error 316).
+TEST_F(ConfigTest, SetAndParamArgumentsMustBeUtf8) {
+  const std::string e = ErrorOf(kGood, {"run.record=controller.plugin == \"\xff\""});
+  EXPECT_NE(e.find("--set 'run.record=controller.plugin == \"\\xFF\"' is not valid UTF-8"),
+            std::string::npos)
+      << e;
+  EXPECT_THROW(Parse(kTextConfig, {"controller.label=a\xc3\x28"}), InputError);     // truncated
+  EXPECT_THROW(Parse(kTextConfig, {"controller.label=\xed\xa0\x80"}), InputError);  // surrogate
+  EXPECT_THROW(Parse(kTextConfig, {"controller.label=\xc0\xaf"}), InputError);      // overlong
+  EXPECT_THROW(ResolvePluginArguments("controller", LADDER_KIND_CONTROLLER, "text_param",
+                                      {"label=\xf4\x90\x80\x80"}, registry()),  // > U+10FFFF
+               InputError);
+  const ExperimentConfig c = Parse(kTextConfig, {"controller.label=Ümlaut ☃ \xf0\x9f\x98\x80"});
+  EXPECT_EQ(c.controller.values.texts[2], "Ümlaut ☃ \xf0\x9f\x98\x80");
+  EXPECT_NO_THROW((void)c.ResolvedJson().dump());
+}
+
 }  // namespace
 }  // namespace ladder

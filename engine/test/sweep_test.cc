@@ -137,6 +137,65 @@ TEST(SweepPlan, TooManyPointsAreRefusedWithTheLimit) {
   EXPECT_EQ(SweepPlan::kDefaultMaxPoints, 10'000'000u);
 }
 
+// Found by tests/fuzz (sweep_grammar): a range's values were all made before the limit was
+// checked, so { from = 0, to = 1e9, step = 1 } asked for some 32 GB under any max_points.
+TEST(SweepPlan, ARangeOverTheLimitIsRefusedBeforeItsValuesAreMade) {
+  try {
+    Plan("\"instance.L\" = [1, 2]\n\"instance.alpha_deg\" = { from = 0, to = 1e9, step = 1 }\n",
+         10);
+    FAIL() << "a range of a billion values was accepted under a limit of 10";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the sweep has more than 10 points"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(
+      Plan("\"instance.L\" = [1, 2]\n\"instance.x\" = { from = 1, to = 5, step = 1 }\n", 10).size(),
+      10u);
+}
+
+// Values listed twice were found by comparing every pair: a range of 200000 values took 25 s, and
+// one of the ten million that the default limit allows would take more than a day.
+TEST(SweepPlan, AxesOfManyValuesAreCheckedForRepeatsInLinearTime) {
+  EXPECT_EQ(Plan("\"instance.L\" = { from = 1, to = 200000, step = 1 }\n").size(), 200000u);
+  EXPECT_THROW(Plan("\"instance.L\" = { from = 1e17, to = 1.0000000000000002e17, step = 1 }\n"),
+               InputError);  // from + i * step rounds to the same double
+}
+
+// Found by tests/fuzz (sweep_grammar): the canonical text of these values was not TOML, so a
+// point's override (applied as --set) took it for a bare string, quotes and all.
+TEST(SweepPlan, CanonicalValuesReadBackAsTheSameValues) {
+  const SweepPlan strings = Plan("\"controller.label\" = [\"a\\rb\", \"c\\u0001\\u007f\"]\n");
+  EXPECT_EQ(ValuesOf(strings, 0),
+            (std::vector<std::string>{"\"a\\u000Db\"", "\"c\\u0001\\u007F\""}));
+  const std::string text_param = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "text_param"
+[instance]
+L = 200
+alpha_deg = 10
+)";
+  EXPECT_EQ(ParseConfig(text_param, "s.toml", strings.Overrides(0), Fixtures())
+                .controller.values.texts[2],
+            "a\rb");
+  EXPECT_EQ(ParseConfig(text_param, "s.toml", strings.Overrides(1), Fixtures())
+                .controller.values.texts[2],
+            "c\x01\x7f");
+  const SweepPlan huge = Plan("\"instance.L\" = [12345678901234567000.0, 4611686018427387904.0]\n");
+  EXPECT_EQ(ValuesOf(huge, 0),
+            (std::vector<std::string>{"12345678901234567168.0", "4611686018427387904"}));
+  EXPECT_EQ(ParseConfig(kBase, "s.toml", huge.Overrides(0), Fixtures()).instance.L,
+            12345678901234567168.0);
+  EXPECT_EQ(ParseConfig(kBase, "s.toml", huge.Overrides(1), Fixtures()).instance.L,
+            4611686018427387904.0);
+  // An integer beyond 2^53 in a range is read as the nearest double (it escaped as
+  // std::bad_optional_access).
+  EXPECT_EQ(ValuesOf(Plan("\"instance.L\" = { from = 9007199254740993, to = 9007199254740996, "
+                          "step = 2 }\n"),
+                     0),
+            (std::vector<std::string>{"9007199254740992", "9007199254740994", "9007199254740996"}));
+}
+
 TEST(ValidateSweep, UnknownKeysAndBadValuesNameThePoint) {
   std::string e = ErrorOf("\"instance.speed\" = [1, 2]\n");
   EXPECT_NE(e.find("sweep point instance.speed=1"), std::string::npos) << e;
