@@ -50,6 +50,7 @@ add_executable(engine_test
   plugin_registry_test.cc
   record_filter_test.cc
   sha256_test.cc
+  sweep_runner_test.cc
   simulation_test.cc
   sweep_test.cc
   text_test.cc)

@@ -1,0 +1,82 @@
+// The points of a sweep computed concurrently, as the pipeline's workers do, from plain threads
+// sharing one SweepInput, registry and ReferenceCache: the same rows as one by one. scripts/test
+// also runs this under ThreadSanitizer, where it checks the concurrent part of a sweep (plugin
+// objects, the reference cache, the record filter) for data races.
+#include "sweep_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "plugin_harness.h"
+
+namespace ladder {
+namespace {
+
+constexpr const char* kConfig = R"(
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[solver]
+plugin = "lower_bound"
+[instance]
+L = 200
+alpha_deg = 10
+[run]
+record = "instance.alpha_deg in [20, 70] || controller.gain < 0.5"
+[sweep]
+"instance.alpha_deg" = { from = 10, to = 80, step = 10 }
+"instance.L" = [200, 300, 400]
+"controller.gain" = [0.25, 1.0]
+)";
+
+void ExpectSameRow(const RunRecord& a, const RunRecord& b) {
+  EXPECT_EQ(a.point_index, b.point_index);
+  EXPECT_EQ(a.point_key, b.point_key);
+  EXPECT_EQ(a.params_json, b.params_json);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.error, b.error);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.optimal_time, b.optimal_time);
+  EXPECT_EQ(a.ratio, b.ratio);
+  EXPECT_EQ(a.max_sigma, b.max_sigma);
+  EXPECT_EQ(a.path_length_a, b.path_length_a);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (size_t t = 0; t < a.trajectory.size(); ++t) ASSERT_EQ(a.trajectory[t].a, b.trajectory[t].a);
+}
+
+TEST(SweepRunner, PointsComputedOnSeveralThreadsAtOnceEqualThoseComputedOneByOne) {
+  const PluginRegistry& registry =
+      testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  const SweepInput input{kConfig, "concurrent.toml", {}, SweepPlan::Parse(kConfig, "c.toml")};
+  const uint64_t n = input.plan.size();
+  ASSERT_EQ(n, 48u);
+
+  std::vector<RunRecord> serial;
+  for (uint64_t i = 0; i < n; ++i) serial.push_back(RunPoint(input, i, registry));
+
+  // Four threads, interleaved points, one shared cache: every instance is solved by whichever
+  // thread meets it first, and the threads meet the same instances at about the same time.
+  ReferenceCache cache;
+  std::vector<RunRecord> parallel(n);
+  std::vector<std::thread> threads;
+  for (uint64_t t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (uint64_t i = t; i < n; i += 4) parallel[i] = RunPoint(input, i, registry, &cache);
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+
+  int recorded = 0;
+  for (uint64_t i = 0; i < n; ++i) {
+    SCOPED_TRACE(serial[i].point_key);
+    ExpectSameRow(serial[i], parallel[i]);
+    EXPECT_EQ(serial[i].status, "reached");
+    recorded += serial[i].trajectory.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(recorded, 24 + 12 - 6);  // gain 0.25 (24) or alpha 20 or 70 (12), both (6)
+}
+
+}  // namespace
+}  // namespace ladder
