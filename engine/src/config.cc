@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -87,9 +88,20 @@ class ConfigReader {
 
   Vec2 Point(const std::string& key, const toml::node& node) const {
     const toml::array* array = node.as_array();
-    if (array == nullptr || array->size() != 2 || !array->get(0)->is_number() ||
-        !array->get(1)->is_number()) {
+    if (array == nullptr) {
       Fail(key, &node, key + " must be a point [x, y] of two numbers, not " + Describe(node));
+    }
+    if (array->size() != 2) {
+      Fail(key, &node,
+           key + " must be a point [x, y] of two numbers, not an array of " +
+               std::to_string(array->size()) + (array->size() == 1 ? " value" : " values"));
+    }
+    for (size_t i = 0; i < 2; ++i) {
+      if (!array->get(i)->is_number()) {
+        Fail(key, &node,
+             key + " must be a point [x, y] of two numbers, but its " + (i == 0 ? "x" : "y") +
+                 " is " + Describe(*array->get(i)));
+      }
     }
     return Vec2(Number(key, *array->get(0)), Number(key, *array->get(1)));
   }
@@ -454,6 +466,14 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
   config.overrides = overrides;
   if (const toml::node* n = root.get("name")) {
     config.name = reader.String("name", *n);
+    // It names the default results DB, results/<name>.db: a plain file name only.
+    if (config.name.empty() || config.name == "." || config.name == ".." ||
+        config.name.find('/') != std::string::npos) {
+      reader.Fail("name", n,
+                  "name = \"" + config.name +
+                      "\" cannot name the default results DB results/<name>.db; give a plain "
+                      "name without '/' (e.g. name = \"small\")");
+    }
   } else {
     const size_t slash = source_name.find_last_of('/');
     std::string stem = slash == std::string::npos ? source_name : source_name.substr(slash + 1);
@@ -485,6 +505,11 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
 }
 
 std::string ReadConfigText(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError("cannot read config file '" + path +
+                     "': it is a folder; give the path of a .toml file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError("cannot read config file '" + path + "': " + std::strerror(errno) +

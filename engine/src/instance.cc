@@ -1,5 +1,6 @@
 #include "instance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -68,6 +69,13 @@ Instance BuildInstance(const InstanceSpec& spec, double dt) {
       throw InputError("instance.L = " + FormatNumber(spec.L) +
                        " is not allowed; L (the distance B travels) must be a finite number >= 0");
     }
+    if (spec.ladder_length > 0.0 && spec.L > kMaxExtentInLadderLengths * spec.ladder_length) {
+      throw InputError(
+          "instance.L = " + FormatNumber(spec.L) + " is too large: L must be at most " +
+          FormatNumber(kMaxExtentInLadderLengths) + " ladder lengths (" +
+          FormatNumber(kMaxExtentInLadderLengths * spec.ladder_length) +
+          "), beyond which double precision cannot hold the ladder's length to " + "1e-6");
+    }
     if (!std::isfinite(spec.alpha_deg) || spec.alpha_deg < 0.0 || spec.alpha_deg > 180.0) {
       throw InputError("instance.alpha_deg = " + FormatNumber(spec.alpha_deg) +
                        " is not allowed; alpha_deg must be in [0, 180] (the paper uses 0 < alpha "
@@ -123,6 +131,17 @@ void ValidateInstance(const Instance& inst) {
   }
   if (inst.dt <= 0.0) {
     throw InputError("run.dt = " + FormatNumber(inst.dt) + " must be > 0");
+  }
+  for (const auto& p : points) {
+    const double extent = std::max(std::abs(p.p.x()), std::abs(p.p.y()));
+    if (extent > kMaxExtentInLadderLengths * inst.ladder_length) {
+      throw InputError(std::string("instance: ") + p.name + " = " + Point(p.p) +
+                       " is too far out: coordinates must be at most " +
+                       FormatNumber(kMaxExtentInLadderLengths) + " ladder lengths (" +
+                       FormatNumber(kMaxExtentInLadderLengths * inst.ladder_length) +
+                       ") from the origin, beyond which double precision cannot hold the "
+                       "ladder's length to 1e-6");
+    }
   }
   CheckPair(inst.a_start, inst.b_start, "a_start", "b_start", inst.ladder_length);
   CheckPair(inst.a_goal, inst.b_goal, "a_goal", "b_goal", inst.ladder_length);

@@ -30,6 +30,9 @@ Instance BuildInstance(const InstanceSpec& spec, double dt);
 
 /// Relative tolerance on |AB| = |A'B'| = l for explicit points.
 inline constexpr double kLadderLengthRelTolerance = 1e-6;
+/// The largest coordinate (and paper-family L), in ladder lengths: beyond it the rounding of the
+/// coordinates alone (2.2e-16 of their size) approaches kLadderLengthRelTolerance.
+inline constexpr double kMaxExtentInLadderLengths = 1e6;
 
 /// @throws InputError if a number is not finite, l, v or dt is not positive, r is negative,
 /// the robots coincide, or |AB| or |A'B'| differs from l (giving both lengths).

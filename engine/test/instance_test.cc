@@ -103,5 +103,29 @@ TEST(BuildInstance, FamilyOutsideItsDomainIsRefused) {
   EXPECT_THROW(BuildInstance(spec, 0.0), InputError);
 }
 
+// Up to a million ladder lengths out the instance is built (and keeps its length); beyond, the
+// refusal says the size is the problem, not the rounding of the ladder's length it causes.
+TEST(BuildInstance, CoordinatesBeyondAMillionLadderLengthsAreRefusedAsTooLarge) {
+  InstanceSpec spec;
+  spec.alpha_deg = 30;
+  for (double ladder : {1.0, 100.0}) {
+    spec.ladder_length = ladder;
+    spec.L = kMaxExtentInLadderLengths * ladder;
+    const Instance i = BuildInstance(spec, 1.0);
+    EXPECT_NEAR((i.a_goal - i.b_goal).norm(), ladder, kLadderLengthRelTolerance * ladder);
+    for (double L : {spec.L * 1.001, 1e300}) {
+      spec.L = L;
+      try {
+        BuildInstance(spec, 1.0);
+        ADD_FAILURE() << "L = " << L << " was accepted";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("is too large"), std::string::npos) << e.what();
+      }
+    }
+  }
+  const std::string far = ErrorOf(Explicit({2e8, 0}, {2e8 + 100, 0}, {0, 0}, {100, 0}));
+  EXPECT_NE(far.find("a_start = (2e+08, 0) is too far out"), std::string::npos) << far;
+}
+
 }  // namespace
 }  // namespace ladder
