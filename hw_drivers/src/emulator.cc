@@ -28,6 +28,7 @@ struct Session {
   Vec2 command = Vec2::Zero();
   Clock::time_point last_command;
   uint64_t malformed_seen = 0;
+  uint64_t stray_seen = 0;
 };
 
 std::string Format(const Vec2& v) {
@@ -233,11 +234,14 @@ struct Emulator::Impl {
         if (!f) break;
         Handle(r, *f);
       }
-      if (s.connection && s.connection->malformed() > s.malformed_seen) {
-        log(std::string(kRobotNames[r]) + ": " +
+      if (s.connection && (s.connection->malformed() > s.malformed_seen ||
+                           s.connection->stray_bytes() > s.stray_seen)) {
+        log(std::string(kRobotNames[r]) + ": refused " +
             std::to_string(s.connection->malformed() - s.malformed_seen) +
-            " malformed frames refused (first ever: " + s.connection->first_malformed() + ")");
+            " malformed frames and " + std::to_string(s.connection->stray_bytes() - s.stray_seen) +
+            " stray bytes (first ever: " + s.connection->first_malformed() + ")");
         s.malformed_seen = s.connection->malformed();
+        s.stray_seen = s.connection->stray_bytes();
       }
     } catch (const LinkError& e) {
       Drop(r, e.what());

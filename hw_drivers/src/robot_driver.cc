@@ -73,9 +73,8 @@ Frame RobotDriver::Expect(const char* waiting_for) {
     if (!f) {
       std::string why = "sent nothing valid for " + std::to_string(timeout_.count()) +
                         " ms while the engine waited for " + waiting_for;
-      if (connection_->malformed() > 0) {
-        why += " (" + std::to_string(connection_->malformed()) +
-               " malformed frames, the first: " + connection_->first_malformed() + ")";
+      if (const std::string refused = connection_->DescribeRefused(); !refused.empty()) {
+        why += " (" + refused + ", the first: " + connection_->first_malformed() + ")";
       }
       Fail(why);
     }

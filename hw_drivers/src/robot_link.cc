@@ -257,7 +257,7 @@ void Decoder::Feed(const uint8_t* data, size_t n) {
   buffer_.insert(buffer_.end(), data, data + n);
 }
 
-Decoder::Result Decoder::Next(Frame* frame, std::string* error) {
+Decoder::Result Decoder::Next(Frame* frame, std::string* error, Dropped* dropped) {
   const uint8_t* b = buffer_.data() + start_;
   const size_t n = buffer_.size() - start_;
   // Find the magic; bytes before it are garbage. Without one, only a last byte that could begin
@@ -268,12 +268,14 @@ Decoder::Result Decoder::Next(Frame* frame, std::string* error) {
   if (at > 0) {
     start_ += at;
     *error = std::to_string(at) + " bytes that are not a frame (no magic \"LR\")";
+    if (dropped != nullptr) *dropped = Dropped{true, at};
     return Result::kError;
   }
   if (n < kHeaderSize) return Result::kNeedMore;
   auto drop = [&](size_t k, const std::string& why) {
     start_ += k;
     *error = why;
+    if (dropped != nullptr) *dropped = Dropped{false, k};
     return Result::kError;
   };
   if (b[2] != kLinkVersionMajor) {

@@ -94,9 +94,16 @@ struct Frame {
 class Decoder {
  public:
   enum class Result { kFrame, kNeedMore, kError };
+  /// What a kError dropped: a refused frame (its magic; the rest is scanned again) or stray bytes
+  /// before the next magic.
+  struct Dropped {
+    bool stray = false;
+    size_t bytes = 0;
+  };
   void Feed(const uint8_t* data, size_t n);
-  /// The next frame, or kNeedMore, or kError with the reason (the bad bytes are dropped).
-  Result Next(Frame* frame, std::string* error);
+  /// The next frame, or kNeedMore, or kError with the reason (the bad bytes are dropped, and
+  /// `dropped`, if given, says what they were).
+  Result Next(Frame* frame, std::string* error, Dropped* dropped = nullptr);
   size_t buffered() const { return buffer_.size() - start_; }
 
  private:

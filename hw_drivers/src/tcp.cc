@@ -53,6 +53,7 @@ Connection::Connection(Connection&& other) noexcept
       sequence_(other.sequence_),
       decoder_(std::move(other.decoder_)),
       malformed_(other.malformed_),
+      stray_bytes_(other.stray_bytes_),
       first_malformed_(std::move(other.first_malformed_)) {
   other.fd_ = -1;
 }
@@ -64,6 +65,7 @@ Connection& Connection::operator=(Connection&& other) noexcept {
     sequence_ = other.sequence_;
     decoder_ = std::move(other.decoder_);
     malformed_ = other.malformed_;
+    stray_bytes_ = other.stray_bytes_;
     first_malformed_ = std::move(other.first_malformed_);
     other.fd_ = -1;
   }
@@ -123,6 +125,18 @@ void Connection::Send(const Message& m) {
   }
 }
 
+std::string Connection::DescribeRefused() const {
+  std::string out;
+  if (malformed_ > 0) {
+    out = std::to_string(malformed_) + (malformed_ == 1 ? " malformed frame" : " malformed frames");
+  }
+  if (stray_bytes_ > 0) {
+    out += (out.empty() ? "" : " and ") + std::to_string(stray_bytes_) +
+           (stray_bytes_ == 1 ? " stray byte" : " stray bytes");
+  }
+  return out;
+}
+
 std::optional<Frame> Connection::Receive(std::chrono::milliseconds timeout) {
   if (fd_ < 0) throw LinkError("the connection is closed");
   const auto deadline = Clock::now() + timeout;
@@ -130,9 +144,15 @@ std::optional<Frame> Connection::Receive(std::chrono::milliseconds timeout) {
     Frame frame;
     std::string why;
     Decoder::Result r;
-    while ((r = decoder_.Next(&frame, &why)) != Decoder::Result::kNeedMore) {
+    Decoder::Dropped dropped;
+    while ((r = decoder_.Next(&frame, &why, &dropped)) != Decoder::Result::kNeedMore) {
       if (r == Decoder::Result::kFrame) return frame;
-      if (malformed_++ == 0) first_malformed_ = why;
+      if (malformed_ == 0 && stray_bytes_ == 0) first_malformed_ = why;
+      if (dropped.stray) {
+        stray_bytes_ += dropped.bytes;
+      } else {
+        ++malformed_;
+      }
     }
     pollfd p{fd_, POLLIN, 0};
     const int ready = ::poll(&p, 1, Remaining(deadline));

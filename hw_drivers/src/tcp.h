@@ -46,7 +46,12 @@ class Connection {
   std::optional<Frame> Receive(std::chrono::milliseconds timeout);
 
   int fd() const { return fd_; }
+  /// Frames refused (bad check, version, length, type or payload).
   uint64_t malformed() const { return malformed_; }
+  /// Bytes skipped that were not part of any frame (noise, or the rest of a refused one).
+  uint64_t stray_bytes() const { return stray_bytes_; }
+  /// "2 malformed frames and 30 stray bytes" (empty when there was neither).
+  std::string DescribeRefused() const;
   /// Why the first malformed frame was refused (the later ones are often its debris).
   const std::string& first_malformed() const { return first_malformed_; }
   bool open() const { return fd_ >= 0; }
@@ -57,6 +62,7 @@ class Connection {
   uint32_t sequence_ = 0;
   Decoder decoder_;
   uint64_t malformed_ = 0;
+  uint64_t stray_bytes_ = 0;
   std::string first_malformed_;
 };
 

@@ -156,7 +156,11 @@ TEST(RobotDriver, GarbageIsNotAnAnswer) {
   RobotDriver d("robot A", robot.endpoint(), 300ms);
   d.Connect(0);
   const std::string why = FailureOf([&] { d.Configure(Configure{}); });
-  EXPECT_NE(why.find("malformed frames, the first: "), std::string::npos) << why;
+  // One refused frame (its magic dropped), then the rest of it skipped as stray bytes.
+  EXPECT_NE(why.find("(1 malformed frame and 18 stray bytes, the first: a frame with a bad header "
+                     "check"),
+            std::string::npos)
+      << why;
 }
 
 TEST(RobotDriver, ARobotThatHangsUpMidRun) {
