@@ -217,7 +217,7 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
   MergeSummary summary;
   summary.points = first.points;
   try {
-    ResultsStore store(out);
+    ResultsStore store(out, "another OUT.db");
     sqlite3* db = store.handle();
     store.Exec("BEGIN IMMEDIATE");
     try {

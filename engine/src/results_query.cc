@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "error.h"
+#include "results_store.h"
 #include "text.h"
 
 namespace ladder {
@@ -31,6 +32,8 @@ QueryResult QueryResultsDb(const std::string& db, const std::string& sql) {
     sqlite3* h;
     ~Closer() { sqlite3_close(h); }
   } closer{h};
+  // Like run and merge: a DB of a newer schema may mean other things by the same columns.
+  RefuseNewerSchema(h, db, "");
   sqlite3_stmt* stmt = nullptr;
   const char* tail = nullptr;
   if (sqlite3_prepare_v2(h, sql.c_str(), -1, &stmt, &tail) != SQLITE_OK) {

@@ -18,8 +18,8 @@ struct QueryResult {
 extern const char* const kExperimentSummarySql;
 
 /// Opens `db` read-only and runs one statement. @throws InputError if the file does not exist or
-/// is not SQLite, the SQL is malformed (SQLite's message), holds more than one statement, or
-/// would write (the DB is never changed).
+/// is not SQLite, its schema is newer than this engine's (RefuseNewerSchema), the SQL is malformed
+/// (SQLite's message), holds more than one statement, or would write (the DB is never changed).
 QueryResult QueryResultsDb(const std::string& db, const std::string& sql);
 
 }  // namespace ladder

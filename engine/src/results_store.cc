@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include <unistd.h>
+
 #include "error.h"
 #include "text.h"
 
@@ -131,13 +133,49 @@ std::string DescribeSqliteError(sqlite3* db, int rc) {
   return sqlite3_errmsg(db);
 }
 
-ResultsStore::ResultsStore(const std::string& path) : path_(path) {
+int StoredSchemaVersion(sqlite3* db) {
+  sqlite3_stmt* version = nullptr;
+  int found = 0;
+  if (sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &version,
+                         nullptr) == SQLITE_OK &&
+      sqlite3_step(version) == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(version, 0);
+    found = text ? std::atoi(reinterpret_cast<const char*>(text)) : 0;
+  }
+  sqlite3_finalize(version);
+  return found;
+}
+
+void RefuseNewerSchema(sqlite3* db, const std::string& path, const std::string& instead) {
+  const int found = StoredSchemaVersion(db);
+  if (found > kResultsSchemaVersion) {
+    throw InputError("the results DB '" + path + "' has schema version " + std::to_string(found) +
+                     ", newer than this ladder's " + std::to_string(kResultsSchemaVersion) +
+                     "; use a newer ladder" + (instead.empty() ? "" : " or " + instead));
+  }
+}
+
+ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
+    : path_(path), instead_(instead) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw InputError("the results DB '" + path + "' is a folder; give the path of a file, e.g. '" +
+                     (fs::path(path) / "results.db").string() + "'");
+  }
   const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && fs::exists(parent, ec) && !fs::is_directory(parent, ec)) {
+    throw InputError("cannot create the results DB '" + path + "': '" + parent.string() +
+                     "' is not a folder; move that file away or choose " + instead_);
+  }
   if (!parent.empty() && !fs::is_directory(parent, ec)) {
     throw InputError("cannot create the results DB '" + path + "': the folder '" + parent.string() +
-                     "' does not exist; create it or choose another --db");
+                     "' does not exist; create it or choose " + instead_);
+  }
+  if (fs::exists(path, ec) && access(path.c_str(), W_OK) != 0) {
+    throw InputError("the results DB '" + path +
+                     "' is not writable; make it writable (chmod u+w '" + path + "') or choose " +
+                     instead_);
   }
   // NOMUTEX: one connection per store, used by one thread at a time (the sweep's writer stage).
   if (sqlite3_open_v2(path.c_str(), &db_,
@@ -154,6 +192,7 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
   sqlite3_stmt* probe = nullptr;
   const int rc = sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
   const int step = rc == SQLITE_OK ? sqlite3_step(probe) : rc;
+  const int64_t objects = step == SQLITE_ROW ? sqlite3_column_int64(probe, 0) : 0;
   sqlite3_finalize(probe);
   if (step != SQLITE_ROW) {
     const int primary = step & 0xff;
@@ -167,7 +206,17 @@ ResultsStore::ResultsStore(const std::string& path) : path_(path) {
     sqlite3_close(db_);
     db_ = nullptr;
     throw InputError("'" + path + "' cannot be used as a results DB: " + why +
-                     " (is it an SQLite file written by ladder?); choose another --db");
+                     " (is it an SQLite file written by ladder?); choose " + instead_);
+  }
+  // An SQLite DB of another program: tables, but no schema version of ours. Nothing is written
+  // to it (not even the pragmas below).
+  if (objects > 0 && StoredSchemaVersion(db_) == 0) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError("'" + path +
+                     "' is an SQLite DB of another program, not a results DB written by ladder "
+                     "(it has tables but no ladder schema); it is left untouched; choose " +
+                     instead_);
   }
   try {
     Initialize();
@@ -199,21 +248,8 @@ void ResultsStore::Initialize() {
   Exec("BEGIN IMMEDIATE");
   try {
     Exec(kSchema);
-    sqlite3_stmt* version = nullptr;
-    sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &version,
-                       nullptr);
-    int found = 0;
-    if (sqlite3_step(version) == SQLITE_ROW) {
-      found = std::atoi(reinterpret_cast<const char*>(sqlite3_column_text(version, 0)));
-    }
-    sqlite3_finalize(version);
-    if (found > kResultsSchemaVersion) {
-      throw InputError("the results DB '" + path_ + "' has schema version " +
-                       std::to_string(found) + ", newer than this ladder's " +
-                       std::to_string(kResultsSchemaVersion) +
-                       "; use a newer ladder or another --db");
-    }
-    if (found == 0) {
+    RefuseNewerSchema(db_, path_, instead_);
+    if (StoredSchemaVersion(db_) == 0) {
       Exec(("INSERT INTO meta (key, value) VALUES ('schema_version', '" +
             std::to_string(kResultsSchemaVersion) + "')")
                .c_str());

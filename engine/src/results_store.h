@@ -27,6 +27,16 @@ int DbBusyTimeoutMs();
 /// disk says so.
 std::string DescribeSqliteError(sqlite3* db, int rc);
 
+/// The schema_version kept in the DB's meta table, or 0 when it has none (a new, empty DB, or
+/// one of another program).
+int StoredSchemaVersion(sqlite3* db);
+
+/// @throws InputError if the DB at `path` has a schema newer than this engine's: "the results DB
+/// 'PATH' has schema version N, newer than this ladder's 1; use a newer ladder", followed by
+/// " or " + `instead` when it is not empty. Every open of a results DB (run, merge, query, report)
+/// refuses a newer schema with this sentence.
+void RefuseNewerSchema(sqlite3* db, const std::string& path, const std::string& instead);
+
 /// Provenance of one experiment.
 struct ExperimentRecord {
   std::string name;
@@ -76,9 +86,12 @@ struct RunRecord {
 /// An open results DB. Non-copyable; closes the file on destruction.
 class ResultsStore {
  public:
-  /// Opens or creates `path` (WAL mode). @throws InputError if the folder is missing or not
-  /// writable, the file is not an SQLite DB, or its schema is newer than this engine's.
-  explicit ResultsStore(const std::string& path);
+  /// Opens or creates `path` (WAL mode). @throws InputError if the path is a folder, its folder
+  /// is missing, not a folder or not writable, the file is not writable, not an SQLite DB or an
+  /// SQLite DB of another program (tables but no ladder schema; left untouched), or its schema is
+  /// newer than this engine's. `instead` is the advice that ends those sentences: what else to
+  /// give ("another --db" for run, "another OUT.db" for merge).
+  explicit ResultsStore(const std::string& path, const std::string& instead = "another --db");
   ~ResultsStore();
   ResultsStore(const ResultsStore&) = delete;
   ResultsStore& operator=(const ResultsStore&) = delete;
@@ -113,6 +126,7 @@ class ResultsStore {
   void Close();
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
+  std::string instead_;
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insert_run_ = nullptr;
   sqlite3_stmt* insert_sample_ = nullptr;

@@ -2,6 +2,7 @@
 // of threads, provenance, experiments appended, and bad DB paths refused without damage.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,73 @@ TEST(SweepDb, BadDbPathsAreRefusedAndExistingFilesAreLeftAlone) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("schema version 99, newer than"), std::string::npos) << r.err;
   EXPECT_EQ(Query(newer, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'")[0], "0");
+}
+
+TEST(SweepDb, ForeignFolderAndReadOnlyDbsAreRefusedSayingWhatTheyAre) {
+  const std::string config = WriteFile("small.toml", kSweep);
+  // Another program's SQLite DB: refused, and not a byte of it changed (no ladder tables, no
+  // WAL mode).
+  const std::string other = (Dir() / "other.db").string();
+  fs::remove(other);
+  sqlite3* h = nullptr;
+  sqlite3_open(other.c_str(), &h);
+  sqlite3_exec(h, "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('ada');",
+               nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  const std::string before = testing::ReadWholeFile(other);
+  CliResult r = Ladder({"run", config, "--db", other});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is an SQLite DB of another program, not a results DB written by ladder"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(testing::ReadWholeFile(other), before);
+  // A folder.
+  const fs::path folder = Dir() / "a-folder";
+  fs::create_directories(folder);
+  r = Ladder({"run", config, "--db", folder.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("' is a folder; give the path of a file"), std::string::npos) << r.err;
+  // A file where the DB's folder should be.
+  const std::string file = WriteFile("plain-file", "x\n");
+  r = Ladder({"run", config, "--db", file + "/x.db"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("plain-file' is not a folder"), std::string::npos) << r.err;
+  // A read-only DB file (root writes it anyway).
+  if (geteuid() != 0) {
+    const std::string ro = (Dir() / "ro.db").string();
+    fs::remove(ro);
+    ASSERT_EQ(Ladder({"run", config, "--db", ro, "-q"}).exit_code, 0);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    r = Ladder({"run", config, "--db", ro});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("' is not writable; make it writable (chmod u+w"), std::string::npos)
+        << r.err;
+    fs::permissions(ro, fs::perms::owner_write, fs::perm_options::add);
+  }
+}
+
+TEST(Query, ANewerSchemaIsRefusedLikeRunAndMerge) {
+  const std::string newer = (Dir() / "newer-query.db").string();
+  fs::remove(newer);
+  sqlite3* h = nullptr;
+  sqlite3_open(newer.c_str(), &h);
+  sqlite3_exec(h,
+               "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+               "INSERT INTO meta VALUES ('schema_version', '99');"
+               "CREATE TABLE experiments (id INTEGER PRIMARY KEY);",
+               nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"query", newer},
+        std::vector<std::string>{"report", newer, "-o", (Dir() / "newer-report").string()}}) {
+    const CliResult r = Ladder(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0];
+    EXPECT_NE(r.err.find("has schema version 99, newer than this ladder's 1; use a newer ladder"),
+              std::string::npos)
+        << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(Dir() / "newer-report"));
 }
 
 TEST(SweepDb, APointThatFailsIsAnErrorRowAndTheSweepGoesOn) {
