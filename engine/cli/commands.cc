@@ -527,8 +527,23 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const PluginChoice solver = ResolvePluginArguments("solver", LADDER_KIND_SOLVER, options.solver,
                                                      options.solver_params, registry);
-  const ReferenceResult r =
-      SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
+  ReferenceResult r = SolveReference(*solver.plugin, solver.values, instance);
+  if (options.trajectory_dt > 0.0 && r.ok) {
+    // Solved first without samples: a tiny dt would otherwise run for minutes and print
+    // hundreds of millions of samples.
+    constexpr int64_t kMaxSamples = 1'000'000;
+    const double samples = r.optimal_time / options.trajectory_dt;
+    if (!(samples <= static_cast<double>(kMaxSamples))) {
+      const double suggested =
+          std::pow(10.0, std::ceil(std::log10(r.optimal_time / static_cast<double>(kMaxSamples))));
+      throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) + " would give " +
+                       FormatNumber(std::floor(samples)) + " samples of the optimal motion (time " +
+                       FormatNumber(r.optimal_time) + "), more than the limit of " +
+                       std::to_string(kMaxSamples) + "; give --trajectory-dt " +
+                       FormatNumber(suggested) + " or larger");
+    }
+    r = SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
+  }
   // The family is reported with its own parameters; explicit points in the paper's frame.
   PaperFrame frame = DescribeInstance(instance);
   if (family) {

@@ -1,6 +1,7 @@
 // The `ladder` command line (DESIGN.md, "CLI"): results on stdout, one-sentence errors on stderr,
 // exit codes 0 success, 1 runtime failure, 2 bad usage or bad input, 130 interrupted.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,24 @@
 #include "error.h"
 #include "ladder/plugin_abi.h"
 #include "version.h"
+
+namespace {
+
+// CLI11 reads an integer beyond int64 as int64's maximum, an id the user never wrote: refuse it,
+// quoting what was typed (run before the range check, on the text).
+CLI::Validator FitsInt64(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& input) -> std::string {
+        int64_t value = 0;
+        const auto [end, ec] = std::from_chars(input.data(), input.data() + input.size(), value);
+        if (ec != std::errc::result_out_of_range) return "";
+        return input + " is not " + what + ": ids go from 1 to " +
+               std::to_string(std::numeric_limits<int64_t>::max());
+      },
+      "", "FITS_INT64");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using ladder::ExitCode;
@@ -141,6 +160,7 @@ int main(int argc, char** argv) {
   report
       ->add_option("--experiment", report_options.experiment_id,
                    "Experiment to report (default: the newest)")
+      ->check(FitsInt64("an experiment id"))
       ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
 
@@ -150,6 +170,7 @@ int main(int argc, char** argv) {
   render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");
   render->add_option("--run", render_options.run_id, "Run id (runs.id)")
       ->required()
+      ->check(FitsInt64("a run id"))
       ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
   render->add_option("-o,--out", render_options.out, "Output file: .png, .mp4 or .avi")

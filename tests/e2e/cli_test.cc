@@ -385,6 +385,33 @@ TEST(CliSolveBadInput, CoincidingPointsNonNumbersAndMixedForms) {
                  "chen_optimal");
 }
 
+TEST(CliSolveBadInput, TrajectoryDtThatWouldGiveTooManySamples) {
+  // 1e-6 would be some 2e8 samples: refused at once, with a dt that works.
+  const CliResult r =
+      Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--trajectory-dt", "1e-6"});
+  ExpectBadInput(r,
+                 "^ladder: error: --trajectory-dt 1e-06 would give \\d+ samples of the optimal "
+                 "motion \\(time [0-9.]+\\), more than the limit of 1000000; give "
+                 "--trajectory-dt 0\\.001 or larger");
+  const CliResult ok =
+      Ladder({"solve", "--L", "200", "--alpha-deg", "1", "--trajectory-dt", "0.001", "--json"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+TEST(CliBadInput, ConfigThatIsAFolderOrNamesNoPlainFile) {
+  const std::filesystem::path folder =
+      std::filesystem::path(WriteConfig("placeholder.toml", "")).parent_path() / "a-folder";
+  std::filesystem::create_directories(folder);
+  ExpectBadInput(Ladder({"run", folder.string()}), "': it is a folder; give the path of a \\.toml");
+  for (const char* name : {"", ".", "..", "../escape", "a/b"}) {
+    const std::string path = WriteConfig("named.toml", std::string("name = \"") + name + "\"\n" +
+                                                           "[world]\nplugin = \"ideal_spring\"\n");
+    ExpectBadInput(Ladder({"run", path}),
+                   "named\\.toml:1:8: name = .* cannot name the default "
+                   "results DB results/<name>\\.db");
+  }
+}
+
 TEST(CliSolve, UnsolvedIsARuntimeFailureWithTheReason) {
   const CliResult r = Ladder(
       {"solve", "--L", "200", "--alpha-deg", "1", "--param", "end_tolerance=1e-16", "--json"});
