@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -58,12 +59,25 @@ std::string DescribeSpec(const ladder_param_spec& p, const char* default_text) {
 class ConfigReader {
  public:
   ConfigReader(std::string source, std::set<std::string> overridden,
-               std::string override_flag = "--set")
+               std::string override_flag = "--set", std::map<std::string, std::string> swept = {})
       : source_(std::move(source)),
         overridden_(std::move(overridden)),
-        override_flag_(std::move(override_flag)) {}
+        override_flag_(std::move(override_flag)),
+        swept_(std::move(swept)) {}
+
+  bool Swept(const std::string& key) const {
+    for (const auto& entry : swept_) {
+      if (key == entry.first || key.rfind(entry.first + ".", 0) == 0) return true;
+    }
+    return false;
+  }
 
   std::string Where(const std::string& key, const toml::node* node) const {
+    // A value set by a sweep point is where its axis is in the file; the key may lie inside a
+    // swept table (controller.s of a swept controller).
+    for (const auto& [axis, where] : swept_) {
+      if (key == axis || key.rfind(axis + ".", 0) == 0) return where;
+    }
     if (overridden_.count(key) > 0) return override_flag_ + " " + key;
     if (node != nullptr && node->source().begin.line > 0) {
       return source_ + ":" + std::to_string(node->source().begin.line) + ":" +
@@ -124,10 +138,11 @@ class ConfigReader {
       const std::string key(k.str());
       if (!Contains(known, key)) {
         const std::string full = section.empty() ? key : section + "." + key;
-        const std::string where = overridden_.count(full) > 0 || k.source().begin.line == 0
-                                      ? Where(full, &v)
-                                      : source_ + ":" + std::to_string(k.source().begin.line) +
-                                            ":" + std::to_string(k.source().begin.column);
+        const std::string where =
+            overridden_.count(full) > 0 || Swept(full) || k.source().begin.line == 0
+                ? Where(full, &v)
+                : source_ + ":" + std::to_string(k.source().begin.line) + ":" +
+                      std::to_string(k.source().begin.column);
         throw InputError(
             where + ": " + "unknown key '" + full + "'; the keys allowed " +
             (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
@@ -348,6 +363,7 @@ class ConfigReader {
   std::string source_;
   std::set<std::string> overridden_;
   std::string override_flag_;
+  std::map<std::string, std::string> swept_;  ///< axis key -> "file:line:column" of the axis
 };
 
 // Whether `text` is UTF-8: no stray continuation byte, no truncated, overlong or surrogate
@@ -452,12 +468,26 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
 
 ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
                              const std::vector<std::string>& overrides,
-                             const PluginRegistry& registry) {
+                             const PluginRegistry& registry,
+                             const std::vector<std::string>& sweep_point) {
   toml::table root = ParseTomlDocument(text, source_name);
   std::set<std::string> overridden;
   for (const std::string& o : overrides) ApplyOverride(root, o, &overridden);
+  std::map<std::string, std::string> swept;
+  if (!sweep_point.empty()) {
+    const toml::table* sweep = root["sweep"].as_table();
+    std::set<std::string> keys;
+    for (const std::string& o : sweep_point) ApplyOverride(root, o, &keys, "[sweep]");
+    for (const std::string& key : keys) {
+      const toml::node* axis = sweep != nullptr ? sweep->get(key) : nullptr;
+      swept[key] = axis != nullptr && axis->source().begin.line > 0
+                       ? source_name + ":" + std::to_string(axis->source().begin.line) + ":" +
+                             std::to_string(axis->source().begin.column)
+                       : "[sweep] " + key;
+    }
+  }
 
-  const ConfigReader reader(source_name, overridden);
+  const ConfigReader reader(source_name, overridden, "--set", swept);
   reader.RefuseUnknownKeys("", root, kTopLevelKeys);
 
   ExperimentConfig config;

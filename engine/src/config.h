@@ -64,9 +64,12 @@ PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind
                                     const PluginRegistry& registry);
 
 /// As LoadConfig, from text already in memory (`source_name` is used in messages).
+/// `sweep_point` are the overrides of one point of the config's [sweep], applied after
+/// `overrides`; messages about them point at the axis in the file.
 ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
                              const std::vector<std::string>& overrides,
-                             const PluginRegistry& registry);
+                             const PluginRegistry& registry,
+                             const std::vector<std::string>& sweep_point = {});
 
 }  // namespace ladder
 

@@ -232,10 +232,8 @@ void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::st
                    const std::vector<std::string>& overrides, const PluginRegistry& registry,
                    uint64_t exhaustive_limit) {
   auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
-    std::vector<std::string> all = overrides;
-    all.insert(all.end(), point.begin(), point.end());
     try {
-      ExperimentConfig c = ParseConfig(text, source_name, all, registry);
+      ExperimentConfig c = ParseConfig(text, source_name, overrides, registry, point);
       BuildInstance(c.instance, c.run.dt);
       return c;
     } catch (const InputError& e) {

@@ -25,13 +25,6 @@
 namespace ladder {
 namespace {
 
-std::vector<std::string> PointOverrides(const SweepInput& input, uint64_t index) {
-  std::vector<std::string> all = input.overrides;
-  const std::vector<std::string> point = input.plan.Overrides(index);
-  all.insert(all.end(), point.begin(), point.end());
-  return all;
-}
-
 template <typename T>
 void AppendBytes(std::string& key, const T& value) {
   key.append(reinterpret_cast<const char*>(&value), sizeof value);
@@ -80,8 +73,8 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
   row.point_index = index;
   row.point_key = input.plan.PointKey(index);
   try {
-    const ExperimentConfig config =
-        ParseConfig(input.text, input.source_name, PointOverrides(input, index), registry);
+    const ExperimentConfig config = ParseConfig(input.text, input.source_name, input.overrides,
+                                                registry, input.plan.Overrides(index));
     row.controller = config.controller.plugin->name();
     row.world = config.world.plugin->name();
     if (config.solver) row.solver = config.solver->plugin->name();
@@ -144,9 +137,8 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
   std::set<const PluginInfo*> used;
   auto collect = [&](const std::vector<std::string>& point) {
-    std::vector<std::string> all = input.overrides;
-    all.insert(all.end(), point.begin(), point.end());
-    const ExperimentConfig c = ParseConfig(input.text, input.source_name, all, registry);
+    const ExperimentConfig c =
+        ParseConfig(input.text, input.source_name, input.overrides, registry, point);
     used.insert(c.world.plugin);
     used.insert(c.controller.plugin);
     if (c.solver) used.insert(c.solver->plugin);
