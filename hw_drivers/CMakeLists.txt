@@ -18,7 +18,7 @@ if(LADDER_BUILD_TESTS)
   add_executable(robot_link_test test/robot_link_test.cc test/robot_driver_test.cc
                  test/emulator_test.cc)
   target_link_libraries(robot_link_test PRIVATE ladder_robot_emulator ladder_testing GSL::gsl)
-  target_include_directories(robot_link_test PRIVATE
+  target_include_directories(robot_link_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
     ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
   target_compile_definitions(robot_link_test PRIVATE LADDER_ROBOTD="$<TARGET_FILE:ladder-robotd>")
   add_dependencies(robot_link_test ladder-robotd)

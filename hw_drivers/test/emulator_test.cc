@@ -11,6 +11,7 @@
 #include "emulator.h"
 #include "instance.h"
 #include "robot_driver.h"
+#include "robotd_process.h"
 #include "spring_damper_model.h"
 
 namespace ladder::link {
@@ -148,32 +149,19 @@ TEST(Emulator, RandomBytesDoNotHurtIt) {
 }
 
 TEST(Robotd, ServesLogsAndEndsCleanlyOnSigterm) {
-  uint16_t port = 0;
-  for (uint16_t p = static_cast<uint16_t>(21000 + (getpid() * 11) % 30000);; p += 2) {
-    try {
-      Listener probe_a(p), probe_b(static_cast<uint16_t>(p + 1));
-      port = p;
-      break;
-    } catch (const LinkError&) {
-    }
-  }
   const std::string log = ::testing::TempDir() + "/robotd-" + std::to_string(getpid()) + ".log";
-  const std::string script = testing::ShellQuote(LADDER_ROBOTD) + " --port " +
-                             std::to_string(port) + " --lockstep 2>" + testing::ShellQuote(log) +
-                             " & pid=$!; sleep 0.5; kill -TERM $pid; " +
-                             "wait $pid; echo \"exit=$?\"";
-  std::thread engine([port] {
-    std::this_thread::sleep_for(200ms);
-    RobotDriver b("robot B", Endpoint{"127.0.0.1", static_cast<uint16_t>(port + 1)}, 1000ms);
-    try {
-      b.Connect(1);
-    } catch (const LinkError&) {
-    }
-  });
-  const testing::CliResult r = testing::RunProgram("/bin/sh", {"-c", script});
-  engine.join();
-  EXPECT_NE(r.out.find("exit=0"), std::string::npos) << r.out << r.err;
-  const std::string text = testing::ReadWholeFile(log);
+  testing::RobotdProcess robotd(LADDER_ROBOTD, {"--lockstep"}, log);
+  const uint16_t port = robotd.port();
+  RobotDriver b("robot B", Endpoint{"127.0.0.1", static_cast<uint16_t>(port + 1)}, 5000ms);
+  ASSERT_NO_THROW(b.Connect(1));
+  // The log line comes when the emulator has seen the hello; wait for it however slow the
+  // machine, then end the emulator as a service manager would.
+  for (int i = 0; i < 1000 && robotd.Log().find("robot B: connected") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(10ms);
+  }
+  const int status = robotd.Kill(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  const std::string text = robotd.Log();
   EXPECT_NE(text.find("serving robot A on 127.0.0.1:" + std::to_string(port)), std::string::npos)
       << text;
   EXPECT_NE(text.find("robot B: connected"), std::string::npos) << text;

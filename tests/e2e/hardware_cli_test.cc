@@ -85,8 +85,15 @@ TEST(HardwareCli, AnEmulatorKilledMidRunGivesACleanErrorRowAndTheDbStaysIntact) 
                                 (Dir() / "robotd-killed.log").string());
   const std::string db = (Dir() / "killed.db").string();
   fs::remove(db);
+  // Killed once the run is under way (both robots configured, some steps done), however slow
+  // the machine is.
   std::thread killer([&] {
-    std::this_thread::sleep_for(700ms);
+    for (int i = 0; i < 3000 && robotd.Log().find("robot B: configured") == std::string::npos &&
+                    robotd.Log().find("robot A: configured") == std::string::npos;
+         ++i) {
+      std::this_thread::sleep_for(10ms);
+    }
+    std::this_thread::sleep_for(300ms);
     robotd.Kill(SIGKILL);
   });
   const CliResult r = Ladder(

@@ -126,8 +126,12 @@ TEST(HardwareWorld, FreeRunningRobotsAlsoCarryTheLadderToTheGoal) {
 TEST(HardwareWorld, AnEmulatorKilledMidRunEndsTheRunWithAnErrorNamingTheRobot) {
   testing::RobotdProcess robotd(LADDER_ROBOTD, {"--lockstep", "--latency-ms", "2"},
                                 LogPath("killed"));
+  // Killed once the run is under way, however slow the machine is.
   std::thread killer([&] {
-    std::this_thread::sleep_for(400ms);
+    for (int i = 0; i < 3000 && robotd.Log().find("configured") == std::string::npos; ++i) {
+      std::this_thread::sleep_for(10ms);
+    }
+    std::this_thread::sleep_for(200ms);
     robotd.Kill(SIGKILL);
   });
   const RunMetrics m =
