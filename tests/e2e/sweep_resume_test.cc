@@ -96,6 +96,22 @@ int StoredRuns(const std::string& db) {
   return std::stoi(QueryRows(db, "SELECT count(*) FROM runs")[0]);
 }
 
+// A killed `ladder run` can leave no file, an empty SQLite file (killed between creating it and
+// the one transaction that writes the schema), or a DB with its schema: say which.
+enum class Left { kNothing, kEmptyFile, kSchema };
+Left WhatIsLeft(const std::string& db) {
+  if (!fs::exists(db)) return Left::kNothing;
+  return QueryRows(db, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'") ==
+                 std::vector<std::string>{"1"}
+             ? Left::kSchema
+             : Left::kEmptyFile;
+}
+
+bool HasExperiment(const std::string& db) {
+  return WhatIsLeft(db) == Left::kSchema &&
+         QueryRows(db, "SELECT count(*) FROM experiments") != std::vector<std::string>{"0"};
+}
+
 TEST(Resume, AfterKillNineTheResumedDbEqualsAnUninterruptedRun) {
   const std::string config = WriteFile("long.toml", kLong);
   const std::string whole = Fresh("whole.db"), killed = Fresh("killed.db");
@@ -126,51 +142,58 @@ TEST(Resume, AfterKillNineTheResumedDbEqualsAnUninterruptedRun) {
 // an uninterrupted run and a DB that passes integrity_check after every kill.
 TEST(Resume, KilledAtSeededRandomMomentsAndResumedEqualsAnUninterruptedRun) {
   const std::string config = WriteFile("long.toml", kLong);
-  const std::string whole = Fresh("whole-random.db"), killed = Fresh("killed-random.db");
+  const std::string whole = Fresh("whole-random.db");
+  std::string killed = Fresh("killed-random.db");
   const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(Ladder({"run", config, "--db", whole, "--threads", "2", "-q"}).exit_code, 0);
-  // The moments are drawn over the time the whole sweep takes on this machine (on two threads; the
-  // killed runs use one, so each gets through at most about a third of it), so that they fall in
-  // every phase however fast or loaded the machine is.
+  // The moments are drawn over the time the whole sweep takes on this machine (on two threads;
+  // the killed runs use one, so they take about twice as long), so that they fall in every phase
+  // however fast or loaded the machine is: before the DB exists, before its schema, before the
+  // first commit, between commits.
   const double duration =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::mt19937 rng(20261215);
-  std::uniform_real_distribution<double> moment(0.1 * duration, 0.6 * duration);
-  int kills = 0, finished = 0;
-  for (int attempt = 0; attempt < 5 && finished == 0; ++attempt) {
-    const bool has_experiment =
-        fs::exists(killed) &&
-        QueryRows(killed, "SELECT count(*) FROM experiments") != std::vector<std::string>{"0"};
+  std::uniform_real_distribution<double> moment(0.1 * duration, 1.2 * duration);
+  int kills = 0, kills_here = 0, verified = 0;
+  for (int attempt = 0; attempt < 12 && verified == 0; ++attempt) {
     const double seconds = moment(rng);
     const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " +
                                 ShellQuote(LADDER_CLI) + " run " + ShellQuote(config) + " --db " +
                                 ShellQuote(killed) + " --threads 1 -q" +
-                                (has_experiment ? " --resume" : "") + "; echo \"exit=$?\"";
+                                (HasExperiment(killed) ? " --resume" : "") + "; echo \"exit=$?\"";
     const CliResult r = Shell(command);
     SCOPED_TRACE("attempt " + std::to_string(attempt) + ", killed after " +
                  std::to_string(seconds) + " s: " + r.out + r.err);
     if (r.out.find("exit=137") != std::string::npos) {
       ++kills;
-      const bool exists = fs::exists(killed);
-      if (exists) {
+      ++kills_here;
+      const Left left = WhatIsLeft(killed);
+      if (left != Left::kNothing) {
         EXPECT_EQ(QueryRows(killed, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
       }
       std::cout << "kill " << kills << " after " << seconds << " s: "
-                << (exists ? std::to_string(StoredRuns(killed)) + " runs stored"
-                           : std::string("no DB yet"))
+                << (left == Left::kSchema      ? std::to_string(StoredRuns(killed)) + " runs stored"
+                    : left == Left::kEmptyFile ? std::string("an empty DB file")
+                                               : std::string("no DB yet"))
                 << "\n";
+      continue;
+    }
+    ASSERT_NE(r.out.find("exit=0"), std::string::npos);
+    // Finished: whatever the kills before, the rows are the uninterrupted run's. Fewer than three
+    // kills on this DB: start again with a new one.
+    ExpectSameRuns(whole, killed);
+    std::cout << "finished after " << kills_here << " kills\n";
+    if (kills_here >= 3) {
+      verified = 1;
     } else {
-      ASSERT_NE(r.out.find("exit=0"), std::string::npos);
-      ++finished;
+      killed = Fresh("killed-random.db");
+      kills_here = 0;
     }
   }
-  EXPECT_GE(kills, 3) << "the kills came too late; make the sweep longer";
-  if (finished == 0) {
-    const bool has_experiment =
-        fs::exists(killed) &&
-        QueryRows(killed, "SELECT count(*) FROM experiments") != std::vector<std::string>{"0"};
+  if (verified == 0) {
+    ASSERT_GE(kills_here, 3) << "the kills came too late; make the sweep longer";
     std::vector<std::string> args = {"run", config, "--db", killed, "-q"};
-    if (has_experiment) args.push_back("--resume");
+    if (HasExperiment(killed)) args.push_back("--resume");
     ASSERT_EQ(Ladder(args).exit_code, 0);
   }
   EXPECT_EQ(QueryRows(killed, "SELECT count(*), status FROM experiments"),
