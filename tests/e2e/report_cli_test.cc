@@ -11,12 +11,14 @@
 #include <set>
 
 #include "cli_runner.h"
+#include "report_html.h"
 
 namespace ladder {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::CliResult;
+using testing::ImagesOf;
 
 CliResult Ladder(const std::vector<std::string>& args) {
   return testing::RunProgram(LADDER_CLI, args);
@@ -59,16 +61,6 @@ std::string SmallPaperDb() {
     return path;
   }();
   return db;
-}
-
-std::vector<std::string> ImagesOf(const std::string& html) {
-  std::vector<std::string> out;
-  const std::regex img(R"re(<img src="([^"]+)")re");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
-       ++it) {
-    out.push_back((*it)[1]);
-  }
-  return out;
 }
 
 TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {

@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "report_html.h"
 
 namespace ladder {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::CliResult;
+using testing::ImagesOf;
 
 const std::string kSource = LADDER_SOURCE_DIR;
 
@@ -37,16 +39,6 @@ std::vector<std::string> FigureIds(const std::string& spec) {
     ids.push_back((*it)[2]);
   }
   return ids;
-}
-
-std::vector<std::string> ImagesOf(const std::string& html) {
-  std::vector<std::string> out;
-  const std::regex img(R"re(<img src="([^"]+)")re");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
-       ++it) {
-    out.push_back((*it)[1]);
-  }
-  return out;
 }
 
 TEST(SpringDamperReport, EveryFigureOfTheSpecIsDrawnFromAReducedSweep) {
