@@ -687,6 +687,7 @@ int RunQueryCommand(const QueryOptions& options) {
     std::cout << Join(header, ",") << "\n";
     for (const auto& row : r.rows) {
       std::vector<std::string> cells;
+      cells.reserve(row.size());
       for (const Json& v : row) cells.push_back(CsvField(CellText(v)));
       std::cout << Join(cells, ",") << "\n";
     }
@@ -710,6 +711,7 @@ int RunQueryCommand(const QueryOptions& options) {
     line(r.columns);
     for (const auto& row : r.rows) {
       std::vector<std::string> cells;
+      cells.reserve(row.size());
       for (const Json& v : row) cells.push_back(CellText(v));
       line(cells);
     }

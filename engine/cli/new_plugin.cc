@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -404,6 +405,34 @@ config that runs it), `results/` (for the results DBs; ignored by git). The SDK 
 ladder's docs/plugin-authoring.md and docs/plugin-guide.md.
 )";
 
+// What differs between the three kinds of scaffold, one row per kind.
+struct KindScaffold {
+  ladder_kind kind;
+  const char* class_suffix;
+  const char* kind_code;
+  const char* description;
+  const char* source;
+  const char* test;
+};
+
+const KindScaffold kScaffolds[] = {
+    {LADDER_KIND_CONTROLLER, "Controller", "LADDER_KIND_CONTROLLER",
+     "drives each robot straight to its goal (replace with yours)", kControllerSource,
+     kControllerTest},
+    {LADDER_KIND_WORLD, "World", "LADDER_KIND_WORLD",
+     "kinematic robots holding a ladder (replace with your physics)", kWorldSource, kWorldTest},
+    {LADDER_KIND_SOLVER, "Solver", "LADDER_KIND_SOLVER",
+     "a straight-line lower bound of the time (replace with yours)", kSolverSource, kSolverTest},
+};
+
+const KindScaffold& ScaffoldOf(ladder_kind kind) {
+  for (const KindScaffold& row : kScaffolds) {
+    if (row.kind == kind) return row;
+  }
+  throw std::logic_error("new-plugin: no scaffold for plugin kind " +
+                         std::to_string(static_cast<int>(kind)));
+}
+
 void WriteFile(const fs::path& path, const std::string& text) {
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
@@ -446,38 +475,22 @@ int RunNewPluginCommand(const GlobalOptions& global, const NewPluginOptions& opt
   }
 
   const std::string prefix = InstalledPrefix();
-  const std::string class_name =
-      CamelCase(options.name) + (*kind == LADDER_KIND_CONTROLLER ? "Controller"
-                                 : *kind == LADDER_KIND_WORLD    ? "World"
-                                                                 : "Solver");
-  const char* description = *kind == LADDER_KIND_CONTROLLER
-                                ? "drives each robot straight to its goal (replace with yours)"
-                            : *kind == LADDER_KIND_WORLD
-                                ? "kinematic robots holding a ladder (replace with your physics)"
-                                : "a straight-line lower bound of the time (replace with yours)";
+  const KindScaffold& scaffold = ScaffoldOf(*kind);
   const std::map<std::string, std::string> values = {
       {"NAME", options.name},
-      {"CLASS", class_name},
+      {"CLASS", CamelCase(options.name) + scaffold.class_suffix},
       {"KIND", options.kind},
-      {"KIND_CODE", *kind == LADDER_KIND_CONTROLLER ? "LADDER_KIND_CONTROLLER"
-                    : *kind == LADDER_KIND_WORLD    ? "LADDER_KIND_WORLD"
-                                                    : "LADDER_KIND_SOLVER"},
+      {"KIND_CODE", scaffold.kind_code},
       {"ABI_MAJOR", std::to_string(LADDER_ABI_MAJOR)},
-      {"DESCRIPTION", description},
+      {"DESCRIPTION", scaffold.description},
       {"PREFIX", prefix.empty() ? "<ladder's install prefix>" : prefix},
       {"WORLD", *kind == LADDER_KIND_WORLD ? options.name : "ideal_spring"},
       {"CONTROLLER", *kind == LADDER_KIND_CONTROLLER ? options.name : "alg2"},
       {"SOLVER", *kind == LADDER_KIND_SOLVER ? options.name : "chen_optimal"}};
-  const char* source = *kind == LADDER_KIND_CONTROLLER ? kControllerSource
-                       : *kind == LADDER_KIND_WORLD    ? kWorldSource
-                                                       : kSolverSource;
-  const char* test = *kind == LADDER_KIND_CONTROLLER ? kControllerTest
-                     : *kind == LADDER_KIND_WORLD    ? kWorldTest
-                                                     : kSolverTest;
   const std::map<std::string, std::string> files = {
       {"CMakeLists.txt", kCMakeLists},
-      {"src/" + options.name + ".cc", source},
-      {"test/" + options.name + "_test.cc", std::string(kTestHead) + test},
+      {"src/" + options.name + ".cc", scaffold.source},
+      {"test/" + options.name + "_test.cc", std::string(kTestHead) + scaffold.test},
       {options.name + ".toml", kConfig},
       {"README.md", kReadme},
       {"results/.gitignore", "# results DBs and reports of this project's runs\n*\n!.gitignore\n"}};

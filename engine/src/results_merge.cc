@@ -188,6 +188,7 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
     Refuse("the output '" + out + "' is also an input; write the merge to a new file");
   }
   std::vector<std::unique_ptr<Shard>> shards;
+  shards.reserve(inputs.size());
   for (const std::string& in : inputs) shards.push_back(OpenShard(in));
   CheckCompatible(shards);
 
@@ -212,6 +213,7 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
     for (const PluginRecord& p : s->plugins) plugins.emplace(p.kind + " " + p.name, p);
   }
   std::vector<PluginRecord> plugin_list;
+  plugin_list.reserve(plugins.size());
   for (const auto& [key, p] : plugins) plugin_list.push_back(p);
 
   MergeSummary summary;

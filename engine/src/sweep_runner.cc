@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -42,7 +43,8 @@ ReferenceCache::~ReferenceCache() = default;
 ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArguments& values,
                                       const Instance& instance) {
   std::string key;
-  AppendBytes(key, &solver);
+  // The solver is identified by its registry entry: the same library's same solver.
+  AppendBytes(key, reinterpret_cast<std::uintptr_t>(&solver));
   for (double v : values.numbers) AppendBytes(key, v);
   for (const std::string& text : values.texts) {
     AppendBytes(key, text.size());
@@ -153,6 +155,7 @@ std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegi
     }
   }
   std::vector<PluginRecord> out;
+  out.reserve(used.size());
   for (const PluginInfo* p : used) {
     out.push_back({KindName(p->kind()), std::string(p->name()), std::string(p->version()), p->path,
                    Sha256OfFile(p->path)});
@@ -274,7 +277,7 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
                   return chunk;
                 }) &
             tbb::make_filter<std::shared_ptr<Chunk>, void>(
-                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Chunk> chunk) {
+                tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<Chunk>& chunk) {
                   if (failed.load()) return;
                   try {
                     for (RunRecord& row : chunk->rows) {

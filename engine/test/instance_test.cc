@@ -57,7 +57,7 @@ TEST(PaperFrame, IsInvariantUnderRotationTranslationAndLabelSwap) {
   EXPECT_TRUE(DescribeInstance(swapped).labels_swapped);
 }
 
-Instance Explicit(Vec2 a, Vec2 b, Vec2 ag, Vec2 bg) {
+Instance Explicit(const Vec2& a, const Vec2& b, const Vec2& ag, const Vec2& bg) {
   return Instance{a, b, ag, bg, 100, 10, 1, 1};
 }
 

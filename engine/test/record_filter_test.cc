@@ -500,8 +500,10 @@ const std::vector<std::string> kAtoms = {
 TEST(RecordFilter, DeMorganAndCompositionHoldOnRandomCombinations) {
   const std::vector<ordered_json> configs = Configs();
   std::vector<std::vector<bool>> atom_values;  // [config][atom]
+  atom_values.reserve(configs.size());
   for (const ordered_json& config : configs) {
     std::vector<bool> values;
+    values.reserve(kAtoms.size());
     for (const std::string& atom : kAtoms) values.push_back(Matches(atom, config));
     atom_values.push_back(values);
   }
@@ -542,6 +544,7 @@ TEST(RecordFilter, CopiesEvaluateConcurrently) {
       "== true)");
   const std::vector<ordered_json> configs = Configs();
   std::vector<bool> expected;
+  expected.reserve(configs.size());
   for (const ordered_json& config : configs) expected.push_back(original.Matches(config));
   ASSERT_NE(std::count(expected.begin(), expected.end(), true), 0);
   ASSERT_NE(std::count(expected.begin(), expected.end(), false), 0);
@@ -549,8 +552,10 @@ TEST(RecordFilter, CopiesEvaluateConcurrently) {
   RecordFilter copy = original;
   EXPECT_EQ(copy.Keys(), original.Keys());
   std::atomic<int> mismatches{0};
+  constexpr int kThreads = 8;
   std::vector<std::thread> threads;
-  for (int t = 0; t < 8; ++t) {
+  threads.reserve(kThreads);
+  for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       const RecordFilter& f = t % 2 ? original : copy;
       for (int round = 0; round < 200; ++round) {

@@ -56,5 +56,32 @@ TEST(SdkErrorBuffer, MessagesThatDoNotFitEndInAnEllipsis) {
   EXPECT_STREQ(large, "fits");
 }
 
+TEST(SdkErrorBuffer, EveryBufferSizeHoldsAPrefixEndedAndNeverOverrun) {
+  const std::string text = "abcdefghijklmnop";
+  for (size_t length = 0; length <= text.size(); ++length) {
+    const std::string message = text.substr(0, length);
+    for (size_t size = 1; size <= 20; ++size) {
+      std::string buffer(size + 4, '#');  // 4 guard bytes past the given size
+      internal::WriteError(buffer.data(), size, message.c_str());
+      const std::string got(buffer.c_str());
+      EXPECT_EQ(buffer.substr(size), "####") << length << " in " << size;
+      if (length < size) {
+        EXPECT_EQ(got, message) << length << " in " << size;
+      } else {
+        ASSERT_EQ(got.size(), size - 1) << length << " in " << size;
+        if (size > 4) {
+          EXPECT_EQ(got, message.substr(0, size - 4) + "...") << length << " in " << size;
+        } else {
+          EXPECT_EQ(got, message.substr(0, size - 1)) << length << " in " << size;
+        }
+      }
+    }
+  }
+  internal::WriteError(nullptr, 8, "ignored");  // no buffer: nothing written, no crash
+  char one[1] = {'#'};
+  internal::WriteError(one, 0, "ignored");
+  EXPECT_EQ(one[0], '#');
+}
+
 }  // namespace
 }  // namespace ladder

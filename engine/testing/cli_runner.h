@@ -62,7 +62,7 @@ inline std::string ScratchDir(const std::string& temp_root, const std::string& n
 /// Writes `text` to <dir>/<name> and returns the path.
 inline std::string WriteTextFile(const std::string& dir, const std::string& name,
                                  const std::string& text) {
-  const std::string path = (std::filesystem::path(dir) / name).string();
+  std::string path = (std::filesystem::path(dir) / name).string();
   std::ofstream(path) << text;
   return path;
 }

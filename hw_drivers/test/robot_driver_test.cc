@@ -19,7 +19,7 @@ using namespace std::chrono_literals;
 // A robot played by a thread: accepts one connection and runs `script` on it.
 class FakeRobot {
  public:
-  explicit FakeRobot(std::function<void(Connection&)> script) : listener_(0) {
+  explicit FakeRobot(const std::function<void(Connection&)>& script) : listener_(0) {
     thread_ = std::thread([this, script] {
       std::optional<Connection> c = listener_.Accept(5000ms);
       if (!c) return;
@@ -69,7 +69,7 @@ void GoodRobot(Connection& c) {
 }
 
 // Answers the hello, then runs `then`.
-std::function<void(Connection&)> AfterHello(std::function<void(Connection&)> then) {
+std::function<void(Connection&)> AfterHello(const std::function<void(Connection&)>& then) {
   return [then](Connection& c) {
     if (c.Receive(5000ms)) c.Send(Hello{});
     then(c);

@@ -4,11 +4,11 @@
 #define LADDER_HW_DRIVERS_TEST_ROBOTD_PROCESS_H_
 
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -85,6 +85,7 @@ class RobotdProcess {
         ::close(fd);
       }
       std::vector<char*> argv;
+      argv.reserve(args.size() + 1);
       for (std::string& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
       ::execv(argv[0], argv.data());

@@ -4,6 +4,7 @@
 #ifndef LADDER_REPORTS_CANVAS_H_
 #define LADDER_REPORTS_CANVAS_H_
 
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
@@ -38,8 +39,8 @@ struct ImageSize {
   double width_in = 8.0;
   double height_in = 5.0;
   double dpi = 150.0;
-  int width_px() const { return static_cast<int>(width_in * dpi + 0.5); }
-  int height_px() const { return static_cast<int>(height_in * dpi + 0.5); }
+  int width_px() const { return static_cast<int>(std::lround(width_in * dpi)); }
+  int height_px() const { return static_cast<int>(std::lround(height_in * dpi)); }
   /// Pixels of a length given in points (1/72 inch).
   double Px(double points) const { return points * dpi / 72.0; }
 };

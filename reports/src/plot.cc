@@ -883,6 +883,7 @@ std::vector<Tick> CentreTicks(const std::vector<double>& centres, Range r, const
     }
   }
   std::vector<Tick> ticks;
+  ticks.reserve(shown.size());
   for (double v : shown) ticks.push_back({v, "", true});
   LabelLinear(ticks);
   if (shown.size() <= 1 || fits(ticks)) return ticks;

@@ -16,7 +16,7 @@ int Inked(const cv::Mat& image, cv::Rect r, bool dark = false) {
   int n = 0;
   for (int y = r.y; y < r.y + r.height; ++y) {
     for (int x = r.x; x < r.x + r.width; ++x) {
-      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+      const cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
       if (dark ? p[0] + p[1] + p[2] < 3 * 128 : p != cv::Vec3b(255, 255, 255)) ++n;
     }
   }

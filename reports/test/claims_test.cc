@@ -176,7 +176,7 @@ std::string Dir() {
 
 /// Writes `experiments` (each a list of runs) into a new DB; returns its path.
 std::string WriteDb(const std::string& name, const std::vector<std::vector<Spec>>& experiments) {
-  const std::string path = Dir() + "/" + name + ".db";
+  std::string path = Dir() + "/" + name + ".db";
   std::filesystem::remove(path);
   ResultsStore store(path);
   for (const auto& specs : experiments) {

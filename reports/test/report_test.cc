@@ -22,7 +22,7 @@ fs::path Dir() {
 
 // A results DB of the real schema with one experiment and no runs.
 std::string EmptyExperimentDb(const std::string& name) {
-  const std::string path = (Dir() / name).string();
+  std::string path = (Dir() / name).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
   ResultsStore store(path);
   ExperimentRecord e;

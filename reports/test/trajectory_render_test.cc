@@ -34,7 +34,7 @@ int CountColor(const cv::Mat& image, Color c, int tolerance = 40) {
   int n = 0;
   for (int y = 0; y < image.rows; ++y) {
     for (int x = 0; x < image.cols; ++x) {
-      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+      const cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
       if (std::abs(p[2] - c.r) + std::abs(p[1] - c.g) + std::abs(p[0] - c.b) <= tolerance) ++n;
     }
   }

@@ -2,9 +2,9 @@
 // started by the test on loopback ports; the emulator killed mid-run; a sweep going on after a
 // robot fault; bad endpoints refused before anything runs.
 #include <gtest/gtest.h>
-#include <signal.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <thread>
 

@@ -48,7 +48,7 @@ CliResult RunScript(const std::string& prelude, const std::vector<std::string>& 
 // One installed ladder for the whole test program.
 const fs::path& Prefix() {
   static const fs::path prefix = [] {
-    const fs::path p = Dir() / "prefix";
+    fs::path p = Dir() / "prefix";
     fs::remove_all(p);
     const CliResult r =
         testing::RunProgram("cmake", {"--install", LADDER_BUILD_DIR, "--prefix", p.string()});

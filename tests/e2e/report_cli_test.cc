@@ -54,7 +54,7 @@ controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", s = 3, c = 0.5 }]
 
 std::string SmallPaperDb() {
   static const std::string db = [] {
-    const std::string path = (Dir() / "small-paper.db").string();
+    std::string path = (Dir() / "small-paper.db").string();
     const CliResult r =
         Ladder({"run", WriteFile("small-paper.toml", kSmallPaper), "--db", path, "-q"});
     EXPECT_EQ(r.exit_code, 0) << r.err;

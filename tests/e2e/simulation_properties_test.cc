@@ -20,7 +20,7 @@ class RunProperties : public ::testing::Test {
                         bool normalize = true) {
     const PluginInfo& w = registry().Require(LADDER_KIND_WORLD, "ideal_spring");
     const PluginInfo& c = registry().Require(LADDER_KIND_CONTROLLER, controller);
-    const RunMetrics m = Simulate(
+    RunMetrics m = Simulate(
         w, testing::ParamVector(w, {{"normalize_by_length", normalize ? 1.0 : 0.0}}), c,
         testing::ParamVector(c, params), instance, SimulationOptions{0.5, 20000}, trajectory);
     EXPECT_TRUE(m.error.empty()) << m.error;

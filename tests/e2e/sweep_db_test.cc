@@ -208,8 +208,8 @@ controller = [{ plugin = "alg1" }, { plugin = "throws_in_compute", after = 2 }]
 )");
   const std::string db = (Dir() / "faulty.db").string();
   fs::remove(db);
-  const CliResult r =
-      Ladder({"--plugin-path", LADDER_FIXTURE_ROOT "/plugins", "run", config, "--db", db});
+  const CliResult r = Ladder(
+      {"--plugin-path", std::string(LADDER_FIXTURE_ROOT) + "/plugins", "run", config, "--db", db});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Query(db,
                   "SELECT controller, status, error LIKE '%failed on purpose%' FROM runs "

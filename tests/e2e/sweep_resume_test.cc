@@ -34,7 +34,7 @@ fs::path Dir() {
 }
 
 std::string Fresh(const std::string& name) {
-  const std::string path = (Dir() / name).string();
+  std::string path = (Dir() / name).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
   return path;
 }
@@ -193,7 +193,7 @@ TEST(Resume, KilledAtSeededRandomMomentsAndResumedEqualsAnUninterruptedRun) {
   if (verified == 0) {
     ASSERT_GE(kills_here, 3) << "the kills came too late; make the sweep longer";
     std::vector<std::string> args = {"run", config, "--db", killed, "-q"};
-    if (HasExperiment(killed)) args.push_back("--resume");
+    if (HasExperiment(killed)) args.emplace_back("--resume");
     ASSERT_EQ(Ladder(args).exit_code, 0);
   }
   EXPECT_EQ(QueryRows(killed, "SELECT count(*), status FROM experiments"),
@@ -404,6 +404,7 @@ TEST(Shards, TheSlurmArrayScriptRunsShardsThatMergeIntoTheSingleRun) {
                 .exit_code,
             0);
   std::vector<std::string> parts;
+  parts.reserve(3);
   for (int task = 0; task < 3; ++task) {
     parts.push_back((out_dir / ("paper-" + std::to_string(task) + "-of-3.db")).string());
   }

@@ -16,6 +16,7 @@
 // A failed property prints what failed and aborts, which libFuzzer records as a crash. The same
 // function runs the checked-in corpus as a plain test (replay_main.cc).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -133,7 +134,7 @@ Expected Model(const uint8_t* b, size_t n) {
 // --- Messages compared field by field (numbers bit for bit, so -0.0 is not 0.0). ---------------
 
 bool SameBits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 template <size_t N>
 bool SameBits(const double (&a)[N], const double (&b)[N]) {

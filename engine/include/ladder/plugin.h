@@ -186,10 +186,15 @@ namespace internal {
 // knows it was cut.
 inline void WriteError(char* buffer, size_t size, const char* text) {
   if (buffer == nullptr || size == 0) return;
-  const int written = std::snprintf(buffer, size, "%s", text);
-  if (written >= 0 && static_cast<size_t>(written) >= size && size > 4) {
-    std::memcpy(buffer + size - 4, "...", 4);
+  if (text == nullptr) text = "";
+  const size_t length = std::strlen(text);
+  if (length < size) {
+    std::memcpy(buffer, text, length + 1);
+    return;
   }
+  std::memcpy(buffer, text, size - 1);
+  buffer[size - 1] = '\0';
+  if (size > 4) std::memcpy(buffer + size - 4, "...", 4);
 }
 
 // Runs `body`, turning any exception into LADDER_ERROR plus its message.

@@ -22,8 +22,9 @@
 #ifndef LADDER_PLUGIN_ABI_H_
 #define LADDER_PLUGIN_ABI_H_
 
-#include <stddef.h>
-#include <stdint.h>
+/* This header is C as well as C++, so it includes the C headers. */
+#include <stddef.h> /* NOLINT(modernize-deprecated-headers) */
+#include <stdint.h> /* NOLINT(modernize-deprecated-headers) */
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,11 +1,11 @@
 // The hardware world through its built library, against ladder-robotd started by each test on
 // loopback ports (and against fake robots for faults the emulator never makes).
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <string>
 #include <thread>
 

@@ -10,7 +10,7 @@ namespace {
 
 using testing::WorldUnderTest;
 
-Instance Make(Vec2 a, Vec2 b) {
+Instance Make(const Vec2& a, const Vec2& b) {
   return Instance{a, b, a, b, 100, 10, 1, 1};
 }
 
