@@ -2,6 +2,7 @@
 #ifndef LADDER_TESTING_CLI_RUNNER_H_
 #define LADDER_TESTING_CLI_RUNNER_H_
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,11 +43,30 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
+/// The scratch folders of this process, removed when it exits after every test passed; kept when
+/// a test failed (to look at), or always with LADDER_KEEP_TEST_FILES=1.
+class ScratchFolders {
+ public:
+  ~ScratchFolders() {
+    const char* keep = std::getenv("LADDER_KEEP_TEST_FILES");
+    if ((keep != nullptr && std::string(keep) == "1") ||
+        ::testing::UnitTest::GetInstance()->Failed()) {
+      return;
+    }
+    for (const auto& [key, dir] : made) {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  }
+  std::map<std::string, std::string> made;  // <temp>/<name> -> the folder made for it
+};
+
 /// A fresh folder for this test process's files, <temp>/<name>-XXXXXX, made once per process and
 /// name. Each test runs in its own process under ctest, so tests running in parallel never share
-/// a file.
+/// a file. Removed at exit unless a test failed (ScratchFolders).
 inline std::string ScratchDir(const std::string& temp_root, const std::string& name) {
-  static std::map<std::string, std::string> made;
+  static ScratchFolders folders;
+  std::map<std::string, std::string>& made = folders.made;
   const std::string key = temp_root + "/" + name;
   if (auto it = made.find(key); it != made.end()) return it->second;
   std::filesystem::create_directories(temp_root);

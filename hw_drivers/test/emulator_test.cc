@@ -149,7 +149,8 @@ TEST(Emulator, RandomBytesDoNotHurtIt) {
 }
 
 TEST(Robotd, ServesLogsAndEndsCleanlyOnSigterm) {
-  const std::string log = ::testing::TempDir() + "/robotd-" + std::to_string(getpid()) + ".log";
+  const std::string log =
+      testing::ScratchDir(::testing::TempDir(), "ladder-robotd") + "/robotd.log";
   testing::RobotdProcess robotd(LADDER_ROBOTD, {"--lockstep"}, log);
   const uint16_t port = robotd.port();
   RobotDriver b("robot B", Endpoint{"127.0.0.1", static_cast<uint16_t>(port + 1)}, 5000ms);

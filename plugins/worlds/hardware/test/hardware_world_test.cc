@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "cli_runner.h"
 #include "instance.h"
 #include "plugin_harness.h"
 #include "robotd_process.h"
@@ -27,7 +28,8 @@ const PluginRegistry& Registry() {
 }
 
 std::string LogPath(const std::string& name) {
-  return ::testing::TempDir() + "/robotd-" + std::to_string(getpid()) + "-" + name + ".log";
+  return testing::ScratchDir(::testing::TempDir(), "ladder-hardware-world") + "/robotd-" + name +
+         ".log";
 }
 
 ParamArguments HardwareArgs(const std::string& a, const std::string& b, bool lockstep,
