@@ -15,6 +15,7 @@ option(LADDER_BUILD_TESTS "Build the unit, end-to-end and fixture targets" ON)
 option(LADDER_BUILD_BENCHMARKS "Build the Google Benchmark targets in tests/bench" ON)
 option(LADDER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LADDER_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+option(LADDER_WERROR "Turn compiler warnings into errors (scripts/test sets it; a newer compiler may warn more)" OFF)
 
 # Layout contract: executables in <build>/bin, plugins in <build>/lib/ladder/plugins.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -33,6 +34,9 @@ if(LADDER_SANITIZE_THREAD)
   add_link_options(-fsanitize=thread)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(LADDER_WERROR)
+  add_compile_options(-Werror)
+endif()
 # No code here reads errno after a math call; without this flag every std::sqrt in the step loop
 # carries a branch to the libm wrapper that sets errno.
 add_compile_options(-fno-math-errno)

@@ -32,10 +32,10 @@ struct AxisSpec {
 };
 
 struct Series {
-  std::string label;             ///< legend text ("" = not in the legend)
-  std::vector<double> x, y;      ///< same length; NaN/inf points break the line (gap)
-  std::optional<Color> color;    ///< default PaletteColor(index of the series)
-  std::optional<Marker> marker;  ///< default PaletteMarker(index) when markers are on
+  std::string label;                          ///< legend text ("" = not in the legend)
+  std::vector<double> x, y;                   ///< same length; NaN/inf points break the line (gap)
+  std::optional<Color> color = std::nullopt;  ///< default PaletteColor(index of the series)
+  std::optional<Marker> marker = std::nullopt;  ///< default PaletteMarker(index) (with markers)
   double line_width_pt = 1.5;
   bool dashed = false;
   bool line = true;  ///< draw the connecting line
