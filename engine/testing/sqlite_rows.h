@@ -10,12 +10,9 @@
 
 namespace ladder::testing {
 
-/// The rows of `sql` on `db`, each as its columns joined by '|' (NULL as "NULL").
-inline std::vector<std::string> QueryRows(const std::string& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db;
-  sqlite3_stmt* s = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+/// Steps the prepared statement `s` to its end and finalizes it: each row as its columns joined
+/// by '|' (NULL as "NULL").
+inline std::vector<std::string> StepRows(sqlite3_stmt* s) {
   std::vector<std::string> rows;
   while (sqlite3_step(s) == SQLITE_ROW) {
     std::string row;
@@ -26,6 +23,16 @@ inline std::vector<std::string> QueryRows(const std::string& db, const std::stri
     rows.push_back(row);
   }
   sqlite3_finalize(s);
+  return rows;
+}
+
+/// The rows of `sql` on `db`, as StepRows gives them.
+inline std::vector<std::string> QueryRows(const std::string& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db;
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+  std::vector<std::string> rows = StepRows(s);
   sqlite3_close(h);
   return rows;
 }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "sqlite_rows.h"
 
 namespace ladder {
 namespace {
@@ -156,17 +157,7 @@ std::optional<std::vector<std::string>> SqliteContent(const std::string& path) {
       rows.push_back("cannot run " + sql + ": " + sqlite3_errmsg(h));
       return std::vector<std::string>{};
     }
-    std::vector<std::string> out;
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int c = 0; c < sqlite3_column_count(s); ++c) {
-        const unsigned char* v = sqlite3_column_text(s, c);
-        row += (c ? "|" : "") + std::string(v ? reinterpret_cast<const char*>(v) : "NULL");
-      }
-      out.push_back(row);
-    }
-    sqlite3_finalize(s);
-    return out;
+    return testing::StepRows(s);
   };
   for (const std::string& r : query("PRAGMA integrity_check")) rows.push_back("integrity " + r);
   for (const std::string& table :
