@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -149,14 +150,18 @@ TEST(Resume, KilledAtSeededRandomMomentsAndResumedEqualsAnUninterruptedRun) {
   // The moments are drawn over the time the whole sweep takes on this machine (on two threads;
   // the killed runs use one, so they take about twice as long), so that they fall in every phase
   // however fast or loaded the machine is: before the DB exists, before its schema, before the
-  // first commit, between commits.
+  // first commit, between commits. A resumed run only has the points left to do, so its moment is
+  // scaled by the share of points left: otherwise most resumes finish before their kill and a DB
+  // rarely sees three kills.
   const double duration =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::mt19937 rng(20261215);
   std::uniform_real_distribution<double> moment(0.1 * duration, 1.2 * duration);
   int kills = 0, kills_here = 0, verified = 0;
-  for (int attempt = 0; attempt < 12 && verified == 0; ++attempt) {
-    const double seconds = moment(rng);
+  for (int attempt = 0; attempt < 12 && verified == 0 && kills_here < 5; ++attempt) {
+    const double left_share =
+        WhatIsLeft(killed) == Left::kSchema ? 1.0 - StoredRuns(killed) / 9000.0 : 1.0;
+    const double seconds = moment(rng) * std::max(left_share, 0.05);
     const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " +
                                 ShellQuote(LADDER_CLI) + " run " + ShellQuote(config) + " --db " +
                                 ShellQuote(killed) + " --threads 1 -q" +
