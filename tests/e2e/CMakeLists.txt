@@ -122,3 +122,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(bad_inputs_test PRIVATE -Wno-maybe-uninitialized)  # std::regex, GCC 12
 endif()
 gtest_discover_tests(bad_inputs_test PROPERTIES TIMEOUT 120)
+
+# The paper's rows bit for bit (configs/paper.toml, about 2 s).
+add_executable(paper_digest_test paper_digest_test.cc)
+target_link_libraries(paper_digest_test PRIVATE ladder_testing SQLite::SQLite3)
+target_compile_definitions(paper_digest_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(paper_digest_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+gtest_discover_tests(paper_digest_test PROPERTIES TIMEOUT 300)
