@@ -1,7 +1,8 @@
 // ladder-robotd: an emulator of the two robots and the ladder behind the robot link, so that the
 // hardware path runs end to end without hardware (docs/hardware.md).
 //   ladder-robotd --port P [--lockstep] [--latency-ms X] [--noise SIGMA --seed N]
-//                 [--watchdog-ms T] [--rate-hz R]
+//                 [--watchdog-ms T] [--rate-hz R] [--hello-timeout-ms H]
+//                 [--idle-timeout-ms I] [--send-timeout-ms S]
 // serves robot A on 127.0.0.1:P and robot B on 127.0.0.1:P+1. Logs go to stderr, one line per
 // event; SIGTERM or SIGINT ends it cleanly (exit 0).
 #include <CLI/CLI.hpp>
@@ -51,6 +52,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 3.6e6));
   app.add_option("--rate-hz", o.rate_hz, "Control steps per second when not in lockstep")
       ->check(CLI::Range(0.1, 10000.0));
+  app.add_option("--hello-timeout-ms", o.hello_timeout_ms,
+                 "Close a connection that sends no hello for this long")
+      ->check(CLI::Range(1.0, 3.6e6));
+  app.add_option("--idle-timeout-ms", o.idle_timeout_ms,
+                 "Drop an engine that sends no valid frame for this long")
+      ->check(CLI::Range(1.0, 3.6e6));
+  app.add_option("--send-timeout-ms", o.send_timeout_ms,
+                 "Drop an engine that takes none of its answers for this long")
+      ->check(CLI::Range(1.0, 3.6e6));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

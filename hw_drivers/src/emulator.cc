@@ -3,10 +3,12 @@
 #include <poll.h>
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "robot_link.h"
 #include "spring_damper_model.h"
@@ -20,9 +22,43 @@ using namespace std::chrono_literals;
 
 const char* kRobotNames[2] = {"robot A", "robot B"};
 
+// Above this many unsent bytes of answers, an engine's requests are not read until it takes some:
+// a flood of requests that never reads its answers fills its own socket, not the emulator's memory.
+constexpr size_t kQueueHighWater = 64 * 1024;
+// Free-running states are sent whether or not the engine asks; beyond this many unsent bytes the
+// engine is dropped at once rather than after the send timeout.
+constexpr size_t kQueueLimit = 1024 * 1024;
+// Connections waiting for their hello, per robot; a new one closes the oldest beyond this.
+constexpr size_t kMaxWaiting = 16;
+
+using Millis = std::chrono::duration<double, std::milli>;
+
+std::string MsText(double ms) {
+  return std::to_string(static_cast<int64_t>(ms)) + " ms";
+}
+
+// A connection that has not said hello yet: it holds no robot, and is closed if its hello does not
+// come within the hello timeout.
+struct Waiting {
+  Connection connection;
+  Clock::time_point since;
+};
+
+// What a peer sent that was not a frame: "7 bytes of an unfinished frame", "nothing".
+std::string Leftovers(const Connection& c) {
+  std::string out = c.DescribeRefused();
+  if (c.unfinished_bytes() > 0) {
+    out += (out.empty() ? "" : " and ") + std::to_string(c.unfinished_bytes()) +
+           " bytes of an unfinished frame";
+  }
+  return out;
+}
+
 // One robot's endpoint and what its engine has told it.
 struct Session {
   std::optional<Connection> connection;
+  Clock::time_point last_frame;     // the engine's last valid frame (the idle timeout)
+  Clock::time_point last_progress;  // its queued answers last moved, or began (the send timeout)
   bool configured = false, active = false, stopped = false, watchdog = false;
   bool has_command = false;
   Vec2 command = Vec2::Zero();
@@ -51,6 +87,7 @@ struct Emulator::Impl {
   std::function<void(const std::string&)> log;
   Listener listener_a, listener_b;
   std::array<Session, 2> sessions;
+  std::array<std::vector<Waiting>, 2> waiting;
   spring_damper::Model model{spring_damper::Parameters{}};
   bool model_ready = false;
   bool lockstep = false;
@@ -97,16 +134,29 @@ struct Emulator::Impl {
     return s;
   }
 
+  // Queues an answer and sends what the socket takes now; never waits for the engine to read.
   void Answer(int r, const Message& m) {
     Session& s = sessions[r];
     if (!s.connection) return;
     if (options.latency_ms > 0) {
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(options.latency_ms));
     }
+    if (s.connection->queued() == 0) s.last_progress = Clock::now();
+    s.connection->Enqueue(m);
+    Flush(r);
+  }
+
+  void Flush(int r) {
+    Session& s = sessions[r];
+    if (!s.connection || s.connection->queued() == 0) return;
     try {
-      s.connection->Send(m);
+      if (s.connection->Flush() > 0) s.last_progress = Clock::now();
     } catch (const LinkError& e) {
       Drop(r, e.what());
+      return;
+    }
+    if (s.connection->queued() > kQueueLimit) {
+      Drop(r, "more than " + std::to_string(kQueueLimit) + " bytes of its answers unread");
     }
   }
 
@@ -114,6 +164,26 @@ struct Emulator::Impl {
     log(std::string(kRobotNames[r]) + ": disconnected (" + why + "); it brakes");
     sessions[r] = Session{};
     if (model_ready) model.SetBraking(r, true);
+  }
+
+  // An engine that is silent too long, or does not take its answers, gives its robot up. A silent
+  // one is told why first (best effort: it may not read either).
+  void CheckTimeouts(int r) {
+    Session& s = sessions[r];
+    if (!s.connection) return;
+    const auto now = Clock::now();
+    if (s.connection->queued() > 0 &&
+        Millis(now - s.last_progress).count() > options.send_timeout_ms) {
+      Drop(r, "it took none of its answers for " + MsText(options.send_timeout_ms) + ", " +
+                  std::to_string(s.connection->queued()) + " bytes of them waiting");
+    } else if (Millis(now - s.last_frame).count() > options.idle_timeout_ms) {
+      const std::string left = Leftovers(*s.connection);
+      const std::string why = "no valid frame for " + MsText(options.idle_timeout_ms) +
+                              (left.empty() ? "" : ", only " + left);
+      Answer(r, Error{10, "closing the connection: " + why +
+                              "; an engine with nothing to say sends heartbeats"});
+      if (s.connection) Drop(r, why);
+    }
   }
 
   void OnConfigure(int r, const link::Configure& c) {
@@ -207,31 +277,91 @@ struct Emulator::Impl {
   }
 
   void AcceptAndRead(int r) {
-    Listener& listener = r == 0 ? listener_a : listener_b;
-    Session& s = sessions[r];
     // The current engine's frames first, so that an engine that hung up and connects again (the
     // next run of a sweep) finds its old session dropped rather than "already connected".
     ReadFrames(r);
-    if (std::optional<Connection> c = listener.Accept(0ms)) {
-      if (s.connection) {
-        c->Send(Error{6, std::string(kRobotNames[r]) + " already has an engine connected"});
+    Listener& listener = r == 0 ? listener_a : listener_b;
+    std::vector<Waiting>& queue = waiting[r];
+    while (std::optional<Connection> c = listener.Accept(0ms)) {
+      if (queue.size() >= kMaxWaiting) {
+        log(std::string(kRobotNames[r]) + ": closed the oldest of " + std::to_string(kMaxWaiting) +
+            " connections waiting for their hello");
+        queue.erase(queue.begin());
+      }
+      queue.push_back(Waiting{std::move(*c), Clock::now()});
+    }
+    for (size_t i = 0; i < queue.size();) {
+      if (ServeWaiting(r, queue[i])) {
+        queue.erase(queue.begin() + static_cast<std::ptrdiff_t>(i));
       } else {
-        s = Session{};
-        s.connection = std::move(*c);
-        log(std::string(kRobotNames[r]) + ": connected");
-        ReadFrames(r);
+        ++i;
       }
     }
+    if (sessions[r].connection) ReadFrames(r);  // what a new engine sent after its hello
+    CheckTimeouts(r);
+  }
+
+  // Reads a connection that has not said hello; true when it is done with (it became the robot's
+  // engine, was refused, hung up or timed out).
+  bool ServeWaiting(int r, Waiting& w) {
+    const auto Refuse = [&](const Error& e) {
+      try {
+        w.connection.Enqueue(e);
+        w.connection.Flush();
+      } catch (const LinkError&) {
+      }
+    };
+    try {
+      while (std::optional<Frame> f = w.connection.Receive(0ms)) {
+        const Hello* hello = std::get_if<Hello>(&f->message);
+        if (!hello) {
+          Refuse(Error{11, std::string(kRobotNames[r]) + " answers nothing before a hello"});
+          continue;
+        }
+        if (hello->robot != r) {
+          Refuse(Error{1, std::string("this endpoint is ") + kRobotNames[r] +
+                              ", the hello asked for robot " + (hello->robot ? "B" : "A")});
+          continue;
+        }
+        if (sessions[r].connection) {
+          log(std::string(kRobotNames[r]) +
+              ": refused a second engine's hello: it already has an engine connected");
+          Refuse(Error{6, std::string(kRobotNames[r]) + " already has an engine connected"});
+          return true;
+        }
+        Session& s = sessions[r];
+        s = Session{};
+        s.connection = std::move(w.connection);
+        s.last_frame = Clock::now();
+        log(std::string(kRobotNames[r]) + ": connected");
+        Answer(r, Hello{kLinkVersionMajor, kLinkVersionMinor, static_cast<uint8_t>(r)});
+        return true;
+      }
+    } catch (const LinkError&) {
+      return true;  // it hung up before its hello
+    }
+    if (Millis(Clock::now() - w.since).count() > options.hello_timeout_ms) {
+      const std::string left = Leftovers(w.connection);
+      log(std::string(kRobotNames[r]) + ": closed a connection that sent no hello within " +
+          MsText(options.hello_timeout_ms) + " (it sent " + (left.empty() ? "nothing" : left) +
+          ")");
+      Refuse(
+          Error{9, "closing the connection: no hello within " + MsText(options.hello_timeout_ms)});
+      return true;
+    }
+    return false;
   }
 
   void ReadFrames(int r) {
     Session& s = sessions[r];
-    if (!s.connection) return;
+    // An engine with many answers unread is not read either, until it takes some (or is dropped).
+    if (!s.connection || s.connection->queued() >= kQueueHighWater) return;
     try {
       // An answer that fails drops the session (and its connection) inside Handle.
-      while (s.connection) {
+      while (s.connection && s.connection->queued() < kQueueHighWater) {
         std::optional<Frame> f = s.connection->Receive(0ms);
         if (!f) break;
+        s.last_frame = Clock::now();
         Handle(r, *f);
       }
       if (s.connection && (s.connection->malformed() > s.malformed_seen ||
@@ -305,14 +435,20 @@ void Emulator::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     for (int r = 0; r < 2; ++r) impl_->AcceptAndRead(r);
     impl_->Tick();
-    // Wait for the next byte or at most 1 ms; lockstep answers as soon as both commands are in.
+    // Wait for the next byte, for room to send queued answers, or at most 1 ms; lockstep answers
+    // as soon as both commands are in.
     std::vector<pollfd> fds;
     for (int r = 0; r < 2; ++r) {
       fds.push_back({(r == 0 ? impl_->listener_a : impl_->listener_b).fd(), POLLIN, 0});
-      if (impl_->sessions[r].connection)
-        fds.push_back({impl_->sessions[r].connection->fd(), POLLIN, 0});
+      if (const std::optional<Connection>& c = impl_->sessions[r].connection) {
+        const short events = static_cast<short>((c->queued() < kQueueHighWater ? POLLIN : 0) |
+                                                (c->queued() > 0 ? POLLOUT : 0));
+        fds.push_back({c->fd(), events, 0});
+      }
+      for (const Waiting& w : impl_->waiting[r]) fds.push_back({w.connection.fd(), POLLIN, 0});
     }
     ::poll(fds.data(), fds.size(), 1);
+    for (int r = 0; r < 2; ++r) impl_->Flush(r);
   }
   for (int r = 0; r < 2; ++r) {
     if (impl_->sessions[r].connection) impl_->Answer(r, Error{8, "the emulator is shutting down"});

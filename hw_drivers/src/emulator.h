@@ -5,6 +5,11 @@
 // A robot whose commands stop for longer than the watchdog time brakes to rest within its
 // acceleration limit. Reported positions and forces can carry seeded Gaussian noise, and answers
 // a fixed latency.
+//
+// No peer can lock a robot: a connection holds its robot only from its hello on (others may say
+// hello meanwhile), one without a hello in time is closed, an engine that sends no valid frame
+// for the idle time is dropped, and answers go out through a queue that never blocks, so an
+// engine that does not read them stalls nobody and is dropped when they stay unread too long.
 #ifndef LADDER_HW_DRIVERS_EMULATOR_H_
 #define LADDER_HW_DRIVERS_EMULATOR_H_
 
@@ -23,8 +28,12 @@ struct EmulatorOptions {
   double latency_ms = 0.0;  ///< added before every answer
   double noise = 0.0;       ///< standard deviation added to reported positions and forces
   uint64_t seed = 1;
-  double watchdog_ms = 500.0;  ///< no valid command for this long: the robot brakes
-  double rate_hz = 50.0;       ///< control steps per second when free-running
+  double watchdog_ms = 500.0;        ///< no valid command for this long: the robot brakes
+  double rate_hz = 50.0;             ///< control steps per second when free-running
+  double hello_timeout_ms = 3000.0;  ///< a connection without a hello for this long is closed
+  double idle_timeout_ms = 5000.0;   ///< an engine without a valid frame for this long is dropped
+  double send_timeout_ms = 3000.0;   ///< an engine that takes none of its answers for this long
+                                     ///< (its queue stays full) is dropped
 };
 
 class Emulator {

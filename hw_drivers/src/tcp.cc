@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 
 namespace ladder::link {
@@ -54,8 +55,12 @@ Connection::Connection(Connection&& other) noexcept
       decoder_(std::move(other.decoder_)),
       malformed_(other.malformed_),
       stray_bytes_(other.stray_bytes_),
-      first_malformed_(std::move(other.first_malformed_)) {
+      first_malformed_(std::move(other.first_malformed_)),
+      out_(std::move(other.out_)),
+      out_sent_(other.out_sent_) {
   other.fd_ = -1;
+  other.out_.clear();
+  other.out_sent_ = 0;
 }
 
 Connection& Connection::operator=(Connection&& other) noexcept {
@@ -67,7 +72,11 @@ Connection& Connection::operator=(Connection&& other) noexcept {
     malformed_ = other.malformed_;
     stray_bytes_ = other.stray_bytes_;
     first_malformed_ = std::move(other.first_malformed_);
+    out_ = std::move(other.out_);
+    out_sent_ = other.out_sent_;
     other.fd_ = -1;
+    other.out_.clear();
+    other.out_sent_ = 0;
   }
   return *this;
 }
@@ -109,20 +118,48 @@ Connection Connection::Connect(const Endpoint& to, std::chrono::milliseconds tim
 }
 
 void Connection::Send(const Message& m) {
-  if (fd_ < 0) throw LinkError("the connection is closed");
-  const std::vector<uint8_t> frame = Encode(m, sequence_++);
-  size_t sent = 0;
-  while (sent < frame.size()) {
-    const ssize_t n = ::send(fd_, frame.data() + sent, frame.size() - sent, MSG_NOSIGNAL);
-    if (n > 0) {
-      sent += static_cast<size_t>(n);
-    } else if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+  Enqueue(m);
+  while (queued() > 0) {
+    if (Flush() == 0) {
       pollfd p{fd_, POLLOUT, 0};
       ::poll(&p, 1, 100);
+    }
+  }
+}
+
+void Connection::Enqueue(const Message& m) {
+  if (fd_ < 0) throw LinkError("the connection is closed");
+  const std::vector<uint8_t> frame = Encode(m, sequence_++);
+  out_.insert(out_.end(), frame.begin(), frame.end());
+}
+
+size_t Connection::Flush() {
+  if (fd_ < 0) throw LinkError("the connection is closed");
+  size_t sent = 0;
+  while (out_sent_ < out_.size()) {
+    const ssize_t n =
+        ::send(fd_, out_.data() + out_sent_, out_.size() - out_sent_, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      out_sent_ += static_cast<size_t>(n);
+      sent += static_cast<size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else if (n == 0 || errno == EAGAIN || errno == EWOULDBLOCK) {
+      break;
     } else {
       throw LinkError(std::string("the peer is gone (") + std::strerror(errno) + ")");
     }
   }
+  // Drop what was sent once it is all sent, or once it is a large share, so that the queue holds
+  // no more than its unsent bytes for long.
+  if (out_sent_ == out_.size()) {
+    out_.clear();
+    out_sent_ = 0;
+  } else if (out_sent_ >= 65536) {
+    out_.erase(out_.begin(), out_.begin() + static_cast<std::ptrdiff_t>(out_sent_));
+    out_sent_ = 0;
+  }
+  return sent;
 }
 
 std::string Connection::DescribeRefused() const {

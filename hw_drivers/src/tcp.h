@@ -1,5 +1,6 @@
 // Just enough TCP for the robot link, on POSIX sockets: a listening socket, connect with a
-// deadline, and framed send/receive with deadlines. Everything fails with LinkError and a sentence.
+// deadline, framed send/receive with deadlines, and a send queue that never blocks (for a server
+// that must not wait on one slow peer). Everything fails with LinkError and a sentence.
 #ifndef LADDER_HW_DRIVERS_TCP_H_
 #define LADDER_HW_DRIVERS_TCP_H_
 
@@ -8,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "robot_link.h"
 
@@ -39,8 +41,16 @@ class Connection {
   /// Connects within `timeout`. @throws LinkError ("connection refused", "timed out", ...)
   static Connection Connect(const Endpoint& to, std::chrono::milliseconds timeout);
 
-  /// Sends one message with the next sequence number. @throws LinkError if the peer is gone.
+  /// Sends one message with the next sequence number, waiting as long as the socket is full
+  /// (after whatever Enqueue queued). @throws LinkError if the peer is gone.
   void Send(const Message& m);
+  /// Queues one message with the next sequence number; nothing is sent until Flush.
+  void Enqueue(const Message& m);
+  /// Sends as much of the queue as the socket takes now, without waiting; returns the bytes sent.
+  /// @throws LinkError if the peer is gone.
+  size_t Flush();
+  /// Bytes queued and not yet taken by the socket.
+  size_t queued() const { return out_.size() - out_sent_; }
   /// The next valid frame within `timeout`, nullopt when the time is up. A malformed frame is
   /// skipped and counted (malformed()); the peer closing the connection throws LinkError.
   std::optional<Frame> Receive(std::chrono::milliseconds timeout);
@@ -54,6 +64,8 @@ class Connection {
   std::string DescribeRefused() const;
   /// Why the first malformed frame was refused (the later ones are often its debris).
   const std::string& first_malformed() const { return first_malformed_; }
+  /// Bytes received of a frame that has not arrived whole yet.
+  size_t unfinished_bytes() const { return decoder_.buffered(); }
   bool open() const { return fd_ >= 0; }
   void Close();
 
@@ -64,6 +76,8 @@ class Connection {
   uint64_t malformed_ = 0;
   uint64_t stray_bytes_ = 0;
   std::string first_malformed_;
+  std::vector<uint8_t> out_;  // the send queue; its first out_sent_ bytes are sent
+  size_t out_sent_ = 0;
 };
 
 /// A socket listening on 127.0.0.1:port (port 0: any free port).
