@@ -57,8 +57,10 @@ std::string Leftovers(const Connection& c) {
 // One robot's endpoint and what its engine has told it.
 struct Session {
   std::optional<Connection> connection;
-  Clock::time_point last_frame;     // the engine's last valid frame (the idle timeout)
-  Clock::time_point last_progress;  // its queued answers last moved, or began (the send timeout)
+  Clock::time_point last_frame;  // the engine's last valid frame (the idle timeout)
+  // Since when its socket has been full, with answers queued behind it (the send timeout); empty
+  // while everything sent has been taken.
+  std::optional<Clock::time_point> full_since;
   bool configured = false, active = false, stopped = false, watchdog = false;
   bool has_command = false;
   Vec2 command = Vec2::Zero();
@@ -141,7 +143,6 @@ struct Emulator::Impl {
     if (options.latency_ms > 0) {
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(options.latency_ms));
     }
-    if (s.connection->queued() == 0) s.last_progress = Clock::now();
     s.connection->Enqueue(m);
     Flush(r);
   }
@@ -150,10 +151,17 @@ struct Emulator::Impl {
     Session& s = sessions[r];
     if (!s.connection || s.connection->queued() == 0) return;
     try {
-      if (s.connection->Flush() > 0) s.last_progress = Clock::now();
+      s.connection->Flush();
     } catch (const LinkError& e) {
       Drop(r, e.what());
       return;
+    }
+    // An engine that reads keeps its socket from filling (loopback takes megabytes a
+    // millisecond); one whose socket stays full does not read, however little it takes.
+    if (s.connection->queued() == 0) {
+      s.full_since.reset();
+    } else if (!s.full_since) {
+      s.full_since = Clock::now();
     }
     if (s.connection->queued() > kQueueLimit) {
       Drop(r, "more than " + std::to_string(kQueueLimit) + " bytes of its answers unread");
@@ -172,10 +180,10 @@ struct Emulator::Impl {
     Session& s = sessions[r];
     if (!s.connection) return;
     const auto now = Clock::now();
-    if (s.connection->queued() > 0 &&
-        Millis(now - s.last_progress).count() > options.send_timeout_ms) {
-      Drop(r, "it took none of its answers for " + MsText(options.send_timeout_ms) + ", " +
-                  std::to_string(s.connection->queued()) + " bytes of them waiting");
+    if (s.full_since && Millis(now - *s.full_since).count() > options.send_timeout_ms) {
+      Drop(r, "it does not read its answers: its socket stayed full for " +
+                  MsText(options.send_timeout_ms) + ", " + std::to_string(s.connection->queued()) +
+                  " bytes more waiting");
     } else if (Millis(now - s.last_frame).count() > options.idle_timeout_ms) {
       const std::string left = Leftovers(*s.connection);
       const std::string why = "no valid frame for " + MsText(options.idle_timeout_ms) +
@@ -312,7 +320,9 @@ struct Emulator::Impl {
       }
     };
     try {
-      while (std::optional<Frame> f = w.connection.Receive(0ms)) {
+      // Refusals queue up too: a peer that sends frames and reads nothing is not read further.
+      std::optional<Frame> f;
+      while (w.connection.queued() < kQueueHighWater && (f = w.connection.Receive(0ms))) {
         const Hello* hello = std::get_if<Hello>(&f->message);
         if (!hello) {
           Refuse(Error{11, std::string(kRobotNames[r]) + " answers nothing before a hello"});
@@ -354,8 +364,13 @@ struct Emulator::Impl {
 
   void ReadFrames(int r) {
     Session& s = sessions[r];
-    // An engine with many answers unread is not read either, until it takes some (or is dropped).
-    if (!s.connection || s.connection->queued() >= kQueueHighWater) return;
+    if (!s.connection) return;
+    // An engine with many answers unread is not read either, until it takes some (or is dropped
+    // by the send timeout); meanwhile its silence is not its own, so the idle time does not run.
+    if (s.connection->queued() >= kQueueHighWater) {
+      s.last_frame = Clock::now();
+      return;
+    }
     try {
       // An answer that fails drops the session (and its connection) inside Handle.
       while (s.connection && s.connection->queued() < kQueueHighWater) {

@@ -308,11 +308,12 @@ TEST(EmulatorPeers, AnEngineThatFallsSilentAfterItsHelloIsDroppedAndTheNextIsSer
   ServesARealEngine(served.A(), 0);
 }
 
-TEST(EmulatorPeers, AFloodThatNeverReadsItsAnswersStallsNobodyAndIsDropped) {
-  Served served(ShortTimeouts());
-  // Small socket buffers on the flooder's side, so that its answers pile up soon.
+// An engine of robot A with small socket buffers that says hello, then sends stop requests (16
+// bytes, each answered with an 89-byte state) as fast as the socket takes them without reading,
+// until the socket has taken nothing for 300 ms (or 16 MB went out).
+Connection FloodingEngine(const Served& served) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  ASSERT_GE(fd, 0);
+  EXPECT_GE(fd, 0);
   Connection flooder(fd);
   const int small = 4096;
   ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
@@ -321,13 +322,10 @@ TEST(EmulatorPeers, AFloodThatNeverReadsItsAnswersStallsNobodyAndIsDropped) {
   address.sin_family = AF_INET;
   address.sin_port = htons(served.A().port);
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
   flooder.Send(Hello{kLinkVersionMajor, kLinkVersionMinor, 0});
   std::optional<Frame> hello = flooder.Receive(5000ms);
-  ASSERT_TRUE(hello && std::holds_alternative<Hello>(hello->message)) << served.Log();
-
-  // Stop requests (16 bytes, each answered with an 89-byte state), sent as fast as the socket
-  // takes them, never reading, until it has taken nothing for 300 ms (or 16 MB went out).
+  EXPECT_TRUE(hello && std::holds_alternative<Hello>(hello->message)) << served.Log();
   std::vector<uint8_t> burst;
   for (uint32_t i = 0; i < 4096; ++i) {
     const std::vector<uint8_t> frame = Encode(Stop{}, i + 1);
@@ -349,12 +347,40 @@ TEST(EmulatorPeers, AFloodThatNeverReadsItsAnswersStallsNobodyAndIsDropped) {
     }
   }
   EXPECT_GT(sent, 100000u) << "the flood hardly started";
+  return flooder;
+}
+
+constexpr const char* kDroppedForNotReading =
+    "robot A: disconnected (it does not read its answers: its socket stayed full for 600 ms, ";
+
+TEST(EmulatorPeers, AFloodThatNeverReadsItsAnswersStallsNobodyAndIsDropped) {
+  Served served(ShortTimeouts());
+  Connection flooder = FloodingEngine(served);
   // The other robot is served meanwhile: the emulator does not wait on robot A's engine.
   ServesARealEngine(served.B(), 1);
-  EXPECT_TRUE(served.WaitForLog("robot A: disconnected (it took none of its answers for 600 ms, ",
-                                kGenerous))
-      << served.Log();
+  EXPECT_TRUE(served.WaitForLog(kDroppedForNotReading, kGenerous)) << served.Log();
   // And once it is dropped, robot A serves the next engine.
+  ServesARealEngine(served.A(), 0);
+}
+
+TEST(EmulatorPeers, AnEngineThatReadsTooLittleToKeepItsSocketFromFillingIsDroppedToo) {
+  EmulatorOptions o = ShortTimeouts();
+  o.send_timeout_ms = 2000;  // so that it is still connected when it starts reading
+  Served served(o);
+  Connection flooder = FloodingEngine(served);
+  // It takes 4 KB every 20 ms, less than its requests ask for: its socket never empties, so that
+  // reading now and then is no excuse.
+  bool dropped = false;
+  for (auto until = std::chrono::steady_clock::now() + kGenerous;
+       !dropped && std::chrono::steady_clock::now() < until;) {
+    uint8_t bytes[4096];
+    ::recv(flooder.fd(), bytes, sizeof bytes, MSG_DONTWAIT);
+    std::this_thread::sleep_for(20ms);
+    dropped = served.Log().find(
+                  "robot A: disconnected (it does not read its answers: its socket "
+                  "stayed full for 2000 ms, ") != std::string::npos;
+  }
+  EXPECT_TRUE(dropped) << served.Log();
   ServesARealEngine(served.A(), 0);
 }
 
