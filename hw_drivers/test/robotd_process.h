@@ -76,6 +76,9 @@ class RobotdProcess {
   bool Start(const std::string& robotd, const std::vector<std::string>& flags, uint16_t port) {
     std::vector<std::string> args = {robotd, "--port", std::to_string(port)};
     args.insert(args.end(), flags.begin(), flags.end());
+    // A log left by an earlier process (an earlier attempt, or a repeated test) must not be read
+    // as this one's "serving" line before the child truncates it.
+    ::unlink(log_path_.c_str());
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
