@@ -15,7 +15,7 @@ add_executable(simulation_properties_test simulation_properties_test.cc)
 target_link_libraries(simulation_properties_test PRIVATE ladder_testing)
 target_compile_definitions(simulation_properties_test PRIVATE
   LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}")
-add_dependencies(simulation_properties_test ladder_plugin_alg1 ladder_plugin_alg2
+add_dependencies(simulation_properties_test ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_alg3
                  ladder_plugin_ideal_spring)
 gtest_discover_tests(simulation_properties_test)
 

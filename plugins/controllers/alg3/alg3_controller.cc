@@ -4,7 +4,8 @@
 // leader's remaining distance / v, the leader heads straight for its goal at v and the follower
 // adds the rotation about the leader that spreads the remaining log-tan angle evenly over that
 // distance. Where the test fails, the ladder turns about its midpoint while the midpoint slides
-// along the ladder (the shape of Theorem 2's optimal motion). Written against the public SDK only;
+// along the ladder (the shape of Theorem 2's optimal motion), as fast as the midpoint's way
+// requires against the turn still to do. Written against the public SDK only;
 // no state between calls.
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,11 @@ double Wrap(double a) {
   while (a <= -std::numbers::pi) a += 2 * std::numbers::pi;
   return a;
 }
+
+/// A remaining turn within this of 0 or of pi (radians) is taken as exactly none or exactly half
+/// a turn: far more than the rounding of an angle between coordinate differences, far less than
+/// one step's turn.
+constexpr double kAngleRounding = 1e-9;
 
 Vec2 Perp(const Vec2& a) {
   return Vec2(-a.y(), a.x());
@@ -116,7 +122,14 @@ class Alg3Controller {
     if (D == 0.0 || length == 0.0) return false;
     const Vec2 h = to_lead / D;
     const double theta = AngleFromTo(h, e), beta = AngleFromTo(h, e_goal);
-    const double delta = Wrap(beta - theta);
+    // A turn of rounding size is none: its sign is noise, and a wrong sign would fail the test
+    // below and leave a pure translation to the midpoint law, which cannot move the ladder
+    // across itself.
+    double delta = Wrap(beta - theta);
+    if (std::abs(delta) <= kAngleRounding) delta = 0.0;
+    // The leader's arrival rule shortens its last step to D; the follower's command is built
+    // from that step, not from v, or it would swing the ladder about a leader that stays put.
+    const double speed = std::min(v, D / o.dt);
     double omega = 0.0;  // the ladder's rotation rate about the leader, radians per time unit
     if (delta != 0.0) {
       // In the frame mirrored so that the ladder turns counterclockwise, from th to be.
@@ -126,16 +139,19 @@ class Alg3Controller {
       const double need = std::log(std::tan(be / 2)) - std::log(std::tan(th / 2));
       const double per_distance = capacity_ * 2.0 / ell;
       if (need > per_distance * D) return false;
-      omega = sign * std::min(v * std::sin(th) * std::min(per_distance, lead_ * need / D),
+      omega = sign * std::min(speed * std::sin(th) * std::min(per_distance, lead_ * need / D),
                               std::abs(delta) / o.dt);
     }
-    const Vec2 lead_v = v * h;
+    const Vec2 lead_v = speed * h;
     *out = self_leads ? lead_v : Vec2(lead_v + ell * omega * Perp(e / length));
     return true;
   }
 
   // Theorem 2's shape: the midpoint moves along the ladder, towards its goal's side, and the
-  // ladder turns about the midpoint with the speed left; both robots move at v.
+  // ladder turns about the midpoint with the speed left; both robots move at v. The sliding speed
+  // grows with the midpoint's way |m| measured against the turn still to do, so a ladder that
+  // turns nearly in place turns at full rate (the optimal motion's rate) instead of sliding to
+  // and fro, and a way of rounding size (an in-place turn far from the origin) counts as none.
   bool MidpointLaw(const Observation& o, const Vec2& to_self, const Vec2& to_other,
                    Vec2* out) const {
     const double v = o.max_speed;
@@ -143,10 +159,23 @@ class Alg3Controller {
     const double n = ladder.norm();
     const Vec2 mid_to_goal = 0.5 * (to_self + to_other);
     const double m = mid_to_goal.norm();
-    if (n == 0.0 || m == 0.0) return false;
+    if (n == 0.0) return false;
     const Vec2 axis = ladder / n;
-    const double u = along_ * v * axis.dot(mid_to_goal / m);
-    const double delta = AngleFromTo(ladder, o.self_goal - o.other_goal);
+    double delta = AngleFromTo(ladder, o.self_goal - o.other_goal);
+    if (std::numbers::pi - std::abs(delta) <= kAngleRounding) {
+      // Half a turn either way: rounding would pick the sense, differently in a rotated or
+      // shifted frame. Pick it from the instance instead: cross * dot is unchanged when self and
+      // other swap, and flips with a mirror image. Clockwise when it is positive measured fewer
+      // steps over random end swaps than the other choice.
+      const double side = Cross(ladder, mid_to_goal) * ladder.dot(mid_to_goal);
+      if (side != 0.0) delta = side > 0.0 ? -std::numbers::pi : std::numbers::pi;
+    }
+    // The midpoint's way against half the arc each end still has to turn through (a quarter of
+    // |delta| n): u = along v cos(ladder, m) |m| / hypot(|m|, |delta| n / 4). Weighing the whole
+    // arc measured worse on the paper's grid (docs/alg3.md).
+    const double turn = std::abs(delta) * n / 4;
+    const double reach = std::hypot(m, turn);
+    const double u = reach == 0.0 ? 0.0 : along_ * v * axis.dot(mid_to_goal) / reach;
     const double w = std::min(std::sqrt(std::max(0.0, v * v - u * u)),  // perpendicular speed
                               std::abs(delta) * n / (2 * o.dt));        // no overshoot
     *out = u * axis + (delta >= 0.0 ? w : -w) * Perp(axis);

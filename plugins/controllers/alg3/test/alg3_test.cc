@@ -148,9 +148,53 @@ TEST(Alg3Controller, InfeasibleStateTurnsAboutTheMidpointAtFullSpeed) {
   EXPECT_NEAR(out_a.dot(axis), out_b.dot(axis), 1e-12);
   EXPECT_NEAR(out_a.dot(normal), -out_b.dot(normal), 1e-12);
   EXPECT_GT(out_a.dot(normal), 0.1);  // counterclockwise, from 1 to 179 degrees
-  // The documented along-ladder speed: along * v * cos(angle(ladder, midpoint's way)).
+  // The documented along-ladder speed: along * v * (axis . m) / hypot(|m|, |delta| l / 4).
   const Vec2 mid = 0.5 * ((p.ga - p.a) + (p.gb - p.b));
-  EXPECT_NEAR(out_a.dot(axis), 0.9 * axis.dot(mid.normalized()), 1e-12);
+  const double delta = std::atan2(Cross(p.a - p.b, p.ga - p.gb), (p.a - p.b).dot(p.ga - p.gb));
+  EXPECT_NEAR(out_a.dot(axis), 0.9 * axis.dot(mid) / std::hypot(mid.norm(), delta * 100 / 4),
+              1e-12);
+}
+
+// A ladder that turns nearly in place turns at the optimal motion's rate: both robots at v across
+// the ladder, hardly any sliding, whether the midpoint has 0.5 to go along the ladder or only the
+// rounding of coordinates near 1000 (before, both slid at 0.9 v and turned at 0.44 v).
+TEST(Alg3Controller, NearInPlaceTurnTurnsAtFullRate) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  for (const Vec2& way : {Vec2(0.5, 0), Vec2(1e-12, 0), Vec2(0, 0.5), Vec2(-3e-13, 2e-13)}) {
+    for (const Vec2& at : {Vec2(0, 0), Vec2(1000, 0), Vec2(-700, 1e4)}) {
+      const Points p{at + Vec2(50, 0), at - Vec2(50, 0), at + way + Vec2(0, 50),
+                     at + way - Vec2(0, 50)};
+      const Vec2 out_a = c.Compute(Observe(p.a, p.b, p.ga, p.gb));
+      const Vec2 out_b = c.Compute(Observe(p.b, p.a, p.gb, p.ga));
+      EXPECT_LT(std::abs(out_a.x()), 0.02) << way.transpose() << " at " << at.transpose();
+      EXPECT_GT(out_a.y(), 0.999) << way.transpose() << " at " << at.transpose();
+      EXPECT_LT(out_b.y(), -0.999) << way.transpose() << " at " << at.transpose();
+    }
+  }
+}
+
+// An exact half turn can go either way. The sense comes from the instance, not from the rounding
+// of an angle of pi: rotating and shifting the instance rotates the command, and both robots turn
+// the same way.
+TEST(Alg3Controller, HalfTurnSenseDoesNotDependOnTheFrame) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), u(-1000.0, 1000.0), way(0.0, 5.0);
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 m(u(rng), u(rng)), half = Polar(50, angle(rng)), w = Polar(way(rng), angle(rng));
+    const Points p{m + half, m - half, m + w - half, m + w + half};
+    const double phi = angle(rng);
+    Eigen::Matrix2d rot;
+    rot << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
+    const Vec2 shift(u(rng), u(rng));
+    auto t = [&](const Vec2& x) { return Vec2(rot * x + shift); };
+    const Vec2 out = c.Compute(Observe(p.a, p.b, p.ga, p.gb));
+    const Vec2 other = c.Compute(Observe(p.b, p.a, p.gb, p.ga));
+    const Vec2 moved = c.Compute(Observe(t(p.a), t(p.b), t(p.ga), t(p.gb)));
+    ASSERT_NEAR((rot * out - moved).norm(), 0.0, 1e-6) << k;
+    const Vec2 axis = (p.a - p.b).normalized(), normal(-axis.y(), axis.x());
+    EXPECT_NEAR(out.dot(normal), -other.dot(normal), 1e-9) << k;
+  }
 }
 
 // With midpoint = false, a state that fails Theorem 1's test gets exactly ALG2's command.
@@ -217,6 +261,30 @@ TEST(Alg3Run, ReachesTheGoalOnPaperInstancesNearTheLowerBound) {
     const int64_t n = RunToGoal(Paper(k.L, k.alpha), 20000);
     EXPECT_GE(n, static_cast<int64_t>(std::ceil(k.L - 0.5))) << k.L << " " << k.alpha;
     EXPECT_LE(n, k.at_most) << k.L << " " << k.alpha;
+  }
+}
+
+// The in-place turns of the issue that ALG3 used to take twice the optimal time over (l = 100,
+// v = 1): a quarter turn, T* = 78.54 (pi/4 l), and an end swap, T* = 157.08, each exact, with the
+// midpoint moving 0.5, and shifted by x + 1000. N is within a step of ceil(T*) everywhere.
+TEST(Alg3Run, InPlaceTurnsTakeTheOptimalTime) {
+  const struct {
+    Points p;
+    int64_t at_most;
+  } cases[] = {
+      {{Vec2(50, 0), Vec2(-50, 0), Vec2(0, 50), Vec2(0, -50)}, 80},
+      {{Vec2(1050, 0), Vec2(950, 0), Vec2(1000, 50), Vec2(1000, -50)}, 80},
+      {{Vec2(50, 0), Vec2(-50, 0), Vec2(0.5, 50), Vec2(0.5, -50)}, 80},
+      {{Vec2(50, 0), Vec2(-50, 0), Vec2(0, 50.5), Vec2(0, -49.5)}, 80},
+      {{Vec2(50, 0), Vec2(-50, 0), Vec2(-50, 0), Vec2(50, 0)}, 159},
+      {{Vec2(1050, 0), Vec2(950, 0), Vec2(950, 0), Vec2(1050, 0)}, 159},
+      {{Vec2(50, 0), Vec2(-50, 0), Vec2(-49.5, 0), Vec2(50.5, 0)}, 159},
+      {{Vec2(50, 1000), Vec2(-50, 1000), Vec2(-50, 1000.5), Vec2(50, 1000.5)}, 159},
+  };
+  for (const auto& k : cases) {
+    const int64_t n = RunToGoal(k.p, 20000);
+    EXPECT_GE(n, 0);
+    EXPECT_LE(n, k.at_most) << k.p.a.transpose() << " -> " << k.p.ga.transpose();
   }
 }
 
