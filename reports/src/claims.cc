@@ -43,9 +43,12 @@
 //     same L and alpha; "better" means strictly fewer steps. Two groups: (A) L = 200, alpha >= 20;
 //     (B) L >= 400, every alpha (Fig. 14: "in general"). Holds if ALG1 is better in >= 75 % of the
 //     pairs of each group. Evidence: better / tie / worse counts per group and per L.
-//  7. Larger c increases N: per (L, alpha) with ALG2 s = 3 at >= 3 values of c > 0, the Spearman
-//     rank correlation of c and N (average ranks for ties); groups with constant N have no
-//     correlation and are left out (counted). Holds if the mean correlation is > 0.
+//  7. Larger c increases N, as the paper states it: beyond the best c. Claim 5 makes c = 0.5 the
+//     best of the c tried, so below it larger c lowers N by that claim itself; judging claim 7 over
+//     every c would make 5 and 7 contradict each other by construction. Per (L, alpha) with ALG2
+//     s = 3 at >= 3 values of c >= 0.5, the Spearman rank correlation of c and N (average ranks
+//     for ties); groups with constant N have no correlation and are left out (counted). Holds if
+//     the mean correlation is > 0. The same numbers over c <= 0.5 are shown beside it, not judged.
 //  8. L = 200, alpha = 1: N(ALG2 c = 0.5) <= 0.75 N(ALG1 s = 3) ("much less time": at least 25 %
 //     less).
 //  9. Figs. 15-16, (L, alpha) = (200, 1) and (400, 45), ALG2 c = 0.5 vs ALG1 s = 3: max over t and
@@ -79,6 +82,7 @@ constexpr double kWithinBest = 0.05;       // claim 2b
 constexpr double kMinFractionS3 = 0.80;    // claim 2b
 constexpr double kGoodRatio = 1.10;        // claim 3a
 constexpr double kMostFraction = 0.75;     // claims 5, 6
+constexpr double kBestC = 0.5;             // claims 5 and 7: the paper's best c
 constexpr double kMuchLessFactor = 0.75;   // claim 8
 constexpr double kMaxSigmaPercent = 10.0;  // claim 10
 
@@ -333,9 +337,10 @@ const char* const kStatements[] = {
     "alpha = 1 deg; L = 400, alpha = 45 deg)",
     "||x_R(t)|| <= 10 throughout, with k = 10 (max sigma <= 10 %)",
 };
-const char* const kFigures[] = {"heat-alg1",  "fig09-L200", "fig09-L200", "fig09-L200",
-                                "fig11-L200", "fig11-L200", "fig14-L400", "fig13",
-                                "fig15",      "fig15"};
+// The figure of the paper spec that draws each claim's data.
+const char* const kFigures[] = {"n-minus-l",  "fig09-L200", "fig09-L200",  "fig09-L200",
+                                "fig11-L200", "fig11-L200", "n-against-c", "fig13",
+                                "fig15",      "max-sigma"};
 
 ClaimResult MakeClaim(int number, const std::vector<Part>& parts) {
   return Make(number, kStatements[number - 1], kFigures[number - 1], parts);
@@ -577,13 +582,13 @@ ClaimResult Claim5(Context& ctx) {
   size_t compared = 0, best = 0;
   std::vector<std::string> losses;
   for (const auto& [alpha, by_c] : by_alpha) {
-    const auto half = std::find_if(by_c.begin(), by_c.end(),
-                                   [](const auto& p) { return std::fabs(p.first - 0.5) < kEps; });
+    const auto half = std::find_if(
+        by_c.begin(), by_c.end(), [](const auto& p) { return std::fabs(p.first - kBestC) < kEps; });
     if (half == by_c.end() || by_c.size() < 2) continue;
     ++compared;
     double other = std::numeric_limits<double>::infinity(), other_c = 0.0;
     for (const auto& [c, n] : by_c) {
-      if (std::fabs(c - 0.5) >= kEps && n < other) other = n, other_c = c;
+      if (std::fabs(c - kBestC) >= kEps && n < other) other = n, other_c = c;
     }
     if (half->second <= other + kEps) {
       ++best;
@@ -711,54 +716,88 @@ double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return sxy / std::sqrt(sxx * syy);
 }
 
-ClaimResult Claim7(Context& ctx) {
-  const auto rows =
-      ctx.Query(std::string("SELECT L, alpha_deg, c, avg(N) FROM setting WHERE ") + kAlg2S3 +
-                " AND c > 1e-12 GROUP BY L, alpha_deg, c ORDER BY L, alpha_deg, c");
-  std::map<std::pair<double, double>, std::pair<std::vector<double>, std::vector<double>>> groups;
-  for (const Row& r : rows) {
-    auto& g = groups[{r[0].num, r[1].num}];
-    g.first.push_back(r[2].num);
-    g.second.push_back(r[3].num);
-  }
+// The Spearman correlations of c and N over the (L, alpha) groups, for the c of one range.
+struct CorrelationStats {
   size_t used = 0, positive = 0, negative = 0, constant = 0, small = 0;
   double sum = 0.0;
   std::map<double, std::pair<double, size_t>> per_l;  // L -> (sum, count)
-  for (const auto& [key, g] : groups) {
-    if (g.first.size() < 3) {
+  std::map<double, int> c_values;                     // the c of the range met in the data
+
+  double Mean() const { return sum / static_cast<double>(used); }
+
+  void Add(double L, const std::vector<double>& c, const std::vector<double>& n) {
+    for (double v : c) c_values[v] = 1;
+    if (c.size() < 3) {
       ++small;
-      continue;
+      return;
     }
-    const double rho = Spearman(g.first, g.second);
+    const double rho = Spearman(c, n);
     if (std::isnan(rho)) {
       ++constant;
-      continue;
+      return;
     }
     ++used;
     sum += rho;
     positive += rho > kEps;
     negative += rho < -kEps;
-    per_l[key.first].first += rho;
-    per_l[key.first].second += 1;
+    per_l[L].first += rho;
+    per_l[L].second += 1;
   }
-  if (used == 0) {
-    std::string what = "no (L, alpha) with ALG2 s = 3 runs at three or more values of c > 0";
-    if (constant)
-      what += " and N varying with c (" + std::to_string(constant) + " with constant N)";
+
+  // "c = 0.5, 1, 2: mean ... over N (L, alpha) is X; positive at ..., mean per L: ...".
+  std::string Text(const std::string& rule) const {
+    std::string c_list;
+    for (const auto& [c, unused] : c_values) c_list += (c_list.empty() ? "" : ", ") + Num(c);
+    std::string text = "c = " + c_list + ": mean Spearman correlation of c and N over " +
+                       std::to_string(used) + " (L, alpha) is " + Num(Mean()) + rule +
+                       "; positive at " + std::to_string(positive) + ", negative at " +
+                       std::to_string(negative) + ", " + std::to_string(constant) +
+                       " with constant N left out";
+    if (small) text += ", " + std::to_string(small) + " with < 3 values of c left out";
+    text += "; mean per L:";
+    for (const auto& [L, p] : per_l) {
+      text += " " + Num(L) + ": " + Num(p.first / static_cast<double>(p.second));
+    }
+    return text;
+  }
+};
+
+ClaimResult Claim7(Context& ctx) {
+  const auto rows =
+      ctx.Query(std::string("SELECT L, alpha_deg, c, avg(N) FROM setting WHERE ") + kAlg2S3 +
+                " AND c > 1e-12 GROUP BY L, alpha_deg, c ORDER BY L, alpha_deg, c");
+  // Per (L, alpha): the c at and above the best c (judged), and those up to it (shown only).
+  struct Group {
+    std::vector<double> c_up, n_up, c_down, n_down;
+  };
+  std::map<std::pair<double, double>, Group> groups;
+  for (const Row& r : rows) {
+    Group& g = groups[{r[0].num, r[1].num}];
+    const double c = r[2].num, n = r[3].num;
+    if (c >= kBestC - kEps) g.c_up.push_back(c), g.n_up.push_back(n);
+    if (c <= kBestC + kEps) g.c_down.push_back(c), g.n_down.push_back(n);
+  }
+  CorrelationStats up, down;
+  for (const auto& [key, g] : groups) {
+    up.Add(key.first, g.c_up, g.n_up);
+    down.Add(key.first, g.c_down, g.n_down);
+  }
+  const std::string best = Num(kBestC);
+  if (up.used == 0) {
+    std::string what =
+        "no (L, alpha) with ALG2 s = 3 runs at three or more values of c >= " + best +
+        " (the best c, claim 5)";
+    if (up.constant) {
+      what += " and N varying with c (" + std::to_string(up.constant) + " with constant N)";
+    }
     return MakeClaim(7, {ctx.Missing(what)});
   }
-  const double mean = sum / static_cast<double>(used);
-  std::string text = "mean Spearman correlation of c and N (ALG2 s = 3) over " +
-                     std::to_string(used) + " (L, alpha) is " + Num(mean) +
-                     " (rule: > 0); positive at " + std::to_string(positive) + ", negative at " +
-                     std::to_string(negative) + ", " + std::to_string(constant) +
-                     " with constant N left out";
-  if (small) text += ", " + std::to_string(small) + " with < 3 values of c left out";
-  text += "; mean per L:";
-  for (const auto& [L, p] : per_l) {
-    text += " " + Num(L) + ": " + Num(p.first / static_cast<double>(p.second));
+  std::string text = "judged over c >= " + best + " (at and above the best c of claim 5), " +
+                     up.Text(" (rule: > 0)");
+  if (down.used > 0) {
+    text += "; for comparison, not judged, over c <= " + best + ", " + down.Text("");
   }
-  return MakeClaim(7, {Holds(mean > kEps, text)});
+  return MakeClaim(7, {Holds(up.Mean() > kEps, text)});
 }
 
 ClaimResult Claim8(Context& ctx) {

@@ -931,7 +931,16 @@ struct HeatLayout {
   std::vector<Tick> z_ticks;
   double z_lo = 0.0, z_hi = 1.0, z_label_pt = kAxisLabelPt;
   double z_label_x = 0.0;
+  double category_row_h = 0.0;  // categorical maps: the height of a legend row
 };
+
+double WidestCategory(const Canvas& c, const HeatMap& map) {
+  double w = 0.0;
+  for (const HeatCategory& k : map.categories) {
+    w = std::max(w, Extent(c, k.label, kTickLabelPt).width);
+  }
+  return w;
+}
 
 void CheckHeatMap(const HeatMap& map) {
   if (map.z.size() != map.xs.size() * map.ys.size()) {
@@ -964,10 +973,16 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   const auto y_pos = [&](double v) { return (v - yr.lo) / (yr.hi - yr.lo) * area_h; };
   out.axes.y_ticks =
       CentreTicks(map.ys, yr, SpacedLabels(c, kTickLabelPt, false, y_pos, s.Px(2.0)));
+  const bool categorical = !map.categories.empty();
   const auto z_pos = [&](double v) { return (v - out.z_lo) / (out.z_hi - out.z_lo) * area_h; };
-  out.z_ticks =
-      LinearTicks(out.z_lo, out.z_hi, 8, SpacedLabels(c, kTickLabelPt, false, z_pos, s.Px(3.0)));
-  const double z_widest = WidestLabel(c, out.z_ticks, kTickLabelPt);
+  if (!categorical) {
+    out.z_ticks =
+        LinearTicks(out.z_lo, out.z_hi, 8, SpacedLabels(c, kTickLabelPt, false, z_pos, s.Px(3.0)));
+  }
+  // A categorical map's legend: one row per category, a swatch and its label.
+  const double z_widest =
+      categorical ? WidestCategory(c, map) : WidestLabel(c, out.z_ticks, kTickLabelPt);
+  out.category_row_h = Extent(c, "0", kTickLabelPt).height + s.Px(2.0);
   double left = LeftMargin(c, t, WidestLabel(c, out.axes.y_ticks, kTickLabelPt));
   double right = m + (z_label_h > 0 ? z_label_h + gap : 0.0) + z_widest + gap + tick +
                  s.Px(kColorBarWidthPt) + s.Px(kColorBarGapPt);
@@ -995,7 +1010,11 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   f.y_max = yr.hi;
   const cv::Rect2d& a = f.area;
   const double bar_x = a.x + a.width + std::round(right - right0 + s.Px(kColorBarGapPt));
-  f.color_bar = cv::Rect2d(bar_x, a.y, std::round(s.Px(kColorBarWidthPt)), a.height);
+  const double bar_h =
+      categorical
+          ? std::min(a.height, out.category_row_h * static_cast<double>(map.categories.size()))
+          : a.height;
+  f.color_bar = cv::Rect2d(bar_x, a.y, std::round(s.Px(kColorBarWidthPt)), bar_h);
   out.z_label_x = bar_x + f.color_bar.width + tick + gap + z_widest + gap;
   return out;
 }
@@ -1010,6 +1029,25 @@ void HatchMissing(cv::Mat& image, const cv::Rect& cell, double spacing_px) {
     const int s = k - from;  // x + y = s in the cell's coordinates
     cv::line(roi, cv::Point(s, 0), cv::Point(s - cell.height, cell.height), kMissingHatch.Bgr(), 1,
              cv::LINE_AA);
+  }
+}
+
+// The legend of a categorical map: a swatch per category, top down, with its label beside it.
+void DrawCategoryLegend(Canvas& c, const HeatMap& map, const HeatLayout& l) {
+  const ImageSize& s = c.size();
+  const cv::Rect2d& bar = l.frame.color_bar;
+  const double tick = s.Px(kTickLenPt), gap = s.Px(kGapPt);
+  const double centering = DigitCentering(c, kTickLabelPt);
+  const double inset = std::max(1.0, s.Px(1.0));
+  for (size_t i = 0; i < map.categories.size(); ++i) {
+    const double top = bar.y + l.category_row_h * static_cast<double>(i);
+    if (top + l.category_row_h > bar.y + bar.height + 0.5) break;  // no room for more rows
+    const cv::Rect2d swatch(bar.x, top + inset, bar.width, l.category_row_h - 2 * inset);
+    c.Rect(swatch, map.categories[i].color, kFrameWidthPt, true);
+    c.Rect(swatch, kAxis, kFrameWidthPt, false);
+    c.Text(map.categories[i].label,
+           {bar.x + bar.width + tick + gap, top + l.category_row_h / 2.0 + centering}, kTickLabelPt,
+           kBlack, Align::kLeft, VAlign::kMiddle);
   }
 }
 
@@ -1138,6 +1176,7 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
   cv::Mat& image = c.image();
   const cv::Rect inner = PixelRect(f.area, image);
   const std::vector<double> x_edges = CellEdges(map.xs), y_edges = CellEdges(map.ys);
+  const bool categorical = !map.categories.empty();
   const auto px = [&](double x) { return static_cast<int>(std::lround(f.ToPixel(x, f.y_min).x)); };
   const auto py = [&](double y) { return static_cast<int>(std::lround(f.ToPixel(f.x_min, y).y)); };
   for (size_t iy = 0; iy < map.ys.size(); ++iy) {
@@ -1147,15 +1186,23 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
       const cv::Rect cell = cv::Rect(left, top, right - left, bottom - top) & inner;
       if (cell.empty()) continue;
       const double z = map.z[iy * map.xs.size() + ix];
-      if (std::isnan(z)) {
+      const bool known_category =
+          z >= 0.0 && z < static_cast<double>(map.categories.size()) && z == std::floor(z);
+      if (std::isnan(z) || (categorical && !known_category)) {
         HatchMissing(image, cell, c.size().Px(4.0));
+      } else if (categorical) {
+        image(cell).setTo(map.categories[static_cast<size_t>(z)].color.Bgr());
       } else {
         image(cell).setTo(Viridis((z - l.z_lo) / (l.z_hi - l.z_lo)).Bgr());
       }
     }
   }
   DrawAxes(c, f, l.axes);
-  DrawColorBar(c, l);
+  if (categorical) {
+    DrawCategoryLegend(c, map, l);
+  } else {
+    DrawColorBar(c, l);
+  }
   if (!map.z_label.empty()) {
     const double lw = Extent(c, map.z_label, l.z_label_pt).width;
     const double m = c.size().Px(kOuterMarginPt), h = c.size().height_px();
@@ -1165,6 +1212,42 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
            90.0);
   }
   return c;
+}
+
+std::vector<Color> DistinctColors(size_t n) {
+  if (n <= Palette().size()) return {Palette().begin(), Palette().begin() + static_cast<long>(n)};
+  // Paul Tol's "muted" scheme, without its pale grey for bad data.
+  static const std::vector<Color> kMuted = {
+      {204, 102, 119}, {51, 34, 136},  {221, 204, 119}, {17, 119, 51},  {136, 204, 238},
+      {136, 34, 85},   {68, 170, 153}, {153, 153, 51},  {170, 68, 153},
+  };
+  if (n <= kMuted.size()) return {kMuted.begin(), kMuted.begin() + static_cast<long>(n)};
+  // Evenly spaced hues, alternately bright and dark so that neighbours differ in lightness too.
+  std::vector<Color> colors;
+  colors.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double hue = 360.0 * static_cast<double>(i) / static_cast<double>(n);
+    const double value = i % 2 == 0 ? 0.85 : 0.55, saturation = 0.8;
+    const double chroma = value * saturation, h = hue / 60.0;
+    const double x = chroma * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0)), m = value - chroma;
+    double r = 0, g = 0, b = 0;
+    if (h < 1) {
+      r = chroma, g = x;
+    } else if (h < 2) {
+      r = x, g = chroma;
+    } else if (h < 3) {
+      g = chroma, b = x;
+    } else if (h < 4) {
+      g = x, b = chroma;
+    } else if (h < 5) {
+      r = x, b = chroma;
+    } else {
+      r = chroma, b = x;
+    }
+    const auto byte = [m](double v) { return static_cast<uint8_t>(std::lround(255.0 * (v + m))); };
+    colors.push_back({byte(r), byte(g), byte(b)});
+  }
+  return colors;
 }
 
 Color Viridis(double t) {

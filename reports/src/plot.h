@@ -1,7 +1,8 @@
 // A small, general plotting layer on the Canvas: line plots of x/y series (linear or log axes,
 // gaps at non-finite points, a legend placed away from the data), heat maps on a viridis scale
-// with a colour bar, and a placeholder figure for missing data. Everything is laid out from text
-// sizes in points, so figures stay legible and unclipped at any reasonable size and DPI.
+// with a colour bar or of categories with a legend, and a placeholder figure for missing data.
+// Everything is laid out from text sizes in points, so figures stay legible and unclipped at any
+// reasonable size and DPI.
 #ifndef LADDER_REPORTS_PLOT_H_
 #define LADDER_REPORTS_PLOT_H_
 
@@ -88,6 +89,22 @@ std::string FormatTickLabel(double v, bool exponent = false);
 PlotFrame LayoutLinePlot(const LinePlot& plot, const ImageSize& size);
 Canvas RenderLinePlot(const LinePlot& plot, const ImageSize& size);  // uses LayoutLinePlot
 
+/// A category of a categorical heat map: its legend label and its colour.
+struct HeatCategory {
+  std::string label;
+  Color color;
+};
+
+/// The colour of a "tie" category (several values equally good): a mid grey, apart from every
+/// colour of DistinctColors and from the light hatch of missing cells.
+inline constexpr Color kTieColor{120, 120, 120};
+
+/// `n` colours for `n` lines or categories, all different from each other and from black, white
+/// and grey: Okabe and Ito's seven (Palette()) up to 7, Paul Tol's nine "muted" ones up to 9 (both
+/// safe for the common colour-vision deficiencies), beyond that evenly spaced hues in two
+/// brightnesses (distinct up to 20 at least, no longer colour-blind safe).
+std::vector<Color> DistinctColors(size_t n);
+
 struct HeatMap {
   std::string title;
   AxisSpec x, y;  ///< x and y labels (log ignored); min/max, if set, crop the cells shown
@@ -95,8 +112,12 @@ struct HeatMap {
   std::vector<double> xs, ys;
   /// ys.size() * xs.size(), row-major by y then x; NaN = missing (drawn as a light grey hatch).
   std::vector<double> z;
-  std::string z_label;                 ///< colour bar label
+  std::string z_label;                 ///< colour bar (or category legend) label
   std::optional<double> z_min, z_max;  ///< colour range; otherwise the data's
+  /// Non-empty: a categorical map. z holds indices into `categories` (NaN or out of range =
+  /// missing); each cell takes its category's colour, and a legend of the categories replaces the
+  /// colour bar (z_min, z_max are not used).
+  std::vector<HeatCategory> categories;
 };
 
 /// The colour range a heat map uses (z_min/z_max, else the finite data's; widened if empty).

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -32,10 +33,12 @@ using Json = nlohmann::ordered_json;
 
 const std::vector<std::string> kFigureTypes = {"lines", "heatmap", "trajectory"};
 const std::vector<std::string> kFigureKeys = {
-    "id",      "title",           "caption",   "type",     "query",     "x_label",
-    "y_label", "x_log",           "y_log",     "x_min",    "x_max",     "y_min",
-    "y_max",   "reference",       "markers",   "z_label",  "z_min",     "z_max",
-    "source",  "overlay_optimal", "snapshots", "width_in", "height_in", "dpi"};
+    "id",       "title",     "caption", "type",       "query",  "x_label",         "y_label",
+    "x_log",    "y_log",     "x_min",   "x_max",      "y_min",  "y_max",           "reference",
+    "markers",  "z_label",   "z_min",   "z_max",      "source", "overlay_optimal", "snapshots",
+    "width_in", "height_in", "dpi",     "categorical"};
+// The category of a categorical heat map drawn in the tie colour.
+const char* const kTie = "tie";
 const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure", "claims",
                                            "width_in", "height_in", "dpi"};
 
@@ -44,6 +47,7 @@ struct FigureSpec {
   std::string id, title, caption, type, query;
   std::string x_label, y_label, z_label, reference = "optimal", source = "run";
   bool x_log = false, y_log = false, markers = true, overlay_optimal = false;
+  bool categorical = false;  ///< heatmap: z values are categories, "tie" drawn in kTieColor
   std::optional<double> x_min, x_max, y_min, y_max, z_min, z_max;
   int snapshots = 12;
   ImageSize size;
@@ -177,6 +181,7 @@ Spec ReadSpec(const std::string& path) {
     f.y_log = BoolKey(*t, "y_log", f.where, false);
     f.markers = BoolKey(*t, "markers", f.where, true);
     f.overlay_optimal = BoolKey(*t, "overlay_optimal", f.where, false);
+    f.categorical = BoolKey(*t, "categorical", f.where, false);
     f.x_min = NumberKey(*t, "x_min", f.where);
     f.x_max = NumberKey(*t, "x_max", f.where);
     f.y_min = NumberKey(*t, "y_min", f.where);
@@ -259,11 +264,17 @@ Canvas LinesFigure(const FigureSpec& f, const QueryResult& r) {
   plot.title = f.title;
   plot.x = AxisSpec{f.x_label, f.x_log, f.x_min, f.x_max};
   plot.y = AxisSpec{f.y_label, f.y_log, f.y_min, f.y_max};
-  // The reference series (the optimal time, say) in black, dashed, last.
+  // The reference series (the optimal time, say) in black, dashed, last; every other line in a
+  // colour of its own.
+  const auto is_reference = [&](const Series& s) {
+    return !f.reference.empty() && s.label == f.reference;
+  };
+  const std::vector<Color> colours = DistinctColors(static_cast<size_t>(
+      std::count_if(all.begin(), all.end(), [&](const Series& s) { return !is_reference(s); })));
   size_t colour = 0;
   std::optional<Series> reference;
   for (Series& s : all) {
-    if (!f.reference.empty() && s.label == f.reference) {
+    if (is_reference(s)) {
       s.color = kBlack;
       s.dashed = true;
       s.markers = false;
@@ -271,11 +282,8 @@ Canvas LinesFigure(const FigureSpec& f, const QueryResult& r) {
       reference = s;
       continue;
     }
-    s.color = PaletteColor(colour);
+    s.color = colours[colour];
     s.marker = PaletteMarker(colour);
-    // Past the palette's seven colours the lines repeat a colour: dash them (and the marker
-    // shapes cycle on a different period), so that no two look alike.
-    s.dashed = colour >= Palette().size();
     ++colour;
     plot.series.push_back(s);
   }
@@ -304,6 +312,39 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
   map.z_label = f.z_label;
   map.z_min = f.z_min;
   map.z_max = f.z_max;
+  // A categorical map: the distinct z values, numbers ascending, then texts in order of first
+  // appearance, "tie" last in its own grey; each cell holds its category's index.
+  std::map<std::string, size_t> category;
+  if (f.categorical) {
+    std::set<double> numbers;
+    std::vector<std::string> texts;
+    bool tie = false;
+    for (const auto& row : r.rows) {
+      const Json& v = row[z];
+      if (v.is_number()) {
+        if (std::isfinite(v.get<double>())) numbers.insert(v.get<double>());
+      } else if (v.is_string()) {
+        if (v.get<std::string>() == kTie) {
+          tie = true;
+        } else if (std::find(texts.begin(), texts.end(), v.get<std::string>()) == texts.end()) {
+          texts.push_back(v.get<std::string>());
+        }
+      }
+    }
+    std::vector<std::string> labels;
+    labels.reserve(numbers.size() + texts.size());
+    for (double v : numbers) labels.push_back(FormatTickLabel(v));
+    labels.insert(labels.end(), texts.begin(), texts.end());
+    const std::vector<Color> colours = DistinctColors(labels.size());
+    for (size_t k = 0; k < labels.size(); ++k) {
+      category.try_emplace(labels[k], map.categories.size());
+      map.categories.push_back({labels[k], colours[k]});
+    }
+    if (tie) {
+      category.try_emplace(kTie, map.categories.size());
+      map.categories.push_back({kTie, kTieColor});
+    }
+  }
   for (const auto& row : r.rows) {
     const double vx = Number(row[x]), vy = Number(row[y]);
     if (!std::isfinite(vx) || !std::isfinite(vy)) continue;
@@ -311,7 +352,16 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
         std::distance(map.xs.begin(), std::lower_bound(map.xs.begin(), map.xs.end(), vx));
     const size_t j =
         std::distance(map.ys.begin(), std::lower_bound(map.ys.begin(), map.ys.end(), vy));
-    map.z[j * map.xs.size() + i] = Number(row[z]);
+    double value = Number(row[z]);
+    if (f.categorical) {
+      const Json& v = row[z];
+      const std::string label = v.is_number()   ? FormatTickLabel(v.get<double>())
+                                : v.is_string() ? v.get<std::string>()
+                                                : "";
+      const auto it = category.find(label);
+      value = it == category.end() ? std::nan("") : static_cast<double>(it->second);
+    }
+    map.z[j * map.xs.size() + i] = value;
   }
   return RenderHeatMap(map, f.size);
 }
@@ -413,6 +463,24 @@ std::string ControllerLabel(const RunInfo& run) {
   return label;
 }
 
+// Whether `optimal`, the solver's motion for `run`, is one optimal motion of many: its time attains
+// the lower bound max(|AA'|, |BB'|) / v (Theorem 1) while the nearer robot's straight distance is
+// shorter than that. Then only the farther robot's straight path is forced; the nearer one has
+// time to spare and the ladder may turn in many ways (a pure translation, both distances equal,
+// is the one unique case).
+bool OneOfManyOptima(const RunInfo& run, const Motion& optimal) {
+  if (!run.optimal_time || optimal.size() == 0) return false;
+  const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
+  const double v = inst.contains("max_speed") && inst["max_speed"].is_number()
+                       ? inst["max_speed"].get<double>()
+                       : 1.0;
+  const auto [goal_a, goal_b] = Goals(run);
+  const double da = cv::norm(goal_a - optimal.a.front()), db = cv::norm(goal_b - optimal.b.front());
+  const double bound = std::max(da, db) / v, tolerance = 1e-9 * std::max(1.0, bound);
+  return std::abs(*run.optimal_time - bound) <= tolerance &&
+         std::abs(da - db) > 1e-9 * std::max(1.0, std::max(da, db));
+}
+
 // A run's motion (or its optimal motion) as a view; nullopt with the reason when not recorded.
 std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run, bool optimal,
                                       bool overlay_optimal, const std::string& where,
@@ -429,9 +497,12 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
   const std::string instance =
       "L = " + FormatNumber(run.L) + ", alpha = " + FormatNumber(run.alpha_deg) + " deg";
   if (optimal) {
-    v.notes.push_back("optimal motion, " + instance + ": time " +
+    const bool many = OneOfManyOptima(run, v.motion);
+    v.notes.push_back(std::string(many ? "one of many optimal motions" : "optimal motion") + ", " +
+                      instance + ": time " +
                       (run.optimal_time ? FormatNumber(std::round(*run.optimal_time * 100) / 100)
-                                        : std::string("?")));
+                                        : std::string("?")) +
+                      (many ? " = the lower bound (Theorem 1)" : ""));
   } else {
     std::string note =
         ControllerLabel(run) + ", " + instance + ": N = " + std::to_string(run.steps) + " steps";
@@ -442,7 +513,10 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
   }
   if (overlay_optimal && !optimal) {
     Motion o = ReadMotion(db, run.id, true, where);
-    if (o.size() > 0) v.overlay = std::move(o);
+    if (o.size() > 0) {
+      if (OneOfManyOptima(run, o)) v.overlay_label = "one optimal motion of many";
+      v.overlay = std::move(o);
+    }
   }
   return v;
 }

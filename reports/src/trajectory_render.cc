@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace ladder::reports {
 namespace {
@@ -41,6 +43,88 @@ std::string Format(const char* format, double v) {
   return buffer;
 }
 
+constexpr double kTitlePt = 13.0, kNotePt = 9.0, kMinTextPt = 4.0;
+
+// One line of the header: text, size in points and colour.
+struct HeaderLine {
+  std::string text;
+  double pt;
+  Color color;
+  double gap_pt;  // below the line
+};
+
+// `text` split after each ", " and ": " (the places a note reads best broken at), then at spaces.
+std::vector<std::string> Chunks(const std::string& text, bool at_spaces) {
+  std::vector<std::string> out;
+  size_t begin = 0;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const bool brk =
+        at_spaces ? text[i] == ' '
+                  : (text[i] == ',' || text[i] == ':') && i + 1 < text.size() && text[i + 1] == ' ';
+    if (!brk) continue;
+    const size_t end = at_spaces ? i : i + 1;
+    if (end > begin) out.push_back(text.substr(begin, end - begin));
+    begin = at_spaces ? i + 1 : i + 2;
+    if (!at_spaces) i += 1;
+  }
+  if (begin < text.size()) out.push_back(text.substr(begin));
+  return out;
+}
+
+// `text` at `pt` in lines no wider than `avail` px: broken after commas and colons, then at
+// spaces; a piece still too wide is drawn smaller (down to 4 pt), then cut short with "...".
+std::vector<HeaderLine> Wrap(const Canvas& c, const std::string& text, double pt, Color color,
+                             double gap_pt, double avail) {
+  const auto width = [&](const std::string& t, double p) { return c.TextSize(t, p).width; };
+  std::vector<std::string> pieces;
+  for (const std::string& chunk : Chunks(text, false)) {
+    if (width(chunk, pt) <= avail) {
+      pieces.push_back(chunk);
+    } else {
+      for (const std::string& word : Chunks(chunk, true)) pieces.push_back(word);
+    }
+  }
+  std::vector<std::string> lines;
+  for (const std::string& piece : pieces) {
+    if (!lines.empty()) {
+      const std::string joined = lines.back() + " " + piece;
+      if (width(joined, pt) <= avail) {
+        lines.back() = joined;
+        continue;
+      }
+    }
+    lines.push_back(piece);
+  }
+  std::vector<HeaderLine> out;
+  for (std::string& line : lines) {
+    double p = pt;
+    for (int i = 0; i < 30 && p > kMinTextPt && width(line, p) > avail; ++i) {
+      p = std::max(kMinTextPt, p * std::clamp(avail / width(line, p), 0.5, 0.97));
+    }
+    if (width(line, p) > avail) {
+      while (line.size() > 1 && width(line + "...", p) > avail) line.pop_back();
+      line += "...";
+    }
+    out.push_back({line, p, color, gap_pt});
+  }
+  return out;
+}
+
+// The title and the notes as drawn, each kept inside the image's width less the margins.
+std::vector<HeaderLine> HeaderLines(const Canvas& c, const TrajectoryView& v) {
+  const ImageSize& size = c.size();
+  // Canvas::Text pads its text by about a stroke on each side; keep that inside too.
+  const double avail = size.width_px() - 2 * size.Px(10) - size.Px(2);
+  std::vector<HeaderLine> out;
+  if (!v.title.empty()) out = Wrap(c, v.title, kTitlePt, kBlack, 4.0, avail);
+  for (const std::string& note : v.notes) {
+    for (HeaderLine& line : Wrap(c, note, kNotePt, kAxis, 3.0, avail)) {
+      out.push_back(std::move(line));
+    }
+  }
+  return out;
+}
+
 // The layout shared by the picture and its animation frames.
 struct Layout {
   View view;
@@ -69,8 +153,9 @@ Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& 
   Layout layout;
   const double pad = size.Px(10);
   double top = pad;
-  if (!v.title.empty()) top += canvas.TextSize(v.title, 13).height + size.Px(4);
-  for (const std::string& note : v.notes) top += canvas.TextSize(note, 9).height + size.Px(3);
+  for (const HeaderLine& line : HeaderLines(canvas, v)) {
+    top += canvas.TextSize(line.text, line.pt).height + size.Px(line.gap_pt);
+  }
   layout.title_bottom = top;
   const double legend_h = canvas.TextSize("Ag", 9).height + size.Px(8);
   layout.area = cv::Rect2d(pad, top + size.Px(6), size.width_px() - 2 * pad,
@@ -86,13 +171,10 @@ Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& 
 void DrawHeader(Canvas& c, const TrajectoryView& v) {
   const ImageSize& size = c.size();
   double y = size.Px(10);
-  if (!v.title.empty()) {
-    c.Text(v.title, {size.width_px() / 2.0, y}, 13, kBlack, Align::kCenter, VAlign::kTop);
-    y += c.TextSize(v.title, 13).height + size.Px(4);
-  }
-  for (const std::string& note : v.notes) {
-    c.Text(note, {size.width_px() / 2.0, y}, 9, kAxis, Align::kCenter, VAlign::kTop);
-    y += c.TextSize(note, 9).height + size.Px(3);
+  for (const HeaderLine& line : HeaderLines(c, v)) {
+    c.Text(line.text, {size.width_px() / 2.0, y}, line.pt, line.color, Align::kCenter,
+           VAlign::kTop);
+    y += c.TextSize(line.text, line.pt).height + size.Px(line.gap_pt);
   }
 }
 

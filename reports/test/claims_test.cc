@@ -219,8 +219,8 @@ TEST(Claims, VerdictNames) {
 TEST(Claims, PaperLikeDataMakesEveryClaimHoldWithItsNumbers) {
   const auto results = Evaluate("paper-like", PaperLike());
   ASSERT_EQ(results.size(), 10u);
-  const char* figures[] = {"heat-alg1",  "fig09-L200", "fig09-L200", "fig09-L200", "fig11-L200",
-                           "fig11-L200", "fig14-L400", "fig13",      "fig15",      "fig15"};
+  const char* figures[] = {"n-minus-l",  "fig09-L200",  "fig09-L200", "fig09-L200", "fig11-L200",
+                           "fig11-L200", "n-against-c", "fig13",      "fig15",      "max-sigma"};
   for (int i = 0; i < 10; ++i) {
     EXPECT_EQ(results[i].number, i + 1);
     EXPECT_EQ(results[i].verdict, Verdict::kHolds) << Describe(results);
@@ -239,11 +239,18 @@ TEST(Claims, PaperLikeDataMakesEveryClaimHoldWithItsNumbers) {
   EXPECT_CONTAINS(results[4].evidence, "c = 0 (ALG1 s = 3), 0.1, 0.25, 0.5, 1, 2");
   EXPECT_CONTAINS(results[5].evidence, "in 355 of 355 (100 %) pairs");
   EXPECT_CONTAINS(results[5].evidence, "400: 368/1/81");
-  // 7: rho = 1 from 20 degrees, 0.6 below (c = 0.5 lowest, then 0.25, 0.1, 1, 2).
-  const double mean_rho = (2 * 71 * 1.0 + 2 * 19 * 0.6) / 180.0;
+  // 7: over c >= 0.5, N rises with c at every (L, alpha); below it, N falls towards c = 0.5 under
+  // 20 degrees and rises from 20 degrees.
+  EXPECT_CONTAINS(results[6].evidence,
+                  "judged over c >= 0.5 (at and above the best c of claim 5), c = 0.5, 1, 2: mean "
+                  "Spearman correlation of c and N over 180 (L, alpha) is 1 (rule: > 0)");
+  const double mean_below = (2 * 71 * 1.0 - 2 * 19 * 1.0) / 180.0;
   char rho[32];
-  std::snprintf(rho, sizeof rho, "%.4g", mean_rho);
-  EXPECT_CONTAINS(results[6].evidence, std::string("over 180 (L, alpha) is ") + rho);
+  std::snprintf(rho, sizeof rho, "%.4g", mean_below);
+  EXPECT_CONTAINS(results[6].evidence,
+                  std::string("not judged, over c <= 0.5, c = 0.1, 0.25, 0.5: mean Spearman "
+                              "correlation of c and N over 180 (L, alpha) is ") +
+                      rho);
   // 8: N(ALG2 c = 0.5) = 838 and N(ALG1 s = 3) = 2303 at L = 200, alpha = 1.
   EXPECT_CONTAINS(results[7].evidence, "N = 838 for ALG2 c = 0.5 vs 2303 for ALG1 s = 3");
   EXPECT_CONTAINS(results[8].evidence, "max sigma 2 % (ALG2 c = 0.5) vs 5 % (ALG1 s = 3)");
@@ -401,6 +408,51 @@ TEST(Claims, Claim7FailsWhenLargerCIsFaster) {
   EXPECT_CONTAINS(r.evidence,
                   "over 180 (L, alpha) is -1 (rule: > 0); positive at 0, negative at "
                   "180");
+}
+
+/// Sets every ALG2 run's steps to its ALG1 s = 3 steps plus offset(c) (ALG1 as c = 0 stays the
+/// slowest below 20 degrees, so claim 5 compares c = 0.5 with the other c only).
+void SetAlg2Offsets(std::vector<Spec>& specs, const std::function<int64_t(double)>& offset) {
+  for (Spec& x : specs) {
+    if (x.controller != "alg2") continue;
+    const int64_t base =
+        x.alpha < 20.0 ? Alg2Steps(x.L, x.alpha, 0.5) : Alg1Steps(x.L, x.alpha) + 1;
+    x.steps = base + offset(x.c);
+  }
+}
+
+// The paper's picture: N falls as c grows towards the best c = 0.5, then rises. Over every c the
+// rank correlation is negative (-0.6), which made claims 5 and 7 contradict each other by
+// construction; judged at and above the best c, as the paper states it, both hold.
+TEST(Claims, Claim7IsJudgedAtAndAboveTheBestCSoClaims5And7BothHold) {
+  auto specs = PaperLike();
+  SetAlg2Offsets(specs, [](double c) {
+    return c < 0.2 ? 8 : c < 0.3 ? 5 : c < 0.6 ? 0 : c < 1.5 ? 2 : 4;  // c = 0.1, 0.25, 0.5, 1, 2
+  });
+  const auto results = Evaluate("claim7-valley", specs);
+  EXPECT_EQ(results[4].verdict, Verdict::kHolds) << results[4].evidence;
+  EXPECT_EQ(results[6].verdict, Verdict::kHolds) << results[6].evidence;
+  EXPECT_CONTAINS(results[6].evidence,
+                  "c = 0.5, 1, 2: mean Spearman correlation of c and N over 180 (L, alpha) is 1 "
+                  "(rule: > 0); positive at 180, negative at 0");
+  EXPECT_CONTAINS(results[6].evidence,
+                  "over c <= 0.5, c = 0.1, 0.25, 0.5: mean Spearman correlation of c and N over "
+                  "180 (L, alpha) is -1; positive at 0, negative at 180");
+}
+
+// The other way round: N rises with c up to 0.5 and falls beyond it. Over every c the correlation
+// is positive (0.3), but larger c does not increase N beyond the best c: the claim fails.
+TEST(Claims, Claim7FailsWhenNFallsAboveTheBestCWhateverItDoesBelow) {
+  auto specs = PaperLike();
+  SetAlg2Offsets(specs, [](double c) {
+    return c < 0.2 ? 0 : c < 0.3 ? 2 : c < 0.6 ? 4 : c < 1.5 ? 3 : 1;
+  });
+  const auto r = Evaluate("claim7-peak", specs)[6];
+  EXPECT_EQ(r.verdict, Verdict::kDoesNotHold) << r.evidence;
+  EXPECT_CONTAINS(r.evidence, "over 180 (L, alpha) is -1 (rule: > 0)");
+  EXPECT_CONTAINS(r.evidence,
+                  "over c <= 0.5, c = 0.1, 0.25, 0.5: mean Spearman correlation of c "
+                  "and N over 180 (L, alpha) is 1");
 }
 
 TEST(Claims, Claim7LeavesOutConstantGroups) {

@@ -494,6 +494,70 @@ TEST(HeatMap, CellsAreViridisOfTheirValue) {
   }
 }
 
+// A categorical map: each cell in its category's colour (the tie in the tie colour), a legend of
+// the categories right of the cells instead of a colour bar, nothing at the border.
+TEST(HeatMap, CategoricalCellsTakeTheirCategorysColourAndTheLegendShowsThem) {
+  HeatMap map;
+  map.xs = {1, 2, 3};
+  map.ys = {10, 20};
+  const std::vector<Color> colours = DistinctColors(2);
+  map.categories = {{"0.5", colours[0]}, {"2", colours[1]}, {"tie", kTieColor}};
+  map.z = {0, 1, 2, 2, kNaN, 7};  // 7: no such category, drawn as missing
+  map.z_label = "best c";
+  for (const ImageSize& size : kSizes) {
+    const Canvas c = RenderHeatMap(map, size);
+    const PlotFrame f = LayoutHeatMap(map, size);
+    const auto at = [&](double x, double y) {
+      const cv::Point2d p = f.ToPixel(x, y);
+      return c.image().at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
+    };
+    EXPECT_LE(Distance(at(1, 10), colours[0]), 1);
+    EXPECT_LE(Distance(at(2, 10), colours[1]), 1);
+    EXPECT_LE(Distance(at(3, 10), kTieColor), 1);
+    EXPECT_LE(Distance(at(1, 20), kTieColor), 1);
+    for (double x : {2.0, 3.0}) {
+      for (const HeatCategory& k : map.categories) {
+        EXPECT_GT(Distance(at(x, 20), k.color), 30) << "a missing cell looks like a category";
+      }
+    }
+    // The legend: a swatch of every category right of the cells, none of the viridis bar.
+    const cv::Rect2d& legend = f.color_bar;
+    ASSERT_GT(legend.area(), 0);
+    EXPECT_GE(legend.x, f.area.x + f.area.width);
+    for (const HeatCategory& k : map.categories) {
+      EXPECT_GT(CountColor(c.image(), k.color, f.area, true, {}, 1), 20) << k.label;
+    }
+    EXPECT_EQ(CountColor(c.image(), Viridis(0.5), f.area, true, {}, 4), 0);
+    EXPECT_EQ(InkAtBorder(c.image(), 2), 0);
+  }
+}
+
+// Lines and categories get colours that differ from each other and from black (the reference
+// line), white (the background) and the tie grey, however many there are.
+TEST(Plot, DistinctColorsAreAllDifferent) {
+  for (size_t n = 0; n <= 20; ++n) {
+    const std::vector<Color> colours = DistinctColors(n);
+    ASSERT_EQ(colours.size(), n);
+    for (size_t i = 0; i < n; ++i) {
+      for (Color other : {kBlack, kWhite, kTieColor, kGrid}) {
+        EXPECT_GT(std::max({std::abs(colours[i].r - other.r), std::abs(colours[i].g - other.g),
+                            std::abs(colours[i].b - other.b)}),
+                  40)
+            << n << " colours: colour " << i;
+      }
+      for (size_t j = 0; j < i; ++j) {
+        EXPECT_GT(
+            std::max({std::abs(colours[i].r - colours[j].r), std::abs(colours[i].g - colours[j].g),
+                      std::abs(colours[i].b - colours[j].b)}),
+            30)
+            << n << " colours: " << i << " and " << j << " look alike";
+      }
+    }
+  }
+  // Up to seven lines keep the Okabe-Ito palette of every other figure.
+  EXPECT_EQ(DistinctColors(7), Palette());
+}
+
 TEST(HeatMap, FixedColourRangeClamps) {
   HeatMap map = SampleMap();
   map.z_min = 2.0;

@@ -1,14 +1,20 @@
 // The report module without the CLI: the default spec is the paper's and renders on any DB of
-// the schema, missing data included; a DB without experiments and bad image sizes are refused.
+// the schema, missing data included; a DB without experiments and bad image sizes are refused;
+// on a small paper-like DB its figures do not mislead (every line its own colour, each heat map
+// on its own scale, ties in the tie colour).
 #include "report.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli_runner.h"
 #include "error.h"
+#include "plot.h"
 #include "results_store.h"
 
 namespace ladder::reports {
@@ -35,14 +41,143 @@ std::string EmptyExperimentDb(const std::string& name) {
   return path;
 }
 
+// A paper-like experiment: ALG1 at the nine s of Fig. 9 and ALG2 (s = 3) at five c, L = 200 and
+// 400, alpha = 1, 10, 30, 60, 90, optimal time L. ALG1's N / T* spans 1 to 2.3, ALG2's 1 to 1.2
+// (2 % of ALG1's range); s = 3 and c = 0.5 are the unique best below 90 degrees, where every
+// run takes N = L (a tie).
+std::string PaperLikeDb(const std::string& name) {
+  std::string path = (Dir() / name).string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
+  ResultsStore store(path);
+  ExperimentRecord e;
+  e.name = "paper-like";
+  e.config = "# synthetic";
+  e.config_sha256 = std::string(64, 'b');
+  e.engine_version = "test";
+  const int64_t id = store.BeginExperiment(e, {});
+  std::vector<RunRecord> runs;
+  const auto add = [&](const std::string& controller, double s, double c, double L, double alpha,
+                       int64_t steps) {
+    nlohmann::json ctl = {{"plugin", controller}, {"s", s}};
+    if (controller == "alg2") ctl["c"] = c;
+    RunRecord r;
+    r.point_index = runs.size();
+    r.point_key = "point " + std::to_string(runs.size());
+    r.controller = controller;
+    r.world = "ideal_spring";
+    r.solver = "chen_optimal";
+    r.L = L;
+    r.alpha_deg = alpha;
+    r.beta_deg = 180.0 - alpha;
+    r.params_json = nlohmann::json{{"controller", ctl}}.dump();
+    r.status = "reached";
+    r.steps = steps;
+    r.reached = true;
+    r.optimal_time = L;
+    r.ratio = static_cast<double>(steps) / L;
+    r.max_sigma = 1.0;
+    r.mean_sigma = 0.5;
+    runs.push_back(r);
+  };
+  for (double L : {200.0, 400.0}) {
+    for (double alpha : {1.0, 10.0, 30.0, 60.0, 90.0}) {
+      const double slow = (90.0 - alpha) / 89.0;  // 1 at alpha = 1, 0 at 90
+      for (int k = 0; k <= 8; ++k) {
+        const double s = 0.5 * k;
+        add("alg1", s, 0.0, L, alpha,
+            alpha == 90.0 ? static_cast<int64_t>(L)
+                          : std::lround(L * (1.0 + 1.3 * slow) + 4.0 * std::fabs(s - 3.0)));
+      }
+      for (double c : {0.1, 0.25, 0.5, 1.0, 2.0}) {
+        add("alg2", 3.0, c, L, alpha,
+            alpha == 90.0 ? static_cast<int64_t>(L)
+                          : std::lround(L * (1.0 + 0.2 * slow) + 4.0 * std::fabs(c - 0.5)));
+      }
+    }
+  }
+  store.InsertRuns(id, runs);
+  store.FinishExperiment(id, "done");
+  return path;
+}
+
+// Pixels of `image` within `tolerance` (each channel) of `color`.
+int CountColor(const cv::Mat& image, Color color, int tolerance = 2) {
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - color.r) <= tolerance && std::abs(p[1] - color.g) <= tolerance &&
+          std::abs(p[0] - color.b) <= tolerance) {
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
+class PaperLikeReport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ReportOptions options;
+    options.db = PaperLikeDb("paper-like.db");
+    options.out_dir = (Dir() / "paper-like").string();
+    summary_ = new ReportSummary(WriteReport(options));
+  }
+  static void TearDownTestSuite() {
+    delete summary_;
+    summary_ = nullptr;
+  }
+  static cv::Mat Image(const std::string& id) {
+    return cv::imread((fs::path(summary_->index_html).parent_path() / (id + ".png")).string());
+  }
+  static ReportSummary* summary_;
+};
+ReportSummary* PaperLikeReport::summary_ = nullptr;
+
+// Fig. 9 draws nine values of s: each in a colour of its own, none repeated (s = 0 and s = 3.5
+// were both blue, told apart only by a dash).
+TEST_F(PaperLikeReport, EveryLineOfFig9HasItsOwnColour) {
+  const cv::Mat image = Image("fig09-L200");
+  ASSERT_FALSE(image.empty());
+  const std::vector<Color> colours = DistinctColors(9);
+  for (size_t i = 0; i < colours.size(); ++i) {
+    EXPECT_GT(CountColor(image, colours[i]), 40) << "the colour of line " << i << " is missing";
+  }
+}
+
+// Each heat map's colour scale spans its own data: its largest ratio is drawn at the top of
+// viridis and its smallest at the bottom, on whole cells (thousands of pixels; the colour bar
+// holds a few hundred of each end). Before, both shared ALG1's range and ALG2's whole map was
+// drawn in the bottom 9 % of the scale.
+TEST_F(PaperLikeReport, EachHeatMapSpansItsOwnData) {
+  for (const char* id : {"heat-alg1", "heat-alg2"}) {
+    const cv::Mat image = Image(id);
+    ASSERT_FALSE(image.empty()) << id;
+    EXPECT_GT(CountColor(image, Viridis(1.0)), 5000) << id << ": its largest value is not on top";
+    EXPECT_GT(CountColor(image, Viridis(0.0)), 5000) << id << ": its smallest is not at the bottom";
+  }
+}
+
+// At alpha = 90 every s (and every c) takes N = L: those cells are ties, drawn in the tie colour,
+// not as the smallest s; the unique best values are drawn in categorical colours, not viridis.
+TEST_F(PaperLikeReport, BestSAndBestCMapsDrawTiesInTheTieColour) {
+  for (const char* id : {"best-s", "best-c"}) {
+    const cv::Mat image = Image(id);
+    ASSERT_FALSE(image.empty()) << id;
+    EXPECT_GT(CountColor(image, kTieColor), 5000) << id << ": no tie cells";
+    EXPECT_GT(CountColor(image, DistinctColors(1)[0]), 5000) << id << ": no cells of the best";
+    EXPECT_LT(CountColor(image, Viridis(0.0), 10), 100) << id << ": still viridis";
+  }
+}
+
 TEST(ReportSpec, ThePaperSpecRendersOnADbWithoutRunsAsNoData) {
   ASSERT_TRUE(fs::is_regular_file(DefaultSpecPath())) << DefaultSpecPath();
   ReportOptions options;
   options.db = EmptyExperimentDb("empty.db");
   options.out_dir = (Dir() / "empty-report").string();
   const ReportSummary s = WriteReport(options);
-  EXPECT_EQ(s.figures, 18);
-  EXPECT_EQ(s.no_data, 18);
+  EXPECT_EQ(s.figures, 21);
+  EXPECT_EQ(s.no_data, 21);
   EXPECT_EQ(s.claims_no_data, 10);
   EXPECT_EQ(s.experiment_id, 1);
   EXPECT_TRUE(fs::is_regular_file(s.index_html));

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace ladder::reports {
 namespace {
@@ -101,6 +102,43 @@ TEST(TrajectoryRender, FramesShowTheStateAtTheirTime) {
   EXPECT_EQ(cv::norm(RenderTrajectoryFrame(v, 10000, ImageSize{6.0, 4.0, 100.0}).image(),
                      last.image(), cv::NORM_INF),
             0.0);
+}
+
+// Non-white pixels in the `ring` outer columns of `image`, left and right.
+int InkAtSides(const cv::Mat& image, int ring) {
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      if (x >= ring && x < image.cols - ring) continue;
+      if (image.at<cv::Vec3b>(y, x) != cv::Vec3b(255, 255, 255)) ++n;
+    }
+  }
+  return n;
+}
+
+// A controller plugin's name may be 40 characters long: the note naming it (with its parameters,
+// the instance and N) is wrapped and kept inside the image, the title too; nothing runs off it.
+TEST(TrajectoryRender, ALongSubtitleStaysInsideTheImage) {
+  const std::string plugin(40, 'w');  // 'w' is the widest lower-case letter
+  for (const ImageSize& size : {ImageSize{6.0, 4.0, 100.0}, ImageSize{8.0, 5.0, 150.0}}) {
+    TrajectoryView v = Turning();
+    v.title = "Fig. 99: " + plugin + ", s = 3, c = 0.5, L = 1600, alpha = 1";
+    v.notes = {plugin + " s = 3 c = 0.5 gain = 0.75, L = 1600, alpha = 1 deg: N = 123456 steps " +
+                   "(optimal 1602.35)",
+               std::string(200, 'W')};  // one word wider than any image: cut short
+    const Canvas c = RenderTrajectory(v, size);
+    EXPECT_EQ(InkAtSides(c.image(), 4), 0) << size.dpi << " dpi";
+    // The header is drawn: ink in the top band.
+    int header = 0;
+    for (int y = 0; y < c.image().rows / 6; ++y) {
+      for (int x = 0; x < c.image().cols; ++x) {
+        header += c.image().at<cv::Vec3b>(y, x) != cv::Vec3b(255, 255, 255);
+      }
+    }
+    EXPECT_GT(header, 500);
+    const Canvas frame = RenderTrajectoryFrame(v, 100, size);
+    EXPECT_EQ(InkAtSides(frame.image(), 4), 0) << size.dpi << " dpi, frame";
+  }
 }
 
 TEST(TrajectoryRender, BadMotionsAreRefused) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <regex>
@@ -68,13 +69,14 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
   fs::remove_all(out);
   const CliResult r = Ladder({"report", SmallPaperDb(), "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("18 figures (0 without data)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("21 figures (0 without data)"), std::string::npos) << r.out;
   const std::string html = testing::ReadWholeFile((out / "index.html").string());
   const std::vector<std::string> images = ImagesOf(html);
-  EXPECT_EQ(images.size(), 18u);
+  EXPECT_EQ(images.size(), 21u);
   for (const char* id :
        {"fig02-L200", "fig05", "fig06", "fig08", "fig09-L200", "fig10", "fig11-L200", "fig12",
-        "fig13", "fig14-L400", "fig15", "fig16", "heat-alg1", "heat-alg2", "best-s", "best-c"}) {
+        "fig13", "fig14-L400", "fig15", "fig16", "heat-alg1", "heat-alg2", "best-s", "best-c",
+        "n-minus-l", "n-against-c", "max-sigma"}) {
     EXPECT_NE(std::find(images.begin(), images.end(), std::string(id) + ".png"), images.end())
         << id;
   }
@@ -95,6 +97,20 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
     claims.insert(std::stoi((*it)[2]));
   }
   EXPECT_EQ(claims, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+  // Each claim links to a figure of the page: claim 1 to N - (L - eps), claim 7 to N against c,
+  // claim 10 to the largest sigma of every run (not to Fig. 15, which holds only two runs).
+  const std::regex link(R"re(<tr class="[a-z]+"><td>(\d+)</td>.*?<a href="#([^"]+)">)re");
+  std::map<int, std::string> figure_of;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
+       ++it) {
+    figure_of[std::stoi((*it)[1])] = (*it)[2];
+    EXPECT_NE(html.find("<figure id=\"" + (*it)[2].str() + "\""), std::string::npos)
+        << "claim " << (*it)[1] << " links to a figure the page lacks: " << (*it)[2];
+  }
+  EXPECT_EQ(figure_of.size(), 10u);
+  EXPECT_EQ(figure_of[1], "n-minus-l");
+  EXPECT_EQ(figure_of[7], "n-against-c");
+  EXPECT_EQ(figure_of[10], "max-sigma");
 }
 
 // The page as a browser shows it: Debian's chromium, headless, loads index.html from the disk and
@@ -113,7 +129,7 @@ TEST(Report, AHeadlessBrowserShowsEveryImage) {
        "--virtual-time-budget=10000 --dump-dom " +
            testing::ShellQuote("file://" + (out / "index.html").string()) + " 2>/dev/null"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("data-images-shown=\"18/18\""), std::string::npos) << r.out.substr(0, 2000);
+  EXPECT_NE(r.out.find("data-images-shown=\"21/21\""), std::string::npos) << r.out.substr(0, 2000);
 }
 
 TEST(Report, MissingDataIsSaidAndTheReportStillRenders) {
@@ -135,8 +151,9 @@ alpha_deg = 30
   fs::remove_all(out);
   const CliResult r = Ladder({"report", db, "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // Only the best-s map has data (ALG1 runs, no solver, no trajectories, no ALG2).
-  EXPECT_NE(r.out.find("18 figures (17 without data)"), std::string::npos) << r.out;
+  // Only the best-s map and the claims' N - (L - eps) and max sigma have data (ALG1 runs, no
+  // solver, no trajectories, no ALG2).
+  EXPECT_NE(r.out.find("21 figures (18 without data)"), std::string::npos) << r.out;
   const std::string html = testing::ReadWholeFile((out / "index.html").string());
   EXPECT_NE(html.find("No data: "), std::string::npos);
   EXPECT_NE(html.find("no data"), std::string::npos);
