@@ -463,22 +463,16 @@ std::string ControllerLabel(const RunInfo& run) {
   return label;
 }
 
-// Whether `optimal`, the solver's motion for `run`, is one optimal motion of many: its time attains
-// the lower bound max(|AA'|, |BB'|) / v (Theorem 1) while the nearer robot's straight distance is
-// shorter than that. Then only the farther robot's straight path is forced; the nearer one has
-// time to spare and the ladder may turn in many ways (a pure translation, both distances equal,
-// is the one unique case).
-bool OneOfManyOptima(const RunInfo& run, const Motion& optimal) {
+// Whether `optimal`, the solver's motion for `run`, is one optimal motion of many (Theorem 1).
+bool RunHasManyOptima(const RunInfo& run, const Motion& optimal) {
   if (!run.optimal_time || optimal.size() == 0) return false;
   const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
   const double v = inst.contains("max_speed") && inst["max_speed"].is_number()
                        ? inst["max_speed"].get<double>()
                        : 1.0;
   const auto [goal_a, goal_b] = Goals(run);
-  const double da = cv::norm(goal_a - optimal.a.front()), db = cv::norm(goal_b - optimal.b.front());
-  const double bound = std::max(da, db) / v, tolerance = 1e-9 * std::max(1.0, bound);
-  return std::abs(*run.optimal_time - bound) <= tolerance &&
-         std::abs(da - db) > 1e-9 * std::max(1.0, std::max(da, db));
+  return OneOfManyOptima(*run.optimal_time, optimal.a.front(), optimal.b.front(), goal_a, goal_b,
+                         v);
 }
 
 // A run's motion (or its optimal motion) as a view; nullopt with the reason when not recorded.
@@ -497,7 +491,7 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
   const std::string instance =
       "L = " + FormatNumber(run.L) + ", alpha = " + FormatNumber(run.alpha_deg) + " deg";
   if (optimal) {
-    const bool many = OneOfManyOptima(run, v.motion);
+    const bool many = RunHasManyOptima(run, v.motion);
     v.notes.push_back(std::string(many ? "one of many optimal motions" : "optimal motion") + ", " +
                       instance + ": time " +
                       (run.optimal_time ? FormatNumber(std::round(*run.optimal_time * 100) / 100)
@@ -514,7 +508,7 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
   if (overlay_optimal && !optimal) {
     Motion o = ReadMotion(db, run.id, true, where);
     if (o.size() > 0) {
-      if (OneOfManyOptima(run, o)) v.overlay_label = "one optimal motion of many";
+      if (RunHasManyOptima(run, o)) v.overlay_label = "one optimal motion of many";
       v.overlay = std::move(o);
     }
   }
@@ -631,6 +625,15 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
 }
 
 }  // namespace
+
+bool OneOfManyOptima(double optimal_time, cv::Point2d a_start, cv::Point2d b_start,
+                     cv::Point2d a_goal, cv::Point2d b_goal, double max_speed) {
+  const double da = cv::norm(a_goal - a_start), db = cv::norm(b_goal - b_start);
+  const double far = std::max(da, db), bound = far / max_speed;
+  if (!(max_speed > 0) || !std::isfinite(bound) || !std::isfinite(optimal_time)) return false;
+  return std::abs(optimal_time - bound) <= 1e-9 * std::max(1.0, bound) &&
+         std::abs(da - db) > 1e-9 * std::max(1.0, far);
+}
 
 std::string DefaultSpecPath() {
   std::error_code ec;

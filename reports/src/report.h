@@ -30,6 +30,15 @@ struct ReportSummary {
   double seconds = 0.0;
 };
 
+/// Whether a time-optimal motion from `a_start`, `b_start` to `a_goal`, `b_goal` of duration
+/// `optimal_time` at speed `max_speed` is one of many: the time attains the lower bound
+/// max(|AA'|, |BB'|) / v (Theorem 1) while the nearer robot's straight distance is shorter. Only
+/// the farther robot's straight path is then forced; the nearer one has time to spare and the
+/// ladder may turn in many ways. A pure translation (both distances equal) is unique, and so is a
+/// motion slower than the bound (Theorem 2).
+bool OneOfManyOptima(double optimal_time, cv::Point2d a_start, cv::Point2d b_start,
+                     cv::Point2d a_goal, cv::Point2d b_goal, double max_speed);
+
 /// The spec used when none is given: paper.toml beside the executable's share folder if
 /// installed, else the source tree's reports/specs/paper.toml.
 std::string DefaultSpecPath();

@@ -14,6 +14,7 @@
 
 #include "cli_runner.h"
 #include "error.h"
+#include "instance.h"
 #include "plot.h"
 #include "results_store.h"
 
@@ -168,6 +169,26 @@ TEST_F(PaperLikeReport, BestSAndBestCMapsDrawTiesInTheTieColour) {
     EXPECT_GT(CountColor(image, DistinctColors(1)[0]), 5000) << id << ": no cells of the best";
     EXPECT_LT(CountColor(image, Viridis(0.0), 10), 100) << id << ": still viridis";
   }
+}
+
+// Theorem 1's motions (the bound L/v attained, the nearer robot with time to spare) are one of
+// many optimal motions; a translation, a motion slower than the bound and a bad speed are not.
+TEST(OptimalMotion, OnlyTheoremOneMotionsWithSlackAreOneOfMany) {
+  const auto many = [](double L, double alpha, double time, double v = 1.0) {
+    const Instance i = PaperFamilyInstance(L, alpha, 100.0, 10.0, v, 1.0);
+    return OneOfManyOptima(time, {i.a_start.x(), i.a_start.y()}, {i.b_start.x(), i.b_start.y()},
+                           {i.a_goal.x(), i.a_goal.y()}, {i.b_goal.x(), i.b_goal.y()}, v);
+  };
+  for (double L : {200.0, 400.0, 1600.0}) {
+    for (double alpha : {16.0, 45.0, 89.0}) {
+      EXPECT_TRUE(many(L, alpha, L)) << L << ", " << alpha;                // the bound L/v
+      EXPECT_TRUE(many(L, alpha, L / 2.0, 2.0)) << L << ", " << alpha;     // v = 2
+      EXPECT_FALSE(many(L, alpha, L * (1 + 1e-6))) << L << ", " << alpha;  // slower
+    }
+    EXPECT_FALSE(many(L, 90.0, L)) << L;  // a translation: both robots go straight, unique
+  }
+  EXPECT_FALSE(many(200.0, 1.0, 206.92));  // Theorem 2 (Fig. 6)
+  EXPECT_FALSE(many(400.0, 45.0, 400.0, 0.0));
 }
 
 TEST(ReportSpec, ThePaperSpecRendersOnADbWithoutRunsAsNoData) {

@@ -111,6 +111,21 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
   EXPECT_EQ(figure_of[1], "n-minus-l");
   EXPECT_EQ(figure_of[7], "n-against-c");
   EXPECT_EQ(figure_of[10], "max-sigma");
+  // The instance of Figs. 2 (L = 400), 5, 8 and 12 attains the lower bound (Theorem 1): the optimal
+  // motion drawn is one of many, and the captions say so; those of Theorem 2's (L = 200,
+  // alpha = 1) do not.
+  const auto caption = [&](const std::string& id) {
+    const size_t at = html.find("<figure id=\"" + id + "\"");
+    return at == std::string::npos ? std::string()
+                                   : html.substr(at, html.find("</figure>", at) - at);
+  };
+  for (const char* id : {"fig02-L400", "fig05", "fig08", "fig12"}) {
+    EXPECT_NE(caption(id).find("one of many"), std::string::npos) << id << ": " << caption(id);
+  }
+  for (const char* id : {"fig02-L200", "fig06", "fig10", "fig13"}) {
+    EXPECT_FALSE(caption(id).empty()) << id;
+    EXPECT_EQ(caption(id).find("one of many"), std::string::npos) << id << ": " << caption(id);
+  }
 }
 
 // The page as a browser shows it: Debian's chromium, headless, loads index.html from the disk and
