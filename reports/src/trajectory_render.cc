@@ -178,40 +178,57 @@ void DrawHeader(Canvas& c, const TrajectoryView& v) {
   }
 }
 
-// A scale bar of one ladder length (the distance between the first ladder ends) and the legend.
-void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
+// The legend under the picture (paths, the overlay, start and goal) from the left edge, its
+// lengths and text scaled by `k` (1: 9 pt text); drawn if `draw`. Returns where it ends.
+double FooterLegend(Canvas& c, const TrajectoryView& v, double y, double k, bool draw) {
   const ImageSize& size = c.size();
-  const double y = size.height_px() - size.Px(10) - c.TextSize("Ag", 9).height / 2;
+  const auto px = [&](double pt) { return size.Px(pt * k); };
+  const double pt = kNotePt * k, seg = px(22);
   double x = size.Px(12);
-  const double seg = size.Px(22);
   auto item = [&](const std::string& label, Color color, bool dashed) {
-    c.Line({x, y}, {x + seg, y}, color, 1.5, dashed);
-    x += seg + size.Px(4);
-    c.Text(label, {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
-    x += c.TextSize(label, 9).width + size.Px(14);
+    if (draw) c.Line({x, y}, {x + seg, y}, color, 1.5, dashed);
+    x += seg + px(4);
+    if (draw) c.Text(label, {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize(label, pt).width + px(14);
+  };
+  auto marker = [&](const std::string& label, bool filled, double gap_pt) {
+    if (draw) c.Circle({x + px(5), y}, px(4), kAxis, 1.0, filled);
+    x += px(14);
+    if (draw) c.Text(label, {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize(label, pt).width + px(gap_pt);
   };
   item("path of A", RobotColor(0), false);
   item("path of B", RobotColor(1), false);
   if (v.overlay) item(v.overlay_label, kAxis, true);
-  c.Circle({x + size.Px(5), y}, size.Px(4), kAxis, 1.0, false);
-  x += size.Px(14);
-  c.Text("start", {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
-  x += c.TextSize("start", 9).width + size.Px(10);
-  c.Circle({x + size.Px(5), y}, size.Px(4), kAxis, 1.0, true);
-  x += size.Px(14);
-  c.Text("goal", {x, y}, 9, kBlack, Align::kLeft, VAlign::kMiddle);
-  x += c.TextSize("goal", 9).width + size.Px(14);
+  marker("start", false, 10);
+  marker("goal", true, 14);
+  return x;
+}
+
+// A scale bar of one ladder length (the distance between the first ladder ends) and the legend,
+// the legend drawn smaller (down to 4 pt) if it would not fit the width at 9 pt.
+void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
+  const ImageSize& size = c.size();
+  const double y = size.height_px() - size.Px(10) - c.TextSize("Ag", kNotePt).height / 2;
+  const double avail = size.width_px() - 2 * size.Px(12);
+  double k = 1.0;
+  for (int i = 0; i < 30 && k > kMinTextPt / kNotePt; ++i) {
+    const double used = FooterLegend(c, v, y, k, false) - size.Px(12) - size.Px(14 * k);
+    if (used <= avail) break;
+    k = std::max(kMinTextPt / kNotePt, k * std::clamp(avail / used, 0.5, 0.97));
+  }
+  const double x = FooterLegend(c, v, y, k, true);
   // A scale bar of one ladder length at the right, when it fits beside the legend.
   const double world = cv::norm(EndA(v.motion, 0) - EndB(v.motion, 0));
   const double length = world * layout.view.scale;
   const double right = size.width_px() - size.Px(12);
   const std::string label = Format("%.4g", world) + " (ladder)";
-  const double label_w = c.TextSize(label, 9).width;
+  const double label_w = c.TextSize(label, kNotePt).width;
   if (length > 0.0 && right - length - size.Px(6) - label_w > x) {
     c.Line({right - length, y}, {right, y}, kBlack, 1.5);
     c.Line({right - length, y - size.Px(3)}, {right - length, y + size.Px(3)}, kBlack, 1.0);
     c.Line({right, y - size.Px(3)}, {right, y + size.Px(3)}, kBlack, 1.0);
-    c.Text(label, {right - length - size.Px(6) - label_w, y}, 9, kBlack, Align::kLeft,
+    c.Text(label, {right - length - size.Px(6) - label_w, y}, kNotePt, kBlack, Align::kLeft,
            VAlign::kMiddle);
   }
 }
@@ -309,8 +326,14 @@ Canvas RenderTrajectoryFrame(const TrajectoryView& v, size_t index, const ImageS
     stamp += "   sigma_A = " + Format("%.2f", v.motion.sigma_a[i]) +
              " %   sigma_B = " + Format("%.2f", v.motion.sigma_b[i]) + " %";
   }
-  c.Text(stamp, {layout.area.x + size.Px(4), layout.area.y + size.Px(4)}, 10, kBlack, Align::kLeft,
-         VAlign::kTop);
+  // The stamp at the top left of the scene, broken and shrunk to stay inside a narrow image.
+  double y = layout.area.y + size.Px(4);
+  const double x = layout.area.x + size.Px(4);
+  for (const HeaderLine& line :
+       Wrap(c, stamp, 10, kBlack, 2.0, size.width_px() - x - size.Px(12))) {
+    c.Text(line.text, {x, y}, line.pt, line.color, Align::kLeft, VAlign::kTop);
+    y += c.TextSize(line.text, line.pt).height + size.Px(line.gap_pt);
+  }
   DrawFooter(c, v, layout);
   return c;
 }

@@ -141,6 +141,18 @@ TEST(TrajectoryRender, ALongSubtitleStaysInsideTheImage) {
   }
 }
 
+// The legend under a motion (paths, the overlay's label, start and goal) stays inside a narrow
+// image too, with the overlay's long label of a Theorem 1 motion.
+TEST(TrajectoryRender, TheLegendFitsANarrowImage) {
+  TrajectoryView v = Turning();
+  v.overlay = v.motion;
+  v.overlay_label = "one optimal motion of many";
+  for (const ImageSize& size : {ImageSize{4.0, 3.0, 100.0}, ImageSize{5.0, 4.0, 150.0}}) {
+    EXPECT_EQ(InkAtSides(RenderTrajectory(v, size).image(), 4), 0) << size.width_in << " in";
+    EXPECT_EQ(InkAtSides(RenderTrajectoryFrame(v, 10, size).image(), 4), 0) << size.width_in;
+  }
+}
+
 TEST(TrajectoryRender, BadMotionsAreRefused) {
   TrajectoryView v;
   EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
