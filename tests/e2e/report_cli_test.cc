@@ -195,6 +195,10 @@ TEST(Report, BadSpecsNameTheFileTheFigureAndWhatIsWrong) {
        R"(write\.toml:\d+: figure 'd': .*read-only)"},
       {"key.toml", "id = \"e\"\ntype = \"lines\"\nquery = \"SELECT 1 AS x, 1 AS y\"\ncolour = 1",
        R"(key\.toml:\d+: figure 'e': unknown key 'colour')"},
+      {"categorical.toml",
+       "id = \"f\"\ntype = \"heatmap\"\nquery = \"SELECT 1 AS x, 1 AS y, 1 AS z\"\n"
+       "categorical = \"yes\"",
+       R"(categorical\.toml:\d+: figure 'f': 'categorical' must be true or false)"},
   };
   for (const Case& c : cases) {
     const std::string spec = WriteFile(c.name, std::string("[[figure]]\n") + c.figure + "\n");
