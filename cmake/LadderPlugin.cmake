@@ -25,6 +25,12 @@ function(ladder_add_plugin name)
       set(ARG_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/ladder/plugins)
     endif()
   endif()
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    # CMake's empty build type passes no -O at all: the plugin would run many times slower, and
+    # ladder would say so at every run.
+    message(WARNING "ladder_add_plugin(${name}): no CMAKE_BUILD_TYPE is set, so the plugin is "
+                    "built without optimisation; configure with -DCMAKE_BUILD_TYPE=Release")
+  endif()
   set(target ladder_plugin_${name})
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE Ladder::sdk ${ARG_LINK})

@@ -55,11 +55,32 @@ Json SchemaValue(const ladder_param_spec& p, double v) {
   return v;
 }
 
+// A text the plugin supplies (version, description, docs, default texts), as JSON can hold it:
+// nothing checks that a library's strings are UTF-8, and one bad byte must not break the listing
+// of every plugin, so bad bytes are written as \xNN.
+std::string PluginText(std::string_view text) {
+  return EscapeInvalidUtf8(text);
+}
+
 // The default of parameter `i` as JSON: its text for a string parameter.
 Json DefaultJson(const PluginInfo& info, uint32_t i) {
   const ladder_param_spec& p = info.table->params[i];
-  if (p.type == LADDER_PARAM_STRING) return info.DefaultText(i);
+  if (p.type == LADDER_PARAM_STRING) {
+    const char* text = info.DefaultText(i);
+    return text == nullptr ? Json(nullptr) : Json(PluginText(text));
+  }
   return SchemaValue(p, p.default_value);
+}
+
+Json OptionalBool(const std::optional<bool>& v) {
+  return v ? Json(*v) : Json(nullptr);
+}
+
+Json BuildJson(const PluginInfo& info) {
+  const PluginBuild build = info.Build();
+  return Json{{"summary", build.Summary()},
+              {"optimised", OptionalBool(build.optimised)},
+              {"ndebug", OptionalBool(build.ndebug)}};
 }
 
 Json PluginJson(const PluginInfo& info) {
@@ -70,7 +91,7 @@ Json PluginJson(const PluginInfo& info) {
       params.push_back({{"name", p.name},
                         {"type", ParamTypeName(p.type)},
                         {"default", DefaultJson(info, i)},
-                        {"doc", p.doc}});
+                        {"doc", PluginText(p.doc)}});
       continue;
     }
     params.push_back({{"name", p.name},
@@ -78,11 +99,34 @@ Json PluginJson(const PluginInfo& info) {
                       {"default", SchemaValue(p, p.default_value)},
                       {"min", SchemaValue(p, p.min_value)},
                       {"max", SchemaValue(p, p.max_value)},
-                      {"doc", p.doc}});
+                      {"doc", PluginText(p.doc)}});
   }
-  return Json{
-      {"kind", KindName(info.kind())},     {"name", info.name()}, {"version", info.version()},
-      {"description", info.description()}, {"path", info.path},   {"params", params}};
+  return Json{{"kind", KindName(info.kind())},
+              {"name", info.name()},
+              {"version", PluginText(info.version())},
+              {"description", PluginText(info.description())},
+              {"path", info.path},
+              {"build", BuildJson(info)},
+              {"params", params}};
+}
+
+// Paths come from the file system, which does not promise UTF-8 either; the output is still one
+// valid JSON document.
+std::string DumpJson(const Json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
+// Warnings for a run that uses these plugins, each said once: one built without optimisation,
+// one with other copies on the search path.
+void WarnAboutPluginsUsed(const PluginRegistry& registry, std::vector<const PluginInfo*> used) {
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  for (const PluginInfo* p : used) {
+    if (p == nullptr) continue;
+    for (const std::string& w : {UnoptimisedWarning(*p), registry.ShadowWarning(*p)}) {
+      if (!w.empty()) std::cerr << "ladder: warning: " << w << "\n";
+    }
+  }
 }
 
 std::string ParamSummary(const Json& params) {
@@ -102,15 +146,28 @@ Json Number(double v) {
 }  // namespace
 
 // `ladder plugins --check LIB.so`: one library, loaded exactly as the search path would.
+// "optimised, assertions off (NDEBUG)", "not optimised, assertions on", or why it is unknown.
+std::string BuildText(const PluginInfo& info) {
+  const PluginBuild build = info.Build();
+  if (!build.optimised) {
+    return info.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_2
+               ? "unknown (the table predates ABI 1.2, which records it)"
+               : "unknown (the table does not say)";
+  }
+  return build.Summary() + (*build.ndebug ? ", assertions off (NDEBUG)" : ", assertions on");
+}
+
 static int CheckPluginLibrary(const PluginsOptions& options) {
   const PluginInfo info = LoadPluginLibrary(options.check);
   const ladder_plugin& t = *info.table;
+  const std::string unoptimised = UnoptimisedWarning(info);
+  if (!unoptimised.empty()) std::cerr << "ladder: warning: " << unoptimised << "\n";
   if (options.json) {
     Json j = PluginJson(info);
     j["entry_point"] = LADDER_ENTRY_SYMBOL;
     j["abi"] = std::to_string(t.abi_major) + "." + std::to_string(t.abi_minor);
     j["struct_size"] = t.struct_size;
-    std::cout << j.dump(2) << "\n";
+    std::cout << DumpJson(j, 2) << "\n";
     return 0;
   }
   std::cout << info.path << ": a usable ladder plugin\n"
@@ -118,19 +175,20 @@ static int CheckPluginLibrary(const PluginsOptions& options) {
             << "  ABI          " << t.abi_major << "." << t.abi_minor << " (table of "
             << t.struct_size << " bytes; this ladder speaks " << LADDER_ABI_MAJOR << "."
             << LADDER_ABI_MINOR << ")\n"
+            << "  build        " << BuildText(info) << "\n"
             << "  kind         " << KindName(t.kind) << "\n"
             << "  name         " << t.name << "\n"
-            << "  version      " << t.version << "\n"
-            << "  description  " << t.description << "\n"
+            << "  version      " << PluginText(t.version) << "\n"
+            << "  description  " << PluginText(t.description) << "\n"
             << "  parameters" << (t.param_count == 0 ? "   none" : "") << "\n";
   for (uint32_t i = 0; i < t.param_count; ++i) {
     const ladder_param_spec& s = t.params[i];
     std::cout << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
-              << DefaultJson(info, i).dump();
+              << DumpJson(DefaultJson(info, i));
     if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
       std::cout << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
     }
-    std::cout << "  " << s.doc << "\n";
+    std::cout << "  " << PluginText(s.doc) << "\n";
   }
   return 0;
 }
@@ -145,8 +203,19 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
   });
   if (options.json) {
     Json all = Json::array();
-    for (const PluginInfo* p : sorted) all.push_back(PluginJson(*p));
-    std::cout << all.dump(2) << "\n";
+    for (const PluginInfo* p : sorted) {
+      Json j = PluginJson(*p);
+      // Every other copy of the same kind and name, in search-path order; this one wins.
+      Json copies = Json::array();
+      for (const PluginInfo* copy : registry.ShadowedBy(*p)) {
+        copies.push_back({{"path", copy->path},
+                          {"version", PluginText(copy->version())},
+                          {"build", BuildJson(*copy)}});
+      }
+      j["shadowed"] = copies;
+      all.push_back(j);
+    }
+    std::cout << DumpJson(all, 2) << "\n";
     return 0;
   }
   if (sorted.empty()) {
@@ -154,22 +223,32 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
     return 0;
   }
   std::cout << std::left << std::setw(12) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
-            << "VERSION"
+            << "VERSION" << std::setw(15) << "BUILD"
             << "DESCRIPTION\n";
   for (const PluginInfo* p : sorted) {
     std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(22) << p->name()
-              << std::setw(10) << p->version() << p->description() << "\n";
+              << std::setw(10) << PluginText(p->version()) << std::setw(15) << p->Build().Summary()
+              << PluginText(p->description()) << "\n";
+    const std::vector<const PluginInfo*> copies = registry.ShadowedBy(*p);
+    if (!copies.empty()) {
+      std::cout << "    " << copies.size() + 1 << " copies on the search path; the first wins:\n"
+                << "      used      " << p->path << "\n";
+      for (const PluginInfo* copy : copies) {
+        std::cout << "      shadowed  " << copy->path << " (version " << PluginText(copy->version())
+                  << ", " << copy->Build().Summary() << ")\n";
+      }
+    }
     for (uint32_t i = 0; i < p->table->param_count; ++i) {
       const ladder_param_spec& s = p->table->params[i];
       std::ostringstream line;
       line << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
-           << DefaultJson(*p, i).dump();
+           << DumpJson(DefaultJson(*p, i));
       if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
         line << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
       }
       std::string text = line.str();
       text.resize(std::max<size_t>(text.size() + 2, 50), ' ');
-      std::cout << text << s.doc << "\n";
+      std::cout << text << PluginText(s.doc) << "\n";
     }
   }
   return 0;
@@ -279,6 +358,16 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   sweep.shard_index = shard_index;
   sweep.shard_count = shard_count;
   sweep.progress = !options.quiet && !options.json && isatty(STDERR_FILENO) == 1;
+  // Which plugins the sweep's points use, for the experiment's provenance and the warnings.
+  const std::vector<PluginRecord> plugins = SweepPlugins(input, registry);
+  std::vector<const PluginInfo*> used;
+  used.reserve(plugins.size());
+  for (const PluginRecord& p : plugins) {
+    if (const std::optional<ladder_kind> kind = KindFromName(p.kind)) {
+      used.push_back(registry.Find(*kind, p.name));
+    }
+  }
+  WarnAboutPluginsUsed(registry, used);
   int64_t id = 0;
   uint64_t already = 0;
   if (options.resume) {
@@ -305,7 +394,7 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
     already = sweep.skip.size();
     store.FinishExperiment(id, "running");
   } else {
-    id = store.BeginExperiment(record, SweepPlugins(input, registry));
+    id = store.BeginExperiment(record, plugins);
   }
   const SweepSummary s = RunSweep(input, registry, store, id, sweep);
   const char* status = s.interrupted ? "interrupted" : "done";
@@ -355,6 +444,8 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   }
   const ExperimentConfig config =
       ParseConfig(text, options.config_path, options.overrides, registry);
+  WarnAboutPluginsUsed(registry, {config.world.plugin, config.controller.plugin,
+                                  config.solver ? config.solver->plugin : nullptr});
   Instance instance;
   try {
     instance = BuildInstance(config.instance, config.run.dt);

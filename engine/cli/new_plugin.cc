@@ -65,6 +65,11 @@ const char* kCMakeLists = R"(# The @KIND@ plugin '@NAME@', built against an inst
 #   cmake --build build && ctest --test-dir build
 cmake_minimum_required(VERSION 3.25)
 project(@NAME@ VERSION 0.1.0 LANGUAGES CXX)
+# Without a build type CMake compiles with no optimisation, and a plugin runs many times slower:
+# Release unless another is asked for (-DCMAKE_BUILD_TYPE=Debug to step through it).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 

@@ -1,11 +1,14 @@
 #include "plugin_registry.h"
 
 #include <dlfcn.h>
+#include <pwd.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -96,6 +99,30 @@ std::vector<std::string> PluginInfo::DefaultTexts() const {
   return texts;
 }
 
+PluginBuild PluginInfo::Build() const {
+  PluginBuild build;
+  if (table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_2) return build;
+  const uint32_t flags = table->build_flags;
+  if ((flags & LADDER_BUILD_KNOWN) == 0) return build;
+  build.optimised = (flags & LADDER_BUILD_OPTIMISED) != 0;
+  build.ndebug = (flags & LADDER_BUILD_NDEBUG) != 0;
+  return build;
+}
+
+std::string PluginBuild::Summary() const {
+  if (!optimised) return "unknown";
+  return *optimised ? "optimised" : "not optimised";
+}
+
+std::string UnoptimisedWarning(const PluginInfo& plugin) {
+  const PluginBuild build = plugin.Build();
+  if (!build.optimised || *build.optimised) return "";
+  return std::string(KindName(plugin.kind())) + " '" + std::string(plugin.name()) + "' ('" +
+         plugin.path +
+         "') was built without optimisation and runs many times slower than it could; rebuild "
+         "it with -DCMAKE_BUILD_TYPE=Release (cmake -S . -B build -DCMAKE_BUILD_TYPE=Release)";
+}
+
 std::vector<double> PluginInfo::DefaultValues() const {
   std::vector<double> values;
   for (uint32_t i = 0; i < table->param_count; ++i)
@@ -149,6 +176,50 @@ std::optional<std::string> ValidateParam(const ladder_param_spec& p, uint32_t in
   return std::nullopt;
 }
 
+std::string Octal(mode_t mode) {
+  char text[8];
+  std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(mode & 07777));
+  return text;
+}
+
+// "user 'alice' (uid 1000)", or "uid 1000" for a user without a name.
+std::string UserName(uid_t uid) {
+  struct passwd entry {};
+  struct passwd* found = nullptr;
+  char buffer[1024];
+  if (getpwuid_r(uid, &entry, buffer, sizeof buffer, &found) == 0 && found != nullptr) {
+    return "user '" + std::string(found->pw_name) + "' (uid " + std::to_string(uid) + ")";
+  }
+  return "uid " + std::to_string(uid);
+}
+
+// Root, the user running ladder, and the owner of the running executable (who could replace
+// ladder itself, so trusting their plugins adds nothing): a build tree checked out by one user
+// and tested by root stays usable.
+bool TrustedOwner(uid_t uid) {
+  if (uid == 0 || uid == geteuid()) return true;
+  struct stat exe {};
+  return stat("/proc/self/exe", &exe) == 0 && exe.st_uid == uid;
+}
+
+// The reason `path` (a library, or the folder holding one: `what`) must not be trusted, if any.
+std::optional<std::string> UnsafeOwnerOrMode(const std::string& path, const std::string& what,
+                                             const std::string& fix_mode) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return std::nullopt;  // missing: the loader says so itself
+  if ((st.st_mode & S_IWOTH) != 0) {
+    return what + " '" + path + "' is writable by every user (mode " + Octal(st.st_mode) +
+           "), so anyone could change the code ladder would run; " + fix_mode;
+  }
+  if (!TrustedOwner(st.st_uid)) {
+    return what + " '" + path + "' is owned by " + UserName(st.st_uid) +
+           ", who is neither root nor you (" + UserName(geteuid()) +
+           "), so that user could change the code ladder would run; have it owned by you or "
+           "root (chown),";
+  }
+  return std::nullopt;
+}
+
 struct LoadOutcome {
   std::optional<PluginInfo> plugin;
   SkippedLibrary::Severity severity = SkippedLibrary::Severity::kWarning;
@@ -157,6 +228,10 @@ struct LoadOutcome {
 
 LoadOutcome TryLoad(const std::string& path) {
   LoadOutcome out;
+  if (auto unsafe = InsecureLibraryReason(path)) {
+    out.reason = *unsafe;
+    return out;
+  }
   std::shared_ptr<SharedLibrary> library;
   try {
     library = std::make_shared<SharedLibrary>(path);
@@ -194,6 +269,35 @@ LoadOutcome TryLoad(const std::string& path) {
 }
 
 }  // namespace
+
+std::optional<std::string> InsecureLibraryReason(const std::string& path) {
+  if (const char* allow = std::getenv(kAllowInsecurePluginsEnv);
+      allow != nullptr && std::string_view(allow) == "1") {
+    return std::nullopt;
+  }
+  const std::string fix = std::string(" or set ") + kAllowInsecurePluginsEnv +
+                          "=1 to load it anyway (only if you trust every user of this machine)";
+  auto refused = [&](const std::string& reason) { return "refused as unsafe: " + reason + fix; };
+  if (auto problem = UnsafeOwnerOrMode(path, "the library",
+                                       "remove that permission (chmod o-w '" + path + "'),")) {
+    return refused(*problem);
+  }
+  std::error_code ec;
+  std::set<std::string> folders;
+  const fs::path given = fs::path(path).parent_path();
+  folders.insert(given.empty() ? std::string(".") : given.string());
+  const fs::path real = fs::canonical(path, ec);
+  if (!ec) folders.insert(real.parent_path().string());
+  for (const std::string& folder : folders) {
+    if (auto problem = UnsafeOwnerOrMode(folder, "the folder holding it",
+                                         "move the library into a folder only you can write (or "
+                                         "chmod o-w '" +
+                                             folder + "'),")) {
+      return refused(*problem);
+    }
+  }
+  return std::nullopt;
+}
 
 std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
   if (table == nullptr) return std::string("its entry point returned no plugin table (NULL)");
@@ -311,7 +415,24 @@ void PluginRegistry::Scan(const std::vector<std::string>& dirs) {
     std::sort(files.begin(), files.end());
     std::vector<size_t> in_this_dir;
     for (const std::string& file : files) {
+      // A folder listed twice, or a link to a library already loaded: the same library, not a
+      // second copy.
+      struct stat st {};
+      const bool identified = stat(file.c_str(), &st) == 0;
+      if (identified) {
+        const auto same = std::find_if(
+            loaded_files_.begin(), loaded_files_.end(),
+            [&](const LoadedFile& f) { return f.device == st.st_dev && f.inode == st.st_ino; });
+        if (same != loaded_files_.end()) {
+          skipped_.push_back({file, SkippedLibrary::Severity::kDebug,
+                              "the same file as '" + same->path + "', loaded already"});
+          continue;
+        }
+      }
       LoadOutcome outcome = TryLoad(file);
+      if (outcome.plugin && identified) {
+        loaded_files_.push_back({st.st_dev, st.st_ino, outcome.plugin->path});
+      }
       if (!outcome.plugin) {
         skipped_.push_back({file, outcome.severity, outcome.reason});
         continue;
@@ -335,6 +456,7 @@ void PluginRegistry::Scan(const std::vector<std::string>& dirs) {
         skipped_.push_back(
             {file, SkippedLibrary::Severity::kDebug,
              "shadowed by '" + earlier->path + "', found earlier on the search path"});
+        shadowed_.push_back(std::move(info));
         continue;
       }
       in_this_dir.push_back(plugins_.size());
@@ -348,6 +470,27 @@ const PluginInfo* PluginRegistry::Find(ladder_kind kind, std::string_view name) 
     if (p.kind() == kind && p.name() == name) return &p;
   }
   return nullptr;
+}
+
+std::vector<const PluginInfo*> PluginRegistry::ShadowedBy(const PluginInfo& winner) const {
+  std::vector<const PluginInfo*> copies;
+  for (const PluginInfo& p : shadowed_) {
+    if (p.kind() == winner.kind() && p.name() == winner.name()) copies.push_back(&p);
+  }
+  return copies;
+}
+
+std::string PluginRegistry::ShadowWarning(const PluginInfo& winner) const {
+  const std::vector<const PluginInfo*> copies = ShadowedBy(winner);
+  if (copies.empty()) return "";
+  std::vector<std::string> others;
+  others.reserve(copies.size());
+  for (const PluginInfo* p : copies) others.push_back("'" + p->path + "'");
+  return std::string(KindName(winner.kind())) + " '" + std::string(winner.name()) + "' is on " +
+         "the search path " + std::to_string(copies.size() + 1) + " times: '" + winner.path +
+         "' is used, found first; " + Join(others, ", ") + (copies.size() == 1 ? " is" : " are") +
+         " not; remove the copy you do not mean, or put the folder of the one you mean first "
+         "(--plugin-path, LADDER_PLUGIN_PATH)";
 }
 
 std::vector<std::string> PluginRegistry::NamesOfKind(ladder_kind kind) const {

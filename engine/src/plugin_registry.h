@@ -2,6 +2,8 @@
 #ifndef LADDER_ENGINE_PLUGIN_REGISTRY_H_
 #define LADDER_ENGINE_PLUGIN_REGISTRY_H_
 
+#include <sys/types.h>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +38,15 @@ class SharedLibrary {
   void* handle_;
 };
 
+/// How a plugin library was compiled, as its table says (ABI 1.2: build_flags). Each part is
+/// nullopt ("unknown") for a table older than 1.2 or one that leaves build_flags 0.
+struct PluginBuild {
+  std::optional<bool> optimised;  ///< compiled with optimisation (__OPTIMIZE__: -O1 or higher)
+  std::optional<bool> ndebug;     ///< compiled with NDEBUG (assert() off)
+  /// "optimised", "not optimised" or "unknown", as `ladder plugins` shows it.
+  std::string Summary() const;
+};
+
 /// One usable plugin: a validated table and the library that keeps it alive.
 struct PluginInfo {
   std::string path;  ///< absolute path of the library file
@@ -55,7 +66,24 @@ struct PluginInfo {
   const char* DefaultText(uint32_t index) const;
   /// Whether the table is large enough to have the ABI 1.1 fields (string parameters).
   bool HasTextTable() const;
+  /// The table's build_flags, read only when the table is large enough to hold them.
+  PluginBuild Build() const;
 };
+
+/// The environment variable that lets the loader use libraries it refuses as unsafe (below).
+inline constexpr const char* kAllowInsecurePluginsEnv = "LADDER_ALLOW_INSECURE_PLUGINS";
+
+/// Why loading the library at `path` would let someone else choose the code ladder runs, or
+/// nullopt when it is safe: the file, or the folder it is in (as given, and after following
+/// symbolic links), is writable by every user, or is owned by a user who is neither root, nor the
+/// one running ladder, nor the owner of the running ladder executable (who can change that
+/// anyway). Always nullopt when LADDER_ALLOW_INSECURE_PLUGINS=1. Checked before dlopen(), which
+/// already runs the library's code.
+std::optional<std::string> InsecureLibraryReason(const std::string& path);
+
+/// A warning for a run that uses `plugin`, or "" when there is nothing to say: a plugin built
+/// without optimisation runs many times slower than it could.
+std::string UnoptimisedWarning(const PluginInfo& plugin);
 
 /// The validated parameter values of one plugin, in schema order: `numbers[i]` is the value of a
 /// double, int or bool parameter (0 for a string parameter), `texts[i]` the value of a string
@@ -91,8 +119,10 @@ std::optional<std::string> ValidatePluginTable(const ladder_plugin* table);
 PluginInfo LoadPluginLibrary(const std::string& path);
 
 /// The plugins found on a search path. First hit wins: a plugin in an earlier folder shadows one
-/// of the same kind and name in a later folder; two libraries in the same folder that declare the
-/// same kind and name make that name ambiguous, and asking for it is refused.
+/// of the same kind and name in a later folder (both are kept, so that listings and runs can say
+/// which copy is used); two libraries in the same folder that declare the same kind and name make
+/// that name ambiguous, and asking for it is refused. A file reached twice (a folder listed twice,
+/// a symbolic link) is one library, not two copies.
 class PluginRegistry {
  public:
   /// The search path: `cli_dirs` in order, then LADDER_PLUGIN_PATH (colon-separated), then
@@ -108,6 +138,14 @@ class PluginRegistry {
   const PluginInfo& Require(ladder_kind kind, std::string_view name) const;
 
   const std::vector<PluginInfo>& plugins() const { return plugins_; }
+  /// The copies of a plugin that a plugin of the same kind and name, found earlier on the search
+  /// path, shadows; in search-path order.
+  const std::vector<PluginInfo>& shadowed() const { return shadowed_; }
+  /// The copies that `winner` (one of plugins()) shadows, in search-path order.
+  std::vector<const PluginInfo*> ShadowedBy(const PluginInfo& winner) const;
+  /// A warning for a run that uses `winner`, or "" when it is the only copy on the search path:
+  /// it names the library used and those it shadows.
+  std::string ShadowWarning(const PluginInfo& winner) const;
   const std::vector<SkippedLibrary>& skipped() const { return skipped_; }
   const std::vector<std::string>& searched_dirs() const { return dirs_; }
   std::vector<std::string> NamesOfKind(ladder_kind kind) const;
@@ -119,8 +157,15 @@ class PluginRegistry {
     std::string first_path;
     std::string second_path;
   };
+  struct LoadedFile {
+    dev_t device;
+    ino_t inode;
+    std::string path;
+  };
   std::vector<std::string> dirs_;
+  std::vector<LoadedFile> loaded_files_;
   std::vector<PluginInfo> plugins_;
+  std::vector<PluginInfo> shadowed_;
   std::vector<SkippedLibrary> skipped_;
   std::vector<Ambiguity> ambiguous_;
 };

@@ -74,10 +74,11 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
     Refuse("cannot open '" + path + "': " + sqlite3_errmsg(shard->db));
   }
   sqlite3_busy_timeout(shard->db, DbBusyTimeoutMs());
+  int version = 0;
   {
     Statement v;
     Prepare(shard->db, "SELECT value FROM meta WHERE key = 'schema_version'", v, path);
-    const int version = sqlite3_step(v.s) == SQLITE_ROW ? sqlite3_column_int(v.s, 0) : 0;
+    version = sqlite3_step(v.s) == SQLITE_ROW ? sqlite3_column_int(v.s, 0) : 0;
     if (version == 0 || version > kResultsSchemaVersion) {
       Refuse("'" + path + "' has results schema version " + std::to_string(version) +
              "; this ladder reads version " + std::to_string(kResultsSchemaVersion));
@@ -108,14 +109,20 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
   }
   {
     Statement p;
+    // Schema 1 has no build columns: those plugins' builds are unknown.
     Prepare(shard->db,
-            "SELECT kind, name, version, path, sha256 FROM plugins WHERE experiment_id = ?1 "
-            "ORDER BY kind, name",
+            std::string("SELECT kind, name, version, path, sha256, ") +
+                (version >= 2 ? "optimised, ndebug" : "NULL, NULL") +
+                " FROM plugins WHERE experiment_id = ?1 ORDER BY kind, name",
             p, path);
     sqlite3_bind_int64(p.s, 1, shard->experiment.id);
+    auto flag = [&](int c) -> std::optional<bool> {
+      if (sqlite3_column_type(p.s, c) == SQLITE_NULL) return std::nullopt;
+      return sqlite3_column_int(p.s, c) != 0;
+    };
     while (sqlite3_step(p.s) == SQLITE_ROW) {
       shard->plugins.push_back(
-          {Text(p.s, 0), Text(p.s, 1), Text(p.s, 2), Text(p.s, 3), Text(p.s, 4)});
+          {Text(p.s, 0), Text(p.s, 1), Text(p.s, 2), Text(p.s, 3), Text(p.s, 4), flag(5), flag(6)});
     }
   }
   Prepare(shard->db,

@@ -36,7 +36,8 @@ CREATE TABLE IF NOT EXISTS experiments (
 CREATE TABLE IF NOT EXISTS plugins (
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
   kind TEXT NOT NULL, name TEXT NOT NULL, version TEXT NOT NULL,
-  path TEXT NOT NULL, sha256 TEXT NOT NULL);
+  path TEXT NOT NULL, sha256 TEXT NOT NULL,
+  optimised INTEGER, ndebug INTEGER);
 CREATE TABLE IF NOT EXISTS runs (
   id INTEGER PRIMARY KEY,
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
@@ -87,6 +88,13 @@ void BindText(sqlite3_stmt* s, int i, const std::string& v) {
 // For strings that outlive the statement's next step (the fields of a RunRecord): no copy.
 void BindStaticText(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_STATIC);
+}
+void BindOptionalBool(sqlite3_stmt* s, int i, const std::optional<bool>& v) {
+  if (v) {
+    sqlite3_bind_int(s, i, *v ? 1 : 0);
+  } else {
+    sqlite3_bind_null(s, i);
+  }
 }
 void BindOptional(sqlite3_stmt* s, int i, const std::optional<double>& v) {
   if (v) {
@@ -249,10 +257,13 @@ void ResultsStore::Initialize() {
   try {
     Exec(kSchema);
     RefuseNewerSchema(db_, path_, instead_);
-    if (StoredSchemaVersion(db_) == 0) {
+    const int stored = StoredSchemaVersion(db_);
+    if (stored == 0) {
       Exec(("INSERT INTO meta (key, value) VALUES ('schema_version', '" +
             std::to_string(kResultsSchemaVersion) + "')")
                .c_str());
+    } else if (stored < kResultsSchemaVersion) {
+      Migrate(stored);
     }
     Exec("COMMIT");
   } catch (...) {
@@ -278,6 +289,18 @@ void ResultsStore::Initialize() {
                          -1, &insert_optimal_, nullptr) != SQLITE_OK) {
     Fail("preparing the inserts");
   }
+}
+
+void ResultsStore::Migrate(int from) {
+  // Inside Initialize's transaction: an older DB is brought up to date whole or not at all.
+  // Rows already stored keep every value; a new column is NULL for them ("not recorded").
+  if (from < 2) {
+    Exec("ALTER TABLE plugins ADD COLUMN optimised INTEGER");
+    Exec("ALTER TABLE plugins ADD COLUMN ndebug INTEGER");
+  }
+  Exec(("UPDATE meta SET value = '" + std::to_string(kResultsSchemaVersion) +
+        "' WHERE key = 'schema_version'")
+           .c_str());
 }
 
 ResultsStore::~ResultsStore() {
@@ -341,8 +364,8 @@ int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
   if (rc != SQLITE_DONE) Fail("adding the experiment");
   const int64_t id = sqlite3_last_insert_rowid(db_);
   sqlite3_prepare_v2(db_,
-                     "INSERT INTO plugins (experiment_id, kind, name, version, path, sha256) "
-                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                     "INSERT INTO plugins (experiment_id, kind, name, version, path, sha256, "
+                     "optimised, ndebug) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
                      -1, &s, nullptr);
   for (const PluginRecord& p : plugins) {
     sqlite3_reset(s);
@@ -352,6 +375,8 @@ int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
     BindText(s, 4, p.version);
     BindText(s, 5, p.path);
     BindText(s, 6, p.sha256);
+    BindOptionalBool(s, 7, p.optimised);
+    BindOptionalBool(s, 8, p.ndebug);
     if (sqlite3_step(s) != SQLITE_DONE) {
       sqlite3_finalize(s);
       Fail("adding the plugins");

@@ -16,8 +16,10 @@ struct sqlite3_stmt;
 
 namespace ladder {
 
-/// Schema version written into new DBs; a DB from a newer version is refused.
-inline constexpr int kResultsSchemaVersion = 1;
+/// Schema version written into new DBs; a DB from a newer version is refused, one from an older
+/// version is brought up to date when it is opened for writing (version 2 added the plugins'
+/// build columns `optimised` and `ndebug`, NULL for the rows stored before).
+inline constexpr int kResultsSchemaVersion = 2;
 
 /// How long a writer waits for a DB locked by another process before failing: 5 s, or the
 /// environment variable LADDER_DB_TIMEOUT_MS.
@@ -32,7 +34,7 @@ std::string DescribeSqliteError(sqlite3* db, int rc);
 int StoredSchemaVersion(sqlite3* db);
 
 /// @throws InputError if the DB at `path` has a schema newer than this engine's: "the results DB
-/// 'PATH' has schema version N, newer than this ladder's 1; use a newer ladder", followed by
+/// 'PATH' has schema version N, newer than this ladder's 2; use a newer ladder", followed by
 /// " or " + `instead` when it is not empty. Every open of a results DB (run, merge, query, report)
 /// refuses a newer schema with this sentence.
 void RefuseNewerSchema(sqlite3* db, const std::string& path, const std::string& instead);
@@ -63,6 +65,8 @@ struct StoredExperiment {
 
 struct PluginRecord {
   std::string kind, name, version, path, sha256;
+  /// How the library was built (PluginBuild); nullopt: unknown (a plugin older than ABI 1.2).
+  std::optional<bool> optimised, ndebug;
 };
 
 /// One row of `runs`.
@@ -122,7 +126,8 @@ class ResultsStore {
   const std::string& path() const { return path_; }
 
  private:
-  void Initialize();  // pragmas, schema, version check, prepared statements
+  void Initialize();       // pragmas, schema, version check, prepared statements
+  void Migrate(int from);  // an older schema brought up to kResultsSchemaVersion
   void Close();
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;

@@ -157,8 +157,9 @@ std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegi
   std::vector<PluginRecord> out;
   out.reserve(used.size());
   for (const PluginInfo* p : used) {
+    const PluginBuild build = p->Build();
     out.push_back({KindName(p->kind()), std::string(p->name()), std::string(p->version()), p->path,
-                   Sha256OfFile(p->path)});
+                   Sha256OfFile(p->path), build.optimised, build.ndebug});
   }
   return out;
 }

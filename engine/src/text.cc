@@ -2,8 +2,47 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 
 namespace ladder {
+
+bool IsUtf8(std::string_view text, std::string* shown) {
+  bool ok = true;
+  for (size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    const size_t length = b < 0x80           ? 1
+                          : (b >> 5) == 0x6  ? 2
+                          : (b >> 4) == 0xE  ? 3
+                          : (b >> 3) == 0x1E ? 4
+                                             : 0;
+    uint32_t cp = length == 2 ? b & 0x1Fu : length == 3 ? b & 0x0Fu : b & 0x07u;
+    bool good = length > 0 && i + length <= text.size();
+    for (size_t k = 1; good && k < length; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      good = (c & 0xC0) == 0x80;
+      cp = (cp << 6) | (c & 0x3Fu);
+    }
+    const uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+    good = good &&
+           (length == 1 || (cp >= least[length] && cp <= 0x10FFFF && (cp < 0xD800 || cp > 0xDFFF)));
+    if (good) {
+      shown->append(text.substr(i, length));
+      i += length;
+    } else {
+      static const char* kHex = "0123456789ABCDEF";
+      *shown += std::string("\\x") + kHex[b >> 4] + kHex[b & 0xF];
+      ok = false;
+      ++i;
+    }
+  }
+  return ok;
+}
+
+std::string EscapeInvalidUtf8(std::string_view text) {
+  std::string shown;
+  IsUtf8(text, &shown);
+  return shown;
+}
 
 bool IsIdentifier(std::string_view text) {
   if (text.empty()) return false;

@@ -16,6 +16,13 @@ std::vector<std::string> Split(std::string_view text, char separator);
 std::string Join(const std::vector<std::string>& parts, std::string_view separator);
 /// Text with surrounding whitespace removed.
 std::string_view Trim(std::string_view text);
+/// Whether `text` is UTF-8: no stray continuation byte, no truncated, overlong or surrogate
+/// sequence, nothing above U+10FFFF. `shown` gets the text with every byte of a bad sequence
+/// written as \xNN, for messages.
+bool IsUtf8(std::string_view text, std::string* shown);
+/// `text` itself if it is UTF-8, else with every byte of a bad sequence written as \xNN: text
+/// from outside (a plugin's description) that must go into JSON, which only holds UTF-8.
+std::string EscapeInvalidUtf8(std::string_view text);
 
 }  // namespace ladder
 

@@ -2,13 +2,15 @@
 # engine is tested with no concrete plugin present.
 set(FIXTURE_ROOT ${PROJECT_BINARY_DIR}/test-fixtures)
 
-# fixture(<name> <folder> <source> [DEFINES ...]): a fixture plugin in FIXTURE_ROOT/<folder>.
+# fixture(<name> <folder> <source> [DEFINES ...] [OPTIONS ...]): a fixture plugin in
+# FIXTURE_ROOT/<folder>, compiled with the extra DEFINES and compiler OPTIONS.
 function(ladder_fixture name folder source)
-  cmake_parse_arguments(ARG "" "" "DEFINES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEFINES;OPTIONS" ${ARGN})
   ladder_add_plugin(fixture_${name} KIND controller SOURCES fixtures/${source}
                     OUTPUT_DIRECTORY ${FIXTURE_ROOT}/${folder} NO_INSTALL)
   set_target_properties(ladder_plugin_fixture_${name} PROPERTIES OUTPUT_NAME ${name})
   target_compile_definitions(ladder_plugin_fixture_${name} PRIVATE ${ARG_DEFINES})
+  target_compile_options(ladder_plugin_fixture_${name} PRIVATE ${ARG_OPTIONS})
   set(LADDER_FIXTURE_TARGETS ${LADDER_FIXTURE_TARGETS} ladder_plugin_fixture_${name} PARENT_SCOPE)
 endfunction()
 
@@ -38,6 +40,16 @@ ladder_fixture(no_entry no_entry no_entry.c)
 ladder_fixture(clash_one clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
 ladder_fixture(clash_two clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
 ladder_fixture(shadow shadow go_to_goal_controller.cc)
+# Build information (ABI 1.2): one compiled without optimisation and with assertions (the
+# options come after the build type's -O2/-O3 -DNDEBUG, so they win), one whose hand-written 1.2
+# table leaves build_flags 0 (unknown).
+ladder_fixture(unoptimised unoptimised go_to_goal_controller.cc
+               DEFINES FIXTURE_NAME="unoptimised" OPTIONS -O0 -UNDEBUG)
+ladder_fixture(no_build_info no_build_info raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=0)
+# Texts that are not UTF-8 (a 0xFF byte in the description, a cut sequence in a doc).
+ladder_fixture(bad_utf8 bad_utf8 go_to_goal_controller.cc
+               DEFINES FIXTURE_NAME="bad_utf8" FIXTURE_BAD_UTF8=1)
 file(MAKE_DIRECTORY ${FIXTURE_ROOT}/not_elf)
 file(WRITE ${FIXTURE_ROOT}/not_elf/garbage.so "this is not a shared library\n")
 add_custom_target(ladder_test_fixtures DEPENDS ${LADDER_FIXTURE_TARGETS})

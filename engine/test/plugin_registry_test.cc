@@ -1,10 +1,14 @@
 #include "plugin_registry.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
+#include "cli_runner.h"
 #include "error.h"
 
 namespace ladder {
@@ -124,6 +128,169 @@ TEST(PluginRegistry, FirstFolderOnThePathWins) {
   const PluginInfo& p = r.Require(LADDER_KIND_CONTROLLER, "go_to_goal");
   EXPECT_NE(p.path.find("/shadow/"), std::string::npos) << p.path;
   ASSERT_NE(SkippedFor(r, "plugins/go_to_goal.so"), nullptr);
+}
+
+// Every copy is kept, in search-path order, and a run that uses the winner can name them all.
+TEST(PluginRegistry, ShadowedCopiesAreKeptAndNamedWithTheOneThatWins) {
+  PluginRegistry r;
+  r.Scan({kRoot + "/shadow", kRoot + "/plugins"});
+  const PluginInfo& winner = r.Require(LADDER_KIND_CONTROLLER, "go_to_goal");
+  const std::vector<const PluginInfo*> copies = r.ShadowedBy(winner);
+  ASSERT_EQ(copies.size(), 1u);
+  EXPECT_NE(copies[0]->path.find("/plugins/go_to_goal.so"), std::string::npos) << copies[0]->path;
+  const std::string w = r.ShadowWarning(winner);
+  EXPECT_NE(w.find("controller 'go_to_goal' is on the search path 2 times: '" + winner.path +
+                   "' is used, found first; '" + copies[0]->path + "' is not"),
+            std::string::npos)
+      << w;
+  // A plugin with one copy has nothing to warn about.
+  const PluginInfo* kinematic = r.Find(LADDER_KIND_WORLD, "kinematic");
+  ASSERT_NE(kinematic, nullptr);
+  EXPECT_TRUE(r.ShadowedBy(*kinematic).empty());
+  EXPECT_EQ(r.ShadowWarning(*kinematic), "");
+}
+
+// The same folder twice (the build tree's plugin folder given with --plugin-path and found
+// beside the executable), or reached through a link, is one library, not two copies.
+TEST(PluginRegistry, TheSameFileReachedTwiceIsNotASecondCopy) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "registry-same-file");
+  const std::string link = dir + "/link";
+  std::filesystem::create_directory_symlink(kRoot + "/plugins", link);
+  PluginRegistry r;
+  r.Scan({kRoot + "/plugins", link, kRoot + "/plugins/"});
+  EXPECT_TRUE(r.shadowed().empty());
+  const PluginInfo* p = r.Find(LADDER_KIND_CONTROLLER, "go_to_goal");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(r.ShadowWarning(*p), "");
+  EXPECT_EQ(r.Require(LADDER_KIND_CONTROLLER, "go_to_goal").path, p->path);
+}
+
+// The fixtures are compiled with the flags of this test, except the one built with -O0
+// -UNDEBUG; tables older than ABI 1.2, or hand-written ones that leave build_flags 0, say
+// nothing, which reads as unknown, never as optimised.
+TEST(PluginBuild, EachTableSaysHowItsLibraryWasCompiledOrIsUnknown) {
+#ifdef __OPTIMIZE__
+  const bool optimised = true;
+#else
+  const bool optimised = false;
+#endif
+#ifdef NDEBUG
+  const bool ndebug = true;
+#else
+  const bool ndebug = false;
+#endif
+  const PluginInfo built = LoadPluginLibrary(kRoot + "/plugins/go_to_goal.so");
+  EXPECT_EQ(built.Build().optimised, optimised);
+  EXPECT_EQ(built.Build().ndebug, ndebug);
+  EXPECT_EQ(built.table->abi_minor, LADDER_ABI_MINOR);
+  EXPECT_GE(built.table->struct_size, LADDER_PLUGIN_MIN_SIZE_V1_2);
+
+  const PluginInfo slow = LoadPluginLibrary(kRoot + "/unoptimised/unoptimised.so");
+  EXPECT_EQ(slow.Build().optimised, false);
+  EXPECT_EQ(slow.Build().ndebug, false);
+  EXPECT_EQ(slow.Build().Summary(), "not optimised");
+  const std::string w = UnoptimisedWarning(slow);
+  EXPECT_NE(w.find("controller 'unoptimised' ('" + slow.path + "') was built without optimisation"),
+            std::string::npos)
+      << w;
+  EXPECT_NE(w.find("-DCMAKE_BUILD_TYPE=Release"), std::string::npos) << w;
+
+  for (const std::string file : {"/abi_1_0/abi_1_0.so", "/no_build_info/no_build_info.so"}) {
+    const PluginInfo old = LoadPluginLibrary(kRoot + file);
+    EXPECT_FALSE(old.Build().optimised.has_value()) << file;
+    EXPECT_FALSE(old.Build().ndebug.has_value()) << file;
+    EXPECT_EQ(old.Build().Summary(), "unknown") << file;
+    EXPECT_EQ(UnoptimisedWarning(old), "") << file;
+  }
+}
+
+// A library anyone could change, or in a folder anyone could write, or owned by another user, is
+// refused before dlopen() runs any of its code; LADDER_ALLOW_INSECURE_PLUGINS=1 lets it load.
+class InsecurePlugins : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv(kAllowInsecurePluginsEnv);
+    dir_ = testing::ScratchDir(::testing::TempDir(), "registry-insecure") + "/" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::filesystem::create_directories(dir_);
+    chmod(dir_.c_str(), 0755);
+    file_ = dir_ + "/copy.so";
+    std::filesystem::copy_file(kRoot + "/plugins/go_to_goal.so", file_);
+    chmod(file_.c_str(), 0755);
+  }
+  void TearDown() override { unsetenv(kAllowInsecurePluginsEnv); }
+
+  // The refusal through both doors: the search path (a warning) and a direct load.
+  std::string Refusal() const {
+    PluginRegistry r;
+    r.Scan({dir_});
+    EXPECT_TRUE(r.plugins().empty());
+    const SkippedLibrary* s = SkippedFor(r, "copy.so");
+    EXPECT_TRUE(s != nullptr && s->severity == SkippedLibrary::Severity::kWarning);
+    std::string e = LoadError(file_);
+    EXPECT_NE(e.find("'" + file_ + "' is not a usable ladder plugin: refused as unsafe: "),
+              std::string::npos)
+        << e;
+    EXPECT_NE(e.find("or set LADDER_ALLOW_INSECURE_PLUGINS=1 to load it anyway"), std::string::npos)
+        << e;
+    return e;
+  }
+  void ExpectTheEscapeHatchLoadsIt() const {
+    setenv(kAllowInsecurePluginsEnv, "1", 1);
+    EXPECT_EQ(LoadError(file_), "");
+    PluginRegistry r;
+    r.Scan({dir_});
+    EXPECT_NE(r.Find(LADDER_KIND_CONTROLLER, "go_to_goal"), nullptr);
+  }
+
+  std::string dir_;
+  std::string file_;
+};
+
+TEST_F(InsecurePlugins, AFileAndFolderOfTheUserLoad) {
+  EXPECT_EQ(InsecureLibraryReason(file_), std::nullopt);
+  EXPECT_EQ(LoadError(file_), "");
+}
+
+TEST_F(InsecurePlugins, AWorldWritableLibraryIsRefused) {
+  chmod(file_.c_str(), 0757);
+  const std::string e = Refusal();
+  EXPECT_NE(e.find("the library '" + file_ + "' is writable by every user (mode 0757)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("chmod o-w '" + file_ + "'"), std::string::npos) << e;
+  ExpectTheEscapeHatchLoadsIt();
+}
+
+TEST_F(InsecurePlugins, ALibraryInAWorldWritableFolderIsRefused) {
+  chmod(dir_.c_str(), 01777);  // even with the sticky bit: anyone may add a library beside it
+  const std::string e = Refusal();
+  EXPECT_NE(e.find("the folder holding it '" + dir_ + "' is writable by every user (mode 1777)"),
+            std::string::npos)
+      << e;
+  ExpectTheEscapeHatchLoadsIt();
+}
+
+// Through a link, the folder of the real file counts too.
+TEST_F(InsecurePlugins, ALinkToALibraryInAWorldWritableFolderIsRefused) {
+  const std::string open = dir_ + "/open";
+  std::filesystem::create_directory(open);
+  chmod(open.c_str(), 0777);
+  std::filesystem::rename(file_, open + "/real.so");
+  std::filesystem::create_symlink(open + "/real.so", file_);
+  const std::string e = Refusal();
+  EXPECT_NE(e.find("the folder holding it '" + open + "' is writable by every user"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(InsecurePlugins, ALibraryOwnedByAnotherUserIsRefused) {
+  if (geteuid() != 0) GTEST_SKIP() << "only root can give a file to another user";
+  ASSERT_EQ(chown(file_.c_str(), 65534, 65534), 0);
+  const std::string e = Refusal();
+  EXPECT_NE(e.find("the library '" + file_ + "' is owned by "), std::string::npos) << e;
+  EXPECT_NE(e.find("(uid 65534), who is neither root nor you"), std::string::npos) << e;
+  ExpectTheEscapeHatchLoadsIt();
 }
 
 TEST(PluginRegistry, UnknownNameListsTheKnownOnesAndTheSearchPath) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 namespace ladder {
 namespace {
@@ -37,6 +38,35 @@ TEST(Text, SplitAndJoinAreInverse) {
   EXPECT_EQ(parts[1], "");
   EXPECT_EQ(Join(parts, ":"), "a::b:c");
   EXPECT_EQ(Trim("  x y \t"), "x y");
+}
+
+// Escaping is the identity on UTF-8, and anything else comes out as UTF-8 (so JSON can hold it)
+// with every bad byte written as \xNN; over random byte strings biased towards multi-byte
+// sequences, cut ones and stray continuation bytes.
+TEST(Text, EscapeInvalidUtf8KeepsUtf8AndMakesEverythingElseUtf8) {
+  EXPECT_EQ(EscapeInvalidUtf8("plain, \xC3\xA9t\xC3\xA9, \xE2\x82\xAC, \xF0\x9F\x98\x80"),
+            "plain, \xC3\xA9t\xC3\xA9, \xE2\x82\xAC, \xF0\x9F\x98\x80");
+  EXPECT_EQ(EscapeInvalidUtf8("a\xFF"
+                              "b"),
+            "a\\xFFb");
+  EXPECT_EQ(EscapeInvalidUtf8("cut \xC3"), "cut \\xC3");
+  EXPECT_EQ(EscapeInvalidUtf8("\xC0\x80"), "\\xC0\\x80");           // overlong NUL
+  EXPECT_EQ(EscapeInvalidUtf8("\xED\xA0\x80"), "\\xED\\xA0\\x80");  // a surrogate
+  std::mt19937 gen(20261217);
+  const unsigned char pool[] = {'a',  ' ',  0x7F, 0x80, 0xBF, 0xC3, 0xA9, 0xE2,
+                                0x82, 0xAC, 0xF0, 0x9F, 0x98, 0xFF, 0xC0, 0xED};
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::string text(gen() % 12, '\0');
+    for (char& c : text) c = static_cast<char>(pool[gen() % sizeof pool]);
+    std::string shown;
+    const bool valid = IsUtf8(text, &shown);
+    const std::string escaped = EscapeInvalidUtf8(text);
+    EXPECT_EQ(escaped, shown);
+    EXPECT_EQ(valid, escaped == text) << ::testing::PrintToString(text);
+    std::string again;
+    EXPECT_TRUE(IsUtf8(escaped, &again)) << ::testing::PrintToString(text);
+    EXPECT_EQ(again, escaped);
+  }
 }
 
 }  // namespace

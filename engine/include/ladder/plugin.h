@@ -270,7 +270,7 @@ struct Common {
   }
   static void Destroy(void* self) { delete static_cast<T*>(self); }
 
-  static ladder_plugin Header(ladder_kind kind) {
+  static ladder_plugin Header(ladder_kind kind, uint32_t build_flags) {
     ladder_plugin table{};
     table.abi_major = LADDER_ABI_MAJOR;
     table.abi_minor = LADDER_ABI_MINOR;
@@ -286,6 +286,7 @@ struct Common {
     table.destroy = &Destroy;
     table.param_default_texts = count == 0 ? nullptr : Schema<T>::kTexts.data();
     table.create_with_texts = &CreateWithTexts;
+    table.build_flags = build_flags;
     return table;
   }
 };
@@ -297,9 +298,9 @@ struct ControllerAdapter {
     return Guard(error, error_size,
                  [&] { *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation))); });
   }
-  static const ladder_plugin* Table() {
-    static const ladder_plugin table = [] {
-      ladder_plugin t = Common<T>::Header(LADDER_KIND_CONTROLLER);
+  static const ladder_plugin* Table(uint32_t build_flags) {
+    static const ladder_plugin table = [build_flags] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_CONTROLLER, build_flags);
       t.controller_compute = &Compute;
       return t;
     }();
@@ -325,9 +326,9 @@ struct WorldAdapter {
       WriteState(s, state);
     });
   }
-  static const ladder_plugin* Table() {
-    static const ladder_plugin table = [] {
-      ladder_plugin t = Common<T>::Header(LADDER_KIND_WORLD);
+  static const ladder_plugin* Table(uint32_t build_flags) {
+    static const ladder_plugin table = [build_flags] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_WORLD, build_flags);
       t.world_reset = &Reset;
       t.world_step = &Step;
       return t;
@@ -355,9 +356,9 @@ struct SolverAdapter {
       WriteError(out->message, sizeof(out->message), s.message.c_str());
     });
   }
-  static const ladder_plugin* Table() {
-    static const ladder_plugin table = [] {
-      ladder_plugin t = Common<T>::Header(LADDER_KIND_SOLVER);
+  static const ladder_plugin* Table(uint32_t build_flags) {
+    static const ladder_plugin table = [build_flags] {
+      ladder_plugin t = Common<T>::Header(LADDER_KIND_SOLVER, build_flags);
       t.solver_solve = &Solve;
       return t;
     }();
@@ -368,13 +369,29 @@ struct SolverAdapter {
 }  // namespace internal
 }  // namespace ladder
 
+// How the plugin's own translation unit is compiled (the table's build_flags, ABI 1.2): the
+// export macro below expands in the plugin's source, so these are the plugin's compiler flags,
+// not the engine's. `ladder plugins` shows them and `ladder run` warns about an unoptimised one.
+#ifdef __OPTIMIZE__
+#define LADDER_INTERNAL_BUILD_OPTIMISED LADDER_BUILD_OPTIMISED
+#else
+#define LADDER_INTERNAL_BUILD_OPTIMISED 0u
+#endif
+#ifdef NDEBUG
+#define LADDER_INTERNAL_BUILD_NDEBUG LADDER_BUILD_NDEBUG
+#else
+#define LADDER_INTERNAL_BUILD_NDEBUG 0u
+#endif
+#define LADDER_INTERNAL_BUILD_FLAGS \
+  (LADDER_BUILD_KNOWN | LADDER_INTERNAL_BUILD_OPTIMISED | LADDER_INTERNAL_BUILD_NDEBUG)
+
 // The host passes its ABI major; this SDK serves exactly LADDER_ABI_MAJOR and says so in the table,
 // so the host, not the plugin, decides about compatibility and can explain a refusal.
 #define LADDER_INTERNAL_EXPORT(Adapter, Class)                                                \
   extern "C" __attribute__((visibility("default"))) const ladder_plugin* ladder_plugin_entry( \
       uint32_t host_abi_major) {                                                              \
     (void)host_abi_major;                                                                     \
-    return ::ladder::internal::Adapter<Class>::Table();                                       \
+    return ::ladder::internal::Adapter<Class>::Table(LADDER_INTERNAL_BUILD_FLAGS);            \
   }
 
 /// Exports `Class` as this library's controller plugin.

@@ -32,8 +32,15 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 1u
+#define LADDER_ABI_MINOR 2u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
+
+/* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
+ * hot loop many times slower, which a user should be told before trusting a timing or waiting
+ * for a sweep. */
+#define LADDER_BUILD_KNOWN 1u     /* the other bits are filled; without it the build is unknown */
+#define LADDER_BUILD_OPTIMISED 2u /* __OPTIMIZE__ was defined (-O1 or higher) */
+#define LADDER_BUILD_NDEBUG 4u    /* NDEBUG was defined: assert() compiled out */
 
 /* Result codes of every fallible function of the table. */
 #define LADDER_OK 0
@@ -179,7 +186,12 @@ typedef struct ladder_plugin {
    * call: copy what you keep. A host of ABI >= 1.1 calls it instead of create when it is set. */
   void* (*create_with_texts)(const double* values, const char* const* texts, uint32_t count,
                              char* error, size_t error_size);
-  /* ABI 1.2+ fields go here, and only here. */
+
+  /* --- ABI 1.2: how the library was built --- */
+  /* LADDER_BUILD_* bits, filled by the SDK's export macro from the preprocessor state of the
+   * plugin's own compilation. 0 (or a table too small to hold the field) means unknown. */
+  uint32_t build_flags;
+  /* ABI 1.3+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */
@@ -189,6 +201,10 @@ typedef struct ladder_plugin {
 /* The smallest table that may declare string parameters: everything up to create_with_texts. */
 #define LADDER_PLUGIN_MIN_SIZE_V1_1 \
   ((uint32_t)(offsetof(ladder_plugin, create_with_texts) + sizeof(void*)))
+
+/* The smallest table that says how it was built: everything up to build_flags. */
+#define LADDER_PLUGIN_MIN_SIZE_V1_2 \
+  ((uint32_t)(offsetof(ladder_plugin, build_flags) + sizeof(uint32_t)))
 
 /* The entry point. `host_abi_major` lets a plugin that supports several majors pick a table;
  * returning NULL means "I cannot serve this host". */
