@@ -338,7 +338,7 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
     std::cerr << "ladder: interrupted; the " << s.points
               << " runs finished so far are stored and the experiment is marked interrupted "
                  "(continue it with --resume)\n";
-    return static_cast<int>(ExitCode::kInterrupted);
+    return InterruptExitCode();  // 130 for SIGINT, 143 for SIGTERM
   }
   return 0;
 }
@@ -366,7 +366,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   if (config.solver) {
     reference = SolveReference(*config.solver->plugin, config.solver->values, instance);
   }
-  const SimulationOptions sim{config.run.tolerance, config.run.max_steps};
+  const SimulationOptions sim{config.run.tolerance, config.run.max_steps, config.run.max_wall_s};
   const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
                                 *config.controller.plugin, config.controller.values, instance, sim);
 

@@ -22,7 +22,8 @@ const std::vector<std::string> kTopLevelKeys = {"name",   "description", "world"
 const std::vector<std::string> kInstanceKeys = {
     "ladder_length", "robot_radius", "max_speed", "L",     "alpha_deg",
     "a_start",       "b_start",      "a_goal",    "b_goal"};
-const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record", "max_points"};
+const std::vector<std::string> kRunKeys = {"tolerance", "max_steps",  "dt",
+                                           "record",    "max_points", "max_wall_s"};
 
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
   for (const std::string& s : list) {
@@ -350,6 +351,13 @@ class ConfigReader {
       }
       run.max_points = n->value<int64_t>().value();
     }
+    if (const toml::node* n = table.get("max_wall_s")) {
+      run.max_wall_s = Number("run.max_wall_s", *n);
+      if (run.max_wall_s < 0.0) {
+        Fail("run.max_wall_s", n,
+             "run.max_wall_s must be >= 0 (seconds of wall-clock time per run; 0: no limit)");
+      }
+    }
     if (const toml::node* n = table.get("record")) {
       run.record = String("run.record", *n);
       if (run.record.empty()) {
@@ -596,6 +604,8 @@ nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {
               {"max_steps", run.max_steps},
               {"dt", run.dt},
               {"record", run.record}};
+  // Only when set, so that the rows of configs without it keep their params_json.
+  if (run.max_wall_s > 0.0) j["run"]["max_wall_s"] = run.max_wall_s;
   return j;
 }
 

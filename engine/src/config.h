@@ -28,6 +28,7 @@ struct RunSettings {
   double dt = 1.0;                  ///< control period
   std::string record = "none";      ///< which runs keep full trajectories (results DB)
   int64_t max_points = 10'000'000;  ///< limit on the number of points of a sweep
+  double max_wall_s = 0.0;          ///< wall-clock limit of one run in seconds (0: none)
 };
 
 /// One parsed, validated config.

@@ -1,6 +1,7 @@
 #include "simulation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -16,6 +17,8 @@ const char* RunStatusName(RunStatus status) {
       return "reached";
     case RunStatus::kTimeout:
       return "timeout";
+    case RunStatus::kInterrupted:
+      return "interrupted";
     default:
       return "error";
   }
@@ -129,6 +132,15 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   // metrics of the states it visited.
   std::string failure;
   auto robot = [](int r) { return r == 0 ? " (robot A)" : " (robot B)"; };
+  // The stop flag is read at every step (a relaxed load: nothing else is shared). The clock is read
+  // only when there is a wall-clock limit, and then at a stride that adapts to the steps: fast
+  // steps are checked every few thousand, slow ones (a plugin that waits) at every step.
+  const std::atomic<bool>* const stop = options.stop;
+  const bool wall_limited = options.max_wall_s > 0.0;
+  int64_t next_clock_check = 0;
+  int64_t clock_stride = 1;
+  double last_clock_check_s = 0.0;
+  std::string timeout_message;
   int64_t t = 0;
   for (;; ++t) {
     const double sigma_a = sigma_scale * Norm(state.spring[0]);
@@ -148,6 +160,27 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
     if (t >= options.max_steps) {
       m.status = RunStatus::kTimeout;
       break;
+    }
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      m.status = RunStatus::kInterrupted;
+      break;
+    }
+    if (wall_limited && t >= next_clock_check) {
+      const double elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      if (elapsed_s >= options.max_wall_s) {
+        m.status = RunStatus::kTimeout;
+        timeout_message =
+            "the run took longer than run.max_wall_s = " + FormatNumber(options.max_wall_s) +
+            " s and was stopped after " + std::to_string(t) +
+            " steps; raise run.max_wall_s, or set it to 0 for no limit";
+        break;
+      }
+      clock_stride = elapsed_s - last_clock_check_s < 1e-4
+                         ? std::min<int64_t>(clock_stride * 2, 4096)
+                         : std::max<int64_t>(clock_stride / 2, 1);
+      last_clock_check_s = elapsed_s;
+      next_clock_check = t + clock_stride;
     }
     for (int r = 0; r < 2 && failure.empty(); ++r) {
       obs[r].self_position = state.position[r];
@@ -181,7 +214,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   m.final_error_a = std::sqrt(Distance2(state.position[0], c_instance.a_goal));
   m.final_error_b = std::sqrt(Distance2(state.position[1], c_instance.b_goal));
   if (!failure.empty()) return finish(RunStatus::kError, std::move(failure));
-  return finish(m.status, "");
+  return finish(m.status, std::move(timeout_message));
 }
 
 }  // namespace ladder

@@ -4,6 +4,7 @@
 #ifndef LADDER_ENGINE_SIMULATION_H_
 #define LADDER_ENGINE_SIMULATION_H_
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -14,7 +15,9 @@
 
 namespace ladder {
 
-enum class RunStatus { kReached, kTimeout, kError };
+/// kInterrupted: stopped from outside (SimulationOptions::stop) before it ended; such a run is not
+/// a result and is never stored.
+enum class RunStatus { kReached, kTimeout, kError, kInterrupted };
 const char* RunStatusName(RunStatus status);
 
 /// Summary of one run. Sigma is sampled at every visited state t = 0..steps, for both robots.
@@ -28,7 +31,7 @@ struct RunMetrics {
   double path_length_b = 0.0;
   double final_error_a = 0.0;  ///< |g_A - p_A| at the end
   double final_error_b = 0.0;
-  std::string error;    ///< set when status is kError
+  std::string error;    ///< set when status is kError, and for a timeout by max_wall_s
   int64_t wall_us = 0;  ///< wall-clock time of the loop
 };
 
@@ -61,6 +64,11 @@ class PluginObject {
 struct SimulationOptions {
   double tolerance = 0.5;
   int64_t max_steps = 100000;
+  /// Wall-clock limit of the run in seconds (0: none); past it the run ends as kTimeout with a
+  /// message. Checked every 64 steps, so a step loop pays for the clock only then.
+  double max_wall_s = 0.0;
+  /// When given and set (by another thread), the run ends as kInterrupted at its next step.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Runs one instance. Plugin failures (create, reset, step, a throwing or non-finite controller)

@@ -8,11 +8,16 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include "config.h"
 #include "error.h"
@@ -22,6 +27,7 @@
 #include "reference.h"
 #include "sha256.h"
 #include "simulation.h"
+#include "text.h"
 
 namespace ladder {
 namespace {
@@ -70,7 +76,7 @@ ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArgum
 }
 
 RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
-                   ReferenceCache* cache) {
+                   ReferenceCache* cache, const std::atomic<bool>* stop) {
   RunRecord row;
   row.point_index = index;
   row.point_key = input.plan.PointKey(index);
@@ -107,10 +113,11 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
         reference = SolveReference(solver, values, instance);
       }
     }
-    const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
-                                  *config.controller.plugin, config.controller.values, instance,
-                                  SimulationOptions{config.run.tolerance, config.run.max_steps},
-                                  record ? &row.trajectory : nullptr);
+    const RunMetrics m = Simulate(
+        *config.world.plugin, config.world.values, *config.controller.plugin,
+        config.controller.values, instance,
+        SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
+        record ? &row.trajectory : nullptr);
     row.status = RunStatusName(m.status);
     row.steps = m.steps;
     row.reached = m.reached;
@@ -200,122 +207,389 @@ class ProgressLine {
 };
 
 struct Chunk {
+  uint64_t first_ordinal = 0;  ///< position of points[0] among the points this call runs
   std::vector<uint64_t> points;
-  std::vector<RunRecord> rows;
+};
+
+using Clock = std::chrono::steady_clock;
+
+// A finished row waits at most this long for the rows before it (in point order) before it is
+// written without them, and no row waits longer than this for its commit; with the writer's wake
+// period, every finished row is stored well within a second.
+constexpr auto kHoldBack = std::chrono::milliseconds(500);
+constexpr auto kWakePeriod = std::chrono::milliseconds(50);
+// After the first signal: how long the runs in flight may take to stop before stderr says that a
+// second signal stops at once.
+constexpr auto kStopHint = std::chrono::seconds(1);
+
+// The point a worker thread is running (index + 1; 0: none), for the message when a plugin calls
+// exit() on that thread.
+thread_local uint64_t t_running_point = 0;
+
+// What a running sweep has finished, between the workers that compute its rows and the DB. One
+// writer thread stores the rows: in point order as long as no point holds the others up, and a
+// row that has waited kHoldBack for a slower point before it is written anyway, so a slow point
+// never keeps finished work out of the DB. The same thread is the sweep's watchdog: the first
+// SIGINT/SIGTERM sets the stop flag that the runs in flight check at every step, a second one
+// stores what is finished and ends the process at once (ExitNow), as does a plugin calling exit()
+// (through an atexit handler). Lock order: store_mutex_, then mutex_; workers take only mutex_.
+class SweepWriter {
+ public:
+  SweepWriter(const SweepInput& input, ResultsStore& store, int64_t experiment_id,
+              const SweepOptions& options, uint64_t planned)
+      : input_(input),
+        store_(store),
+        experiment_id_(experiment_id),
+        commit_rows_(std::max<uint64_t>(1, options.commit_rows)),
+        progress_(options.progress, planned) {}
+
+  const std::atomic<bool>& stop() const { return stop_; }
+  bool stopping() const { return stop_.load(); }
+
+  void Started(uint64_t index) {
+    const std::lock_guard lock(mutex_);
+    running_.insert(index);
+  }
+
+  /// A finished row, stored later by the writer. Waits while the writer is far behind, so that
+  /// rows (and their trajectories) do not pile up in memory.
+  void Finished(uint64_t ordinal, uint64_t index, RunRecord row) {
+    std::unique_lock lock(mutex_);
+    running_.erase(index);
+    ++summary_.points;
+    summary_.steps += row.steps;
+    if (row.status == "reached") {
+      ++summary_.reached;
+    } else if (row.status == "timeout") {
+      ++summary_.timeout;
+    } else {
+      ++summary_.error;
+    }
+    waiting_.emplace(ordinal, Waiting{std::move(row), Clock::now()});
+    room_.wait(lock, [&] {
+      return waiting_.size() + pending_.size() < 2 * commit_rows_ || closing_ || failed_;
+    });
+  }
+
+  /// A point whose run was stopped (or never started) by the stop flag: not stored.
+  void Abandoned(uint64_t ordinal, uint64_t index) {
+    const std::lock_guard lock(mutex_);
+    running_.erase(index);
+    left_early_.insert(ordinal);
+  }
+
+  /// The writer thread: stores rows and watches the signals until Close().
+  void Run() {
+    std::unique_lock lock(mutex_);
+    bool signalled = false, said_stopping = false;
+    Clock::time_point signalled_at;
+    for (;;) {
+      wake_.wait_for(lock, kWakePeriod);
+      const Clock::time_point now = Clock::now();
+      const int signals = InterruptCount();
+      if (signals >= 2) {
+        lock.unlock();
+        ExitNow(Why::kSecondSignal, InterruptExitCode());
+      }
+      if (signals == 1 && !signalled) {
+        signalled = true;
+        signalled_at = now;
+        stop_ = true;
+      }
+      if (signalled && !said_stopping && !closing_ && now - signalled_at >= kStopHint &&
+          !running_.empty()) {
+        said_stopping = true;
+        progress_.Finish();
+        std::fprintf(stderr,
+                     "ladder: stopping: waiting for the run of %s to reach its next step; send "
+                     "the signal again (Ctrl-C) to store what is finished and stop at once\n",
+                     RunningText().c_str());
+        std::fflush(stderr);
+      }
+      Collect(now, closing_);
+      const bool due = !pending_.empty() &&
+                       (closing_ || pending_.size() >= commit_rows_ || now - oldest_ >= kHoldBack);
+      if (due) {
+        lock.unlock();
+        Commit();
+        lock.lock();
+      }
+      progress_.Update(summary_.points, std::chrono::duration<double>(now - started_).count(),
+                       false);
+      if (closing_ && pending_.empty() && waiting_.empty()) break;
+    }
+    progress_.Finish();
+  }
+
+  /// Called once the workers are done: the writer stores what is left and returns.
+  void Close() {
+    const std::lock_guard lock(mutex_);
+    closing_ = true;
+    wake_.notify_all();
+    room_.notify_all();
+  }
+
+  enum class Why { kSecondSignal, kExitCalled };
+
+  /// Stores every finished row, marks the experiment interrupted, says why on stderr, naming the
+  /// points still running (not stored: --resume runs them), and ends the process with `code`
+  /// without waiting for the runs in flight.
+  [[noreturn]] void ExitNow(Why why, int code) {
+    std::string message;
+    {
+      const std::lock_guard store_lock(store_mutex_);
+      std::vector<RunRecord> batch;
+      std::string running;
+      {
+        const std::lock_guard lock(mutex_);
+        Collect(Clock::now(), /*all=*/true);
+        batch.swap(pending_);
+        running = RunningText();
+        progress_.Finish();
+      }
+      std::string outcome;
+      try {
+        if (failure_ == nullptr && !batch.empty()) {
+          store_.InsertRuns(experiment_id_, batch);
+          stored_ += batch.size();
+        }
+        store_.FinishExperiment(experiment_id_, "interrupted");
+        outcome = "the " + std::to_string(stored_) +
+                  " runs finished so far are stored and the experiment is marked interrupted";
+      } catch (const std::exception& e) {
+        outcome = "storing the finished runs failed (" + std::string(e.what()) + "); the " +
+                  std::to_string(stored_) + " runs committed before are intact";
+      }
+      if (why == Why::kExitCalled) {
+        message = "ladder: error: a plugin ended the process (it called exit()) while " +
+                  (running.empty() ? std::string("the sweep ran") : "running " + running) + "; " +
+                  outcome +
+                  "; a plugin must report failures through its return codes: fix or replace it, "
+                  "then continue with --resume\n";
+      } else {
+        message = "ladder: stopped at once by a second signal: " + outcome +
+                  (running.empty() ? std::string() : "; the run of " + running + " was abandoned") +
+                  " (continue it with --resume)\n";
+      }
+    }
+    std::fflush(stdout);
+    std::fputs(message.c_str(), stderr);
+    std::fflush(stderr);
+    std::_Exit(code);
+  }
+
+  /// The points running, by index and point key (mutex_ held): the calling thread's point if it
+  /// runs one, else all of them.
+  std::string RunningText() const {
+    auto describe = [&](uint64_t index) {
+      return "point " + std::to_string(index) + " (" + input_.plan.PointKey(index) + ")";
+    };
+    if (t_running_point != 0) return describe(t_running_point - 1);
+    std::vector<std::string> parts;
+    for (uint64_t index : running_) {
+      if (parts.size() == 4) {
+        parts.push_back("and " + std::to_string(running_.size() - 4) + " more");
+        break;
+      }
+      parts.push_back(describe(index));
+    }
+    return Join(parts, ", ");
+  }
+
+  /// After the writer thread has returned.
+  SweepSummary summary() const { return summary_; }
+  std::exception_ptr failure() const { return failure_; }
+
+ private:
+  struct Waiting {
+    RunRecord row;
+    Clock::time_point finished;
+  };
+
+  // Moves rows that are due from waiting_ to pending_ (mutex_ held): the rows next in point
+  // order, and those that have waited kHoldBack for a point before them (or all of them).
+  void Collect(Clock::time_point now, bool all) {
+    auto take = [&](std::map<uint64_t, Waiting>::iterator it) {
+      if (pending_.empty()) oldest_ = it->second.finished;
+      oldest_ = std::min(oldest_, it->second.finished);
+      pending_.push_back(std::move(it->second.row));
+      return waiting_.erase(it);
+    };
+    for (;;) {
+      if (left_early_.erase(next_ordinal_) != 0) {
+        ++next_ordinal_;
+      } else if (!waiting_.empty() && waiting_.begin()->first == next_ordinal_) {
+        take(waiting_.begin());
+        ++next_ordinal_;
+      } else {
+        break;
+      }
+    }
+    for (auto it = waiting_.begin(); it != waiting_.end();) {
+      if (all || now - it->second.finished >= kHoldBack) {
+        left_early_.insert(it->first);
+        it = take(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  // Writes pending_ in one transaction (store_mutex_ held throughout, so that ExitNow never
+  // misses a batch taken out of pending_).
+  void Commit() {
+    const std::lock_guard store_lock(store_mutex_);
+    std::vector<RunRecord> batch;
+    {
+      const std::lock_guard lock(mutex_);
+      batch.swap(pending_);
+      room_.notify_all();
+    }
+    if (batch.empty() || failure_ != nullptr) return;
+    try {
+      store_.InsertRuns(experiment_id_, batch);
+      stored_ += batch.size();
+    } catch (...) {
+      // The DB failed: what was committed stays; the sweep stops and RunSweep rethrows.
+      const std::lock_guard lock(mutex_);
+      failure_ = std::current_exception();
+      failed_ = true;
+      stop_ = true;
+      room_.notify_all();
+    }
+  }
+
+  const SweepInput& input_;
+  ResultsStore& store_;
+  const int64_t experiment_id_;
+  const uint64_t commit_rows_;
+  const Clock::time_point started_ = Clock::now();
+  std::atomic<bool> stop_{false};
+
+  std::mutex store_mutex_;  // the store, stored_, failure_
+  uint64_t stored_ = 0;
+  std::exception_ptr failure_;
+
+  mutable std::mutex mutex_;  // everything below
+  std::condition_variable wake_, room_;
+  std::map<uint64_t, Waiting> waiting_;  // finished rows by ordinal, not yet in pending_
+  uint64_t next_ordinal_ = 0;            // every ordinal below it has left waiting_
+  std::set<uint64_t> left_early_;        // ordinals above next_ordinal_ that left (or never came)
+  std::vector<RunRecord> pending_;       // the next transaction
+  Clock::time_point oldest_;             // when the oldest row in pending_ finished
+  std::set<uint64_t> running_;           // point indices being computed
+  SweepSummary summary_;
+  bool closing_ = false;
+  bool failed_ = false;
+  ProgressLine progress_;
+};
+
+// The sweep whose rows a plugin's exit() must not lose, and the handler that stores them.
+std::atomic<SweepWriter*> g_running_sweep{nullptr};
+
+extern "C" void StoreFinishedRunsAtExit() {
+  if (SweepWriter* writer = g_running_sweep.exchange(nullptr)) {
+    writer->ExitNow(SweepWriter::Why::kExitCalled, static_cast<int>(ExitCode::kRuntimeFailure));
+  }
+}
+
+// Makes a sweep the one the atexit handler and the signal watchdog act for, while it runs.
+class ActiveSweep {
+ public:
+  explicit ActiveSweep(SweepWriter& writer) {
+    static std::once_flag registered;
+    std::call_once(registered, [] { std::atexit(&StoreFinishedRunsAtExit); });
+    g_running_sweep = &writer;
+    SetInterruptWatchdog(true);
+  }
+  ~ActiveSweep() {
+    SetInterruptWatchdog(false);
+    g_running_sweep = nullptr;
+  }
+  ActiveSweep(const ActiveSweep&) = delete;
+  ActiveSweep& operator=(const ActiveSweep&) = delete;
 };
 
 }  // namespace
 
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
                       int64_t experiment_id, const SweepOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  };
+  const auto started = Clock::now();
   const uint64_t total = input.plan.size();
   const uint64_t shards = std::max<uint32_t>(1, options.shard_count);
   std::vector<bool> stored(total, false);
   for (uint64_t i : options.skip) {
     if (i < total) stored[i] = true;
   }
-  SweepSummary summary;
+  uint64_t planned = 0;
   for (uint64_t i = options.shard_index; i < total; i += shards) {
-    if (!stored[i]) ++summary.planned;
+    if (!stored[i]) ++planned;
   }
   const int threads =
       options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   // Small chunks keep the threads busy to the end; each is a handful of points at most.
   const uint64_t chunk_size =
-      std::clamp<uint64_t>(summary.planned / (static_cast<uint64_t>(threads) * 64), 1, 32);
+      std::clamp<uint64_t>(planned / (static_cast<uint64_t>(threads) * 64), 1, 32);
   ReferenceCache cache;
-  ProgressLine progress(options.progress, summary.planned);
-  std::vector<RunRecord> pending;
-  auto last_commit = std::chrono::steady_clock::now();
-  auto commit = [&] {
-    if (pending.empty()) return;
-    store.InsertRuns(experiment_id, pending);
-    pending.clear();
-    last_commit = std::chrono::steady_clock::now();
-  };
+  SweepWriter writer(input, store, experiment_id, options, planned);
   uint64_t next = options.shard_index;
-  // No exception may cross the pipeline: oneTBB would drop the chunks in flight without
-  // destroying them. A failure (the DB, mostly) is kept here, the input stage stops, the chunks
-  // still in flight drain through, and it is rethrown after the pipeline has ended.
-  std::exception_ptr failure;
-  std::atomic<bool> failed{false};
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_pipeline(
-        static_cast<size_t>(threads) * 4,
-        tbb::make_filter<void, std::shared_ptr<Chunk>>(
-            tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
-              if (InterruptRequested()) summary.interrupted = true;
-              std::shared_ptr<Chunk> chunk;
-              if (!failed.load()) {
-                chunk = std::make_shared<Chunk>();
-                while (!summary.interrupted && next < total && chunk->points.size() < chunk_size) {
+  uint64_t next_ordinal = 0;
+  {
+    const ActiveSweep active(writer);
+    std::thread writer_thread([&] { writer.Run(); });
+    // Nothing here throws: RunPoint turns every failure of a point into an error row, and the
+    // writer keeps a DB failure to itself (it stops the sweep; it is rethrown below).
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::parallel_pipeline(
+          static_cast<size_t>(threads) * 4,
+          tbb::make_filter<void, std::shared_ptr<Chunk>>(
+              tbb::filter_mode::serial_in_order,
+              [&](tbb::flow_control& flow) -> std::shared_ptr<Chunk> {
+                auto chunk = std::make_shared<Chunk>();
+                chunk->first_ordinal = next_ordinal;
+                while (!InterruptRequested() && !writer.stopping() && next < total &&
+                       chunk->points.size() < chunk_size) {
                   if (!stored[next]) chunk->points.push_back(next);
                   next += shards;
                 }
-              }
-              if (chunk == nullptr || chunk->points.empty()) {
-                flow.stop();
-                return nullptr;
-              }
-              return chunk;
-            }) &
-            tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(
-                tbb::filter_mode::parallel,
-                [&](std::shared_ptr<Chunk> chunk) {
-                  if (failed.load()) return chunk;
-                  chunk->rows.reserve(chunk->points.size());
-                  for (uint64_t i : chunk->points) {
-                    // RunPoint turns every failure of a point into an error row.
-                    chunk->rows.push_back(RunPoint(input, i, registry, &cache));
-                  }
-                  return chunk;
-                }) &
-            tbb::make_filter<std::shared_ptr<Chunk>, void>(
-                tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<Chunk>& chunk) {
-                  if (failed.load()) return;
-                  try {
-                    for (RunRecord& row : chunk->rows) {
-                      ++summary.points;
-                      summary.steps += row.steps;
-                      if (row.status == "reached") {
-                        ++summary.reached;
-                      } else if (row.status == "timeout") {
-                        ++summary.timeout;
-                      } else {
-                        ++summary.error;
+                if (chunk->points.empty()) {
+                  flow.stop();
+                  return nullptr;
+                }
+                next_ordinal += chunk->points.size();
+                return chunk;
+              }) &
+              tbb::make_filter<std::shared_ptr<Chunk>, void>(
+                  tbb::filter_mode::parallel, [&](const std::shared_ptr<Chunk>& chunk) {
+                    for (size_t j = 0; j < chunk->points.size(); ++j) {
+                      const uint64_t index = chunk->points[j];
+                      const uint64_t ordinal = chunk->first_ordinal + j;
+                      if (writer.stopping()) {
+                        writer.Abandoned(ordinal, index);
+                        continue;
                       }
-                      pending.push_back(std::move(row));
+                      writer.Started(index);
+                      t_running_point = index + 1;
+                      RunRecord row = RunPoint(input, index, registry, &cache, &writer.stop());
+                      t_running_point = 0;
+                      // A run stopped by the stop flag is no result: --resume runs it again.
+                      if (row.status == RunStatusName(RunStatus::kInterrupted)) {
+                        writer.Abandoned(ordinal, index);
+                      } else {
+                        writer.Finished(ordinal, index, std::move(row));
+                      }
                     }
-                    // Commit by size, and at least every second so that a killed sweep loses
-                    // little.
-                    if (pending.size() >= options.commit_rows ||
-                        std::chrono::steady_clock::now() - last_commit > std::chrono::seconds(1)) {
-                      commit();
-                    }
-                    progress.Update(summary.points, elapsed(), false);
-                  } catch (...) {
-                    failure = std::current_exception();
-                    failed = true;
-                  }
-                }));
-  });
-  if (!failed.load()) {
-    try {
-      commit();
-    } catch (...) {
-      failure = std::current_exception();
-    }
+                  }));
+    });
+    writer.Close();
+    writer_thread.join();
   }
-  progress.Finish();
-  if (failure) std::rethrow_exception(failure);
-  if (InterruptRequested() && summary.points < summary.planned) summary.interrupted = true;
-  summary.wall_seconds = elapsed();
+  if (writer.failure()) std::rethrow_exception(writer.failure());
+  SweepSummary summary = writer.summary();
+  summary.planned = planned;
+  summary.interrupted = InterruptRequested() && summary.points < summary.planned;
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return summary;
 }
 

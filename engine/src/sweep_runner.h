@@ -1,11 +1,17 @@
 // Running every point of a sweep on all cores and storing one row per point in the results DB.
 // Parallelism lives here and only here (oneTBB): a pipeline hands small chunks of points to the
-// worker threads (each point builds its own plugin objects) and one serial, in-order stage writes
-// the rows, so the DB holds the same rows in the same order whatever the number of threads
-// (wall_us aside, which is a measurement), and computing overlaps writing.
+// worker threads (each point builds its own plugin objects), and one writer thread stores each
+// row as its point finishes, in point order unless a slower point holds it up for more than half
+// a second (then it is written without waiting). So the DB holds the same rows whatever the number
+// of threads (wall_us aside, which is a measurement), though not always in the same order (row
+// ids), and a finished point is stored within about a second whatever runs beside it.
+// The writer is also the sweep's watchdog: Ctrl-C or SIGTERM stops the runs in flight at their
+// next step, a second signal (or a plugin calling exit()) stores what is finished, marks the
+// experiment interrupted and ends the process at once.
 #ifndef LADDER_ENGINE_SWEEP_RUNNER_H_
 #define LADDER_ENGINE_SWEEP_RUNNER_H_
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,7 +25,7 @@ namespace ladder {
 
 struct SweepOptions {
   int threads = 0;              ///< 0: all cores
-  uint64_t commit_rows = 1024;  ///< rows per transaction (the last one may be smaller)
+  uint64_t commit_rows = 1024;  ///< rows per transaction at most; rows wait at most 0.5 s for one
   uint32_t shard_index = 0;     ///< run only points i with i % shard_count == shard_index
   uint32_t shard_count = 1;
   std::vector<uint64_t> skip;  ///< points already stored (--resume), any order
@@ -61,14 +67,18 @@ class ReferenceCache {
 
 /// One point: config, instance, reference solve (if [solver]) and simulation, as a DB row, with
 /// the trajectories when [run] record selects it. A point that fails in any way is a row with
-/// status "error" and the message; it never throws. `cache` may be null.
+/// status "error" and the message; it never throws. `cache` may be null. When `stop` is given and
+/// set while the point runs, its status is "interrupted": not a result, never stored.
 RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
-                   ReferenceCache* cache = nullptr);
+                   ReferenceCache* cache = nullptr, const std::atomic<bool>* stop = nullptr);
 
 /// The plugins the sweep can use (from its first point and every value of every axis).
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry);
 
-/// Runs the selected points into `experiment_id`, stopping early when InterruptRequested().
+/// Runs the selected points into `experiment_id`, stopping early when InterruptRequested() (the
+/// runs in flight then stop at their next step and are not stored). While it runs, a second
+/// signal, or a plugin calling exit(), stores the finished rows, marks the experiment
+/// "interrupted" and ends the process (128 + the first signal, or 1 for exit()), saying so.
 /// @throws RuntimeFailure if the DB fails (what was committed before stays).
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
                       int64_t experiment_id, const SweepOptions& options);

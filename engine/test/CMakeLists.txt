@@ -24,6 +24,8 @@ ladder_fixture(throws_in_compute plugins faulty_controller.cc
 ladder_fixture(nan_velocity plugins faulty_controller.cc
                DEFINES FIXTURE_NAME="nan_velocity" FAULT_MODE=3)
 ladder_fixture(text_param plugins text_param_controller.cc)
+# Slow, hanging or exit()ing on purpose: the sweep's stop, wall-clock limit and exit() handling.
+ladder_fixture(stubborn plugins stubborn_controller.cc)
 # A plugin built against ABI 1.0 (its table ends at solver_solve): still usable.
 ladder_fixture(abi_1_0 abi_1_0 raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
                RAW_STRUCT_SIZE=LADDER_PLUGIN_MIN_SIZE_V1_0)

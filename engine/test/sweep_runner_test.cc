@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "plugin_harness.h"
@@ -76,6 +77,48 @@ TEST(SweepRunner, PointsComputedOnSeveralThreadsAtOnceEqualThoseComputedOneByOne
     recorded += serial[i].trajectory.empty() ? 0 : 1;
   }
   EXPECT_EQ(recorded, 24 + 12 - 6);  // gain 0.25 (24) or alpha 20 or 70 (12), both (6)
+}
+
+// The stop flag that RunSweep raises on a signal ends a run at its next step as "interrupted" (a
+// row RunSweep never stores); left down, it changes nothing. run.max_wall_s ends a run as
+// "timeout" with a message saying which limit and how to lift it.
+TEST(SweepRunner, TheStopFlagInterruptsARunAndMaxWallSEndsItAsATimeout) {
+  const PluginRegistry& registry =
+      testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  const SweepInput input{kConfig, "concurrent.toml", {}, SweepPlan::Parse(kConfig, "c.toml")};
+  std::atomic<bool> stop{false};
+  for (uint64_t i : {0, 7, 47}) {
+    SCOPED_TRACE(i);
+    ExpectSameRow(RunPoint(input, i, registry, nullptr, &stop), RunPoint(input, i, registry));
+  }
+  stop = true;
+  const RunRecord stopped = RunPoint(input, 5, registry, nullptr, &stop);
+  EXPECT_EQ(stopped.status, "interrupted");
+  EXPECT_EQ(stopped.steps, 0);
+
+  // 2 x 2 ms a step for about 200 steps (0.8 s), limited to 0.1 s.
+  const std::string slow = R"(
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "stubborn"
+sleep_ms = 2
+[instance]
+L = 200
+alpha_deg = 10
+[run]
+max_wall_s = 0.1
+)";
+  const SweepInput wall{slow, "slow.toml", {}, SweepPlan::Parse(slow, "slow.toml")};
+  const RunRecord timed_out = RunPoint(wall, 0, registry);
+  EXPECT_EQ(timed_out.status, "timeout");
+  EXPECT_GT(timed_out.steps, 0);
+  EXPECT_LT(timed_out.steps, 190);
+  EXPECT_GE(timed_out.wall_us, 100000);
+  EXPECT_EQ(timed_out.error,
+            "the run took longer than run.max_wall_s = 0.1 s and was stopped after " +
+                std::to_string(timed_out.steps) +
+                " steps; raise run.max_wall_s, or set it to 0 for no limit");
 }
 
 }  // namespace

@@ -56,6 +56,19 @@ add_dependencies(sweep_resume_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(sweep_resume_test PROPERTIES TIMEOUT 600)
 
+# Finished work survives slow points, signals, plugins that never return or call exit().
+add_executable(sweep_durability_test sweep_durability_test.cc)
+target_link_libraries(sweep_durability_test PRIVATE ladder_testing SQLite::SQLite3)
+target_compile_definitions(sweep_durability_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+if(LADDER_SANITIZE OR LADDER_SANITIZE_THREAD)
+  # Process start, plugin loading and exit take several times longer: wider time bounds.
+  target_compile_definitions(sweep_durability_test PRIVATE LADDER_SANITIZED_BUILD=1)
+endif()
+add_dependencies(sweep_durability_test ladder ladder_plugin_alg1 ladder_plugin_ideal_spring
+                 ladder_test_fixtures)
+gtest_discover_tests(sweep_durability_test PROPERTIES TIMEOUT 300)
+
 add_executable(report_cli_test report_cli_test.cc)
 target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs
                       OpenCV::videoio)

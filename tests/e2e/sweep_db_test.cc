@@ -63,7 +63,9 @@ TEST(SweepDb, OneRowPerPointWithTheSameNumbersForOneAndTwoThreads) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_EQ(nlohmann::json::parse(a.out)["points"], 20);
-  const std::string select = std::string("SELECT ") + kRowColumns + " FROM runs ORDER BY id";
+  // In point order: rows are written as their points finish, so their ids may differ.
+  const std::string select =
+      std::string("SELECT ") + kRowColumns + " FROM runs ORDER BY point_index";
   const std::vector<std::string> rows1 = Query(db1, select), rows2 = Query(db2, select);
   ASSERT_EQ(rows1.size(), 20u);
   EXPECT_EQ(rows1, rows2);
@@ -213,7 +215,7 @@ controller = [{ plugin = "alg1" }, { plugin = "throws_in_compute", after = 2 }]
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Query(db,
                   "SELECT controller, status, error LIKE '%failed on purpose%' FROM runs "
-                  "ORDER BY id"),
+                  "ORDER BY point_index"),
             (std::vector<std::string>{"alg1|reached|NULL", "throws_in_compute|error|1"}));
 }
 
@@ -235,7 +237,8 @@ TEST(Query, ReadsTheDbInEveryFormatAndSummarisesExperiments) {
   EXPECT_TRUE(j[0]["c"].is_null());
   EXPECT_EQ(j[1]["c"], 0.5);
   EXPECT_EQ(j[1]["n"], 10);
-  r = Ladder({"query", db, "SELECT point_key FROM runs ORDER BY id LIMIT 1", "--format", "csv"});
+  r = Ladder(
+      {"query", db, "SELECT point_key FROM runs ORDER BY point_index LIMIT 1", "--format", "csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out,
             "point_key\n\"controller={plugin = \"\"alg1\"\", s = 3}; instance.L=200; "

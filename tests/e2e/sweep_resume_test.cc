@@ -44,17 +44,18 @@ std::string WriteFile(const std::string& name, const std::string& text) {
   return testing::WriteTextFile(Dir().string(), name, text);
 }
 
-// Everything a run is, except its id, experiment and wall-clock time.
+// Everything a run is, except its id, experiment and wall-clock time, in point order (rows are
+// written as their points finish, so row ids may differ between runs of the same sweep).
 const char* kRunRows =
     "SELECT point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, "
     "params_json, status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, "
-    "path_length_a, path_length_b, error FROM runs ORDER BY id";
+    "path_length_a, path_length_b, error FROM runs ORDER BY point_index";
 const char* kTrajectoryRows =
     "SELECT r.point_index, t.t, t.ax, t.ay, t.bx, t.by, t.eax, t.eay, t.ebx, t.eby, t.sigma_a, "
-    "t.sigma_b FROM trajectories t JOIN runs r ON r.id = t.run_id ORDER BY t.rowid";
+    "t.sigma_b FROM trajectories t JOIN runs r ON r.id = t.run_id ORDER BY r.point_index, t.t";
 const char* kOptimalRows =
     "SELECT r.point_index, o.t, o.ax, o.ay, o.bx, o.by FROM optimal_trajectories o "
-    "JOIN runs r ON r.id = o.run_id ORDER BY o.rowid";
+    "JOIN runs r ON r.id = o.run_id ORDER BY r.point_index, o.t";
 
 void ExpectSameRuns(const std::string& expected_db, const std::string& db) {
   EXPECT_EQ(QueryRows(db, kRunRows), QueryRows(expected_db, kRunRows));
@@ -218,12 +219,10 @@ TEST(Resume, AfterCtrlCTheResumedDbEqualsAnUninterruptedRun) {
   ASSERT_GT(stored, 0);
   ASSERT_LT(stored, 9000) << "the sweep ended before it was interrupted; make it longer";
   EXPECT_EQ(QueryRows(stopped, "SELECT status FROM experiments")[0], "interrupted");
-  // Rows are committed in point order, whatever the threads: what is stored is exactly the first
-  // `stored` points.
-  EXPECT_EQ(QueryRows(stopped,
-                      "SELECT count(DISTINCT point_index), min(point_index), max(point_index) "
-                      "FROM runs")[0],
-            std::to_string(stored) + "|0|" + std::to_string(stored - 1));
+  // Each stored point once. The runs in flight when the signal came are not stored, so what is
+  // stored need not be a prefix of the point order; the resume below runs exactly the rest.
+  EXPECT_EQ(QueryRows(stopped, "SELECT count(DISTINCT point_index) FROM runs")[0],
+            std::to_string(stored));
   ASSERT_EQ(Ladder({"run", config, "--db", stopped, "--resume", "--threads", "2"}).exit_code, 0);
   ExpectSameRuns(whole, stopped);
   // Resuming a finished experiment adds nothing.
@@ -309,7 +308,7 @@ TEST(Record, TheFilterChoosesWhichRunsKeepTrajectoriesAndTheOptimalMotion) {
   EXPECT_EQ(QueryRows(db,
                       "SELECT r.controller, r.L, r.alpha_deg, count(t.t) = r.steps + 1, min(t.t), "
                       "max(t.t) = r.steps FROM runs r JOIN trajectories t ON t.run_id = r.id "
-                      "GROUP BY r.id ORDER BY r.id"),
+                      "GROUP BY r.id ORDER BY r.point_index"),
             (std::vector<std::string>{"alg2|200.0|31.0|1|0.0|1", "alg2|400.0|31.0|1|0.0|1",
                                       "alg2|600.0|31.0|1|0.0|1"}));
   // The optimal motion of those runs starts at the start and lasts the optimal time.
