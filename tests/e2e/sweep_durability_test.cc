@@ -5,7 +5,6 @@
 // `interrupted` with its rows, and the message names the point; run.max_wall_s ends a run as
 // `timeout`.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
