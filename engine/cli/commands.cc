@@ -251,6 +251,8 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
       std::filesystem::create_directories("results", ec);
     }
   }
+  // Before anything is opened or created: SQLite would put its journal beside a device.
+  RefuseNonRegularFile(db, "another --db");
   std::error_code ec;
   if (options.resume && !std::filesystem::is_regular_file(db, ec)) {
     throw InputError("--resume: there is no results DB '" + db +
@@ -299,6 +301,19 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
                        std::to_string(last->shard_index) + "/" + std::to_string(last->shard_count) +
                        "; resume it with --shard " + std::to_string(last->shard_index) + "/" +
                        std::to_string(last->shard_count));
+    }
+    // Rows of two builds of a plugin must not mix in one experiment (merge refuses them too).
+    const std::vector<PluginRecord> now = SweepPlugins(input, registry);
+    for (const PluginRecord& stored : store.StoredPlugins(last->id)) {
+      for (const PluginRecord& p : now) {
+        if (p.kind != stored.kind || p.name != stored.name || p.sha256 == stored.sha256) continue;
+        throw InputError("--resume: the " + p.kind + " plugin '" + p.name + "' ('" + p.path +
+                         "') is another library (SHA-256 " + ShortSha(p.sha256) +
+                         "...) than experiment " + std::to_string(last->id) +
+                         " was started with (" + ShortSha(stored.sha256) +
+                         "...); resume with that build, or run without --resume to start a new "
+                         "experiment");
+      }
     }
     id = last->id;
     sweep.skip = store.StoredPoints(id);
@@ -671,50 +686,108 @@ int RunRenderCommand(const reports::RenderOptions& options) {
 }
 
 int RunQueryCommand(const QueryOptions& options) {
-  const QueryResult r =
-      QueryResultsDb(options.db, options.sql.empty() ? kExperimentSummarySql : options.sql);
-  if (options.format == "json") {
-    Json rows = Json::array();
-    for (const auto& row : r.rows) {
-      Json object = Json::object();
-      for (size_t c = 0; c < r.columns.size(); ++c) object[r.columns[c]] = row[c];
-      rows.push_back(object);
+  // Rows are printed as SQLite steps to them, so a query of millions of rows starts printing at
+  // once and holds one row at a time (the table format: its first kSizingRows).
+  constexpr size_t kSizingRows = 1000;  // the table's column widths come from its first rows
+  constexpr size_t kMaxCell = 60;       // longer table cells are cut, ending in "..."
+  std::vector<std::string> columns;
+  uint64_t printed = 0;
+  bool more = false;
+  bool replaced = false;
+  std::vector<size_t> width;
+  std::vector<std::vector<std::string>> pending;  // table rows read before the widths are set
+  bool widths_set = false;
+  std::string line;
+  auto table_line = [&](const std::vector<std::string>& cells) {
+    line.clear();
+    for (size_t c = 0; c < cells.size(); ++c) {
+      const std::string& text = cells[c];
+      const size_t start = line.size();
+      if (text.size() > kMaxCell) {
+        line.append(text, 0, kMaxCell - 3).append("...");
+      } else {
+        line += text;
+      }
+      if (c + 1 < cells.size()) line.resize(std::max(line.size(), start + width[c]) + 2, ' ');
     }
-    std::cout << rows.dump() << "\n";
-  } else if (options.format == "csv") {
-    std::vector<std::string> header;
-    for (const std::string& c : r.columns) header.push_back(CsvField(c));
-    std::cout << Join(header, ",") << "\n";
-    for (const auto& row : r.rows) {
-      std::vector<std::string> cells;
-      cells.reserve(row.size());
-      for (const Json& v : row) cells.push_back(CsvField(CellText(v)));
-      std::cout << Join(cells, ",") << "\n";
-    }
-  } else {
-    std::vector<size_t> width;
-    for (const std::string& c : r.columns) width.push_back(c.size());
-    for (const auto& row : r.rows) {
+    line += '\n';
+    std::cout << line;
+  };
+  auto set_widths = [&] {
+    width.clear();
+    for (const std::string& c : columns) width.push_back(std::min(c.size(), kMaxCell));
+    for (const auto& row : pending) {
       for (size_t c = 0; c < row.size(); ++c) {
-        width[c] = std::max(width[c], std::min<size_t>(CellText(row[c]).size(), 60));
+        width[c] = std::max(width[c], std::min(row[c].size(), kMaxCell));
       }
     }
-    auto line = [&](const std::vector<std::string>& cells) {
-      std::string out;
-      for (size_t c = 0; c < cells.size(); ++c) {
-        std::string cell = cells[c].size() > 60 ? cells[c].substr(0, 57) + "..." : cells[c];
-        if (c + 1 < cells.size()) cell.resize(width[c] + 2, ' ');
-        out += cell;
-      }
-      std::cout << out << "\n";
-    };
-    line(r.columns);
-    for (const auto& row : r.rows) {
-      std::vector<std::string> cells;
-      cells.reserve(row.size());
-      for (const Json& v : row) cells.push_back(CellText(v));
-      line(cells);
-    }
+    table_line(columns);
+    for (const auto& row : pending) table_line(row);
+    pending.clear();
+    widths_set = true;
+  };
+  std::vector<std::string> cells;
+  StreamResultsQuery(
+      options.db, options.sql.empty() ? kExperimentSummarySql : options.sql,
+      QueryBindings{options.experiment_id},
+      [&](const std::vector<std::string>& names) {
+        columns = names;
+        if (options.format == "json") {
+          std::cout << "[";
+        } else if (options.format == "csv") {
+          std::vector<std::string> header;
+          header.reserve(columns.size());
+          for (const std::string& c : columns) header.push_back(CsvField(c));
+          std::cout << Join(header, ",") << "\n";
+        }
+      },
+      [&](const std::vector<Json>& row) {
+        if (options.max_rows > 0 && printed == options.max_rows) {
+          more = true;
+          return false;
+        }
+        ++printed;
+        if (options.format == "json") {
+          Json object = Json::object();
+          for (size_t c = 0; c < columns.size(); ++c) object[columns[c]] = row[c];
+          std::string text;
+          try {
+            text = object.dump();
+          } catch (const Json::type_error&) {
+            // Bytes that are not UTF-8 (a BLOB, text written by another program): JSON cannot
+            // carry them, so each bad sequence becomes U+FFFD and stderr says so once.
+            text = object.dump(-1, ' ', false, Json::error_handler_t::replace);
+            replaced = true;
+          }
+          std::cout << (printed > 1 ? "," : "") << text;
+          return true;
+        }
+        cells.clear();
+        for (const Json& v : row) cells.push_back(CellText(v));
+        if (options.format == "csv") {
+          for (std::string& cell : cells) cell = CsvField(cell);
+          std::cout << Join(cells, ",") << "\n";
+        } else if (widths_set) {
+          table_line(cells);
+        } else {
+          pending.push_back(cells);
+          if (pending.size() == kSizingRows) set_widths();
+        }
+        return true;
+      });
+  if (options.format == "json") {
+    std::cout << "]\n";
+  } else if (options.format == "table" && !widths_set) {
+    set_widths();
+  }
+  std::cout.flush();
+  if (replaced) {
+    std::cerr << "ladder: warning: some text in the result is not UTF-8; JSON shows each bad byte "
+                 "sequence as U+FFFD (use --format csv for the raw bytes, or hex() in the SQL)\n";
+  }
+  if (more) {
+    std::cerr << "ladder: note: stopped after " << options.max_rows
+              << " rows (--max-rows); the query returns more\n";
   }
   return 0;
 }

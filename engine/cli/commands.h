@@ -54,6 +54,8 @@ struct QueryOptions {
   std::string db;
   std::string sql;               ///< empty: a summary of the experiments
   std::string format = "table";  ///< table, csv or json
+  uint64_t max_rows = 0;         ///< 0: every row; else stop after this many (a note on stderr)
+  int64_t experiment_id = 0;     ///< what :experiment binds; 0: the newest experiment
 };
 
 struct MergeOptions {
@@ -70,7 +72,8 @@ int RunReportCommand(const reports::ReportOptions& options);
 /// `ladder render DB --run ID -o FILE [--optimal]`. Returns the exit code.
 int RunRenderCommand(const reports::RenderOptions& options);
 
-/// `ladder query DB [SQL] [--format table|csv|json]`. Returns the exit code.
+/// `ladder query DB [SQL] [--format table|csv|json] [--max-rows N] [--experiment ID]`. Returns
+/// the exit code.
 int RunQueryCommand(const QueryOptions& options);
 
 /// `ladder new-plugin KIND NAME [-o DIR]`. Returns the exit code.

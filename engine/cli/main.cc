@@ -135,6 +135,17 @@ int main(int argc, char** argv) {
   query->add_option("--format", query_options.format, "table, csv or json")
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->type_name("FORMAT");
+  query
+      ->add_option("--max-rows", query_options.max_rows,
+                   "Print at most N rows (a note on stderr says when there are more)")
+      ->check(CLI::Range(uint64_t{1}, std::numeric_limits<uint64_t>::max()))
+      ->type_name("N");
+  query
+      ->add_option("--experiment", query_options.experiment_id,
+                   "Experiment the SQL's :experiment stands for (default: the newest)")
+      ->check(FitsInt64("an experiment id"))
+      ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
+      ->type_name("ID");
 
   ladder::MergeOptions merge_options;
   CLI::App* merge = app.add_subcommand(

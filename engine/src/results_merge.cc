@@ -65,6 +65,11 @@ void Prepare(sqlite3* db, const std::string& sql, Statement& st, const std::stri
 
 std::unique_ptr<Shard> OpenShard(const std::string& path) {
   std::error_code ec;
+  try {
+    RefuseNonRegularFile(path, "");
+  } catch (const InputError& e) {
+    Refuse(e.what());
+  }
   if (!std::filesystem::is_regular_file(path, ec)) {
     Refuse("the input '" + path + "' does not exist; check the path");
   }
@@ -74,6 +79,11 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
     Refuse("cannot open '" + path + "': " + sqlite3_errmsg(shard->db));
   }
   sqlite3_busy_timeout(shard->db, DbBusyTimeoutMs());
+  try {  // before its schema version or experiments are trusted
+    VerifyResultsDb(shard->db, path, "");
+  } catch (const InputError& e) {
+    Refuse(e.what());
+  }
   {
     Statement v;
     Prepare(shard->db, "SELECT value FROM meta WHERE key = 'schema_version'", v, path);

@@ -10,78 +10,144 @@
 #include "text.h"
 
 namespace ladder {
+namespace {
+
+// The SQLite handles of one query, closed whatever happens.
+struct Handles {
+  sqlite3* db = nullptr;
+  sqlite3_stmt* stmt = nullptr;
+  Handles() = default;
+  Handles(const Handles&) = delete;
+  Handles& operator=(const Handles&) = delete;
+  ~Handles() {
+    sqlite3_finalize(stmt);
+    sqlite3_close(db);
+  }
+};
+
+// The id `:experiment` stands for: the one asked for (checked to be stored), or the newest.
+int64_t ExperimentToBind(sqlite3* h, const std::string& db, int64_t asked) {
+  sqlite3_stmt* s = nullptr;
+  int64_t found = 0;
+  if (sqlite3_prepare_v2(h,
+                         asked > 0 ? "SELECT id FROM experiments WHERE id = ?1"
+                                   : "SELECT max(id) FROM experiments",
+                         -1, &s, nullptr) == SQLITE_OK) {
+    sqlite3_bind_int64(s, 1, asked);
+    if (sqlite3_step(s) == SQLITE_ROW) found = sqlite3_column_int64(s, 0);
+  }
+  sqlite3_finalize(s);
+  if (found > 0) return found;
+  if (asked > 0) {
+    throw InputError("the results DB '" + db + "' has no experiment " + std::to_string(asked) +
+                     "; see them with: ladder query " + db);
+  }
+  throw InputError("the query uses :experiment but the results DB '" + db +
+                   "' holds no experiment; run a sweep into it first");
+}
+
+}  // namespace
 
 const char* const kExperimentSummarySql =
     "SELECT e.id, e.name, e.created_at, e.status, e.threads, count(r.id) AS runs, "
     "coalesce(sum(r.reached), 0) AS reached, coalesce(sum(r.status = 'error'), 0) AS errors "
     "FROM experiments e LEFT JOIN runs r ON r.experiment_id = e.id GROUP BY e.id ORDER BY e.id";
 
-QueryResult QueryResultsDb(const std::string& db, const std::string& sql) {
+void StreamResultsQuery(const std::string& db, const std::string& sql,
+                        const QueryBindings& bindings, const QueryColumnsSink& columns,
+                        const QueryRowSink& row) {
+  RefuseNonRegularFile(db, "");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(db, ec)) {
     throw InputError("results DB '" + db + "' does not exist; check the path");
   }
-  sqlite3* h = nullptr;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    const std::string why = h ? sqlite3_errmsg(h) : "out of memory";
-    sqlite3_close(h);
+  Handles h;
+  if (sqlite3_open_v2(db.c_str(), &h.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    const std::string why = h.db ? sqlite3_errmsg(h.db) : "out of memory";
     throw InputError("cannot open the results DB '" + db + "': " + why);
   }
-  sqlite3_busy_timeout(h, 5000);
-  struct Closer {
-    sqlite3* h;
-    ~Closer() { sqlite3_close(h); }
-  } closer{h};
+  sqlite3_busy_timeout(h.db, 5000);
+  // A damaged DB is refused before its schema is trusted or any row read.
+  VerifyResultsDb(h.db, db, "");
   // Like run and merge: a DB of a newer schema may mean other things by the same columns.
-  RefuseNewerSchema(h, db, "");
-  sqlite3_stmt* stmt = nullptr;
+  RefuseNewerSchema(h.db, db, "");
   const char* tail = nullptr;
-  if (sqlite3_prepare_v2(h, sql.c_str(), -1, &stmt, &tail) != SQLITE_OK) {
-    throw InputError("query on '" + db + "' refused: " + sqlite3_errmsg(h));
+  if (sqlite3_prepare_v2(h.db, sql.c_str(), -1, &h.stmt, &tail) != SQLITE_OK) {
+    throw InputError("query on '" + db + "' refused: " + sqlite3_errmsg(h.db));
   }
-  struct Finalizer {
-    sqlite3_stmt* s;
-    ~Finalizer() { sqlite3_finalize(s); }
-  } finalizer{stmt};
-  if (stmt == nullptr) throw InputError("the query is empty; give one SQL statement");
+  if (h.stmt == nullptr) throw InputError("the query is empty; give one SQL statement");
   if (!Trim(tail).empty() && Trim(tail) != ";") {
     throw InputError("give one SQL statement at a time; this query continues with '" +
                      std::string(Trim(tail)).substr(0, 40) + "'");
   }
-  if (!sqlite3_stmt_readonly(stmt)) {
+  if (!sqlite3_stmt_readonly(h.stmt)) {
     throw InputError(
         "'ladder query' opens the DB read-only and this statement would change it; "
         "the DB is untouched (use the sqlite3 shell to edit a DB)");
   }
-  QueryResult result;
-  for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
-    result.columns.emplace_back(sqlite3_column_name(stmt, c));
+  int uses_experiment = 0;
+  for (int i = 1; i <= sqlite3_bind_parameter_count(h.stmt); ++i) {
+    const char* name = sqlite3_bind_parameter_name(h.stmt, i);
+    if (name != nullptr && std::string(name) == ":experiment") {
+      uses_experiment = i;
+      continue;
+    }
+    throw InputError("the query has the parameter '" + std::string(name ? name : "?") +
+                     "', which is never bound; the only parameter is :experiment (the newest "
+                     "experiment, or --experiment ID)");
   }
+  if (uses_experiment > 0) {
+    sqlite3_bind_int64(h.stmt, uses_experiment, ExperimentToBind(h.db, db, bindings.experiment_id));
+  } else if (bindings.experiment_id > 0) {
+    throw InputError("--experiment " + std::to_string(bindings.experiment_id) +
+                     " is given but the query does not use :experiment; write e.g. "
+                     "WHERE experiment_id = :experiment");
+  }
+  const int n = sqlite3_column_count(h.stmt);
+  std::vector<std::string> names;
+  names.reserve(static_cast<size_t>(n));
+  for (int c = 0; c < n; ++c) names.emplace_back(sqlite3_column_name(h.stmt, c));
+  columns(names);
+  // One row, reused: its cells are overwritten in place at each step.
+  std::vector<nlohmann::ordered_json> cells(static_cast<size_t>(n));
   int rc;
-  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
-    std::vector<nlohmann::ordered_json> row;
-    for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
-      switch (sqlite3_column_type(stmt, c)) {
+  while ((rc = sqlite3_step(h.stmt)) == SQLITE_ROW) {
+    for (int c = 0; c < n; ++c) {
+      nlohmann::ordered_json& cell = cells[static_cast<size_t>(c)];
+      switch (sqlite3_column_type(h.stmt, c)) {
         case SQLITE_INTEGER:
-          row.emplace_back(static_cast<int64_t>(sqlite3_column_int64(stmt, c)));
+          cell = static_cast<int64_t>(sqlite3_column_int64(h.stmt, c));
           break;
         case SQLITE_FLOAT:
-          row.emplace_back(sqlite3_column_double(stmt, c));
+          cell = sqlite3_column_double(h.stmt, c);
           break;
         case SQLITE_NULL:
-          row.emplace_back(nullptr);
+          cell = nullptr;
           break;
-        default:
-          row.emplace_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(stmt, c)),
-                                       static_cast<size_t>(sqlite3_column_bytes(stmt, c))));
+        default: {
+          const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(h.stmt, c));
+          cell =
+              std::string(text ? text : "", static_cast<size_t>(sqlite3_column_bytes(h.stmt, c)));
+        }
       }
     }
-    result.rows.push_back(std::move(row));
+    if (!row(cells)) return;
   }
   if (rc != SQLITE_DONE) {
-    throw InputError("query on '" + db + "' failed: " + sqlite3_errmsg(h) +
+    throw InputError("query on '" + db + "' failed: " + sqlite3_errmsg(h.db) +
                      " (is it a results DB written by ladder?)");
   }
+}
+
+QueryResult QueryResultsDb(const std::string& db, const std::string& sql) {
+  QueryResult result;
+  StreamResultsQuery(
+      db, sql, QueryBindings{},
+      [&](const std::vector<std::string>& columns) { result.columns = columns; },
+      [&](const std::vector<nlohmann::ordered_json>& row) {
+        result.rows.push_back(row);
+        return true;
+      });
   return result;
 }
 

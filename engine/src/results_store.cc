@@ -2,12 +2,16 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <system_error>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "error.h"
@@ -101,6 +105,35 @@ void Finalize(sqlite3_stmt*& s) {
   s = nullptr;
 }
 
+// A file's identity and state (device, inode, size, modification time), or "-" when missing.
+std::string FileStamp(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return "-";
+  return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino) + ":" +
+         std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+// The DB files as VerifyResultsDb saw them: a committed write changes the WAL or the file.
+std::string DbStamp(const std::string& path) {
+  return FileStamp(path) + "|" + FileStamp(path + "-wal");
+}
+
+// The DBs this process has verified, by DbStamp; guarded by the mutex.
+std::mutex verified_mutex;
+std::set<std::string>& VerifiedDbs() {
+  static std::set<std::string> verified;
+  return verified;
+}
+
+// One line of at most 200 characters of a quick_check message (which may span lines).
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text.size() > 200 ? text.substr(0, 197) + "..." : text;
+}
+
 }  // namespace
 
 int DbBusyTimeoutMs() {
@@ -155,6 +188,101 @@ void RefuseNewerSchema(sqlite3* db, const std::string& path, const std::string& 
   }
 }
 
+void RefuseNonRegularFile(const std::string& path, const std::string& instead) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st) || std::filesystem::is_regular_file(st) ||
+      std::filesystem::is_directory(st)) {
+    return;  // a folder gets its own sentence where it matters
+  }
+  throw InputError("the results DB '" + path +
+                   "' is not a regular file (a device, a pipe or a socket) and SQLite cannot keep "
+                   "its journal beside it; nothing was created; give the path of a file" +
+                   (instead.empty() ? "" : ", or choose " + instead));
+}
+
+void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& instead) {
+  {
+    const std::lock_guard<std::mutex> lock(verified_mutex);
+    if (VerifiedDbs().count(DbStamp(path)) > 0) return;
+  }
+  const std::string untouched =
+      "; it is left untouched; restore it from a copy or run the sweep again" +
+      (instead.empty() ? std::string() : " into " + instead);
+  auto damaged = [&](const std::string& what) {
+    throw InputError("the results DB '" + path + "' is damaged: " + what + untouched);
+  };
+  auto failed = [&](int rc) {
+    const int primary = rc & 0xff;
+    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
+      throw RuntimeFailure("results DB '" + path + "': " + DescribeSqliteError(db, rc));
+    }
+    damaged(std::string("SQLite cannot read it (") + sqlite3_errmsg(db) + ")");
+  };
+  // Not SQLite at all is not damage: each caller refuses such a file in its own words.
+  auto not_sqlite = [](int rc) { return (rc & 0xff) == SQLITE_NOTADB; };
+  // quick_check reads every page and checks the b-trees (not that indexes match their tables:
+  // that is integrity_check, which takes several times longer); at most 10 problems are listed.
+  sqlite3_stmt* s = nullptr;
+  int rc = sqlite3_prepare_v2(db, "PRAGMA quick_check(10)", -1, &s, nullptr);
+  if (not_sqlite(rc)) {
+    sqlite3_finalize(s);
+    return;
+  }
+  if (rc != SQLITE_OK) failed(rc);
+  std::vector<std::string> problems;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(s, 0);
+    problems.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
+  }
+  sqlite3_finalize(s);
+  if (not_sqlite(rc)) return;
+  if (rc != SQLITE_DONE) failed(rc);
+  if (problems.size() != 1 || problems[0] != "ok") {
+    damaged("PRAGMA quick_check finds " + std::to_string(problems.size()) +
+            (problems.size() == 1 ? " problem" : " problems") + ", the first '" +
+            OneLine(problems.empty() ? "" : problems[0]) + "'");
+  }
+  // A `done` experiment holds every point of its shard: fewer or more runs mean rows were lost
+  // or added behind ladder's back. Only a DB of this schema has them to count (a new, empty DB
+  // or one of another program or a newer ladder is the caller's to refuse or fill).
+  if (StoredSchemaVersion(db) == kResultsSchemaVersion) {
+    rc = sqlite3_prepare_v2(
+        db,
+        "SELECT e.id, e.name, e.points, e.shard_index, e.shard_count, "
+        "(SELECT count(*) FROM runs r WHERE r.experiment_id = e.id) FROM experiments e "
+        "WHERE e.status = 'done' ORDER BY e.id",
+        -1, &s, nullptr);
+    if (rc != SQLITE_OK) {
+      sqlite3_finalize(s);
+      damaged(std::string("its experiments or runs cannot be read (") + sqlite3_errmsg(db) + ")");
+    }
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+      const int64_t points = sqlite3_column_int64(s, 2);
+      const int64_t index = sqlite3_column_int64(s, 3);
+      const int64_t count = std::max<int64_t>(1, sqlite3_column_int64(s, 4));
+      const int64_t runs = sqlite3_column_int64(s, 5);
+      // Points i with i % count == index, 0 <= i < points.
+      const int64_t expected = points > index ? (points - index + count - 1) / count : 0;
+      if (runs == expected) continue;
+      const unsigned char* name = sqlite3_column_text(s, 1);
+      const std::string what =
+          "experiment " + std::to_string(sqlite3_column_int64(s, 0)) + " ('" +
+          (name ? reinterpret_cast<const char*>(name) : "") + "') is marked done but holds " +
+          std::to_string(runs) + " runs where its " + std::to_string(points) + " points" +
+          (count > 1 ? " (shard " + std::to_string(index) + "/" + std::to_string(count) + ")"
+                     : std::string()) +
+          " call for " + std::to_string(expected);
+      sqlite3_finalize(s);
+      damaged(what);
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) failed(rc);
+  }
+  const std::lock_guard<std::mutex> lock(verified_mutex);
+  VerifiedDbs().insert(DbStamp(path));
+}
+
 ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
     : path_(path), instead_(instead) {
   namespace fs = std::filesystem;
@@ -163,6 +291,7 @@ ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
     throw InputError("the results DB '" + path + "' is a folder; give the path of a file, e.g. '" +
                      (fs::path(path) / "results.db").string() + "'");
   }
+  RefuseNonRegularFile(path, instead_);
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty() && fs::exists(parent, ec) && !fs::is_directory(parent, ec)) {
     throw InputError("cannot create the results DB '" + path + "': '" + parent.string() +
@@ -207,6 +336,17 @@ ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
     db_ = nullptr;
     throw InputError("'" + path + "' cannot be used as a results DB: " + why +
                      " (is it an SQLite file written by ladder?); choose " + instead_);
+  }
+  // A damaged DB is refused before anything else is read from it or written to it (not even
+  // the pragmas below).
+  if (objects > 0) {
+    try {
+      VerifyResultsDb(db_, path_, instead_);
+    } catch (...) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw;
+    }
   }
   // An SQLite DB of another program: tables, but no schema version of ours. Nothing is written
   // to it (not even the pragmas below).
@@ -467,6 +607,29 @@ std::optional<StoredExperiment> ResultsStore::LatestExperiment(const std::string
   }
   sqlite3_finalize(s);
   if (rc != SQLITE_ROW && rc != SQLITE_DONE) Fail("reading the experiments");
+  return out;
+}
+
+std::vector<PluginRecord> ResultsStore::StoredPlugins(int64_t experiment_id) {
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT kind, name, version, path, sha256 FROM plugins "
+                         "WHERE experiment_id = ?1 ORDER BY kind, name",
+                         -1, &s, nullptr) != SQLITE_OK) {
+    Fail("reading the plugins");
+  }
+  sqlite3_bind_int64(s, 1, experiment_id);
+  std::vector<PluginRecord> out;
+  auto text = [&](int c) {
+    const unsigned char* v = sqlite3_column_text(s, c);
+    return std::string(v ? reinterpret_cast<const char*>(v) : "");
+  };
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    out.push_back({text(0), text(1), text(2), text(3), text(4)});
+  }
+  sqlite3_finalize(s);
+  if (rc != SQLITE_DONE) Fail("reading the plugins");
   return out;
 }
 

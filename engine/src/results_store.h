@@ -37,6 +37,22 @@ int StoredSchemaVersion(sqlite3* db);
 /// refuses a newer schema with this sentence.
 void RefuseNewerSchema(sqlite3* db, const std::string& path, const std::string& instead);
 
+/// @throws InputError if `path` exists but is not a regular file (a device such as /dev/null or
+/// /dev/full, a pipe, a socket): SQLite would put its journal files beside it. Every command that
+/// opens a results DB calls this before opening it, so nothing is created next to such a path.
+/// `instead` ends the sentence as in RefuseNewerSchema.
+void RefuseNonRegularFile(const std::string& path, const std::string& instead);
+
+/// The one integrity check of a results DB, run by every command that opens one (run, --resume,
+/// merge's inputs and output, query, report, render) before it reads or writes anything:
+/// `PRAGMA quick_check` finds no damage, and every experiment whose status is `done` holds
+/// exactly the runs its `points`, `shard_index` and `shard_count` say. A DB already checked in
+/// this process, whose file and WAL have not changed since, is not checked again (a report
+/// runs dozens of queries on one DB). A file that is not SQLite at all passes: each caller
+/// refuses it in its own words. @throws InputError naming the DB and what is damaged (the DB is
+/// left untouched); RuntimeFailure if the DB stays locked by another process.
+void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& instead);
+
 /// Provenance of one experiment.
 struct ExperimentRecord {
   std::string name;
@@ -86,10 +102,11 @@ struct RunRecord {
 /// An open results DB. Non-copyable; closes the file on destruction.
 class ResultsStore {
  public:
-  /// Opens or creates `path` (WAL mode). @throws InputError if the path is a folder, its folder
-  /// is missing, not a folder or not writable, the file is not writable, not an SQLite DB or an
-  /// SQLite DB of another program (tables but no ladder schema; left untouched), or its schema is
-  /// newer than this engine's. `instead` is the advice that ends those sentences: what else to
+  /// Opens or creates `path` (WAL mode). @throws InputError if the path is a folder or not a
+  /// regular file, its folder is missing, not a folder or not writable, the file is not writable,
+  /// not an SQLite DB or an SQLite DB of another program (tables but no ladder schema; left
+  /// untouched), damaged (VerifyResultsDb; left untouched), or its schema is newer than this
+  /// engine's. `instead` is the advice that ends those sentences: what else to
   /// give ("another --db" for run, "another OUT.db" for merge).
   explicit ResultsStore(const std::string& path, const std::string& instead = "another --db");
   ~ResultsStore();
@@ -108,6 +125,8 @@ class ResultsStore {
   std::optional<StoredExperiment> LatestExperiment(const std::string& name);
   /// The point_index of every run stored for the experiment.
   std::vector<uint64_t> StoredPoints(int64_t experiment_id);
+  /// The plugins recorded for the experiment when it began (kind, name, version, path, sha256).
+  std::vector<PluginRecord> StoredPlugins(int64_t experiment_id);
 
   /// BeginExperiment's inserts without its transaction, for a caller that opened one.
   int64_t InsertExperiment(const ExperimentRecord& experiment,

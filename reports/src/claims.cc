@@ -95,6 +95,7 @@ using Row = std::vector<Value>;
 class ReadOnlyDb {
  public:
   explicit ReadOnlyDb(const std::string& path) : path_(path) {
+    RefuseNonRegularFile(path, "");
     const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr);
     if (rc != SQLITE_OK) {
       const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
@@ -121,6 +122,13 @@ class ReadOnlyDb {
       throw RuntimeFailure("claims: '" + path +
                            "' is not a results DB (it lacks the tables experiments, runs and "
                            "trajectories); give a DB written by 'ladder run'");
+    }
+    try {  // the check every command makes (done once per process for an unchanged DB)
+      VerifyResultsDb(db_, path, "");
+    } catch (...) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw;
     }
   }
   ~ReadOnlyDb() { sqlite3_close(db_); }

@@ -47,6 +47,21 @@ add_dependencies(sweep_db_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_test_fixtures)
 gtest_discover_tests(sweep_db_test)
 
+# A damaged DB refused by every command, --resume of another plugin build, devices as DBs, and
+# `ladder query` streaming (bounded memory, --max-rows, :experiment, JSON of non-UTF-8 text).
+add_executable(results_db_trust_test results_db_trust_test.cc)
+target_link_libraries(results_db_trust_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(results_db_trust_test PRIVATE
+  LADDER_CLI="$<TARGET_FILE:ladder>"
+  LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(results_db_trust_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(results_db_trust_test PRIVATE -Wno-maybe-uninitialized)  # std::regex
+endif()
+gtest_discover_tests(results_db_trust_test PROPERTIES TIMEOUT 300)
+
 add_executable(sweep_resume_test sweep_resume_test.cc)
 target_link_libraries(sweep_resume_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
                       SQLite::SQLite3)

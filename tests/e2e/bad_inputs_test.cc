@@ -360,6 +360,18 @@ TEST_P(BadInput, IsRefusedClearlyWithoutDamage) {
         std::string bytes(step["bytes"].value_or(0), '\0');
         for (char& b : bytes) b = static_cast<char>(gen() & 0xff);
         std::ofstream(file, std::ios::binary) << bytes;
+      } else if (kind == "overwrite") {
+        // Bytes written over the file at `offset` (a damaged page), given in hex.
+        const std::string hex = step["hex"].value_or(std::string());
+        std::string bytes;
+        for (size_t i = 0; i + 1 < hex.size(); i += 2) {
+          bytes += static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16));
+        }
+        std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+        ASSERT_TRUE(f) << c.id << ": setup overwrite: cannot open " << file;
+        f.seekp(step["offset"].value_or(int64_t{0}));
+        f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        ASSERT_TRUE(f) << c.id << ": setup overwrite: cannot write " << file;
       } else if (kind == "sql") {
         sqlite3* h = nullptr;
         ASSERT_EQ(sqlite3_open(file.c_str(), &h), SQLITE_OK) << c.id << ": " << file;
