@@ -239,8 +239,9 @@ void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& in
   if (not_sqlite(rc)) return;
   if (rc != SQLITE_DONE) failed(rc);
   if (problems.size() != 1 || problems[0] != "ok") {
-    damaged("PRAGMA quick_check finds " + std::to_string(problems.size()) +
-            (problems.size() == 1 ? " problem" : " problems") + ", the first '" +
+    damaged("PRAGMA quick_check finds " +
+            (problems.size() == 1 ? std::string("1 problem: '")
+                                  : std::to_string(problems.size()) + " problems, the first: '") +
             OneLine(problems.empty() ? "" : problems[0]) + "'");
   }
   // A `done` experiment holds every point of its shard: fewer or more runs mean rows were lost

@@ -143,13 +143,15 @@ TEST(DamagedDb, OverwrittenPagesAreRefusedByEveryCommandAndTheBytesStayAsTheyWer
     }
     // Damage quick_check lists, or damage that stops SQLite reading the page at all.
     ExpectEveryCommandRefuses(
-        db, std::regex("is damaged: (PRAGMA quick_check finds [0-9]+ problems?, the first '[^']+'|"
-                       "SQLite cannot read it \\(database disk image is malformed\\))"));
+        db,
+        std::regex("is damaged: (PRAGMA quick_check finds (1 problem|[0-9]+ problems, the first): "
+                   "'[^']+'|"
+                   "SQLite cannot read it \\(database disk image is malformed\\))"));
     ++damaged_pages;
     if (damaged_pages == 2) break;  // two pages are enough; each costs eight commands
   }
   EXPECT_EQ(damaged_pages, 2);
-  // The undamaged DB is accepted by the same commands.
+  // The undamaged DB is read as before.
   const CliResult r = Ladder({"query", clean, "SELECT count(*) AS n FROM runs"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "n\n20\n");
