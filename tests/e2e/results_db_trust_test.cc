@@ -61,7 +61,7 @@ std::string Config() {
 // A fresh DB holding `times` experiments of kSweep (or of `args` added to the run).
 std::string SweepDb(const std::string& name, int times = 1,
                     const std::vector<std::string>& args = {}) {
-  const std::string db = (Dir() / name).string();
+  std::string db = (Dir() / name).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix);
   for (int i = 0; i < times; ++i) {
     std::vector<std::string> run = {"run", Config(), "--db", db, "-q"};
@@ -324,10 +324,9 @@ TEST(Query, MaxRowsStopsAnEndlessQueryAndSaysSo) {
 
 TEST(Query, JsonOfTextThatIsNotUtf8IsValidAndSaysSo) {
   const std::string db = SweepDb("utf8.db");
-  const CliResult r = Ladder({"query", db,
-                              "SELECT CAST(X'66FF6F' AS TEXT) AS bad, 'ok' AS good, "
-                              "CAST(X'C3A9' AS TEXT) AS accent",
-                              "--format", "json"});
+  const std::string sql =
+      "SELECT CAST(X'66FF6F' AS TEXT) AS bad, 'ok' AS good, CAST(X'C3A9' AS TEXT) AS accent";
+  const CliResult r = Ladder({"query", db, sql, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j[0]["bad"], "f\xEF\xBF\xBDo");  // U+FFFD for the byte 0xFF
@@ -354,10 +353,9 @@ TEST(Query, ExperimentBindsTheNewestOrTheOneAskedFor) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "n,e\n20,1\n");
   // :experiment may appear more than once; it is one parameter.
-  r = Ladder({"query", db,
-              "SELECT :experiment AS a, count(*) AS n FROM runs WHERE experiment_id = "
-              ":experiment",
-              "--format", "csv"});
+  const std::string twice =
+      "SELECT :experiment AS a, count(*) AS n FROM runs WHERE experiment_id = :experiment";
+  r = Ladder({"query", db, twice, "--format", "csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "a,n\n2,20\n");
   r = Ladder({"query", db, sql, "--experiment", "3"});
