@@ -222,7 +222,7 @@ void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& in
   // Not SQLite at all is not damage: each caller refuses such a file in its own words.
   auto not_sqlite = [](int rc) { return (rc & 0xff) == SQLITE_NOTADB; };
   // quick_check reads every page and checks the b-trees (not that indexes match their tables:
-  // that is integrity_check, at 1.5 to 2 times the cost, docs/results-db.md); at most 10
+  // that is integrity_check, at up to twice the cost, docs/results-db.md); at most 10
   // problems are listed.
   sqlite3_stmt* s = nullptr;
   int rc = sqlite3_prepare_v2(db, "PRAGMA quick_check(10)", -1, &s, nullptr);
