@@ -178,7 +178,7 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
 // `ladder run CONFIG --dry-run`: every point checked, nothing run.
 int DryRun(const std::string& path, const std::string& text, const SweepPlan& plan,
            const std::vector<std::string>& overrides, const PluginRegistry& registry, bool json) {
-  ValidateSweep(plan, text, path, overrides, registry);
+  const SweepCheck check = ValidateSweep(plan, text, path, overrides, registry);
   constexpr uint64_t kShown = 5;
   if (json) {
     Json axes = Json::array();
@@ -187,7 +187,13 @@ int DryRun(const std::string& path, const std::string& text, const SweepPlan& pl
     for (uint64_t i = 0; i < std::min<uint64_t>(kShown, plan.size()); ++i) {
       first.push_back(plan.PointKey(i));
     }
-    std::cout << Json{{"points", plan.size()}, {"axes", axes}, {"first", first}}.dump() << "\n";
+    std::cout << Json{{"points", plan.size()},
+                      {"checked", check.checked},
+                      {"all_checked", check.every_point},
+                      {"axes", axes},
+                      {"first", first}}
+                     .dump()
+              << "\n";
     return 0;
   }
   std::vector<std::string> axes;
@@ -196,7 +202,15 @@ int DryRun(const std::string& path, const std::string& text, const SweepPlan& pl
   }
   std::cout << path << ": " << plan.size() << (plan.size() == 1 ? " point" : " points");
   if (!axes.empty()) std::cout << " (" << Join(axes, ", ") << ")";
-  std::cout << ", all valid\n";
+  if (check.every_point) {
+    std::cout << ", all valid\n";
+  } else {
+    // Only what was checked is called valid.
+    std::cout << "; " << check.checked
+              << " of them checked and valid (the first point and every value of every key: a "
+                 "sweep of more than 100000 points is not checked point by point, and a point "
+                 "that turns out bad is stored as an error row when it runs)\n";
+  }
   for (uint64_t i = 0; i < std::min<uint64_t>(kShown, plan.size()); ++i) {
     std::cout << "  " << i << "  " << (plan.axes().empty() ? "(no [sweep])" : plan.PointKey(i))
               << "\n";
@@ -237,12 +251,10 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   const auto [shard_index, shard_count] =
       options.shard ? ParseShard(*options.shard) : std::pair<uint32_t, uint32_t>{0, 1};
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  tbb::task_arena(threads).execute(
-      [&] { ValidateSweep(plan, text, options.config_path, options.overrides, registry); });
+  // The config is parsed once, here; every point is checked and run from that document.
   SweepInput input{text, options.config_path, options.overrides, plan};
-  std::vector<std::string> first = options.overrides;
-  for (const std::string& o : plan.Overrides(0)) first.push_back(o);
-  const ExperimentConfig config = ParseConfig(text, options.config_path, first, registry);
+  tbb::task_arena(threads).execute([&] { ValidateSweep(plan, input.document, registry); });
+  const ExperimentConfig config = input.document.Resolve(registry, plan.Overrides(0));
   std::string db = options.db;
   if (db.empty()) {
     db = "results/" + config.name + ".db";
@@ -531,7 +543,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   if (options.trajectory_dt > 0.0 && r.ok) {
     // Solved first without samples: a tiny dt would otherwise run for minutes and print
     // hundreds of millions of samples.
-    constexpr int64_t kMaxSamples = 1'000'000;
+    constexpr int64_t kMaxSamples = kMaxReferenceSamples;
     const double samples = r.optimal_time / options.trajectory_dt;
     if (!(samples <= static_cast<double>(kMaxSamples))) {
       const double suggested =

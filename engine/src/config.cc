@@ -1,14 +1,17 @@
 #include "config.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <toml++/toml.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
+#include <unordered_map>
 
 #include "error.h"
 #include "text.h"
@@ -22,7 +25,8 @@ const std::vector<std::string> kTopLevelKeys = {"name",   "description", "world"
 const std::vector<std::string> kInstanceKeys = {
     "ladder_length", "robot_radius", "max_speed", "L",     "alpha_deg",
     "a_start",       "b_start",      "a_goal",    "b_goal"};
-const std::vector<std::string> kRunKeys = {"tolerance", "max_steps", "dt", "record", "max_points"};
+const std::vector<std::string> kRunKeys = {"tolerance", "max_steps",  "dt",
+                                           "record",    "max_points", "max_recorded_steps"};
 
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
   for (const std::string& s : list) {
@@ -56,14 +60,48 @@ std::string DescribeSpec(const ladder_param_spec& p, const char* default_text) {
 }
 
 // Reads values out of the parsed document, knowing where each came from.
+// Where each node of a copied document was in the file: toml++ copies nodes without their
+// source positions (keys keep theirs), so a point's copy is mapped back to the parsed original.
+using Origins = std::unordered_map<const toml::node*, toml::source_position>;
+
+// Maps every node of `copy` to the node at the same path in `original` (same key, or same index
+// in an array of the same length), recursively.
+void MapOrigins(const toml::node& copy, const toml::node& original, Origins* origins) {
+  if (original.source().begin.line > 0) (*origins)[&copy] = original.source().begin;
+  if (const toml::table* t = copy.as_table()) {
+    const toml::table* o = original.as_table();
+    if (o == nullptr) return;
+    for (auto&& [k, v] : *t) {
+      if (const toml::node* from = o->get(k.str())) MapOrigins(v, *from, origins);
+    }
+  } else if (const toml::array* a = copy.as_array()) {
+    const toml::array* o = original.as_array();
+    if (o == nullptr || o->size() != a->size()) return;
+    for (size_t i = 0; i < a->size(); ++i) MapOrigins(*a->get(i), *o->get(i), origins);
+  }
+}
+
 class ConfigReader {
  public:
   ConfigReader(std::string source, std::set<std::string> overridden,
-               std::string override_flag = "--set", std::map<std::string, std::string> swept = {})
+               std::string override_flag = "--set", std::map<std::string, std::string> swept = {},
+               const Origins* origins = nullptr)
       : source_(std::move(source)),
         overridden_(std::move(overridden)),
         override_flag_(std::move(override_flag)),
-        swept_(std::move(swept)) {}
+        swept_(std::move(swept)),
+        origins_(origins) {}
+
+  // The node's position in the file, or null for a node that is not from the file.
+  const toml::source_position* Begin(const toml::node* node) const {
+    if (node == nullptr) return nullptr;
+    if (node->source().begin.line > 0) return &node->source().begin;
+    if (origins_ != nullptr) {
+      const auto it = origins_->find(node);
+      if (it != origins_->end()) return &it->second;
+    }
+    return nullptr;
+  }
 
   bool Swept(const std::string& key) const {
     for (const auto& entry : swept_) {
@@ -79,9 +117,8 @@ class ConfigReader {
       if (key == axis || key.rfind(axis + ".", 0) == 0) return where;
     }
     if (overridden_.count(key) > 0) return override_flag_ + " " + key;
-    if (node != nullptr && node->source().begin.line > 0) {
-      return source_ + ":" + std::to_string(node->source().begin.line) + ":" +
-             std::to_string(node->source().begin.column);
+    if (const toml::source_position* begin = Begin(node)) {
+      return source_ + ":" + std::to_string(begin->line) + ":" + std::to_string(begin->column);
     }
     return source_;
   }
@@ -214,6 +251,11 @@ class ConfigReader {
                "\"");
     }
     const std::string name = String(section + ".plugin", *name_node);
+    if (name.find('\0') != std::string::npos) {
+      Fail(section + ".plugin", name_node,
+           section + ".plugin = \"" + Printable(name) +
+               "\" contains a NUL character; give the plugin's name as 'ladder plugins' lists it");
+    }
     PluginChoice choice;
     try {
       choice.plugin = &registry.Require(kind, name);
@@ -350,6 +392,13 @@ class ConfigReader {
       }
       run.max_points = n->value<int64_t>().value();
     }
+    if (const toml::node* n = table.get("max_recorded_steps")) {
+      if (!n->is_integer() || n->value<int64_t>().value() < 0) {
+        Fail("run.max_recorded_steps", n,
+             "run.max_recorded_steps must be an integer >= 0, not " + Describe(*n));
+      }
+      run.max_recorded_steps = n->value<int64_t>().value();
+    }
     if (const toml::node* n = table.get("record")) {
       run.record = String("run.record", *n);
       if (run.record.empty()) {
@@ -364,6 +413,7 @@ class ConfigReader {
   std::set<std::string> overridden_;
   std::string override_flag_;
   std::map<std::string, std::string> swept_;  ///< axis key -> "file:line:column" of the axis
+  const Origins* origins_;                    ///< positions of a copied document's nodes
 };
 
 // Whether `text` is UTF-8: no stray continuation byte, no truncated, overlong or surrogate
@@ -464,18 +514,74 @@ void ApplyOverride(toml::table& root, const std::string& argument, std::set<std:
   keys->insert(key);
 }
 
+// Refuses a key with a NUL character anywhere in the document: it would be cut short wherever
+// it is used as C text, and cannot be shown in a message as written.
+void RefuseNulKeys(const toml::node& node, const std::string& source_name) {
+  if (const toml::table* t = node.as_table()) {
+    for (auto&& [k, v] : *t) {
+      if (k.str().find('\0') != std::string_view::npos) {
+        const auto& begin = k.source().begin;
+        throw InputError(source_name + ":" + std::to_string(begin.line) + ":" +
+                         std::to_string(begin.column) + ": the key \"" + Printable(k.str()) +
+                         "\" contains a NUL character; keys are names such as controller.s");
+      }
+      RefuseNulKeys(v, source_name);
+    }
+  } else if (const toml::array* a = node.as_array()) {
+    for (const toml::node& e : *a) RefuseNulKeys(e, source_name);
+  }
+}
+
 }  // namespace
 
-ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
-                             const std::vector<std::string>& overrides,
-                             const PluginRegistry& registry,
-                             const std::vector<std::string>& sweep_point) {
-  toml::table root = ParseTomlDocument(text, source_name);
-  std::set<std::string> overridden;
-  for (const std::string& o : overrides) ApplyOverride(root, o, &overridden);
+struct ConfigDocument::Impl {
+  std::string text;
+  std::string source_name;
+  std::vector<std::string> overrides;
+  std::set<std::string> overridden;  ///< keys the --set overrides gave
+  toml::table root;                  ///< the document with the overrides, without [sweep]
+  toml::table sweep;                 ///< the document's "sweep" node alone (its source kept)
+};
+
+ConfigDocument::ConfigDocument(const std::string& text, const std::string& source_name,
+                               const std::vector<std::string>& overrides) {
+  auto impl = std::make_shared<Impl>();
+  impl->text = text;
+  impl->source_name = source_name;
+  impl->overrides = overrides;
+  impl->root = ParseTomlDocument(text, source_name);
+  RefuseNulKeys(impl->root, source_name);
+  for (const std::string& o : overrides) ApplyOverride(impl->root, o, &impl->overridden);
+  // [sweep] is read by SweepPlan; moved out (moves keep source positions, copies do not) so that
+  // each point copies only the rest, whatever the number of values the sweep lists.
+  if (toml::node* sweep = impl->root.get("sweep")) {
+    sweep->visit([&](auto&& n) { impl->sweep.insert_or_assign("sweep", std::move(n)); });
+    impl->root.erase("sweep");
+  }
+  impl_ = std::move(impl);
+}
+
+const std::string& ConfigDocument::text() const {
+  return impl_->text;
+}
+const std::string& ConfigDocument::source_name() const {
+  return impl_->source_name;
+}
+const std::vector<std::string>& ConfigDocument::overrides() const {
+  return impl_->overrides;
+}
+uint64_t ConfigDocument::TextParses() {
+  return TomlDocumentParses().load(std::memory_order_relaxed);
+}
+
+ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
+                                         const std::vector<std::string>& sweep_point) const {
+  const Impl& doc = *impl_;
+  const std::string& source_name = doc.source_name;
+  toml::table root = doc.root;
   std::map<std::string, std::string> swept;
   if (!sweep_point.empty()) {
-    const toml::table* sweep = root["sweep"].as_table();
+    const toml::table* sweep = doc.sweep["sweep"].as_table();
     std::set<std::string> keys;
     for (const std::string& o : sweep_point) ApplyOverride(root, o, &keys, "[sweep]");
     for (const std::string& key : keys) {
@@ -486,17 +592,24 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
                        : "[sweep] " + key;
     }
   }
+  Origins origins;
+  MapOrigins(root, doc.root, &origins);
 
-  const ConfigReader reader(source_name, overridden, "--set", swept);
+  const ConfigReader reader(source_name, doc.overridden, "--set", swept, &origins);
   reader.RefuseUnknownKeys("", root, kTopLevelKeys);
 
   ExperimentConfig config;
   config.source_path = source_name;
-  config.text = text;
-  config.overrides = overrides;
+  config.overrides = doc.overrides;
   if (const toml::node* n = root.get("name")) {
     config.name = reader.String("name", *n);
     // It names the default results DB, results/<name>.db: a plain file name only.
+    if (config.name.find('\0') != std::string::npos) {
+      reader.Fail("name", n,
+                  "name = \"" + Printable(config.name) +
+                      "\" contains a NUL character, which would cut the default results DB "
+                      "results/<name>.db short; give a plain name (e.g. name = \"small\")");
+    }
     if (config.name.empty() || config.name == "." || config.name == ".." ||
         config.name.find('/') != std::string::npos) {
       reader.Fail("name", n,
@@ -527,11 +640,31 @@ ExperimentConfig ParseConfig(const std::string& text, const std::string& source_
   config.instance = reader.Instance(root);
   config.instance_location = reader.Where("instance", root.get("instance"));
   config.run = reader.Run(root);
-  if (const toml::node* n = root.get("sweep")) {
+  if (const toml::node* n = doc.sweep.get("sweep")) {
     reader.Table("sweep", *n);
     config.has_sweep = true;
   }
   return config;
+}
+
+ExperimentConfig ParseConfig(const std::string& text, const std::string& source_name,
+                             const std::vector<std::string>& overrides,
+                             const PluginRegistry& registry,
+                             const std::vector<std::string>& sweep_point) {
+  ExperimentConfig config =
+      ConfigDocument(text, source_name, overrides).Resolve(registry, sweep_point);
+  config.text = text;
+  return config;
+}
+
+void CheckRecordable(const RunSettings& run) {
+  if (run.max_steps <= run.max_recorded_steps) return;
+  throw InputError(
+      "[run] record selects a run that may take run.max_steps = " + std::to_string(run.max_steps) +
+      " steps, more than run.max_recorded_steps = " + std::to_string(run.max_recorded_steps) +
+      " (a recorded run keeps every state, about 100 bytes each in memory and in "
+      "the DB); raise run.max_recorded_steps, lower run.max_steps, or record fewer "
+      "runs");
 }
 
 std::string ReadConfigText(const std::string& path) {
@@ -540,14 +673,47 @@ std::string ReadConfigText(const std::string& path) {
     throw InputError("cannot read config file '" + path +
                      "': it is a folder; give the path of a .toml file");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // O_NONBLOCK: opening a named pipe must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
     throw InputError("cannot read config file '" + path + "': " + std::strerror(errno) +
                      "; check the path");
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISFIFO(st.st_mode) ? "a pipe"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw InputError("cannot read config file '" + path + "': it is " + kind +
+                     ", not a regular file; give the path of a .toml file");
+  }
+  const std::string too_large = "cannot read config file '" + path +
+                                "': it is larger than the limit of " +
+                                std::to_string(kMaxConfigFileBytes >> 20) +
+                                " MiB for a config; write long lists of sweep values as ranges "
+                                "{from, to, step}, or split the sweep into several configs";
+  if (static_cast<uint64_t>(st.st_size) > kMaxConfigFileBytes) throw InputError(too_large);
+  // Read up to one byte past the limit whatever the size said: a file may grow while it is read.
+  std::string text;
+  char buffer[65536];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      throw InputError("cannot read config file '" + path + "': " + std::strerror(errno) +
+                       "; check the file");
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+    if (text.size() > kMaxConfigFileBytes) throw InputError(too_large);
+  }
+  return text;
 }
 
 ExperimentConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides,

@@ -4,6 +4,7 @@
 #define LADDER_ENGINE_CONFIG_H_
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -28,13 +29,18 @@ struct RunSettings {
   double dt = 1.0;                  ///< control period
   std::string record = "none";      ///< which runs keep full trajectories (results DB)
   int64_t max_points = 10'000'000;  ///< limit on the number of points of a sweep
+  /// The largest max_steps of a run that [run] record selects: a recorded run keeps every state
+  /// (t = 0 .. steps) in memory and in the DB, about 100 bytes each.
+  int64_t max_recorded_steps = 1'000'000;
 };
 
 /// One parsed, validated config.
 struct ExperimentConfig {
-  std::string name;                    ///< `name`, or the file's stem
-  std::string source_path;             ///< the file it came from
-  std::string text;                    ///< the file's text, unmodified
+  std::string name;         ///< `name`, or the file's stem
+  std::string source_path;  ///< the file it came from
+  /// The file's text, unmodified (ParseConfig, LoadConfig). Empty from ConfigDocument::Resolve,
+  /// whose document holds it: a sweep's points would otherwise copy the whole text each.
+  std::string text;
   std::vector<std::string> overrides;  ///< the --set arguments, in order
   PluginChoice world;
   PluginChoice controller;
@@ -48,8 +54,45 @@ struct ExperimentConfig {
   nlohmann::ordered_json ResolvedJson() const;
 };
 
-/// The text of a config file. @throws InputError if it cannot be read.
+/// The largest config file ReadConfigText reads: 16 MiB, far more than any sweep of the
+/// max_points limit needs written as ranges, and small enough to parse in seconds.
+inline constexpr uint64_t kMaxConfigFileBytes = 16ull << 20;
+
+/// The text of a config file. @throws InputError if it cannot be read, is not a regular file
+/// (a folder, a device such as /dev/zero, a pipe) or is larger than kMaxConfigFileBytes.
 std::string ReadConfigText(const std::string& path);
+
+/// A config's text parsed once, with its --set overrides applied: every point of a sweep is read
+/// from a copy of it (without [sweep]), so checking or running N points parses the text once, not
+/// N times. Copies share the parsed document; Resolve may be called from several threads at once.
+class ConfigDocument {
+ public:
+  /// @throws InputError for malformed TOML (file:line:column) or a bad --set argument.
+  ConfigDocument(const std::string& text, const std::string& source_name,
+                 const std::vector<std::string>& overrides);
+
+  /// The config of one point: `sweep_point` (overrides of one point of the config's [sweep],
+  /// applied after the --set overrides; messages about them point at the axis in the file).
+  /// @throws InputError as ParseConfig.
+  ExperimentConfig Resolve(const PluginRegistry& registry,
+                           const std::vector<std::string>& sweep_point = {}) const;
+
+  const std::string& text() const;
+  const std::string& source_name() const;
+  const std::vector<std::string>& overrides() const;
+
+  /// How many times the config readers have parsed a whole config text into a document, over the
+  /// process's life (a counter for tests: checking a sweep must not parse once per point).
+  static uint64_t TextParses();
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// @throws InputError saying the cap and how to raise it when `run` may record more steps than
+/// run.max_recorded_steps allows; call it for a run that [run] record selects.
+void CheckRecordable(const RunSettings& run);
 
 /// Reads, overrides and checks a config. @throws InputError with file:line:column (or the --set
 /// argument) for malformed TOML, unknown keys, unknown plugins, bad or out-of-range values.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 #include "error.h"
 #include "text.h"
@@ -131,6 +132,26 @@ void ValidateInstance(const Instance& inst) {
   }
   if (inst.dt <= 0.0) {
     throw InputError("run.dt = " + FormatNumber(inst.dt) + " must be > 0");
+  }
+  for (const auto& s : scalars) {
+    const bool may_be_zero = std::string_view(s.name) == "robot_radius";
+    if (s.value > kMaxMagnitude || (!may_be_zero && s.value < kMinMagnitude)) {
+      throw InputError(std::string("instance: ") + s.name + " = " + FormatNumber(s.value) +
+                       " is too " + (s.value > kMaxMagnitude ? "large" : "small") +
+                       ": ladder_length, max_speed and run.dt must be in [" +
+                       FormatNumber(kMinMagnitude) + ", " + FormatNumber(kMaxMagnitude) +
+                       "] and robot_radius at most " + FormatNumber(kMaxMagnitude) +
+                       ", so that a run's arithmetic cannot overflow; rescale the units");
+    }
+  }
+  if (inst.max_speed * inst.dt > kMaxExtentInLadderLengths * inst.ladder_length) {
+    throw InputError("instance: a step of max_speed * run.dt = " + FormatNumber(inst.max_speed) +
+                     " * " + FormatNumber(inst.dt) + " = " +
+                     FormatNumber(inst.max_speed * inst.dt) + " may cross more than " +
+                     FormatNumber(kMaxExtentInLadderLengths) + " ladder lengths (" +
+                     FormatNumber(kMaxExtentInLadderLengths * inst.ladder_length) +
+                     "), beyond which double precision cannot hold the ladder's length to 1e-6; "
+                     "lower run.dt or max_speed");
   }
   for (const auto& p : points) {
     const double extent = std::max(std::abs(p.p.x()), std::abs(p.p.y()));

@@ -34,7 +34,17 @@ inline constexpr double kLadderLengthRelTolerance = 1e-6;
 /// coordinates alone (2.2e-16 of their size) approaches kLadderLengthRelTolerance.
 inline constexpr double kMaxExtentInLadderLengths = 1e6;
 
-/// @throws InputError if a number is not finite, l, v or dt is not positive, r is negative,
+/// The largest ladder_length, robot_radius, max_speed and dt, and the smallest positive
+/// ladder_length, max_speed and dt: within them the products a run forms (a step of
+/// max_speed · dt, up to 1e12 of them, squared distances of up to a million ladder lengths,
+/// sigma = 100 |x| / ladder_length summed over every step, a distance over max_speed) stay far
+/// from overflow, so no run's numbers can become infinite.
+inline constexpr double kMaxMagnitude = 1e100;
+inline constexpr double kMinMagnitude = 1e-100;
+
+/// @throws InputError if a number is not finite, l, v or dt is not positive, r is negative, a
+/// scalar is outside [kMinMagnitude, kMaxMagnitude] (r: at most kMaxMagnitude), a step
+/// max_speed · dt crosses more than kMaxExtentInLadderLengths ladder lengths,
 /// the robots coincide, or |AB| or |A'B'| differs from l (giving both lengths).
 void ValidateInstance(const Instance& instance);
 

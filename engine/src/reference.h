@@ -2,6 +2,7 @@
 #ifndef LADDER_ENGINE_REFERENCE_H_
 #define LADDER_ENGINE_REFERENCE_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,10 @@ struct ReferenceResult {
   std::string message;
   std::vector<ReferenceSample> trajectory;  ///< filled when asked for (sample_dt > 0)
 };
+
+/// The most samples of a reference motion the engine asks for: `solve --trajectory-dt` refuses a
+/// finer step, and a recorded run samples its optimal motion more coarsely than dt instead.
+inline constexpr int64_t kMaxReferenceSamples = 1'000'000;
 
 /// "unsolved", "translation", "theorem1", "theorem2".
 const char* SolutionStatusName(int32_t status);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include "error.h"
@@ -180,6 +181,23 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   m.mean_sigma = sigma_sum / (2.0 * static_cast<double>(t + 1));
   m.final_error_a = std::sqrt(Distance2(state.position[0], c_instance.a_goal));
   m.final_error_b = std::sqrt(Distance2(state.position[1], c_instance.b_goal));
+  // A plugin can drive a sum or a square past double range with every position finite; an
+  // infinite or NaN metric is no result, so the run ends with an error saying which, and the
+  // metric is NaN (stored as NULL, printed as null).
+  double* const metrics[] = {&m.max_sigma,     &m.mean_sigma,    &m.path_length_a,
+                             &m.path_length_b, &m.final_error_a, &m.final_error_b};
+  const char* const names[] = {"max_sigma",     "mean_sigma",    "path_length_a",
+                               "path_length_b", "final_error_a", "final_error_b"};
+  for (size_t i = 0; i < std::size(metrics); ++i) {
+    if (std::isfinite(*metrics[i])) continue;
+    if (failure.empty()) {
+      failure = std::string("the run's ") + names[i] + " came out as " + FormatNumber(*metrics[i]) +
+                " after " + std::to_string(t) +
+                " steps: the numbers overflowed double precision; rescale the instance "
+                "(ladder_length, max_speed, run.dt) or check the world plugin";
+    }
+    *metrics[i] = std::nan("");
+  }
   if (!failure.empty()) return finish(RunStatus::kError, std::move(failure));
   return finish(m.status, "");
 }

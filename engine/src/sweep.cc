@@ -49,8 +49,9 @@ std::string Quote(const std::string& s) {
 // FormatNumber's text of a float, which is TOML's too, except that FormatNumber writes a float of
 // 2^63 or more without a fraction or an exponent ("12345678901234567168"): TOML reads that as an
 // integer too large to hold, so --set would take it for a bare string. Those get ".0".
+// -0.0 is 0: the two are equal, so they are one point (and one value of an axis).
 std::string CanonicalFloat(double v) {
-  std::string text = FormatNumber(v);
+  std::string text = FormatNumber(v == 0.0 ? 0.0 : v);
   if (text.find_first_not_of("-0123456789") == std::string::npos) {
     int64_t integer = 0;
     if (std::from_chars(text.data(), text.data() + text.size(), integer).ec != std::errc()) {
@@ -228,13 +229,37 @@ bool HasKey(const nlohmann::ordered_json& resolved, const std::string& key) {
 
 }  // namespace
 
-void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
-                   const std::vector<std::string>& overrides, const PluginRegistry& registry,
-                   uint64_t exhaustive_limit) {
+SweepCheck ValidateSweep(const SweepPlan& plan, const std::string& text,
+                         const std::string& source_name, const std::vector<std::string>& overrides,
+                         const PluginRegistry& registry, uint64_t exhaustive_limit) {
+  return ValidateSweep(plan, ConfigDocument(text, source_name, overrides), registry,
+                       exhaustive_limit);
+}
+
+SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
+                         const PluginRegistry& registry, uint64_t exhaustive_limit) {
+  const std::string& source_name = document.source_name();
   auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
     try {
-      ExperimentConfig c = ParseConfig(text, source_name, overrides, registry, point);
+      ExperimentConfig c = document.Resolve(registry, point);
       BuildInstance(c.instance, c.run.dt);
+      // Only a run that may exceed the cap needs its filter evaluated; a malformed filter is
+      // reported below, once, for the whole file.
+      if (c.run.record != "none" && c.run.max_steps > c.run.max_recorded_steps) {
+        bool recorded = false;
+        try {
+          recorded = RecordFilter::Parse(c.run.record).Matches(c.ResolvedJson());
+        } catch (const InputError&) {
+        }
+        if (recorded && plan.axes().empty()) {
+          try {
+            CheckRecordable(c.run);
+          } catch (const InputError& e) {
+            throw InputError(source_name + ": " + e.what());
+          }
+        }
+        if (recorded) CheckRecordable(c.run);
+      }
       return c;
     } catch (const InputError& e) {
       // A config without [sweep] has one point and nothing to name.
@@ -271,6 +296,10 @@ void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::st
       check_sample(point, Join(point, "; "));
     }
   }
+  SweepCheck check;
+  uint64_t samples = 1;  // distinct points among those: each axis's first value is the first point
+  for (const SweepAxis& axis : plan.axes()) samples += axis.values.size() - 1;
+  check.checked = std::min(plan.size(), samples);
   // Then every point, on all cores; the first bad point in sweep order is the one reported.
   if (plan.size() <= exhaustive_limit) {
     const uint64_t n = plan.size();
@@ -292,6 +321,8 @@ void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::st
                         }
                       });
     if (first_bad.load() < n) throw InputError(message);
+    check.checked = n;
+    check.every_point = true;
   }
   for (const auto& [filter, keys] : filter_keys) {
     for (const auto& [key, seen] : keys) {
@@ -303,6 +334,7 @@ void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::st
       }
     }
   }
+  return check;
 }
 
 }  // namespace ladder

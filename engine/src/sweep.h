@@ -48,12 +48,23 @@ class SweepPlan {
   uint64_t size_ = 1;
 };
 
+/// What ValidateSweep checked.
+struct SweepCheck {
+  uint64_t checked = 0;      ///< points checked (a point may be checked twice, counted once)
+  bool every_point = false;  ///< all the plan's points were checked
+};
+
 /// Checks that every point of the plan makes a valid config (all points when there are at most
 /// `exhaustive_limit`, otherwise the first point and every value of every axis with the other axes
-/// at their first value). @throws InputError naming the point and what is wrong with it.
-void ValidateSweep(const SweepPlan& plan, const std::string& text, const std::string& source_name,
-                   const std::vector<std::string>& overrides, const PluginRegistry& registry,
-                   uint64_t exhaustive_limit = 100'000);
+/// at their first value), and that no run [run] record selects may record more steps than
+/// run.max_recorded_steps. Each point is read from `document`, parsed once.
+/// @throws InputError naming the point and what is wrong with it.
+SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
+                         const PluginRegistry& registry, uint64_t exhaustive_limit = 100'000);
+/// The same, parsing `text` (with its --set `overrides`) once.
+SweepCheck ValidateSweep(const SweepPlan& plan, const std::string& text,
+                         const std::string& source_name, const std::vector<std::string>& overrides,
+                         const PluginRegistry& registry, uint64_t exhaustive_limit = 100'000);
 
 }  // namespace ladder
 

@@ -22,6 +22,7 @@
 #include "reference.h"
 #include "sha256.h"
 #include "simulation.h"
+#include "text.h"
 
 namespace ladder {
 namespace {
@@ -75,8 +76,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
   row.point_index = index;
   row.point_key = input.plan.PointKey(index);
   try {
-    const ExperimentConfig config = ParseConfig(input.text, input.source_name, input.overrides,
-                                                registry, input.plan.Overrides(index));
+    const ExperimentConfig config = input.document.Resolve(registry, input.plan.Overrides(index));
     row.controller = config.controller.plugin->name();
     row.world = config.world.plugin->name();
     if (config.solver) row.solver = config.solver->plugin->name();
@@ -86,6 +86,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     // What to store is not a parameter of the run (and would repeat the filter in every row).
     resolved["run"].erase("record");
     row.params_json = resolved.dump();
+    if (record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
     const Instance instance = BuildInstance(config.instance, config.run.dt);
     const PaperFrame frame = DescribeForRecord(config.instance, instance);
     row.L = frame.L;
@@ -95,16 +96,18 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     if (config.solver) {
       const PluginInfo& solver = *config.solver->plugin;
       const ParamArguments& values = config.solver->values;
-      if (record) {
-        reference = SolveReference(solver, values, instance, instance.dt);
-        if (reference->ok) {
-          row.optimal.reserve(reference->trajectory.size());
-          for (const ReferenceSample& p : reference->trajectory) row.optimal.push_back(p);
-        }
-      } else if (cache != nullptr) {
-        reference = cache->Solve(solver, values, instance);
-      } else {
-        reference = SolveReference(solver, values, instance);
+      // The time is solved as for any run, recorded or not, so recording changes no number.
+      reference = cache != nullptr ? cache->Solve(solver, values, instance)
+                                   : SolveReference(solver, values, instance);
+      if (record && reference->ok) {
+        // The motion is sampled every dt, or every k dt when dt would give more than
+        // kMaxReferenceSamples samples: bounded memory, and still on the run's time grid.
+        const double per_dt = reference->optimal_time / instance.dt;
+        const double k =
+            std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
+        const ReferenceResult sampled = SolveReference(solver, values, instance, k * instance.dt);
+        row.optimal.reserve(sampled.trajectory.size());
+        for (const ReferenceSample& p : sampled.trajectory) row.optimal.push_back(p);
       }
     }
     const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
@@ -123,7 +126,15 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     if (reference && reference->ok) {
       row.optimal_time = reference->optimal_time;
       if (reference->optimal_time > 0.0 && m.status != RunStatus::kError) {
-        row.ratio = static_cast<double>(m.steps) * instance.dt / reference->optimal_time;
+        const double ratio = static_cast<double>(m.steps) * instance.dt / reference->optimal_time;
+        if (std::isfinite(ratio)) {
+          row.ratio = ratio;
+        } else {
+          row.status = "error";
+          row.error = "ratio = steps * dt / optimal_time = " + std::to_string(m.steps) + " * " +
+                      FormatNumber(instance.dt) + " / " + FormatNumber(reference->optimal_time) +
+                      " overflows double precision; rescale the instance";
+        }
       }
     }
   } catch (const std::exception& e) {
@@ -139,8 +150,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
   std::set<const PluginInfo*> used;
   auto collect = [&](const std::vector<std::string>& point) {
-    const ExperimentConfig c =
-        ParseConfig(input.text, input.source_name, input.overrides, registry, point);
+    const ExperimentConfig c = input.document.Resolve(registry, point);
     used.insert(c.world.plugin);
     used.insert(c.controller.plugin);
     if (c.solver) used.insert(c.solver->plugin);

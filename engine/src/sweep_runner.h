@@ -36,10 +36,20 @@ struct SweepSummary {
 
 /// A config, its --set overrides and its sweep: what every point is made from.
 struct SweepInput {
+  /// @throws InputError for malformed TOML or a bad override (checked before, as a rule).
+  SweepInput(std::string text_in, std::string source_name_in, std::vector<std::string> overrides_in,
+             SweepPlan plan_in)
+      : text(std::move(text_in)),
+        source_name(std::move(source_name_in)),
+        overrides(std::move(overrides_in)),
+        plan(std::move(plan_in)),
+        document(text, source_name, overrides) {}
+
   std::string text;
   std::string source_name;
   std::vector<std::string> overrides;
   SweepPlan plan;
+  ConfigDocument document;  ///< `text` with `overrides`, parsed once; every point is read from it
 };
 
 /// Reference solves shared by the points of a sweep: the optimal time depends only on the

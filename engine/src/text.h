@@ -14,6 +14,9 @@ bool IsIdentifier(std::string_view text);
 std::string FormatNumber(double value);
 std::vector<std::string> Split(std::string_view text, char separator);
 std::string Join(const std::vector<std::string>& parts, std::string_view separator);
+/// The text with every control character (NUL, newline, ... and DEL) written as a TOML escape
+/// \u00XX, for messages that quote what the user wrote.
+std::string Printable(std::string_view text);
 /// Text with surrounding whitespace removed.
 std::string_view Trim(std::string_view text);
 

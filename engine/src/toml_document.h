@@ -4,6 +4,8 @@
 #define LADDER_ENGINE_TOML_DOCUMENT_H_
 
 #include <toml++/toml.h>
+#include <atomic>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -11,8 +13,15 @@
 
 namespace ladder {
 
+/// How many documents ParseTomlDocument has parsed (ConfigDocument::TextParses reports it).
+inline std::atomic<uint64_t>& TomlDocumentParses() {
+  static std::atomic<uint64_t> count{0};
+  return count;
+}
+
 /// @throws InputError "source:line:column: malformed TOML: ..." on a syntax error.
 inline toml::table ParseTomlDocument(const std::string& text, const std::string& source_name) {
+  TomlDocumentParses().fetch_add(1, std::memory_order_relaxed);
   try {
     return toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& e) {

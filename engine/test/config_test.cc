@@ -1,7 +1,11 @@
 #include "config.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "error.h"
@@ -251,6 +255,90 @@ TEST_F(ConfigTest, SetAndParamArgumentsMustBeUtf8) {
   const ExperimentConfig c = Parse(kTextConfig, {"controller.label=Ümlaut ☃ \xf0\x9f\x98\x80"});
   EXPECT_EQ(c.controller.values.texts[2], "Ümlaut ☃ \xf0\x9f\x98\x80");
   EXPECT_NO_THROW((void)c.ResolvedJson().dump());
+}
+
+// A NUL cuts a name short wherever it is used as C text (the DB path results/<name>.db, a plugin
+// looked up by name) and cannot be shown as written; each is refused where it is, shown escaped.
+TEST_F(ConfigTest, NulCharactersInNamesPluginNamesAndKeysAreRefused) {
+  const std::string rest = std::string(kGood).substr(std::string(kGood).find('\n'));
+  std::string e = ErrorOf("name = \"a\\u0000b\"" + rest);
+  EXPECT_NE(e.find("cfg.toml:1:8: name = \"a\\u0000b\" contains a NUL character"),
+            std::string::npos)
+      << e;
+  std::string text = kGood;
+  text.replace(text.find("\"go_to_goal\""), 12, "\"go_to_goal\\u0000x\"");
+  e = ErrorOf(text);
+  EXPECT_NE(e.find("cfg.toml:5:10: controller.plugin = \"go_to_goal\\u0000x\" contains a NUL "
+                   "character"),
+            std::string::npos)
+      << e;
+  text = kGood;
+  text.insert(text.find("gain = 0.5"), "\"gain\\u0000\" = 1\n");
+  e = ErrorOf(text);
+  EXPECT_NE(e.find("cfg.toml:6:1: the key \"gain\\u0000\" contains a NUL character"),
+            std::string::npos)
+      << e;
+  text = std::string(kGood) + "[sweep]\n\"instance.\\u0000L\" = [1, 2]\n";
+  e = ErrorOf(text);
+  EXPECT_NE(e.find("the key \"instance.\\u0000L\" contains a NUL character"), std::string::npos)
+      << e;
+}
+
+// `ladder run /dev/zero` read forever; a named pipe would wait for a writer.
+TEST_F(ConfigTest, OnlyRegularFilesUpToTheSizeLimitAreRead) {
+  auto error_of = [](const std::string& path) -> std::string {
+    try {
+      ReadConfigText(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  std::string e = error_of("/dev/zero");
+  EXPECT_NE(e.find("'/dev/zero': it is a character device, not a regular file"), std::string::npos)
+      << e;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("ladder-config-test-" + std::to_string(static_cast<long>(::getpid())));
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "pipe.toml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  e = error_of(fifo);
+  EXPECT_NE(e.find("it is a pipe, not a regular file"), std::string::npos) << e;
+  const std::string big = (dir / "big.toml").string();
+  {
+    std::ofstream out(big, std::ios::binary);
+    const std::string line = "# " + std::string(1021, 'x') + "\n";  // 1 KiB
+    for (uint64_t i = 0; i < kMaxConfigFileBytes / line.size(); ++i) out << line;
+  }
+  EXPECT_EQ(ReadConfigText(big).size(), kMaxConfigFileBytes);  // at the limit: read
+  std::ofstream(big, std::ios::app) << "\n";
+  e = error_of(big);
+  EXPECT_NE(e.find("is larger than the limit of 16 MiB for a config"), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(ConfigTest, MaxRecordedStepsIsANonNegativeInteger) {
+  EXPECT_EQ(Parse(kGood).run.max_recorded_steps, 1'000'000);
+  EXPECT_EQ(Parse(kGood, {"run.max_recorded_steps=5"}).run.max_recorded_steps, 5);
+  const std::string e = ErrorOf(kGood, {"run.max_recorded_steps=-1"});
+  EXPECT_NE(e.find("run.max_recorded_steps must be an integer >= 0"), std::string::npos) << e;
+  EXPECT_THROW(Parse(kGood, {"run.max_recorded_steps=1.5"}), InputError);
+  RunSettings run;
+  run.max_steps = 11;
+  run.max_recorded_steps = 10;
+  try {
+    CheckRecordable(run);
+    ADD_FAILURE() << "a recorded run over the cap was not refused";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("run.max_steps = 11 steps, more than "
+                        "run.max_recorded_steps = 10"),
+              std::string::npos)
+        << error.what();
+  }
+  run.max_recorded_steps = 11;
+  EXPECT_NO_THROW(CheckRecordable(run));
 }
 
 }  // namespace

@@ -127,5 +127,61 @@ TEST(BuildInstance, CoordinatesBeyondAMillionLadderLengthsAreRefusedAsTooLarge) 
   EXPECT_NE(far.find("a_start = (2e+08, 0) is too far out"), std::string::npos) << far;
 }
 
+// run.dt = 1e308 ran to a timeout with infinite metrics; max_speed = 1e308 gave an infinite ratio.
+TEST(BuildInstance, NumbersWhoseProductsWouldOverflowAreRefused) {
+  InstanceSpec spec;
+  spec.L = 400;
+  spec.alpha_deg = 45;
+  auto error_of = [](const InstanceSpec& s, double dt) -> std::string {
+    try {
+      BuildInstance(s, dt);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(error_of(spec, 1.0), "(no error)");
+  std::string e = error_of(spec, 1e308);
+  EXPECT_NE(e.find("run.dt = 1e+308 is too large"), std::string::npos) << e;
+  InstanceSpec fast = spec;
+  fast.max_speed = 1e308;
+  e = error_of(fast, 1.0);
+  EXPECT_NE(e.find("max_speed = 1e+308 is too large"), std::string::npos) << e;
+  InstanceSpec tiny = spec;
+  tiny.ladder_length = 1e-200;
+  tiny.L = 0;
+  e = error_of(tiny, 1.0);
+  EXPECT_NE(e.find("ladder_length = 1e-200 is too small"), std::string::npos) << e;
+  fast.max_speed = 1e5;
+  e = error_of(fast, 1e4);  // 1e9 per step, more than a million ladder lengths
+  EXPECT_NE(e.find("a step of max_speed * run.dt = 1e+05 * 10000 = 1e+09 may cross more than "
+                   "1e+06 ladder lengths"),
+            std::string::npos)
+      << e;
+  InstanceSpec no_radius = spec;
+  no_radius.robot_radius = 0.0;
+  EXPECT_EQ(error_of(no_radius, 1e-3), "(no error)");
+  // Every accepted combination of extremes keeps the products a run forms finite.
+  for (const double l : {kMinMagnitude, 1.0, kMaxMagnitude}) {
+    for (const double v : {kMinMagnitude, 1.0, kMaxMagnitude}) {
+      for (const double dt : {kMinMagnitude, 1.0, kMaxMagnitude}) {
+        InstanceSpec s;
+        s.ladder_length = l;
+        s.robot_radius = l;
+        s.max_speed = v;
+        s.L = kMaxExtentInLadderLengths * l;
+        s.alpha_deg = 10;
+        if (error_of(s, dt) != "(no error)") continue;
+        const double extent = 2.0 * s.L;
+        EXPECT_TRUE(std::isfinite(1e12 * v * dt)) << l << " " << v << " " << dt;
+        EXPECT_TRUE(std::isfinite(extent * extent));
+        EXPECT_TRUE(std::isfinite(1e12 * 100.0 * extent / l));
+        EXPECT_TRUE(std::isfinite(extent / v));
+        EXPECT_TRUE(std::isfinite(1e12 * dt));
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ladder

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "instance.h"
 #include "plugin_harness.h"
 
@@ -113,6 +115,19 @@ TEST_F(SimulationTest, StringParametersReachThePluginAndSteerIt) {
   EXPECT_EQ(
       Simulate(w, testing::ParamVector(w), old, testing::ParamVector(old), i, {20, 100}).status,
       RunStatus::kTimeout);  // raw_table stands still
+}
+
+// A ladder so short that sigma's scale 100 / l is infinite: the spring's 0 gives NaN. Such a
+// metric used to be stored with the run's status (reached); the run now ends with an error.
+TEST_F(SimulationTest, ANonFiniteMetricEndsTheRunWithAnError) {
+  const double l = 1e-320;
+  const Instance i{{0, l}, {0, 0}, {10, l}, {10, 0}, l, 0, 1, 1};
+  const RunMetrics m = Run("go_to_goal", i);
+  EXPECT_EQ(m.status, RunStatus::kError);
+  EXPECT_FALSE(m.reached);
+  EXPECT_NE(m.error.find("the run's mean_sigma came out as nan"), std::string::npos) << m.error;
+  EXPECT_TRUE(std::isnan(m.mean_sigma));
+  EXPECT_TRUE(std::isfinite(m.path_length_a));
 }
 
 }  // namespace

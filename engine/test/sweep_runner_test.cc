@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "plugin_harness.h"
+#include "reference.h"
 
 namespace ladder {
 namespace {
@@ -76,6 +77,68 @@ TEST(SweepRunner, PointsComputedOnSeveralThreadsAtOnceEqualThoseComputedOneByOne
     recorded += serial[i].trajectory.empty() ? 0 : 1;
   }
   EXPECT_EQ(recorded, 24 + 12 - 6);  // gain 0.25 (24) or alpha 20 or 70 (12), both (6)
+}
+
+constexpr const char* kLong = R"(
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[solver]
+plugin = "lower_bound"
+[instance]
+L = 3000000
+alpha_deg = 90
+[run]
+max_steps = 10
+)";
+
+// Recording solved the optimal time again with its motion sampled every dt: 3e6 samples here, and
+// on a longer instance gigabytes, with the time lost (NULL) when memory ran out. The time is now
+// the one every run gets; the motion is sampled every k dt with at most kMaxReferenceSamples.
+TEST(RunPoint, RecordingChangesNoNumberAndSamplesTheOptimalMotionWithinTheCap) {
+  const PluginRegistry& registry =
+      testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  const std::string plain = kLong;
+  const std::string recorded = plain + "record = \"all\"\n";
+  const SweepInput a{plain, "long.toml", {}, SweepPlan::Parse(plain, "long.toml")};
+  const SweepInput b{recorded, "long.toml", {}, SweepPlan::Parse(recorded, "long.toml")};
+  const RunRecord without = RunPoint(a, 0, registry);
+  const RunRecord with = RunPoint(b, 0, registry);
+  ASSERT_EQ(with.status, "timeout") << with.error;
+  EXPECT_EQ(with.optimal_time, without.optimal_time);
+  EXPECT_EQ(with.optimal_time, 3e6);
+  EXPECT_EQ(with.ratio, without.ratio);
+  EXPECT_EQ(with.steps, without.steps);
+  EXPECT_EQ(with.trajectory.size(), 11u);
+  EXPECT_TRUE(without.optimal.empty());
+  ASSERT_GE(with.optimal.size(), 2u);
+  EXPECT_LE(with.optimal.size(), static_cast<size_t>(kMaxReferenceSamples) + 1);
+  EXPECT_EQ(with.optimal[1].t - with.optimal[0].t, 3.0);  // a whole number of steps dt = 1
+  EXPECT_EQ(with.optimal.back().t, 3e6);
+}
+
+TEST(RunPoint, ARecordedRunOverTheStepCapIsAnErrorRowSayingTheKeyToRaise) {
+  const PluginRegistry& registry =
+      testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  const std::string text = std::string(kLong) + "record = \"all\"\nmax_recorded_steps = 9\n";
+  const SweepInput input{text, "long.toml", {}, SweepPlan::Parse(text, "long.toml")};
+  const RunRecord row = RunPoint(input, 0, registry);
+  EXPECT_EQ(row.status, "error");
+  EXPECT_NE(row.error.find("more than run.max_recorded_steps = 9"), std::string::npos) << row.error;
+  EXPECT_TRUE(row.trajectory.empty());
+}
+
+// Each point used to parse the config text again; the text is parsed when the input is made.
+TEST(RunPoint, ReadsEveryPointFromTheDocumentParsedOnce) {
+  const PluginRegistry& registry =
+      testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+  const SweepInput input{kConfig, "c.toml", {}, SweepPlan::Parse(kConfig, "c.toml")};
+  const uint64_t before = ConfigDocument::TextParses();
+  for (uint64_t i = 0; i < input.plan.size(); ++i) {
+    EXPECT_EQ(RunPoint(input, i, registry).status, "reached");
+  }
+  EXPECT_EQ(ConfigDocument::TextParses(), before);
 }
 
 }  // namespace

@@ -218,5 +218,93 @@ TEST(ValidateSweep, LargeSweepsCheckEveryValueOfEveryAxis) {
                InputError);
 }
 
+TEST(SweepPlan, MinusZeroAndZeroAreOnePoint) {
+  EXPECT_NE(ErrorOf("\"instance.alpha_deg\" = [0.0, -0.0]\n").find("lists the value 0 twice"),
+            std::string::npos);
+  const SweepPlan plan = Plan("\"instance.alpha_deg\" = [-0.0, 5]\n");
+  EXPECT_EQ(plan.PointKey(0), "instance.alpha_deg=0");
+  EXPECT_EQ(ValuesOf(Plan("controller = [{plugin = \"go_to_goal\", gain = -0.0}]\n"), 0),
+            (std::vector<std::string>{"{gain = 0, plugin = \"go_to_goal\"}"}));
+  EXPECT_EQ(ValuesOf(Plan("\"instance.L\" = { from = -1, to = 1, step = 1 }\n"), 0),
+            (std::vector<std::string>{"-1", "0", "1"}));
+}
+
+// Each point used to parse the whole config text again, [sweep] included: checking a list of
+// 1000 values took 3.3 s, of 3000 values 30 s. tests/bench/sweep_bench.cc times it.
+TEST(ValidateSweep, ParsesTheConfigTextOnceWhateverTheNumberOfPoints) {
+  std::string values;
+  for (int i = 0; i < 3000; ++i) values += (i > 0 ? ", " : "") + std::to_string(200 + i);
+  const std::string text = kBase + "[sweep]\n\"instance.L\" = [" + values + "]\n";
+  const SweepPlan plan = SweepPlan::Parse(text, "s.toml");
+  const uint64_t before = ConfigDocument::TextParses();
+  const SweepCheck check = ValidateSweep(plan, text, "s.toml", {}, Fixtures());
+  EXPECT_EQ(ConfigDocument::TextParses() - before, 1u);
+  EXPECT_TRUE(check.every_point);
+  EXPECT_EQ(check.checked, 3000u);
+}
+
+// Points are read from copies of one parsed document, which toml++ makes without source
+// positions; messages about the file's own values must still say where they are.
+TEST(ValidateSweep, MessagesAboutTheFileKeepTheirLineAndColumnInEveryPoint) {
+  std::string e = ErrorOf("\"instance.L\" = [200, 300]\n[run]\ntolerance = -1\n");
+  EXPECT_NE(e.find("sweep point instance.L=200: s.toml:11:13: run.tolerance must be > 0"),
+            std::string::npos)
+      << e;
+  const std::string points =
+      "[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n[instance]\n"
+      "a_start = [0, 100]\nb_start = [0, 0]\na_goal = [300, nan]\nb_goal = [300, 0]\n"
+      "[sweep]\n\"controller.gain\" = [0.5, 1]\n";
+  try {
+    ValidateSweep(SweepPlan::Parse(points, "p.toml"), points, "p.toml", {}, Fixtures());
+    ADD_FAILURE() << "a NaN coordinate was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("sweep point controller.gain=0.5: p.toml:8:16: instance.a_goal = nan is "
+                        "not a finite number"),
+              std::string::npos)
+        << error.what();
+  }
+  e = ErrorOf("\"controller.gain\" = [0.5, 1]\n\"instance.speed\" = [1]\n");
+  EXPECT_NE(e.find("sweep point controller.gain=0.5; instance.speed=1: s.toml:10:20: unknown key"),
+            std::string::npos)
+      << e;
+}
+
+// Beyond the exhaustive limit only samples are checked: --dry-run must not call that "all valid".
+TEST(ValidateSweep, SaysHowManyPointsItChecked) {
+  const std::string sweep =
+      "\"instance.L\" = { from = 1, to = 400, step = 1 }\n\"controller.gain\" = [0.1, 0.2, 0.3]\n";
+  const SweepPlan plan = Plan(sweep);
+  SweepCheck check =
+      ValidateSweep(plan, kBase + "[sweep]\n" + sweep, "s.toml", {}, Fixtures(), 100);
+  EXPECT_FALSE(check.every_point);
+  EXPECT_EQ(check.checked, 1u + 399u + 2u);  // the first point, then each other value of each axis
+  check = ValidateSweep(plan, kBase + "[sweep]\n" + sweep, "s.toml", {}, Fixtures());
+  EXPECT_TRUE(check.every_point);
+  EXPECT_EQ(check.checked, 1200u);
+}
+
+TEST(ValidateSweep, RefusesARecordedRunThatMayKeepMoreStepsThanTheCap) {
+  const std::string run = "[run]\nmax_steps = 2000\nmax_recorded_steps = 1000\nrecord = ";
+  const std::string sweep = "[sweep]\n\"instance.L\" = [200, 300]\n";
+  auto error_of = [&](const std::string& filter) -> std::string {
+    const std::string text = kBase + run + filter + "\n" + sweep;
+    try {
+      ValidateSweep(SweepPlan::Parse(text, "s.toml"), text, "s.toml", {}, Fixtures());
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  const std::string e = error_of("'instance.L == 300'");
+  EXPECT_NE(e.find("sweep point instance.L=300: [run] record selects a run that may take "
+                   "run.max_steps = 2000 steps, more than run.max_recorded_steps = 1000"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("raise run.max_recorded_steps"), std::string::npos) << e;
+  EXPECT_EQ(error_of("'instance.L == 250'"), "(no error)");  // records no run
+  EXPECT_EQ(error_of("\"none\""), "(no error)");
+}
+
 }  // namespace
 }  // namespace ladder

@@ -1,7 +1,8 @@
 // End-to-end sweep throughput, results DB included: configs/paper.toml (10080 points, reference
 // solver, 4 recorded runs) run by RunSweep at 1 and 2 threads into a fresh DB, and the raw insert
 // rate of `runs` rows. Targets (docs/performance.md): the paper sweep in under 10 s with 2
-// threads, a 2-thread speed-up of at least 1.7, at least 200 000 rows/s into the DB.
+// threads, a 2-thread speed-up of at least 1.7, at least 200 000 rows/s into the DB. And the check
+// of every point of a sweep of 10^4 listed values in under 1 s (BM_ValidateList).
 //   build/release/bin/sweep_bench --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -134,6 +135,31 @@ void BM_InsertRuns(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_InsertRuns)->Unit(benchmark::kMillisecond)->UseRealTime()->Arg(1024)->Arg(8192);
+
+// Checking every point of a sweep that lists N values of one key, as `ladder run --dry-run` and
+// every sweep do before anything runs (the config text parsed once, N points on all cores).
+void BM_ValidateList(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  std::string values;
+  for (int i = 0; i < n; ++i) values += (i > 0 ? ", " : "") + std::to_string(200 + i);
+  const std::string text = ReadFile(LADDER_SOURCE_DIR "/configs/quick.toml") +
+                           "\n[sweep]\n\"instance.L\" = [" + values + "]\n";
+  uint64_t points = 0;
+  for (auto _ : state) {
+    const SweepPlan plan = SweepPlan::Parse(text, "list.toml");
+    const SweepCheck check = ValidateSweep(plan, text, "list.toml", {}, Registry());
+    if (!check.every_point) state.SkipWithError("not every point was checked");
+    points += check.checked;
+  }
+  state.counters["points_per_s"] =
+      benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ValidateList)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace ladder

@@ -1,6 +1,7 @@
 // The real `ladder` executable: shipped configs, plugin listing, and every kind of bad input
 // (each must give one sentence on stderr, exit code 2, nothing on stdout, no crash).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -257,6 +258,43 @@ TEST(CliSweep, DryRunCountsAndChecksEveryPoint) {
       "dry-zero.toml",
       std::string(kQuickLike) + "[sweep]\n\"instance.L\" = { from = 1, to = 5, step = 0 }\n");
   ExpectBadInput(Ladder({"run", zero, "--dry-run"}), "dry-zero\\.toml:10:\\d+: .*step is 0");
+}
+
+// Beyond 100 000 points only the first point and every value of every key are checked; the
+// dry run used to call that "all valid" too.
+TEST(CliSweep, DryRunSaysAllValidOnlyWhenEveryPointWasChecked) {
+  const std::string path = WriteConfig(
+      "dry-big.toml", std::string(kQuickLike) +
+                          "[sweep]\n\"instance.L\" = { from = 1, to = 2000, step = 1 }\n"
+                          "\"instance.alpha_deg\" = { from = 1, to = 60, step = 1 }\n");
+  const CliResult text = Ladder({"run", path, "--dry-run"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_EQ(text.out.find("all valid"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("120000 points (instance.L x 2000, instance.alpha_deg x 60); 2059 of "
+                          "them checked and valid (the first point and every value of every key"),
+            std::string::npos)
+      << text.out;
+  const CliResult json = Ladder({"run", path, "--dry-run", "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j["points"], 120000);
+  EXPECT_EQ(j["checked"], 2059);
+  EXPECT_EQ(j["all_checked"], false);
+  const CliResult small =
+      Ladder({"run", kSource + "/configs/sweep-l200.toml", "--dry-run", "--json"});
+  EXPECT_EQ(nlohmann::json::parse(small.out)["all_checked"], true);
+  EXPECT_EQ(nlohmann::json::parse(small.out)["checked"], 360);
+}
+
+// `ladder run /dev/zero` read forever; a pipe would wait for a writer. Both are refused at once.
+TEST(CliBadInput, ConfigThatIsADeviceOrAPipeIsRefused) {
+  ExpectBadInput(Ladder({"run", "/dev/zero"}),
+                 "cannot read config file '/dev/zero': it is a character device, not a regular "
+                 "file");
+  const std::string pipe = testing::ScratchDir(::testing::TempDir(), "ladder-cli") + "/pipe.toml";
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  ExpectBadInput(Ladder({"run", pipe, "--dry-run"}), "it is a pipe, not a regular file");
+  std::filesystem::remove(pipe);
 }
 
 TEST(CliBadInput, PluginOfAnotherAbiIsRefusedNamingTheFile) {
