@@ -300,7 +300,17 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
   uint64_t samples = 1;  // distinct points among those: each axis's first value is the first point
   for (const SweepAxis& axis : plan.axes()) samples += axis.values.size() - 1;
   check.checked = std::min(plan.size(), samples);
-  // Then every point, on all cores; the first bad point in sweep order is the one reported.
+  // A point that differs from the first in at most one axis was checked above.
+  auto sampled = [&](uint64_t index) {
+    int differing = 0;
+    for (size_t a = plan.axes().size(); a-- > 0;) {
+      const uint64_t values = plan.axes()[a].values.size();
+      differing += index % values != 0 ? 1 : 0;
+      index /= values;
+    }
+    return differing <= 1;
+  };
+  // Then every other point, on all cores; the first bad point in sweep order is the one reported.
   if (plan.size() <= exhaustive_limit) {
     const uint64_t n = plan.size();
     std::atomic<uint64_t> first_bad{n};
@@ -309,6 +319,7 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
     tbb::parallel_for(tbb::blocked_range<uint64_t>(0, n, 64),
                       [&](const tbb::blocked_range<uint64_t>& r) {
                         for (uint64_t i = r.begin(); i != r.end() && i < first_bad.load(); ++i) {
+                          if (sampled(i)) continue;
                           try {
                             parse(plan.Overrides(i), plan.PointKey(i));
                           } catch (const InputError& e) {
