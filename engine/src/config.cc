@@ -555,7 +555,7 @@ ConfigDocument::ConfigDocument(const std::string& text, const std::string& sourc
   // [sweep] is read by SweepPlan; moved out (moves keep source positions, copies do not) so that
   // each point copies only the rest, whatever the number of values the sweep lists.
   if (toml::node* sweep = impl->root.get("sweep")) {
-    sweep->visit([&](auto&& n) { impl->sweep.insert_or_assign("sweep", std::move(n)); });
+    sweep->visit([&](auto& n) { impl->sweep.insert_or_assign("sweep", std::move(n)); });
     impl->root.erase("sweep");
   }
   impl_ = std::move(impl);
