@@ -372,6 +372,13 @@ class ConfigReader {
     if (const toml::node* n = table.get("tolerance")) {
       run.tolerance = Number("run.tolerance", *n);
       if (run.tolerance <= 0.0) Fail("run.tolerance", n, "run.tolerance must be > 0");
+      // Its square is the arrival test's bound: beyond 1e154 it is infinite and every run
+      // "arrives" at step 0.
+      if (run.tolerance > kMaxMagnitude) {
+        Fail("run.tolerance", n,
+             "run.tolerance = " + FormatNumber(run.tolerance) + " is too large: at most " +
+                 FormatNumber(kMaxMagnitude) + ", so that the arrival test cannot overflow");
+      }
     }
     if (const toml::node* n = table.get("dt")) {
       run.dt = Number("run.dt", *n);

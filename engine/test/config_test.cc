@@ -318,6 +318,15 @@ TEST_F(ConfigTest, OnlyRegularFilesUpToTheSizeLimitAreRead) {
   std::filesystem::remove_all(dir);
 }
 
+// tolerance = 1e308 squared is infinite: every run "arrived" at step 0.
+TEST_F(ConfigTest, AToleranceWhoseSquareWouldOverflowIsRefused) {
+  const std::string e = ErrorOf(kGood, {"run.tolerance=1e308"});
+  EXPECT_NE(e.find("--set run.tolerance: run.tolerance = 1e+308 is too large: at most 1e+100"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(Parse(kGood, {"run.tolerance=1e100"}).run.tolerance, 1e100);
+}
+
 TEST_F(ConfigTest, MaxRecordedStepsIsANonNegativeInteger) {
   EXPECT_EQ(Parse(kGood).run.max_recorded_steps, 1'000'000);
   EXPECT_EQ(Parse(kGood, {"run.max_recorded_steps=5"}).run.max_recorded_steps, 5);
