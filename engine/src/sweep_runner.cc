@@ -106,8 +106,10 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
         const double k =
             std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
         const ReferenceResult sampled = SolveReference(solver, values, instance, k * instance.dt);
-        row.optimal.reserve(sampled.trajectory.size());
-        for (const ReferenceSample& p : sampled.trajectory) row.optimal.push_back(p);
+        if (sampled.ok) {
+          row.optimal.reserve(sampled.trajectory.size());
+          for (const ReferenceSample& p : sampled.trajectory) row.optimal.push_back(p);
+        }
       }
     }
     const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
