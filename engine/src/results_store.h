@@ -82,7 +82,7 @@ struct StoredExperiment {
 struct PluginRecord {
   std::string kind, name, version, path, sha256;
   /// How the library was built (PluginBuild); nullopt: unknown (a plugin older than ABI 1.2).
-  std::optional<bool> optimised, ndebug;
+  std::optional<bool> optimised = std::nullopt, ndebug = std::nullopt;
 };
 
 /// One row of `runs`.
