@@ -55,7 +55,6 @@ std::string PaperLikeDb(const std::string& name) {
   e.config = "# synthetic";
   e.config_sha256 = std::string(64, 'b');
   e.engine_version = "test";
-  const int64_t id = store.BeginExperiment(e, {});
   std::vector<RunRecord> runs;
   const auto add = [&](const std::string& controller, double s, double c, double L, double alpha,
                        int64_t steps) {
@@ -96,6 +95,9 @@ std::string PaperLikeDb(const std::string& name) {
       }
     }
   }
+  // A done experiment holds exactly its points (the DB opener checks it).
+  e.points = runs.size();
+  const int64_t id = store.BeginExperiment(e, {});
   store.InsertRuns(id, runs);
   store.FinishExperiment(id, "done");
   return path;

@@ -200,12 +200,15 @@ TEST(Resume, AnotherBuildOfAPluginIsRefusedNamingItAndBothHashes) {
   CliResult r = Ladder({"--plugin-path", other.string(), "run", Config(), "--db", db, "--resume"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   const std::regex message(
-      "^ladder: error: --resume: the controller plugin 'alg2' \\('[^']*other-build/[^']*'\\) is "
+      "(^|\\n)ladder: error: --resume: the controller plugin 'alg2' \\('[^']*other-build/[^']*'\\) is "
       "another library \\(SHA-256 [0-9a-f]{12}\\.\\.\\.\\) than experiment 1 was started with "
       "\\(" +
       stored.substr(0, 12) +
       "\\.\\.\\.\\); resume with that build, or run without --resume to start a new experiment\n$");
   EXPECT_TRUE(std::regex_search(r.err, message)) << r.err;
+  // The copy shadows the build tree's alg2, which the search path warns about first.
+  EXPECT_NE(r.err.find("controller 'alg2' is on the search path 2 times"), std::string::npos)
+      << r.err;
   EXPECT_TRUE(testing::ReadWholeFile(db) == before) << "the refused resume changed the DB";
   // With the build it was started with, the resume goes on and finishes the experiment.
   r = Ladder({"run", Config(), "--db", db, "--resume", "-q"});
