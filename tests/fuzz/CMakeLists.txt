@@ -1,5 +1,6 @@
 # Fuzz targets (README.md here): the robot link's frame decoder, the config loader, --set and
-# --param overrides, the [sweep] grammar and the [run] record filter. Each target's checked-in
+# --param overrides, the [sweep] grammar, the [run] record filter, the openers of the results DB
+# and the read-only guard of `ladder query`. Each target's checked-in
 # corpus is replayed as a plain ctest test with any compiler; the libFuzzer executables are built
 # only with LADDER_FUZZ=ON and clang (scripts/fuzz configures build/fuzz that way).
 option(LADDER_FUZZ "Build the libFuzzer executables of tests/fuzz (clang only)" OFF)
@@ -71,9 +72,16 @@ ladder_fuzz_target(set_parser SOURCES set_parser_fuzz.cc LIBRARIES ladder_engine
 ladder_fuzz_target(sweep_grammar SOURCES sweep_grammar_fuzz.cc
                    LIBRARIES ladder_engine tomlplusplus::tomlplusplus TOML)
 ladder_fuzz_target(record_filter SOURCES record_filter_fuzz.cc LIBRARIES ladder_engine)
+ladder_fuzz_target(results_db SOURCES results_db_fuzz.cc LIBRARIES ladder_engine SQLite::SQLite3)
+ladder_fuzz_target(query_guard SOURCES query_guard_fuzz.cc LIBRARIES ladder_engine SQLite::SQLite3)
 
-# The generators of the named seed inputs (built on request only): corpus/frame_decoder, and the
-# corpora of the text targets.
+# The generators of the named seed inputs (built on request only): corpus/frame_decoder, the
+# corpora of the text targets, and those of the DB targets (real DBs, written by a sweep of the
+# test-fixture plugins, and their damaged copies; SQL for the query guard).
 add_executable(frame_decoder_corpus_gen EXCLUDE_FROM_ALL make_frame_corpus.cc)
 target_link_libraries(frame_decoder_corpus_gen PRIVATE ladder_robot_link)
 add_executable(text_corpus_gen EXCLUDE_FROM_ALL make_text_corpus.cc)
+add_executable(db_corpus_gen EXCLUDE_FROM_ALL make_db_corpus.cc)
+target_link_libraries(db_corpus_gen PRIVATE ladder_engine SQLite::SQLite3)
+target_compile_definitions(db_corpus_gen PRIVATE LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
+add_dependencies(db_corpus_gen ladder_test_fixtures)

@@ -1,6 +1,6 @@
-// Support shared by the libFuzzer targets that read text (config_loader, set_parser,
-// sweep_grammar, record_filter; README.md here): failing a property, and calling engine code whose
-// only allowed exception is ladder::InputError.
+// Support shared by the libFuzzer targets that call the engine (README.md here): failing a
+// property, and calling engine code whose only allowed exceptions are the engine's own errors
+// (ladder::InputError, or any ladder::Error).
 #ifndef LADDER_TESTS_FUZZ_FUZZ_SUPPORT_H_
 #define LADDER_TESTS_FUZZ_FUZZ_SUPPORT_H_
 
@@ -80,6 +80,29 @@ Outcome OnlyInputError(const char* file, int line, const char* what, F&& f) {
 
 #define FUZZ_ONLY_INPUT_ERROR(what, ...) \
   ::ladder::fuzz::OnlyInputError(__FILE__, __LINE__, what, [&]() { __VA_ARGS__; })
+
+/// As OnlyInputError, but any error of the engine's own (ladder::Error: InputError or
+/// RuntimeFailure) is allowed; `outcome.message` then holds it.
+template <class F>
+Outcome OnlyEngineError(const char* file, int line, const char* what, F&& f) {
+  try {
+    std::forward<F>(f)();
+    return {true, {}};
+  } catch (const Error& e) {
+    if (e.what() == nullptr || e.what()[0] == '\0') {
+      Fail(file, line, std::string(what) + " threw " + TypeName(e) + " with an empty message");
+    }
+    return {false, e.what()};
+  } catch (const std::exception& e) {
+    Fail(file, line,
+         std::string(what) + " threw " + TypeName(e) + " (not ladder::Error): " + e.what());
+  } catch (...) {
+    Fail(file, line, std::string(what) + " threw something that is not a std::exception");
+  }
+}
+
+#define FUZZ_ONLY_ENGINE_ERROR(what, ...) \
+  ::ladder::fuzz::OnlyEngineError(__FILE__, __LINE__, what, [&]() { __VA_ARGS__; })
 
 /// Runs `f`, which must not throw at all (an InputError fails the property too).
 template <class F>
