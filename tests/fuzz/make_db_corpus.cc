@@ -11,7 +11,7 @@
 //   - query_guard: the queries of README.md and docs/*.md, and SELECTs, PRAGMAs, ATTACHes and
 //     statements that write, in every form SQLite has ($DB and $DIR stand for the guarded DB and
 //     its folder, query_guard_fuzz.cc).
-// Deterministic but for the times and the host a DB stores, so a re-run rewrites the same files
+// Deterministic but for the times a DB stores, so a re-run rewrites the same files
 // (those bytes aside); files it does not name (added by scripts/fuzz --merge) are left alone.
 //   cmake --build build/release --target db_corpus_gen
 //   build/release/bin/db_corpus_gen . tests/fuzz/corpus
