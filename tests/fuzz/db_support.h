@@ -54,6 +54,18 @@ inline std::string ReadBytes(const std::filesystem::path& path) {
   return bytes;
 }
 
+/// Whether the file holds exactly `bytes`. Reads into a buffer kept between calls, so that a check
+/// after every input allocates nothing (query_guard's DB is some 200 KiB).
+inline bool FileHolds(const std::filesystem::path& path, const std::string& bytes) {
+  static std::string buffer;
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in || static_cast<size_t>(in.tellg()) != bytes.size()) return false;
+  buffer.resize(bytes.size());
+  in.seekg(0);
+  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  return static_cast<size_t>(in.gcount()) == bytes.size() && buffer == bytes;
+}
+
 inline void WriteBytes(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -94,7 +94,7 @@ void ReplaceAll(std::string& text, const std::string& from, const std::string& t
 
 // The DB's bytes are as written, a log beside it holds nothing, and nothing else is in the folder.
 void CheckUntouched(const GuardedDb& g, const std::string& sql) {
-  FUZZ_CHECK_MSG(ReadBytes(g.db) == g.bytes, "the query changed the DB: " + sql);
+  FUZZ_CHECK_MSG(FileHolds(g.db, g.bytes), "the query changed the DB: " + sql);
   std::error_code ec;
   const std::string name = g.db.filename().string();
   for (const fs::directory_entry& e : fs::directory_iterator(g.folder, ec)) {

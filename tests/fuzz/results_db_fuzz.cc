@@ -86,7 +86,7 @@ void ReadOnlyOpeners(const std::string& bytes) {
         "SELECT r.id, count(t.t), min(t.t), max(t.sigma_a) FROM runs r JOIN trajectories t ON "
         "t.run_id = r.id GROUP BY r.id");
   Query(p.in, "SELECT * FROM plugins");
-  FUZZ_CHECK_MSG(ReadBytes(p.in) == bytes, "a read-only query changed the DB file");
+  FUZZ_CHECK_MSG(FileHolds(p.in, bytes), "a read-only query changed the DB file");
 }
 
 void Merge(const std::string& bytes) {
@@ -94,7 +94,7 @@ void Merge(const std::string& bytes) {
   MergeSummary summary;
   const Outcome merged =
       FUZZ_ONLY_ENGINE_ERROR("MergeShards", summary = MergeShards(p.out.string(), {p.in.string()}));
-  FUZZ_CHECK_MSG(ReadBytes(p.in) == bytes, "merge changed its input DB file");
+  FUZZ_CHECK_MSG(FileHolds(p.in, bytes), "merge changed its input DB file");
   std::error_code ec;
   if (!merged.ok) {
     for (const char* suffix : {"", "-wal", "-shm"}) {
