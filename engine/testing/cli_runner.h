@@ -87,6 +87,14 @@ inline std::string WriteTextFile(const std::string& dir, const std::string& name
   return path;
 }
 
+/// The path <dir>/<name> for a new results DB, with any DB (and its -wal and -shm files) left
+/// there by an earlier run removed.
+inline std::string FreshDbPath(const std::string& dir, const std::string& name) {
+  std::string path = (std::filesystem::path(dir) / name).string();
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  return path;
+}
+
 /// Runs `program args...` with an optional environment prefix ("VAR=value ..."); stdin is empty.
 inline CliResult RunProgram(const std::string& program, const std::vector<std::string>& args,
                             const std::string& env_prefix = "") {

@@ -35,9 +35,7 @@ fs::path Dir() {
 }
 
 std::string Fresh(const std::string& name) {
-  std::string path = (Dir() / name).string();
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
-  return path;
+  return testing::FreshDbPath(Dir().string(), name);
 }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
