@@ -200,7 +200,8 @@ TEST(Resume, AnotherBuildOfAPluginIsRefusedNamingItAndBothHashes) {
   CliResult r = Ladder({"--plugin-path", other.string(), "run", Config(), "--db", db, "--resume"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   const std::regex message(
-      "(^|\\n)ladder: error: --resume: the controller plugin 'alg2' \\('[^']*other-build/[^']*'\\) is "
+      "(^|\\n)ladder: error: --resume: the controller plugin 'alg2' \\('[^']*other-build/[^']*'\\) "
+      "is "
       "another library \\(SHA-256 [0-9a-f]{12}\\.\\.\\.\\) than experiment 1 was started with "
       "\\(" +
       stored.substr(0, 12) +
