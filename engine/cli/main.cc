@@ -1,4 +1,4 @@
-// The `ladder` command line (DESIGN.md, "CLI"): results on stdout, one-sentence errors on stderr,
+// The `ladder` command line (docs/user-guide.md): results on stdout, one-sentence errors on stderr,
 // exit codes 0 success, 1 runtime failure, 2 bad usage or bad input, 130 interrupted.
 #include <CLI/CLI.hpp>
 #include <charconv>

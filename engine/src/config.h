@@ -1,5 +1,5 @@
 // Experiment configs: TOML files plus --set overrides, checked against the plugin schemas before
-// anything runs (DESIGN.md, "Configs").
+// anything runs (docs/user-guide.md, "Configs").
 #ifndef LADDER_ENGINE_CONFIG_H_
 #define LADDER_ENGINE_CONFIG_H_
 

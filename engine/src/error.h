@@ -7,7 +7,7 @@
 
 namespace ladder {
 
-/// Process exit codes (DESIGN.md, CLI contract).
+/// Process exit codes (docs/user-guide.md, exit codes).
 enum class ExitCode : int { kOk = 0, kRuntimeFailure = 1, kBadInput = 2, kInterrupted = 130 };
 
 /// Base of every error the engine reports to a user: one sentence saying what is wrong, where,

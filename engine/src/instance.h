@@ -1,4 +1,4 @@
-// Problem instances: the paper's symmetric family and explicit start/goal points (MODEL.md §1).
+// Problem instances: the paper's symmetric family and explicit start/goal points (docs/model.md).
 #ifndef LADDER_ENGINE_INSTANCE_H_
 #define LADDER_ENGINE_INSTANCE_H_
 
@@ -48,8 +48,8 @@ inline constexpr double kMinMagnitude = 1e-100;
 /// the robots coincide, or |AB| or |A'B'| differs from l (giving both lengths).
 void ValidateInstance(const Instance& instance);
 
-/// The instance seen in the paper's frame (MODEL.md §4): labels chosen so that B travels farther,
-/// B at the origin, B' on the positive x axis. Angles in degrees in (-180, 180].
+/// The instance seen in the paper's frame (docs/reference-solver.md): labels chosen so that B
+/// travels farther, B at the origin, B' on the positive x axis. Angles in degrees in (-180, 180].
 struct PaperFrame {
   double L = 0.0;
   double alpha_deg = 0.0;

@@ -1,5 +1,5 @@
-// The [run] record setting (DESIGN.md, "Configs"): which runs of a sweep keep full trajectories.
-// "none", "all", or a filter over the point's resolved config, e.g.
+// The [run] record setting (docs/user-guide.md, "Recording trajectories"): which runs of a sweep
+// keep full trajectories. "none", "all", or a filter over the point's resolved config, e.g.
 //   instance.L == 200 && instance.alpha_deg in [1, 45]
 // The grammar is documented in docs/user-guide.md ("Recording trajectories").
 #ifndef LADDER_ENGINE_RECORD_FILTER_H_

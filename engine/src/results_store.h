@@ -1,4 +1,4 @@
-// The results DB (DESIGN.md, "Results DB"): one SQLite file per study, experiments appended,
+// The results DB (docs/results-db.md): one SQLite file per study, experiments appended,
 // never overwritten. The one place that opens SQLite for writing.
 #ifndef LADDER_ENGINE_RESULTS_STORE_H_
 #define LADDER_ENGINE_RESULTS_STORE_H_

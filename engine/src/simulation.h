@@ -1,6 +1,6 @@
 // One run of one instance: a world plugin and two controller instances (one per robot), stepped
 // until both robots are within the tolerance of their goals or max_steps is reached
-// (MODEL.md §2, step 1). This is the engine's hot loop.
+// (docs/model.md). This is the engine's hot loop.
 #ifndef LADDER_ENGINE_SIMULATION_H_
 #define LADDER_ENGINE_SIMULATION_H_
 

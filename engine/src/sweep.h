@@ -1,6 +1,6 @@
 // The [sweep] section of a config: a cartesian product of values for dotted config keys
-// (DESIGN.md, "Configs"). A SweepPlan turns it into an indexable list of points; each point is a
-// list of "key=value" overrides applied to the base config exactly like --set.
+// (docs/user-guide.md, "Configs"). A SweepPlan turns it into an indexable list of points; each
+// point is a list of "key=value" overrides applied to the base config exactly like --set.
 #ifndef LADDER_ENGINE_SWEEP_H_
 #define LADDER_ENGINE_SWEEP_H_
 
