@@ -62,9 +62,9 @@ if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# Install layout (DESIGN.md): <prefix>/bin, <prefix>/lib/ladder/plugins (each plugin installs
-# itself, see cmake/LadderPlugin.cmake), <prefix>/include/ladder, <prefix>/lib/cmake/Ladder, and
-# the report specs and shipped configs under <prefix>/share/ladder.
+# Install layout (docs/plugin-guide.md, section 1): <prefix>/bin, <prefix>/lib/ladder/plugins
+# (each plugin installs itself, see cmake/LadderPlugin.cmake), <prefix>/include/ladder,
+# <prefix>/lib/cmake/Ladder, and the report specs and shipped configs under <prefix>/share/ladder.
 set(CMAKE_INSTALL_INCLUDEDIR include)
 install(TARGETS ladder ladder-robotd RUNTIME DESTINATION bin)
 install(TARGETS ladder_sdk EXPORT LadderTargets)

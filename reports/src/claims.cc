@@ -1,5 +1,6 @@
-// The ten claims of the paper (MODEL.md section 5; paper sections 5.2-5.3), evaluated from a
-// results DB. Every verdict comes from SQL over the runs of one experiment; nothing is hard-coded.
+// The ten claims of the paper (sections 5.2-5.3), numbered 1 to 10 as in THE RULES below,
+// evaluated from a results DB (docs/reports.md, "The claims table"). Every verdict comes from SQL
+// over the runs of one experiment; nothing is hard-coded.
 //
 // THE SETTING. A run counts only if all of these hold (json_extract on params_json, which holds
 // every resolved setting; a key that is missing means "not in the setting"):

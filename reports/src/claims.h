@@ -1,6 +1,7 @@
-// The ten claims of the paper (../shared/MODEL.md, section 5), each evaluated from the runs of one
-// experiment of a results DB (docs/results-db.md) as holds / does not hold / no data, with the
-// numbers that decide it. The decision rules are documented at the top of claims.cc.
+// The ten claims of the paper (sections 5.2-5.3), each evaluated from the runs of one experiment
+// of a results DB (docs/results-db.md) as holds / does not hold / no data, with the numbers that
+// decide it. The claims, numbered 1 to 10, and their decision rules are documented at the top of
+// claims.cc; the report's claims table is described in docs/reports.md.
 #ifndef LADDER_REPORTS_CLAIMS_H_
 #define LADDER_REPORTS_CLAIMS_H_
 
@@ -16,7 +17,7 @@ enum class Verdict { kHolds, kDoesNotHold, kNoData };
 const char* VerdictName(Verdict v);
 
 struct ClaimResult {
-  int number = 0;         ///< 1..10 as in MODEL.md section 5
+  int number = 0;         ///< 1..10 as numbered at the top of claims.cc
   std::string statement;  ///< the claim, short, plain ASCII
   Verdict verdict = Verdict::kNoData;
   std::string evidence;  ///< the deciding numbers and the rule; for no data, which runs are missing

@@ -1,5 +1,5 @@
-// ALG1's velocity law (paper section 3; MODEL.md section 3), shared with ALG2, which is defined
-// as an extension of it. Header-only so both plugins compute bit-identical vectors.
+// ALG1's velocity law (paper section 3; docs/model.md section 4), shared with ALG2, which is
+// defined as an extension of it. Header-only so both plugins compute bit-identical vectors.
 #ifndef LADDER_PLUGINS_ALG1_LAW_H_
 #define LADDER_PLUGINS_ALG1_LAW_H_
 
@@ -48,9 +48,10 @@ inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, const SlowDown
   return to_goal * (*speed / d_r);
 }
 
-/// Arrival rule (MODEL.md section 3, a choice the paper leaves open): never command a step
-/// longer than the remaining distance d_R; without it a robot at full speed oscillates around
-/// its goal and small tolerances never terminate.
+/// Arrival rule (docs/model.md section 6; choice 4 of its table "Interpretations and deviations",
+/// since the paper leaves it open): never command a step longer than the remaining distance d_R;
+/// without it a robot at full speed oscillates around its goal and small tolerances never
+/// terminate.
 inline Vec2 ApplyArrivalRule(const Vec2& out, double d_r, double dt) {
   // Compared squared, so the common case (no overshoot) costs no square root.
   const double step2 = out.squaredNorm() * (dt * dt);

@@ -12,7 +12,7 @@
 namespace ladder::alg2 {
 
 /// Rotation still needed, Delta = wrap(angle(g_R - g_Q) - angle(p_R - p_Q)) in (-pi, pi], in
-/// radians (MODEL.md section 3: the paper's beta - alpha). Identical for both robots, because
+/// radians (docs/model.md section 5: the paper's beta - alpha). Identical for both robots, because
 /// negating both vectors leaves their cross and dot products unchanged.
 inline double RemainingRotation(const Vec2& ladder, const Vec2& goal_ladder) {
   const double cross = ladder.x() * goal_ladder.y() - ladder.y() * goal_ladder.x();

@@ -1,5 +1,5 @@
 // The time-optimal motion of Chen, Suzuki and Yamashita (1997) for two robots carrying a ladder
-// whose speeds are 0 or v at every moment (paper section 2; MODEL.md section 4).
+// whose speeds are 0 or v at every moment (paper section 2; docs/reference-solver.md).
 //
 // Everything here works in the paper's frame and in ladder units: the ladder has length 1, the
 // speed is 1, robot B goes from (0, 0) to (L, 0), robot A is B + (cos theta, sin theta), and the

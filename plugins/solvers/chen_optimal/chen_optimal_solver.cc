@@ -1,12 +1,12 @@
 // Reference solver: the time-optimal motion of Chen, Suzuki and Yamashita (paper section 2,
 // Theorems 1 and 2) for any instance, under the constraint that each robot's speed is 0 or v.
 //
-// The instance is reduced to the paper's frame (MODEL.md section 4): the robot that travels
-// farther is B, B goes from the origin along +x, angles alpha and beta of A - B at start and goal.
-// Both senses of rotation are tried (clockwise by mirroring y -> -y); the faster feasible one
-// wins. A Theorem 2 solution (c, delta) is accepted only after integrating equations (9)-(11)
-// shows that it ends at the goal, keeps both speeds at v and the ladder length at l; otherwise the
-// answer is "unsolved" with the residuals. The solver never returns a guess.
+// The instance is reduced to the paper's frame (docs/reference-solver.md section 3): the robot
+// that travels farther is B, B goes from the origin along +x, angles alpha and beta of A - B at
+// start and goal. Both senses of rotation are tried (clockwise by mirroring y -> -y); the faster
+// feasible one wins. A Theorem 2 solution (c, delta) is accepted only after integrating equations
+// (9)-(11) shows that it ends at the goal, keeps both speeds at v and the ladder length at l;
+// otherwise the answer is "unsolved" with the residuals. The solver never returns a guess.
 #include <gsl/gsl_errno.h>
 
 #include <algorithm>

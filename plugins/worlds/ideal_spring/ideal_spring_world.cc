@@ -1,4 +1,4 @@
-// The paper's simulation model (section 5.1; MODEL.md section 2): the ladder is placed
+// The paper's simulation model (section 5.1; docs/model.md section 2): the ladder is placed
 // quasi-statically between the robots, each end pulls its robot through an ideal spring, and the
 // robots' velocities w_R = v_R + h_R are scaled down together when either exceeds v.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// ALG1 through its built library and the real C ABI (MODEL.md section 3).
+// ALG1 through its built library and the real C ABI (docs/model.md section 4).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// ALG2 through its built library and the real C ABI (MODEL.md section 3).
+// ALG2 through its built library and the real C ABI (docs/model.md section 5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +13,7 @@ namespace {
 using testing::ControllerUnderTest;
 using testing::Observe;
 
-// MODEL.md section 3 written out independently, for robot A = self and B = other.
+// docs/model.md section 5 written out independently, for robot A = self and B = other.
 Vec2 ModelAlg2(const Vec2& pa, const Vec2& pb, const Vec2& ga, const Vec2& gb, double s, double c,
                double v, double dt) {
   auto alg1 = [&](const Vec2& p, const Vec2& g, const Vec2& q, const Vec2& h) -> Vec2 {

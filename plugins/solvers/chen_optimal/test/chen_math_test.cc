@@ -1,4 +1,4 @@
-// The mathematics of the reference solver, tested directly (MODEL.md section 4).
+// The mathematics of the reference solver, tested directly (docs/reference-solver.md).
 #include <gsl/gsl_errno.h>
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
-// The ideal-spring world through its built library and the real C ABI (MODEL.md section 2).
+// The ideal-spring world through its built library and the real C ABI (docs/model.md
+// section 2).
 #include <gtest/gtest.h>
 
 #include <random>
