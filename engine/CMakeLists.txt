@@ -46,9 +46,13 @@ target_link_libraries(ladder_engine
   PUBLIC ladder_sdk ladder_crc32 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
-add_executable(ladder cli/main.cc cli/commands.cc cli/new_plugin.cc)
-# The CLI also drives the reports (reports/, on OpenCV); the engine library itself does not.
-target_link_libraries(ladder PRIVATE ladder_engine ladder_reports CLI11::CLI11 TBB::tbb)
+add_executable(ladder cli/main.cc cli/commands.cc cli/new_plugin.cc cli/reports_loader.cc)
+# No OpenCV here: `report` and `render` load the reports module (reports/module) when they run,
+# so every other command starts without its libraries (docs/design.md). Building ladder builds
+# the module too.
+target_link_libraries(ladder PRIVATE ladder_engine ladder_reports_module_api CLI11::CLI11 TBB::tbb
+                      ${CMAKE_DL_LIBS})
+add_dependencies(ladder ladder_reports_module)
 
 # Test support shared by the engine's, the plugins' and the end-to-end tests.
 if(LADDER_BUILD_TESTS)

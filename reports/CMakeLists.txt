@@ -14,6 +14,21 @@ target_link_libraries(ladder_reports
 target_compile_definitions(ladder_reports PRIVATE
   LADDER_REPORT_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/specs")
 
+# The reports module: the C entry point (module/reports_module.h) that `ladder report` and
+# `ladder render` load on demand, as <build>/lib/ladder/ladder-reports.so (installed as
+# <prefix>/lib/ladder/ladder-reports.so). The static libraries inside it keep their symbols to
+# themselves (--exclude-libs), so the module's copy of the engine never binds to another.
+add_library(ladder_reports_module_api INTERFACE)
+target_include_directories(ladder_reports_module_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/module)
+add_library(ladder_reports_module MODULE module/reports_module.cc)
+target_link_libraries(ladder_reports_module PRIVATE ladder_reports ladder_reports_module_api)
+target_link_options(ladder_reports_module PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(ladder_reports_module PROPERTIES
+  PREFIX "" OUTPUT_NAME ladder-reports
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/ladder
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+install(TARGETS ladder_reports_module LIBRARY DESTINATION lib/ladder)
+
 if(LADDER_BUILD_TESTS)
   add_executable(reports_test
     test/canvas_test.cc

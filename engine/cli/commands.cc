@@ -19,7 +19,7 @@
 #include "interrupt.h"
 #include "plugin_registry.h"
 #include "reference.h"
-#include "report.h"
+#include "reports_loader.h"
 #include "results_merge.h"
 #include "results_query.h"
 #include "sha256.h"
@@ -767,11 +767,19 @@ int RunMergeCommand(const MergeOptions& options) {
   return 0;
 }
 
-int RunReportCommand(const reports::ReportOptions& options) {
-  const reports::ReportSummary s = reports::WriteReport(options);
+int RunReportCommand(const ReportOptions& options) {
+  const ladder_reports_module& module = ReportsModule("report");
+  const ladder_report_request request{options.db.c_str(), options.out_dir.c_str(),
+                                      options.spec.c_str(), options.experiment_id};
+  ladder_report_summary s{};
+  char error[4096] = {};
+  if (const int code = module.write_report(&request, &s, error, sizeof error); code != 0) {
+    std::cerr << "ladder: error: " << error << "\n";
+    return code;
+  }
   std::cout << "wrote " << s.index_html << ": " << s.figures << " figures (" << s.no_data
             << " without data), claims: ";
-  if (s.claims_checked) {
+  if (s.claims_checked != 0) {
     std::cout << s.claims_hold << " hold, " << s.claims_fail << " do not hold, " << s.claims_no_data
               << " without data";
   } else {
@@ -782,8 +790,15 @@ int RunReportCommand(const reports::ReportOptions& options) {
   return 0;
 }
 
-int RunRenderCommand(const reports::RenderOptions& options) {
-  reports::RenderRun(options);
+int RunRenderCommand(const RenderOptions& options) {
+  const ladder_reports_module& module = ReportsModule("render");
+  const ladder_render_request request{options.db.c_str(),      options.run_id, options.out.c_str(),
+                                      options.optimal ? 1 : 0, options.fps,    options.seconds};
+  char error[4096] = {};
+  if (const int code = module.render_run(&request, error, sizeof error); code != 0) {
+    std::cerr << "ladder: error: " << error << "\n";
+    return code;
+  }
   std::cout << "wrote " << options.out << "\n";
   return 0;
 }

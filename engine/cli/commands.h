@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "report.h"
-
 namespace ladder {
 
 struct GlobalOptions {
@@ -58,6 +56,22 @@ struct QueryOptions {
   int64_t experiment_id = 0;     ///< what :experiment binds; 0: the newest experiment
 };
 
+struct ReportOptions {
+  std::string db;
+  std::string out_dir;
+  std::string spec;           ///< empty: the paper's spec
+  int64_t experiment_id = 0;  ///< 0: the newest experiment in the DB
+};
+
+struct RenderOptions {
+  std::string db;
+  int64_t run_id = 0;
+  std::string out;       ///< .png, .mp4 or .avi
+  bool optimal = false;  ///< overlay the reference motion
+  double fps = 30.0;
+  double seconds = 10.0;  ///< length of an animation
+};
+
 struct MergeOptions {
   std::string out;
   std::vector<std::string> inputs;
@@ -67,10 +81,12 @@ struct MergeOptions {
 /// `ladder merge OUT.db IN.db... [--json]`. Returns the exit code.
 int RunMergeCommand(const MergeOptions& options);
 
-/// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`. Returns the exit code.
-int RunReportCommand(const reports::ReportOptions& options);
-/// `ladder render DB --run ID -o FILE [--optimal]`. Returns the exit code.
-int RunRenderCommand(const reports::RenderOptions& options);
+/// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`, through the reports module
+/// (reports_loader.h). Returns the exit code.
+int RunReportCommand(const ReportOptions& options);
+/// `ladder render DB --run ID -o FILE [--optimal]`, through the reports module. Returns the exit
+/// code.
+int RunRenderCommand(const RenderOptions& options);
 
 /// `ladder query DB [SQL] [--format table|csv|json] [--max-rows N] [--experiment ID]`. Returns
 /// the exit code.

@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
       ->type_name("IN.db...");
   merge->add_flag("--json", merge_options.json, "Print exactly one JSON object");
 
-  ladder::reports::ReportOptions report_options;
+  ladder::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report", "Render a results DB as the paper's figures and claims table (PNGs + index.html)");
   report->add_option("db", report_options.db, "Results DB")->required()->type_name("DB");
@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
 
-  ladder::reports::RenderOptions render_options;
+  ladder::RenderOptions render_options;
   CLI::App* render =
       app.add_subcommand("render", "Draw one run's motion as a PNG, or animate it (.mp4, .avi)");
   render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");

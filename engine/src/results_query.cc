@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <regex>
 #include <system_error>
 
 #include "error.h"
@@ -46,6 +47,16 @@ int64_t ExperimentToBind(sqlite3* h, const std::string& db, int64_t asked) {
                    "' holds no experiment; run a sweep into it first");
 }
 
+// A pragma that names a setting and gives it no value (`PRAGMA journal_mode`,
+// `PRAGMA main.page_size`) reads it. SQLite marks some of them as statements that may write,
+// since the same pragma with a value sets it; on a connection opened read-only they cannot.
+bool IsPragmaRead(const std::string& sql) {
+  static const std::regex read(
+      R"(^\s*pragma\s+([a-z_][a-z0-9_]*\s*\.\s*)?[a-z_][a-z0-9_]*\s*;?\s*$)",
+      std::regex::icase | std::regex::ECMAScript);
+  return std::regex_match(sql, read);
+}
+
 }  // namespace
 
 const char* const kExperimentSummarySql =
@@ -66,7 +77,7 @@ void StreamResultsQuery(const std::string& db, const std::string& sql,
     const std::string why = h.db ? sqlite3_errmsg(h.db) : "out of memory";
     throw InputError("cannot open the results DB '" + db + "': " + why);
   }
-  sqlite3_busy_timeout(h.db, 5000);
+  sqlite3_busy_timeout(h.db, DbBusyTimeoutMs());  // like every opener: LADDER_DB_TIMEOUT_MS
   // A damaged DB is refused before its schema is trusted or any row read.
   VerifyResultsDb(h.db, db, "");
   // Like run and merge: a DB of a newer schema may mean other things by the same columns.
@@ -80,7 +91,7 @@ void StreamResultsQuery(const std::string& db, const std::string& sql,
     throw InputError("give one SQL statement at a time; this query continues with '" +
                      std::string(Trim(tail)).substr(0, 40) + "'");
   }
-  if (!sqlite3_stmt_readonly(h.stmt)) {
+  if (!sqlite3_stmt_readonly(h.stmt) && !IsPragmaRead(sql)) {
     throw InputError(
         "'ladder query' opens the DB read-only and this statement would change it; "
         "the DB is untouched (use the sqlite3 shell to edit a DB)");

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
 #include <system_error>
@@ -140,6 +141,31 @@ std::string OneLine(std::string text) {
     if (c == '\n' || c == '\r') c = ' ';
   }
   return text.size() > 200 ? text.substr(0, 197) + "..." : text;
+}
+
+// Byte 18 of an SQLite file's header: the file format's write version (1 rollback journal,
+// 2 WAL). SQLite opens a file with a higher one read-only; 0 when the file is not SQLite.
+int HeaderWriteVersion(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[20] = {};
+  if (!in.read(header, sizeof header)) return 0;
+  if (std::string(header, 16) != std::string("SQLite format 3\0", 16)) return 0;
+  return static_cast<unsigned char>(header[18]);
+}
+
+// Whether the DB has the tables of a results DB of ladder (whatever their state).
+bool HasLadderTables(sqlite3* db) {
+  sqlite3_stmt* s = nullptr;
+  int64_t found = 0;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                         "('meta', 'experiments', 'runs')",
+                         -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW) {
+    found = sqlite3_column_int64(s, 0);
+  }
+  sqlite3_finalize(s);
+  return found == 3;
 }
 
 }  // namespace
@@ -359,17 +385,49 @@ ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
     }
   }
   // An SQLite DB of another program: tables, but no schema version of ours. Nothing is written
-  // to it (not even the pragmas below).
+  // to it (not even the pragmas below). One with ladder's tables and no readable version has
+  // lost it (its meta page damaged or edited), which is not the same thing to the user.
   if (objects > 0 && StoredSchemaVersion(db_) == 0) {
+    const bool ours = HasLadderTables(db_);
     sqlite3_close(db_);
     db_ = nullptr;
+    if (ours) {
+      throw InputError("the results DB '" + path +
+                       "' is damaged: it has the tables of a results DB of ladder but its meta "
+                       "table holds no schema version that can be read; it is left untouched; "
+                       "restore it from a copy or run the sweep again into " +
+                       instead_);
+    }
     throw InputError("'" + path +
                      "' is an SQLite DB of another program, not a results DB written by ladder "
                      "(it has tables but no ladder schema); it is left untouched; choose " +
                      instead_);
   }
+  // SQLite opens a file whose header asks for a newer SQLite to write it read-only; every write
+  // would fail. Refused before the first one.
+  if (const int write_version = HeaderWriteVersion(path); write_version > 2) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError("the results DB '" + path + "' cannot be written: its header gives file " +
+                     "format write version " + std::to_string(write_version) +
+                     " (SQLite writes versions 1 and 2), so SQLite opens it read-only; it is "
+                     "left untouched; choose " +
+                     instead_);
+  }
   try {
     Initialize();
+  } catch (const RuntimeFailure&) {
+    // Damage that only a write meets (a wrong freelist or autovacuum page in the header) is a
+    // damaged file, not a failure of the run: bad input, refused before any row is written.
+    // The code Exec saw: the ROLLBACK after it resets SQLite's own.
+    const int primary = exec_failure_ & 0xff;
+    const std::string why = sqlite3_errstr(exec_failure_);
+    Close();
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
+      throw InputError("the results DB '" + path + "' is damaged: SQLite cannot write it (" + why +
+                       "); restore it from a copy or run the sweep again into " + instead_);
+    }
+    throw;
   } catch (...) {
     // Nothing may stay open when the constructor fails (a locked DB, a newer schema, ...).
     Close();
@@ -453,6 +511,7 @@ void ResultsStore::Exec(const char* sql) {
   char* message = nullptr;
   const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
   if (rc != SQLITE_OK) {
+    exec_failure_ = rc;
     // A locked DB or a full disk gets its own sentence; otherwise SQLite's message.
     std::string why = DescribeSqliteError(db_, rc);
     if (message != nullptr && why == sqlite3_errmsg(db_)) why = message;

@@ -152,6 +152,7 @@ class ResultsStore {
   std::string path_;
   std::string instead_;
   sqlite3* db_ = nullptr;
+  int exec_failure_ = 0;  // SQLite's code of the last Exec that failed (0: none)
   sqlite3_stmt* insert_run_ = nullptr;
   sqlite3_stmt* insert_sample_ = nullptr;
   sqlite3_stmt* insert_optimal_ = nullptr;

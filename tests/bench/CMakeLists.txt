@@ -41,3 +41,15 @@ if(LADDER_BUILD_TESTS)
   add_test(NAME robot_link_bench_smoke
            COMMAND robot_link_bench --benchmark_filter=SpringDamper --benchmark_min_time=0.01)
 endif()
+
+# Start-up of the real executables (fork, exec, wait): ladder --version and a quick run, beside
+# ladder-robotd --help (docs/performance.md).
+add_executable(startup_bench startup_bench.cc)
+target_link_libraries(startup_bench PRIVATE benchmark::benchmark)
+target_compile_definitions(startup_bench PRIVATE LADDER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(startup_bench ladder ladder-robotd ladder_plugin_alg2 ladder_plugin_ideal_spring)
+if(LADDER_BUILD_TESTS)
+  add_test(NAME startup_bench_smoke
+           COMMAND startup_bench --benchmark_min_time=0.01 --benchmark_filter=Version)
+endif()

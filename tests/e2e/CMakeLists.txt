@@ -1,9 +1,10 @@
 # End-to-end tests: the real `ladder` executable on the shipped configs and on bad input, and
 # properties of whole runs with the real plugins.
-add_executable(cli_test cli_test.cc)
+add_executable(cli_test cli_test.cc layering_test.cc)
 target_link_libraries(cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE
   LADDER_CLI="$<TARGET_FILE:ladder>"
+  LADDER_REPORTS_MODULE_FILE="$<TARGET_FILE:ladder_reports_module>"
   LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
 add_dependencies(cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_ideal_spring

@@ -157,6 +157,59 @@ TEST(DamagedDb, OverwrittenPagesAreRefusedByEveryCommandAndTheBytesStayAsTheyWer
   EXPECT_EQ(r.out, "n\n20\n");
 }
 
+// `bytes` written over the file at `offset`.
+void Overwrite(const std::string& file, std::streamoff offset, const std::string& bytes) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(offset);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// SQLite opens a file whose header gives a write version above 2 read-only: a sweep into it is
+// bad input at the start (exit 2), not a failure of its first write (exit 1); reading it works.
+TEST(DamagedDb, AHeaderThatForbidsWritingIsRefusedBeforeTheSweepStarts) {
+  const std::string db = SweepDb("write-version-3.db");
+  ASSERT_FALSE(fs::exists(db + "-wal")) << "the test patches the main file of a closed DB";
+  Overwrite(db, 18, std::string(1, '\x03'));
+  const std::string before = testing::ReadWholeFile(db);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", Config(), "--db", db},
+        std::vector<std::string>{"run", Config(), "--db", db, "--resume"}}) {
+    const CliResult r = Ladder(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("ladder: error: the results DB '" + db +
+                         "' cannot be written: its header gives file format write version 3 "
+                         "(SQLite writes versions 1 and 2), so SQLite opens it read-only; it is "
+                         "left untouched; choose another --db"),
+              std::string::npos)
+        << r.err;
+    EXPECT_TRUE(testing::ReadWholeFile(db) == before) << "the DB's bytes changed";
+  }
+  const CliResult q = Ladder({"query", db, "SELECT count(*) AS n FROM runs"});
+  EXPECT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(q.out, "n\n20\n");
+}
+
+// A results DB of ladder whose schema version is gone or unreadable is damaged; calling it
+// another program's DB would send the user looking for the wrong cause.
+TEST(DamagedDb, ALadderDbThatLostItsSchemaVersionIsCalledDamagedNotAnotherProgramsDb) {
+  for (const char* sql : {"UPDATE meta SET value = 'x' WHERE key = 'schema_version'",
+                          "DELETE FROM meta WHERE key = 'schema_version'"}) {
+    const std::string db = SweepDb("lost-version.db");
+    Exec(db, sql);
+    const std::string before = testing::ReadWholeFile(db);
+    const CliResult r = Ladder({"run", Config(), "--db", db});
+    EXPECT_EQ(r.exit_code, 2) << sql << "\n" << r.err;
+    EXPECT_NE(r.err.find("ladder: error: the results DB '" + db +
+                         "' is damaged: it has the tables of a results DB of ladder but its meta "
+                         "table holds no schema version that can be read; it is left untouched"),
+              std::string::npos)
+        << sql << "\n"
+        << r.err;
+    EXPECT_EQ(r.err.find("another program"), std::string::npos) << r.err;
+    EXPECT_TRUE(testing::ReadWholeFile(db) == before) << sql << ": the DB's bytes changed";
+  }
+}
+
 TEST(DamagedDb, ADoneExperimentWithoutAllItsRunsIsRefusedByEveryCommand) {
   const std::string db = SweepDb("short.db");
   Exec(db, "DELETE FROM runs WHERE point_index = 7");
@@ -324,6 +377,31 @@ TEST(Query, MaxRowsStopsAnEndlessQueryAndSaysSo) {
   r = Ladder({"query", db, "--max-rows", "0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--max-rows"), std::string::npos) << r.err;
+}
+
+// A pragma with no value reads a setting, although SQLite marks some such pragmas as statements
+// that may write (journal_mode); with a value it sets it and is refused like any write.
+TEST(Query, ReadsAPragmaSettingAndRefusesSettingIt) {
+  const std::string db = SweepDb("pragma.db");
+  CliResult r = Ladder({"query", db, "PRAGMA journal_mode", "--format", "csv"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "journal_mode\nwal\n");
+  r = Ladder({"query", db, " pragma MAIN.page_size ; ", "--format", "csv"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "page_size\n16384\n");
+  const std::string before = testing::ReadWholeFile(db);
+  for (const char* set :
+       {"PRAGMA journal_mode = DELETE", "PRAGMA journal_mode(DELETE)", "PRAGMA user_version = 7"}) {
+    r = Ladder({"query", db, set});
+    EXPECT_EQ(r.exit_code, 2) << set << "\n" << r.err;
+    EXPECT_NE(r.err.find("opens the DB read-only and this statement would change it"),
+              std::string::npos)
+        << set << "\n"
+        << r.err;
+  }
+  EXPECT_TRUE(testing::ReadWholeFile(db) == before) << "the DB's bytes changed";
+  r = Ladder({"query", db, "PRAGMA user_version", "--format", "csv"});
+  EXPECT_EQ(r.out, "user_version\n0\n");
 }
 
 TEST(Query, JsonOfTextThatIsNotUtf8IsValidAndSaysSo) {
