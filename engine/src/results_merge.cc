@@ -32,9 +32,10 @@ struct Statement {
   ~Statement() { sqlite3_finalize(s); }
 };
 
-// One input shard DB, opened read-only.
+// One input shard DB, opened read-only (the reader's connection).
 struct Shard {
   std::string path;
+  std::unique_ptr<ResultsDbReader> reader;
   sqlite3* db = nullptr;
   StoredExperiment experiment;
   std::string engine_version, git_describe;
@@ -44,7 +45,6 @@ struct Shard {
   ~Shard() {
     sqlite3_finalize(runs.s);
     runs.s = nullptr;
-    sqlite3_close(db);
   }
 };
 
@@ -64,36 +64,15 @@ void Prepare(sqlite3* db, const std::string& sql, Statement& st, const std::stri
 }
 
 std::unique_ptr<Shard> OpenShard(const std::string& path) {
-  std::error_code ec;
-  try {
-    RefuseNonRegularFile(path, "");
-  } catch (const InputError& e) {
-    Refuse(e.what());
-  }
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    Refuse("the input '" + path + "' does not exist; check the path");
-  }
   auto shard = std::make_unique<Shard>();
   shard->path = path;
-  if (sqlite3_open_v2(path.c_str(), &shard->db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    Refuse("cannot open '" + path + "': " + sqlite3_errmsg(shard->db));
-  }
-  sqlite3_busy_timeout(shard->db, DbBusyTimeoutMs());
-  try {  // before its schema version or experiments are trusted
-    VerifyResultsDb(shard->db, path, "");
+  try {  // the one reader's open: missing, foreign, damaged and newer DBs are refused
+    shard->reader = std::make_unique<ResultsDbReader>(path);
   } catch (const InputError& e) {
     Refuse(e.what());
   }
-  int version = 0;
-  {
-    Statement v;
-    Prepare(shard->db, "SELECT value FROM meta WHERE key = 'schema_version'", v, path);
-    version = sqlite3_step(v.s) == SQLITE_ROW ? sqlite3_column_int(v.s, 0) : 0;
-    if (version == 0 || version > kResultsSchemaVersion) {
-      Refuse("'" + path + "' has results schema version " + std::to_string(version) +
-             "; this ladder reads version " + std::to_string(kResultsSchemaVersion));
-    }
-  }
+  shard->db = shard->reader->handle();
+  const int version = shard->reader->schema_version();
   {
     Statement e;
     Prepare(shard->db,

@@ -2,7 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <filesystem>
 #include <regex>
 #include <system_error>
 
@@ -13,17 +12,14 @@
 namespace ladder {
 namespace {
 
-// The SQLite handles of one query, closed whatever happens.
+// The statement of one query, finalized whatever happens (the connection is the reader's).
 struct Handles {
   sqlite3* db = nullptr;
   sqlite3_stmt* stmt = nullptr;
   Handles() = default;
   Handles(const Handles&) = delete;
   Handles& operator=(const Handles&) = delete;
-  ~Handles() {
-    sqlite3_finalize(stmt);
-    sqlite3_close(db);
-  }
+  ~Handles() { sqlite3_finalize(stmt); }
 };
 
 // The id `:experiment` stands for: the one asked for (checked to be stored), or the newest.
@@ -67,21 +63,11 @@ const char* const kExperimentSummarySql =
 void StreamResultsQuery(const std::string& db, const std::string& sql,
                         const QueryBindings& bindings, const QueryColumnsSink& columns,
                         const QueryRowSink& row) {
-  RefuseNonRegularFile(db, "");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(db, ec)) {
-    throw InputError("results DB '" + db + "' does not exist; check the path");
-  }
+  // The one reader's open: a missing, foreign, damaged or newer DB is refused before any row is
+  // read or the statement is even prepared.
+  const ResultsDbReader reader(db);
   Handles h;
-  if (sqlite3_open_v2(db.c_str(), &h.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    const std::string why = h.db ? sqlite3_errmsg(h.db) : "out of memory";
-    throw InputError("cannot open the results DB '" + db + "': " + why);
-  }
-  sqlite3_busy_timeout(h.db, DbBusyTimeoutMs());  // like every opener: LADDER_DB_TIMEOUT_MS
-  // A damaged DB is refused before its schema is trusted or any row read.
-  VerifyResultsDb(h.db, db, "");
-  // Like run and merge: a DB of a newer schema may mean other things by the same columns.
-  RefuseNewerSchema(h.db, db, "");
+  h.db = reader.handle();
   const char* tail = nullptr;
   if (sqlite3_prepare_v2(h.db, sql.c_str(), -1, &h.stmt, &tail) != SQLITE_OK) {
     throw InputError("query on '" + db + "' refused: " + sqlite3_errmsg(h.db));

@@ -319,6 +319,79 @@ void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& in
   VerifiedDbs().insert(DbStamp(path));
 }
 
+ResultsDbReader::ResultsDbReader(const std::string& path) : path_(path) {
+  RefuseNonRegularFile(path, "");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError("the results DB '" + path + "' is a folder; give the path of a DB file");
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError("the results DB '" + path + "' does not exist; check the path");
+  }
+  if (access(path.c_str(), R_OK) != 0) {
+    throw InputError("the results DB '" + path +
+                     "' is not readable; make it readable (chmod u+r '" + path + "')");
+  }
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError("cannot open the results DB '" + path + "' read-only: " + why +
+                     "; check that it is readable");
+  }
+  sqlite3_busy_timeout(db_, DbBusyTimeoutMs());
+  try {
+    // A file that is not SQLite fails on the first read of its header.
+    sqlite3_stmt* probe = nullptr;
+    int rc = sqlite3_prepare_v2(db_,
+                                "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND "
+                                "name IN ('meta', 'experiments', 'runs')",
+                                -1, &probe, nullptr);
+    const int step = rc == SQLITE_OK ? sqlite3_step(probe) : rc;
+    const int64_t tables = step == SQLITE_ROW ? sqlite3_column_int64(probe, 0) : 0;
+    sqlite3_finalize(probe);
+    if (step != SQLITE_ROW) {
+      const int primary = step & 0xff;
+      if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
+        throw RuntimeFailure("results DB '" + path + "': " + DescribeSqliteError(db_, step));
+      }
+      if (primary == SQLITE_NOTADB) {
+        throw InputError("'" + path +
+                         "' is not a results DB written by ladder: it is not an SQLite file (" +
+                         sqlite3_errmsg(db_) + "); check the path");
+      }
+    }
+    // Damage first: a damaged DB may hide its tables (VerifyResultsDb names what is wrong).
+    VerifyResultsDb(db_, path, "");
+    if (step != SQLITE_ROW) {
+      throw InputError("the results DB '" + path + "' is damaged: SQLite cannot read it (" +
+                       sqlite3_errmsg(db_) + "); restore it from a copy or run the sweep again");
+    }
+    // A newer ladder may keep other tables: its version is what to tell the user.
+    RefuseNewerSchema(db_, path, "");
+    if (tables < 3) {
+      throw InputError("'" + path +
+                       "' is not a results DB written by ladder (it lacks the tables meta, "
+                       "experiments and runs); give a DB that 'ladder run' wrote");
+    }
+    schema_version_ = StoredSchemaVersion(db_);
+    if (schema_version_ == 0) {
+      throw InputError("the results DB '" + path +
+                       "' is damaged: it has the tables of a results DB of ladder but its meta "
+                       "table holds no schema version that can be read; it is left untouched; "
+                       "restore it from a copy or run the sweep again");
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+ResultsDbReader::~ResultsDbReader() {
+  sqlite3_close(db_);
+}
+
 ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
     : path_(path), instead_(instead) {
   namespace fs = std::filesystem;

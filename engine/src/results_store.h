@@ -55,6 +55,31 @@ void RefuseNonRegularFile(const std::string& path, const std::string& instead);
 /// left untouched); RuntimeFailure if the DB stays locked by another process.
 void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& instead);
 
+/// A read-only connection to an existing results DB of ladder, closed when it goes: the one way
+/// every reader opens one (query, report, render, the claims, merge's inputs). It refuses, with
+/// InputError (exit 2) and a sentence naming the file: a path that does not exist or is not a
+/// regular file, a file SQLite cannot open or read as a database, an SQLite DB without the
+/// tables of a results DB (another program's), a damaged DB (VerifyResultsDb) and a DB of a
+/// newer schema (RefuseNewerSchema). A DB locked by another process beyond DbBusyTimeoutMs()
+/// is a RuntimeFailure (exit 1).
+class ResultsDbReader {
+ public:
+  explicit ResultsDbReader(const std::string& path);
+  ~ResultsDbReader();
+  ResultsDbReader(const ResultsDbReader&) = delete;
+  ResultsDbReader& operator=(const ResultsDbReader&) = delete;
+
+  sqlite3* handle() const { return db_; }
+  const std::string& path() const { return path_; }
+  /// The schema version it holds (1 or 2 today; never newer than kResultsSchemaVersion).
+  int schema_version() const { return schema_version_; }
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  int schema_version_ = 0;
+};
+
 /// Provenance of one experiment.
 struct ExperimentRecord {
   std::string name;

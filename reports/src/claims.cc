@@ -99,44 +99,10 @@ using Row = std::vector<Value>;
 
 class ReadOnlyDb {
  public:
-  explicit ReadOnlyDb(const std::string& path) : path_(path) {
-    RefuseNonRegularFile(path, "");
-    const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr);
-    if (rc != SQLITE_OK) {
-      const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw RuntimeFailure("claims: cannot open the results DB '" + path + "' read-only: " + why +
-                           "; check the path");
-    }
-    sqlite3_busy_timeout(db_, DbBusyTimeoutMs());
-    std::vector<Row> tables;
-    try {  // a file that is not SQLite fails here, on the first read of its header
-      tables = Query(
-          "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('experiments', "
-          "'runs', 'trajectories')",
-          0);
-    } catch (...) {
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw;
-    }
-    if (tables.empty() || tables[0][0].num < 3) {
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw RuntimeFailure("claims: '" + path +
-                           "' is not a results DB (it lacks the tables experiments, runs and "
-                           "trajectories); give a DB written by 'ladder run'");
-    }
-    try {  // the check every command makes (done once per process for an unchanged DB)
-      VerifyResultsDb(db_, path, "");
-    } catch (...) {
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw;
-    }
-  }
-  ~ReadOnlyDb() { sqlite3_close(db_); }
+  // The one reader's open (engine/src/results_store.h): a missing, foreign, damaged or newer DB
+  // is refused as bad input, as by every other command.
+  explicit ReadOnlyDb(const std::string& path)
+      : reader_(path), path_(path), db_(reader_.handle()) {}
   ReadOnlyDb(const ReadOnlyDb&) = delete;
   ReadOnlyDb& operator=(const ReadOnlyDb&) = delete;
 
@@ -173,6 +139,7 @@ class ReadOnlyDb {
     const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     throw RuntimeFailure("claims: cannot read the results DB '" + path_ + "': " + why);
   }
+  ResultsDbReader reader_;
   std::string path_;
   sqlite3* db_ = nullptr;
 };
