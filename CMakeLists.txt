@@ -62,6 +62,34 @@ if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
+# Under AddressSanitizer + UBSan the product is instrumented: the engine, the CLI, the plugins,
+# the drivers and the reports, which is what the tests run and call. The test executables' own
+# code (gtest assertions, fixtures of the test, the end-to-end drivers of the CLI) is compiled
+# without the instrumentation, which halves the preset's build time (docs/quality.md);
+# LADDER_SANITIZE_TEST_CODE=ON instruments it too.
+option(LADDER_SANITIZE_TEST_CODE "Under LADDER_SANITIZE, instrument the test executables' own code" OFF)
+if(LADDER_SANITIZE AND NOT LADDER_SANITIZE_TEST_CODE)
+  function(ladder_leave_test_code_uninstrumented dir)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(target IN LISTS targets)
+      get_target_property(type ${target} TYPE)
+      if(type STREQUAL "EXECUTABLE" AND target MATCHES "_test$")
+        get_target_property(options ${target} COMPILE_OPTIONS)
+        list(REMOVE_ITEM options -fsanitize=address,undefined -fno-sanitize-recover=all)
+        set_target_properties(${target} PROPERTIES COMPILE_OPTIONS "${options}")
+        # Tests that must know the programs they run are instrumented (AddressSanitizer's
+        # quarantine holds freed memory back) cannot ask the compiler any more.
+        target_compile_definitions(${target} PRIVATE LADDER_ASAN_BUILD=1)
+      endif()
+    endforeach()
+    get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(subdir IN LISTS subdirs)
+      ladder_leave_test_code_uninstrumented(${subdir})
+    endforeach()
+  endfunction()
+  ladder_leave_test_code_uninstrumented(${PROJECT_SOURCE_DIR})
+endif()
+
 # Install layout (docs/plugin-guide.md, section 1): <prefix>/bin, <prefix>/lib/ladder/plugins
 # (each plugin installs itself, see cmake/LadderPlugin.cmake), <prefix>/include/ladder,
 # <prefix>/lib/cmake/Ladder, and the report specs and shipped configs under <prefix>/share/ladder.

@@ -19,9 +19,16 @@ endif()
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
 
 # CRC-32, shared by the engine (result files) and the robot link (frames), which a world plugin
-# links without the rest of the engine.
-add_library(ladder_crc32 STATIC src/crc32.cc)
-target_include_directories(ladder_crc32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# links without the rest of the engine: its own folder, so that linking it exposes no header of
+# the engine's.
+add_library(ladder_crc32 STATIC crc32/crc32.cc)
+target_include_directories(ladder_crc32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/crc32)
+
+# Physics models shared by a world plugin and the robot emulator (the spring-damper model), so
+# that both step the same equations and neither includes the other's headers (docs/design.md).
+add_library(ladder_physics INTERFACE)
+target_include_directories(ladder_physics INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/physics)
+target_link_libraries(ladder_physics INTERFACE ladder_sdk GSL::gsl)
 
 # The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
 add_library(ladder_engine STATIC

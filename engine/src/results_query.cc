@@ -2,7 +2,8 @@
 
 #include <sqlite3.h>
 
-#include <regex>
+#include <cctype>
+#include <string_view>
 #include <system_error>
 
 #include "error.h"
@@ -47,10 +48,36 @@ int64_t ExperimentToBind(sqlite3* h, const std::string& db, int64_t asked) {
 // `PRAGMA main.page_size`) reads it. SQLite marks some of them as statements that may write,
 // since the same pragma with a value sets it; on a connection opened read-only they cannot.
 bool IsPragmaRead(const std::string& sql) {
-  static const std::regex read(
-      R"(^\s*pragma\s+([a-z_][a-z0-9_]*\s*\.\s*)?[a-z_][a-z0-9_]*\s*;?\s*$)",
-      std::regex::icase | std::regex::ECMAScript);
-  return std::regex_match(sql, read);
+  size_t i = 0;
+  auto spaces = [&] {
+    const size_t from = i;
+    while (i < sql.size() && std::isspace(static_cast<unsigned char>(sql[i]))) ++i;
+    return i > from;
+  };
+  auto identifier = [&] {
+    const size_t from = i;
+    while (i < sql.size() && (sql[i] == '_' || std::isalnum(static_cast<unsigned char>(sql[i])))) {
+      ++i;
+    }
+    return i > from && std::isdigit(static_cast<unsigned char>(sql[from])) == 0;
+  };
+  spaces();
+  constexpr std::string_view kPragma = "pragma";
+  if (sql.size() - i < kPragma.size()) return false;
+  for (const char c : kPragma) {
+    if (std::tolower(static_cast<unsigned char>(sql[i++])) != c) return false;
+  }
+  if (!spaces() || !identifier()) return false;  // the setting, or its schema
+  spaces();
+  if (i < sql.size() && sql[i] == '.') {
+    ++i;
+    spaces();
+    if (!identifier()) return false;
+    spaces();
+  }
+  if (i < sql.size() && sql[i] == ';') ++i;
+  spaces();
+  return i == sql.size();
 }
 
 }  // namespace

@@ -33,10 +33,8 @@ if(LADDER_BUILD_TESTS)
 endif()
 
 add_executable(robot_link_bench robot_link_bench.cc)
-target_link_libraries(robot_link_bench PRIVATE ladder_robot_emulator ladder_engine benchmark::benchmark
-                      GSL::gsl)
-target_include_directories(robot_link_bench PRIVATE
-  ${PROJECT_SOURCE_DIR}/plugins/worlds/spring_damper)
+target_link_libraries(robot_link_bench PRIVATE ladder_robot_emulator ladder_physics ladder_engine
+                      benchmark::benchmark)
 if(LADDER_BUILD_TESTS)
   add_test(NAME robot_link_bench_smoke
            COMMAND robot_link_bench --benchmark_filter=SpringDamper --benchmark_min_time=0.01)

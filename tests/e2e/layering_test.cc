@@ -1,10 +1,14 @@
-// The layers as a user meets them: the `ladder` executable links no OpenCV (the reports module
-// is loaded by `report` and `render` alone), and without that module those two commands say so
-// while every other command still works.
+// The layers of docs/design.md: each module includes only from the modules it may use; the
+// `ladder` executable links no OpenCV (the reports module is loaded by `report` and `render`
+// alone), and without that module those two commands say so while every other command works.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -80,6 +84,107 @@ record = 'instance.L == 200'
   r = Ladder({"render", db, "--run", "1", "-o", dir + "/run.png"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/run.png"));
+}
+
+// Which folders each module's own code (not its tests) may include from, as docs/design.md draws
+// them. A header is found by its include path among the repository's files: the one beside the
+// including file, else the only file that ends in that path.
+struct IncludeRule {
+  std::string module;                    // a folder (prefix of repository paths)
+  std::vector<std::string> may_include;  // folders or single files; "<own>": the plugin's folder
+};
+
+const std::vector<IncludeRule>& IncludeRules() {
+  static const std::vector<IncludeRule> rules = {
+      {"engine/include/", {"engine/include/"}},
+      {"engine/crc32/", {"engine/crc32/"}},
+      {"engine/physics/", {"engine/physics/", "engine/include/"}},
+      {"engine/src/", {"engine/src/", "engine/include/", "engine/crc32/"}},
+      {"engine/cli/", {"engine/cli/", "engine/src/", "engine/include/", "reports/module/"}},
+      {"reports/module/", {"reports/module/", "reports/src/", "engine/src/", "engine/include/"}},
+      {"reports/src/", {"reports/src/", "engine/src/", "engine/include/", "engine/crc32/"}},
+      {"hw_drivers/", {"hw_drivers/src/", "engine/include/", "engine/physics/", "engine/crc32/"}},
+      // The hardware world drives robots through the robot link's driver.
+      {"plugins/worlds/hardware/", {"<own>", "engine/include/", "hw_drivers/src/"}},
+      // ALG2 is ALG1's law plus a rotation term (docs/model.md section 5).
+      {"plugins/controllers/alg2/",
+       {"<own>", "engine/include/", "plugins/controllers/alg1/alg1_law.h"}},
+      {"plugins/", {"<own>", "engine/include/", "engine/physics/"}},
+  };
+  return rules;
+}
+
+bool IsTestCode(const std::string& path) {
+  return path.find("/test/") != std::string::npos || path.rfind("engine/testing/", 0) == 0 ||
+         path.rfind("tests/", 0) == 0;
+}
+
+// The plugin folder of a path under plugins/ (plugins/KIND/NAME/).
+std::string PluginFolder(const std::string& path) {
+  size_t slash = 0;
+  for (int i = 0; i < 3 && slash != std::string::npos; ++i) slash = path.find('/', slash + 1);
+  return slash == std::string::npos ? path : path.substr(0, slash + 1);
+}
+
+TEST(Layering, EachModuleIncludesOnlyFromTheModulesItMayUse) {
+  namespace fs = std::filesystem;
+  const fs::path root = LADDER_SOURCE_DIR;
+  std::vector<std::string> files;  // repository paths of the C and C++ sources and headers
+  for (const char* top : {"engine", "plugins", "reports", "hw_drivers", "tests"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+      const std::string ext = entry.path().extension().string();
+      if (entry.is_regular_file() && (ext == ".h" || ext == ".cc" || ext == ".in")) {
+        files.push_back(fs::relative(entry.path(), root).generic_string());
+      }
+    }
+  }
+  ASSERT_GT(files.size(), 100u) << "the sources were not found under " << root;
+  auto resolve = [&](const std::string& from, const std::string& included) -> std::string {
+    if (included == "version.h") return "engine/src/version.h.in";  // generated from it
+    const std::string beside = fs::path(from).parent_path().generic_string() + "/" + included;
+    if (std::find(files.begin(), files.end(), beside) != files.end()) return beside;
+    std::string found;
+    for (const std::string& f : files) {
+      if (f.size() > included.size() &&
+          f.compare(f.size() - included.size(), included.size(), included) == 0 &&
+          f[f.size() - included.size() - 1] == '/') {
+        if (!found.empty()) return "ambiguous: " + found + " or " + f;
+        found = f;
+      }
+    }
+    return found.empty() ? "not found" : found;
+  };
+  const std::regex include_line(R"re(^\s*#\s*include\s+"([^"]+)")re");
+  int checked = 0;
+  for (const std::string& file : files) {
+    if (IsTestCode(file)) continue;
+    const IncludeRule* rule = nullptr;
+    for (const IncludeRule& r : IncludeRules()) {
+      if (file.rfind(r.module, 0) == 0) {
+        rule = &r;
+        break;
+      }
+    }
+    ASSERT_NE(rule, nullptr) << file << " is in no module of the rule table";
+    std::ifstream in(root / file);
+    int line_number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_number;
+      std::smatch m;
+      if (!std::regex_search(line, m, include_line)) continue;
+      const std::string header = resolve(file, m[1]);
+      bool allowed = false;
+      for (const std::string& may : rule->may_include) {
+        const std::string folder = may == "<own>" ? PluginFolder(file) : may;
+        allowed = allowed || header.rfind(folder, 0) == 0;
+      }
+      ++checked;
+      EXPECT_TRUE(allowed) << file << ":" << line_number << " includes \"" << m[1].str() << "\" ("
+                           << header << "), which module " << rule->module
+                           << " may not use (docs/design.md)";
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace

@@ -313,9 +313,10 @@ std::pair<int, long> RunMeasured(const std::vector<std::string>& args) {
   argv.reserve(all.size() + 1);
   for (std::string& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
-#if defined(__SANITIZE_ADDRESS__)
-  // AddressSanitizer holds freed memory back (256 MB by default) to catch use after free; a
-  // small quarantine keeps the figure about the program's own memory.
+#if defined(__SANITIZE_ADDRESS__) || defined(LADDER_ASAN_BUILD)
+  // AddressSanitizer (in the ladder executable run here) holds freed memory back (256 MB by
+  // default) to catch use after free; a small quarantine keeps the figure about the program's
+  // own memory.
   const char* asan = std::getenv("ASAN_OPTIONS");
   const std::string options =
       std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "quarantine_size_mb=1";

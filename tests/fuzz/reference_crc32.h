@@ -1,7 +1,7 @@
 // CRC-32 (ISO-HDLC, the one of zlib and PNG: reflected polynomial 0xEDB88320, initial value and
 // final XOR 0xFFFFFFFF), bit by bit. The fuzz target's model of the protocol and the corpus
-// generator use it instead of engine/src/crc32.cc, so that they do not take the CRC the code under
-// test computes on trust (check value: 0xCBF43926 for "123456789").
+// generator use it instead of engine/crc32/crc32.cc, so that they do not take the CRC the code
+// under test computes on trust (check value: 0xCBF43926 for "123456789").
 #ifndef LADDER_TESTS_FUZZ_REFERENCE_CRC32_H_
 #define LADDER_TESTS_FUZZ_REFERENCE_CRC32_H_
 

@@ -1,7 +1,8 @@
 // A dynamic world (paper section 4's flexible mechanism, in physical form): a rigid ladder with
 // mass and inertia, joined to each robot by a spring and a damper; velocity-controlled robots with
 // a maximum speed and acceleration that yield to the force they sense. The physics is in
-// spring_damper_model.h; docs/spring-damper.md gives the model, its parameters and units.
+// engine/physics/spring_damper_model.h; docs/spring-damper.md gives the model, its parameters and
+// units.
 #include <gsl/gsl_errno.h>
 
 #include <memory>
