@@ -13,8 +13,8 @@
 #ifndef LADDER_REPORTS_MODULE_H_
 #define LADDER_REPORTS_MODULE_H_
 
-#include <stddef.h>
-#include <stdint.h>
+#include <stddef.h> /* NOLINT(modernize-deprecated-headers): a C header */
+#include <stdint.h> /* NOLINT(modernize-deprecated-headers) */
 
 #ifdef __cplusplus
 extern "C" {

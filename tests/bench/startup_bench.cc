@@ -21,6 +21,7 @@ namespace {
 // it does not exit 0.
 long RunOnce(benchmark::State& state, const std::vector<std::string>& argv) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t pid = fork();

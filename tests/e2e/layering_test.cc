@@ -141,7 +141,7 @@ TEST(Layering, EachModuleIncludesOnlyFromTheModulesItMayUse) {
   ASSERT_GT(files.size(), 100u) << "the sources were not found under " << root;
   auto resolve = [&](const std::string& from, const std::string& included) -> std::string {
     if (included == "version.h") return "engine/src/version.h.in";  // generated from it
-    const std::string beside = fs::path(from).parent_path().generic_string() + "/" + included;
+    std::string beside = fs::path(from).parent_path().generic_string() + "/" + included;
     if (std::find(files.begin(), files.end(), beside) != files.end()) return beside;
     std::string found;
     for (const std::string& f : files) {
