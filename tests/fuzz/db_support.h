@@ -9,12 +9,20 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <system_error>
 
 #include "fuzz_support.h"
+
+// The C library's allocator itself, beneath AddressSanitizer's interceptors (glibc exports it).
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_realloc(void* p, size_t size);
+void __libc_free(void* p);
+}
 
 namespace ladder::fuzz {
 
@@ -132,6 +140,71 @@ inline void BoundSqliteWork(int64_t instructions) {
   (void)installed;
   internal::Budget().per_input = instructions / internal::kSqliteProgressStride;
   internal::Budget().left = internal::Budget().per_input;
+}
+
+namespace internal {
+
+// SQLite's allocations straight from the C library, each with its size in a header. SQLite is
+// not instrumented, and the Debian build has no lookaside: it makes thousands of small
+// allocations per DB opened, and AddressSanitizer's bookkeeping of each (a stack trace, the
+// quarantine) took more than half the time of results_db. What is lost, the leak check of
+// SQLite's memory, SqliteMemoryBalanced checks exactly, after every input.
+constexpr size_t kSqliteHeader = 16;
+inline void* SqliteMalloc(int n) {
+  auto* p = static_cast<char*>(__libc_malloc(static_cast<size_t>(n) + kSqliteHeader));
+  if (p == nullptr) return nullptr;
+  std::memcpy(p, &n, sizeof n);
+  return p + kSqliteHeader;
+}
+inline void SqliteFree(void* p) {
+  if (p != nullptr) __libc_free(static_cast<char*>(p) - kSqliteHeader);
+}
+inline void* SqliteRealloc(void* p, int n) {
+  if (p == nullptr) return SqliteMalloc(n);
+  auto* q = static_cast<char*>(__libc_realloc(static_cast<char*>(p) - kSqliteHeader,
+                                              static_cast<size_t>(n) + kSqliteHeader));
+  if (q == nullptr) return nullptr;
+  std::memcpy(q, &n, sizeof n);
+  return q + kSqliteHeader;
+}
+inline int SqliteSize(void* p) {
+  int n = 0;
+  if (p != nullptr) std::memcpy(&n, static_cast<char*>(p) - kSqliteHeader, sizeof n);
+  return n;
+}
+inline int SqliteRoundup(int n) {
+  return (n + 7) & ~7;
+}
+inline int SqliteInit(void*) {
+  return SQLITE_OK;
+}
+inline void SqliteShutdown(void*) {}
+
+}  // namespace internal
+
+/// Gives SQLite the C library's allocator (above). Call before anything else of SQLite runs.
+inline void UseFastSqliteMemory() {
+  static const bool installed = [] {
+    static const sqlite3_mem_methods methods = {&internal::SqliteMalloc,   &internal::SqliteFree,
+                                                &internal::SqliteRealloc,  &internal::SqliteSize,
+                                                &internal::SqliteRoundup,  &internal::SqliteInit,
+                                                &internal::SqliteShutdown, nullptr};
+    FUZZ_CHECK_MSG(sqlite3_config(SQLITE_CONFIG_MALLOC, &methods) == SQLITE_OK,
+                   "SQLite was used before UseFastSqliteMemory");
+    return true;
+  }();
+  (void)installed;
+}
+
+/// Property: when an input is done, SQLite holds exactly the memory it held when the first
+/// input was done (what it keeps for good, such as the auto extension), so every connection and
+/// statement an opener made on the way, its error paths included, was closed.
+inline void SqliteMemoryBalanced() {
+  static const sqlite3_int64 baseline = sqlite3_memory_used();
+  const sqlite3_int64 now = sqlite3_memory_used();
+  FUZZ_CHECK_MSG(now == baseline, "SQLite holds " + std::to_string(now - baseline) +
+                                      " bytes more than after the first input: a connection or a "
+                                      "statement was left open");
 }
 
 /// Whether the bound of BoundSqliteWork was reached since the input began.

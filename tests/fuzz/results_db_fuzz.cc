@@ -16,6 +16,9 @@
 //     was;
 //   - a merge that succeeds stored as many runs as it says, at distinct points, in a DB that
 //     query reads; one that fails leaves no output file behind (it did not exist before);
+//   - when an input is done, SQLite holds no more memory than after the first one: every
+//     connection and statement was closed, on the error paths too (SQLite allocates from the C
+//     library directly here, beneath AddressSanitizer, for speed: db_support.h);
 //   - a DB the store opens is usable: if the writes succeed and the file is sound afterwards
 //     (PRAGMA integrity_check, run here), the experiment reads back as written: status "done",
 //     two runs, their three samples and two optimal samples.
@@ -191,6 +194,7 @@ void Store() {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace ladder::fuzz;
+  UseFastSqliteMemory();
   if (size > kMaxInput) return -1;
   const Paths& p = ThePaths();
   RemoveDb(p.in);
@@ -201,5 +205,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ReadOnlyOpeners(bytes);
   Merge(bytes);
   Store();
+  SqliteMemoryBalanced();
   return 0;
 }
