@@ -17,11 +17,12 @@
 
 #include "fuzz_support.h"
 
-// The C library's allocator itself, beneath AddressSanitizer's interceptors (glibc exports it).
+// The C library's allocator itself, beneath AddressSanitizer's interceptors: glibc exports it
+// under these reserved names, which is why they are reserved.
 extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_realloc(void* p, size_t size);
-void __libc_free(void* p);
+void* __libc_malloc(size_t size);            // NOLINT(bugprone-reserved-identifier)
+void* __libc_realloc(void* p, size_t size);  // NOLINT(bugprone-reserved-identifier)
+void __libc_free(void* p);                   // NOLINT(bugprone-reserved-identifier)
 }
 
 namespace ladder::fuzz {
