@@ -178,8 +178,7 @@ class ConfigReader {
         const std::string where =
             overridden_.count(full) > 0 || Swept(full) || k.source().begin.line == 0
                 ? Where(full, &v)
-                : source_ + ":" + std::to_string(k.source().begin.line) + ":" +
-                      std::to_string(k.source().begin.column);
+                : TomlLocation(source_, k.source().begin);
         throw InputError(
             where + ": " + "unknown key '" + full + "'; the keys allowed " +
             (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
@@ -499,9 +498,8 @@ void RefuseNulKeys(const toml::node& node, const std::string& source_name) {
   if (const toml::table* t = node.as_table()) {
     for (auto&& [k, v] : *t) {
       if (k.str().find('\0') != std::string_view::npos) {
-        const auto& begin = k.source().begin;
-        throw InputError(source_name + ":" + std::to_string(begin.line) + ":" +
-                         std::to_string(begin.column) + ": the key \"" + Printable(k.str()) +
+        throw InputError(TomlLocation(source_name, k.source().begin) + ": the key \"" +
+                         Printable(k.str()) +
                          "\" contains a NUL character; keys are names such as controller.s");
       }
       RefuseNulKeys(v, source_name);
@@ -566,8 +564,7 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
     for (const std::string& key : keys) {
       const toml::node* axis = sweep != nullptr ? sweep->get(key) : nullptr;
       swept[key] = axis != nullptr && axis->source().begin.line > 0
-                       ? source_name + ":" + std::to_string(axis->source().begin.line) + ":" +
-                             std::to_string(axis->source().begin.column)
+                       ? TomlLocation(source_name, axis->source().begin)
                        : "[sweep] " + key;
     }
   }

@@ -85,9 +85,7 @@ std::string Canonical(const toml::node& node, const std::string& where) {
 }
 
 std::string Location(const std::string& source, const toml::node& node) {
-  const auto& begin = node.source().begin;
-  if (begin.line == 0) return source;
-  return source + ":" + std::to_string(begin.line) + ":" + std::to_string(begin.column);
+  return TomlLocation(source, node.source().begin);
 }
 
 double RangeNumber(const toml::table& range, const char* name, const std::string& where) {

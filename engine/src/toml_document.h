@@ -1,5 +1,6 @@
 // Parsing TOML text into a document, with parse errors turned into the engine's InputError
-// (file:line:column). Internal: only the config and sweep readers use toml++ directly.
+// (file:line:column), and the one format of a place in a TOML file. Internal: only the config,
+// sweep and report spec readers use toml++ directly.
 #ifndef LADDER_ENGINE_TOML_DOCUMENT_H_
 #define LADDER_ENGINE_TOML_DOCUMENT_H_
 
@@ -13,6 +14,14 @@
 
 namespace ladder {
 
+/// "source:line:column" of a place in a TOML document, or "source" alone when toml++ knows no
+/// place (a value set by --set or a sweep point). The one format of every message about a place
+/// in a TOML file: configs, sweeps and report specs.
+inline std::string TomlLocation(const std::string& source, const toml::source_position& at) {
+  if (at.line == 0) return source;
+  return source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column);
+}
+
 /// How many documents ParseTomlDocument has parsed (ConfigDocument::TextParses reports it).
 inline std::atomic<uint64_t>& TomlDocumentParses() {
   static std::atomic<uint64_t> count{0};
@@ -25,8 +34,7 @@ inline toml::table ParseTomlDocument(const std::string& text, const std::string&
   try {
     return toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& e) {
-    throw InputError(source_name + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) +
+    throw InputError(TomlLocation(source_name, e.source().begin) +
                      ": malformed TOML: " + std::string(e.description()));
   }
 }

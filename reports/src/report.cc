@@ -23,6 +23,7 @@
 #include "plot.h"
 #include "results_query.h"
 #include "text.h"
+#include "toml_document.h"
 #include "trajectory_render.h"
 
 namespace ladder::reports {
@@ -65,8 +66,7 @@ struct Spec {
 }
 
 std::string Location(const std::string& path, const toml::node& node) {
-  const toml::source_region& r = node.source();
-  return path + ":" + std::to_string(r.begin.line);
+  return TomlLocation(path, node.source().begin);
 }
 
 std::string StringKey(const toml::table& t, const char* key, const std::string& where,
@@ -129,8 +129,7 @@ Spec ReadSpec(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
+    throw InputError(TomlLocation(path, e.source().begin) + ": " + std::string(e.description()));
   }
   Spec spec;
   spec.path = path;

@@ -237,7 +237,7 @@ TEST(ReportSpec, ImageSizesOutOfRangeAreRefusedWithTheirPlace) {
     FAIL() << "dpi = 5 was accepted";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("tiny.toml:2: figure 'a'"), std::string::npos) << m;
+    EXPECT_NE(m.find("tiny.toml:2:1: figure 'a'"), std::string::npos) << m;
     EXPECT_NE(m.find("out of range"), std::string::npos) << m;
   }
 }

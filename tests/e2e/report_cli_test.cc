@@ -186,19 +186,19 @@ TEST(Report, BadSpecsNameTheFileTheFigureAndWhatIsWrong) {
     const char* pattern;
   } cases[] = {
       {"type.toml", "id = \"a\"\ntype = \"pie\"\nquery = \"SELECT 1 AS x, 2 AS y\"",
-       R"(type\.toml:\d+: figure 'a': unknown plot type 'pie'; the types are lines, heatmap)"},
+       R"(type\.toml:\d+:\d+: figure 'a': unknown plot type 'pie'; the types are lines, heatmap)"},
       {"sql.toml", "id = \"b\"\ntype = \"lines\"\nquery = \"SELECT x FROM nowhere\"",
-       R"(sql\.toml:\d+: figure 'b': .*no such table: nowhere)"},
+       R"(sql\.toml:\d+:\d+: figure 'b': .*no such table: nowhere)"},
       {"column.toml", "id = \"c\"\ntype = \"lines\"\nquery = \"SELECT alpha_deg, steps FROM runs\"",
-       R"(column\.toml:\d+: figure 'c': the query has no column 'x' \(it returns alpha_deg, steps\))"},
+       R"(column\.toml:\d+:\d+: figure 'c': the query has no column 'x' \(it returns alpha_deg, steps\))"},
       {"write.toml", "id = \"d\"\ntype = \"lines\"\nquery = \"DELETE FROM runs\"",
-       R"(write\.toml:\d+: figure 'd': .*read-only)"},
+       R"(write\.toml:\d+:\d+: figure 'd': .*read-only)"},
       {"key.toml", "id = \"e\"\ntype = \"lines\"\nquery = \"SELECT 1 AS x, 1 AS y\"\ncolour = 1",
-       R"(key\.toml:\d+: figure 'e': unknown key 'colour')"},
+       R"(key\.toml:\d+:\d+: figure 'e': unknown key 'colour')"},
       {"categorical.toml",
        "id = \"f\"\ntype = \"heatmap\"\nquery = \"SELECT 1 AS x, 1 AS y, 1 AS z\"\n"
        "categorical = \"yes\"",
-       R"(categorical\.toml:\d+: figure 'f': 'categorical' must be true or false)"},
+       R"(categorical\.toml:\d+:\d+: figure 'f': 'categorical' must be true or false)"},
   };
   for (const Case& c : cases) {
     const std::string spec = WriteFile(c.name, std::string("[[figure]]\n") + c.figure + "\n");
