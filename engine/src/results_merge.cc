@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -280,6 +281,18 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
                  "') is stored in more than one input; merge shards that do not overlap");
         }
         previous = point;
+        // A run at a point its experiment does not have (outside its points, or of another
+        // shard) would make a merged experiment that ladder itself refuses as damaged.
+        const StoredExperiment& x = shard.experiment;
+        const int64_t count = std::max<int64_t>(1, x.shard_count);
+        if (point < 0 || static_cast<uint64_t>(point) >= x.points ||
+            point % count != static_cast<int64_t>(x.shard_index)) {
+          Refuse("'" + shard.path + "' is damaged: its experiment " + std::to_string(x.id) +
+                 " holds a run at point " + std::to_string(point) + ", which is not one of its " +
+                 std::to_string(x.points) + " points" +
+                 (count > 1 ? " of shard " + ShardName(x) : std::string()) +
+                 "; restore it from a copy or run that shard again");
+        }
         sqlite3_stmt* row = shard.runs.s;
         sqlite3_reset(insert_run.s);
         sqlite3_bind_int64(insert_run.s, 1, id);
