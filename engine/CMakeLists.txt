@@ -33,6 +33,7 @@ target_link_libraries(ladder_physics INTERFACE ladder_sdk GSL::gsl)
 # The engine core. It knows no concrete plugin: it must build and pass its tests with none present.
 add_library(ladder_engine STATIC
   src/config.cc
+  src/experiment.cc
   src/instance.cc
   src/interrupt.cc
   src/plugin_registry.cc
@@ -57,7 +58,7 @@ add_executable(ladder cli/main.cc cli/commands.cc cli/new_plugin.cc cli/reports_
 # No OpenCV here: `report` and `render` load the reports module (reports/module) when they run,
 # so every other command starts without its libraries (docs/design.md). Building ladder builds
 # the module too.
-target_link_libraries(ladder PRIVATE ladder_engine ladder_reports_module_api CLI11::CLI11 TBB::tbb
+target_link_libraries(ladder PRIVATE ladder_engine ladder_reports_module_api CLI11::CLI11
                       ${CMAKE_DL_LIBS})
 add_dependencies(ladder ladder_reports_module)
 

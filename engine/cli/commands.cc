@@ -1,7 +1,5 @@
 #include "commands.h"
 
-#include <tbb/info.h>
-#include <tbb/task_arena.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -12,9 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "config.h"
 #include "error.h"
+#include "experiment.h"
 #include "instance.h"
 #include "interrupt.h"
 #include "plugin_registry.h"
@@ -22,12 +22,10 @@
 #include "reports_loader.h"
 #include "results_merge.h"
 #include "results_query.h"
-#include "sha256.h"
 #include "simulation.h"
 #include "sweep.h"
 #include "sweep_runner.h"
 #include "text.h"
-#include "version.h"
 
 namespace ladder {
 namespace {
@@ -116,16 +114,10 @@ std::string DumpJson(const Json& j, int indent = -1) {
   return j.dump(indent, ' ', false, Json::error_handler_t::replace);
 }
 
-// Warnings for a run that uses these plugins, each said once: one built without optimisation,
-// one with other copies on the search path.
+// The engine's warnings for a run that uses these plugins (PluginWarnings), on stderr.
 void WarnAboutPluginsUsed(const PluginRegistry& registry, std::vector<const PluginInfo*> used) {
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  for (const PluginInfo* p : used) {
-    if (p == nullptr) continue;
-    for (const std::string& w : {UnoptimisedWarning(*p), registry.ShadowWarning(*p)}) {
-      if (!w.empty()) std::cerr << "ladder: warning: " << w << "\n";
-    }
+  for (const std::string& w : PluginWarnings(registry, std::move(used))) {
+    std::cerr << "ladder: warning: " << w << "\n";
   }
 }
 
@@ -318,136 +310,51 @@ std::pair<uint32_t, uint32_t> ParseShard(const std::string& text) {
   return {*i, *n};
 }
 
-std::string ShortSha(const std::string& sha) {
-  return sha.substr(0, 12);
-}
-
-// `ladder run CONFIG` for a sweep (or with --db): every point into the results DB.
+// `ladder run CONFIG` for a sweep (or with --db): every point into the results DB, through the
+// engine's experiment lifecycle (experiment.h); this function is its flags and its words.
 int RunSweepCommand(const RunOptions& options, const std::string& text, const SweepPlan& plan,
                     const PluginRegistry& registry) {
   // Installed first: a signal during the checks below stops the sweep before its first batch.
   InstallInterruptHandlers();
-  const auto [shard_index, shard_count] =
-      options.shard ? ParseShard(*options.shard) : std::pair<uint32_t, uint32_t>{0, 1};
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  ExperimentOptions settings;
+  if (options.shard)
+    std::tie(settings.shard_index, settings.shard_count) = ParseShard(*options.shard);
+  settings.db = options.db;
+  settings.threads = options.threads;
+  settings.resume = options.resume;
+  settings.progress = !options.quiet && !options.json && isatty(STDERR_FILENO) == 1;
   // The config is parsed once, here; every point is checked and run from that document.
-  SweepInput input{text, options.config_path, options.overrides, plan};
-  tbb::task_arena(threads).execute([&] { ValidateSweep(plan, input.document, registry); });
-  const ExperimentConfig config = input.document.Resolve(registry, plan.Overrides(0));
-  std::string db = options.db;
-  if (db.empty()) {
-    db = "results/" + config.name + ".db";
-    if (!options.resume) {
-      std::error_code ec;
-      std::filesystem::create_directories("results", ec);
-    }
-  }
-  // Before anything is opened or created: SQLite would put its journal beside a device.
-  RefuseNonRegularFile(db, "another --db");
-  std::error_code ec;
-  if (options.resume && !std::filesystem::is_regular_file(db, ec)) {
-    throw InputError("--resume: there is no results DB '" + db +
-                     "' to resume; check --db, or run without --resume to start the sweep");
-  }
-  ExperimentRecord record;
-  record.name = config.name;
-  record.config = text;
-  std::string fingerprint = text;
-  for (const std::string& o : options.overrides) fingerprint += "\n--set " + o;
-  record.config_sha256 = Sha256Hex(fingerprint);
-  record.overrides_json = Json(options.overrides).dump();
-  record.engine_version = LADDER_VERSION;
-  record.git_describe = LADDER_GIT_DESCRIBE;
-  char host[256] = "";
-  gethostname(host, sizeof host - 1);
-  record.host = host;
-  record.threads = threads;
-  record.points = plan.size();
-  record.shard_index = shard_index;
-  record.shard_count = shard_count;
-
-  ResultsStore store(db);
-  SweepOptions sweep;
-  sweep.threads = record.threads;
-  sweep.shard_index = shard_index;
-  sweep.shard_count = shard_count;
-  sweep.progress = !options.quiet && !options.json && isatty(STDERR_FILENO) == 1;
-  // Which plugins the sweep's points use, for the experiment's provenance and the warnings.
-  const std::vector<PluginRecord> plugins = SweepPlugins(input, registry);
-  std::vector<const PluginInfo*> used;
-  used.reserve(plugins.size());
-  for (const PluginRecord& p : plugins) {
-    if (const std::optional<ladder_kind> kind = KindFromName(p.kind)) {
-      used.push_back(registry.Find(*kind, p.name));
-    }
-  }
-  WarnAboutPluginsUsed(registry, used);
-  int64_t id = 0;
-  uint64_t already = 0;
-  if (options.resume) {
-    const std::optional<StoredExperiment> last = store.LatestExperiment(record.name);
-    if (!last) {
-      throw InputError("--resume: the results DB '" + db + "' has no experiment named '" +
-                       record.name + "'; run without --resume to start one");
-    }
-    if (last->config_sha256 != record.config_sha256) {
-      throw InputError(
-          "--resume: the config and its --set overrides differ from those experiment " +
-          std::to_string(last->id) + " was started with (SHA-256 " + ShortSha(last->config_sha256) +
-          "... stored, " + ShortSha(record.config_sha256) +
-          "... now); restore them, or run without --resume to start a new experiment");
-    }
-    if (last->shard_index != shard_index || last->shard_count != shard_count) {
-      throw InputError("--resume: experiment " + std::to_string(last->id) + " is shard " +
-                       std::to_string(last->shard_index) + "/" + std::to_string(last->shard_count) +
-                       "; resume it with --shard " + std::to_string(last->shard_index) + "/" +
-                       std::to_string(last->shard_count));
-    }
-    // Rows of two builds of a plugin must not mix in one experiment (merge refuses them too).
-    const std::vector<PluginRecord> now = SweepPlugins(input, registry);
-    for (const PluginRecord& stored : store.StoredPlugins(last->id)) {
-      for (const PluginRecord& p : now) {
-        if (p.kind != stored.kind || p.name != stored.name || p.sha256 == stored.sha256) continue;
-        throw InputError("--resume: the " + p.kind + " plugin '" + p.name + "' ('" + p.path +
-                         "') is another library (SHA-256 " + ShortSha(p.sha256) +
-                         "...) than experiment " + std::to_string(last->id) +
-                         " was started with (" + ShortSha(stored.sha256) +
-                         "...); resume with that build, or run without --resume to start a new "
-                         "experiment");
-      }
-    }
-    id = last->id;
-    sweep.skip = store.StoredPoints(id);
-    already = sweep.skip.size();
-    store.FinishExperiment(id, "running");
-  } else {
-    id = store.BeginExperiment(record, plugins);
-  }
-  const SweepSummary s = RunSweep(input, registry, store, id, sweep);
-  const char* status = s.interrupted ? "interrupted" : "done";
-  store.FinishExperiment(id, status);
+  const SweepInput input{text, options.config_path, options.overrides, plan};
+  settings.warn = [](const std::string& w) { std::cerr << "ladder: warning: " << w << "\n"; };
+  Experiment experiment(input, registry, settings);
+  const SweepSummary s = experiment.Run();
+  const std::string& status = experiment.status();
+  const uint32_t shard_index = settings.shard_index, shard_count = settings.shard_count;
   if (options.json) {
-    Json out{{"db", db},
-             {"experiment_id", id},
+    Json out{{"db", experiment.db()},
+             {"experiment_id", experiment.id()},
              {"status", status},
              {"points", s.points},
              {"reached", s.reached},
              {"timeout", s.timeout},
              {"error", s.error},
              {"steps", s.steps},
-             {"threads", record.threads},
+             {"threads", experiment.threads()},
              {"wall_s", s.wall_seconds}};
-    if (options.resume) out["already_stored"] = already;
+    if (options.resume) out["already_stored"] = experiment.already_stored();
     if (shard_count > 1)
       out["shard"] = std::to_string(shard_index) + "/" + std::to_string(shard_count);
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
-              << " timeout, " << s.error << " error) to " << db << " as experiment " << id;
-    if (options.resume) std::cout << " (resumed; " << already << " already stored)";
+              << " timeout, " << s.error << " error) to " << experiment.db() << " as experiment "
+              << experiment.id();
+    if (options.resume) {
+      std::cout << " (resumed; " << experiment.already_stored() << " already stored)";
+    }
     if (shard_count > 1) std::cout << ", shard " << shard_index << "/" << shard_count;
     std::cout << " in " << FormatNumber(std::round(s.wall_seconds * 1000) / 1000) << " s with "
-              << record.threads << " thread" << (record.threads == 1 ? "" : "s")
+              << experiment.threads() << " thread" << (experiment.threads() == 1 ? "" : "s")
               << (s.interrupted ? ", interrupted" : "") << "\n";
   }
   if (s.interrupted) {
@@ -473,58 +380,33 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
       ParseConfig(text, options.config_path, options.overrides, registry);
   WarnAboutPluginsUsed(registry, {config.world.plugin, config.controller.plugin,
                                   config.solver ? config.solver->plugin : nullptr});
-  Instance instance;
-  try {
-    instance = BuildInstance(config.instance, config.run.dt);
-  } catch (const InputError& e) {
-    throw InputError(config.instance_location + ": " + e.what());
-  }
-
-  std::optional<ReferenceResult> reference;
-  if (config.solver) {
-    reference = SolveReference(*config.solver->plugin, config.solver->values, instance);
-  }
-  const SimulationOptions sim{config.run.tolerance, config.run.max_steps, config.run.max_wall_s};
-  const RunMetrics m = Simulate(*config.world.plugin, config.world.values,
-                                *config.controller.plugin, config.controller.values, instance, sim);
-
-  double L, alpha, beta;
-  if (config.instance.paper_family) {
-    L = config.instance.L;
-    alpha = config.instance.alpha_deg;
-    beta = 180.0 - alpha;
-  } else {
-    const PaperFrame frame = DescribeInstance(instance);
-    L = frame.L;
-    alpha = frame.alpha_deg;
-    beta = frame.beta_deg;
-  }
+  const PointResult result = RunSingle(config);
+  const RunRecord& r = result.row;
+  const std::optional<ReferenceResult>& reference = result.reference;
 
   Json out;
   out["name"] = config.name;
-  out["status"] = RunStatusName(m.status);
-  out["steps"] = m.steps;
-  out["reached"] = m.reached;
-  out["max_sigma"] = m.max_sigma;
-  out["mean_sigma"] = m.mean_sigma;
-  out["path_length_a"] = m.path_length_a;
-  out["path_length_b"] = m.path_length_b;
-  out["final_error_a"] = m.final_error_a;
-  out["final_error_b"] = m.final_error_b;
-  out["wall_us"] = m.wall_us;
-  out["error"] = m.error.empty() ? Json(nullptr) : Json(m.error);
+  out["status"] = r.status;
+  out["steps"] = r.steps;
+  out["reached"] = r.reached;
+  out["max_sigma"] = r.max_sigma;
+  out["mean_sigma"] = r.mean_sigma;
+  out["path_length_a"] = r.path_length_a;
+  out["path_length_b"] = r.path_length_b;
+  out["final_error_a"] = result.final_error_a;
+  out["final_error_b"] = result.final_error_b;
+  out["wall_us"] = r.wall_us;
+  out["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
   out["controller"] = config.controller.plugin->name();
   out["world"] = config.world.plugin->name();
   out["solver"] = config.solver ? Json(config.solver->plugin->name()) : Json(nullptr);
-  out["L"] = L;
-  out["alpha_deg"] = alpha;
-  out["beta_deg"] = beta;
+  out["L"] = r.L;
+  out["alpha_deg"] = r.alpha_deg;
+  out["beta_deg"] = r.beta_deg;
   if (reference) {
     out["solver_status"] = SolutionStatusName(reference->status);
-    out["optimal_time"] = reference->ok ? Number(reference->optimal_time) : Json(nullptr);
-    out["ratio"] = reference->ok && reference->optimal_time > 0.0 && m.status != RunStatus::kError
-                       ? Json(static_cast<double>(m.steps) * instance.dt / reference->optimal_time)
-                       : Json(nullptr);
+    out["optimal_time"] = r.optimal_time ? Number(*r.optimal_time) : Json(nullptr);
+    out["ratio"] = r.ratio ? Json(*r.ratio) : Json(nullptr);
     out["solver_message"] = reference->message;
   }
   out["params"] = config.ResolvedJson();
@@ -540,27 +422,27 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
       row("controller",
           std::string(config.controller.plugin->name()) + ParamSummary(config.controller.params));
       row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
-      row("instance", "L=" + FormatNumber(L) + " alpha_deg=" + FormatNumber(alpha) +
-                          " beta_deg=" + FormatNumber(beta));
+      row("instance", "L=" + FormatNumber(r.L) + " alpha_deg=" + FormatNumber(r.alpha_deg) +
+                          " beta_deg=" + FormatNumber(r.beta_deg));
     }
-    row("status", RunStatusName(m.status));
-    row("steps", std::to_string(m.steps));
+    row("status", r.status);
+    row("steps", std::to_string(r.steps));
     if (reference) {
-      row("optimal_time", reference->ok ? FormatNumber(reference->optimal_time)
-                                        : "none (" + reference->message + ")");
-      if (!out["ratio"].is_null()) row("ratio", FormatNumber(out["ratio"].get<double>()));
+      row("optimal_time",
+          r.optimal_time ? FormatNumber(*r.optimal_time) : "none (" + reference->message + ")");
+      if (r.ratio) row("ratio", FormatNumber(*r.ratio));
     }
-    row("max_sigma", FormatNumber(m.max_sigma) + " %");
-    row("mean_sigma", FormatNumber(m.mean_sigma) + " %");
-    row("path_length_a", FormatNumber(m.path_length_a));
-    row("path_length_b", FormatNumber(m.path_length_b));
-    row("final_error_a", FormatNumber(m.final_error_a));
-    row("final_error_b", FormatNumber(m.final_error_b));
-    row("wall_us", std::to_string(m.wall_us));
-    if (!m.error.empty()) row("error", m.error);
+    row("max_sigma", FormatNumber(r.max_sigma) + " %");
+    row("mean_sigma", FormatNumber(r.mean_sigma) + " %");
+    row("path_length_a", FormatNumber(r.path_length_a));
+    row("path_length_b", FormatNumber(r.path_length_b));
+    row("final_error_a", FormatNumber(result.final_error_a));
+    row("final_error_b", FormatNumber(result.final_error_b));
+    row("wall_us", std::to_string(r.wall_us));
+    if (!r.error.empty()) row("error", r.error);
   }
-  if (m.status == RunStatus::kError) {
-    std::cerr << "ladder: run ended with an error: " << m.error << "\n";
+  if (r.status == RunStatusName(RunStatus::kError)) {
+    std::cerr << "ladder: run ended with an error: " << r.error << "\n";
     return static_cast<int>(ExitCode::kRuntimeFailure);
   }
   return 0;

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "config.h"
 #include "error.h"
@@ -75,9 +76,68 @@ ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArgum
   return r;
 }
 
+void RunResolvedPoint(const ExperimentConfig& config, const Instance& instance, bool record,
+                      ReferenceCache* cache, const std::atomic<bool>* stop, PointResult& result) {
+  RunRecord& row = result.row;
+  const PaperFrame frame = DescribeForRecord(config.instance, instance);
+  row.L = frame.L;
+  row.alpha_deg = frame.alpha_deg;
+  row.beta_deg = frame.beta_deg;
+  std::optional<ReferenceResult>& reference = result.reference;
+  if (config.solver) {
+    const PluginInfo& solver = *config.solver->plugin;
+    const ParamArguments& values = config.solver->values;
+    // The time is solved as for any run, recorded or not, so recording changes no number.
+    reference = cache != nullptr ? cache->Solve(solver, values, instance)
+                                 : SolveReference(solver, values, instance);
+    if (record && reference->ok) {
+      // The motion is sampled every dt, or every k dt when dt would give more than
+      // kMaxReferenceSamples samples: bounded memory, and still on the run's time grid.
+      const double per_dt = reference->optimal_time / instance.dt;
+      const double k = std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
+      const ReferenceResult sampled = SolveReference(solver, values, instance, k * instance.dt);
+      if (sampled.ok) {
+        row.optimal.reserve(sampled.trajectory.size());
+        for (const ReferenceSample& p : sampled.trajectory) row.optimal.push_back(p);
+      }
+    }
+  }
+  const RunMetrics m = Simulate(
+      *config.world.plugin, config.world.values, *config.controller.plugin,
+      config.controller.values, instance,
+      SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
+      record ? &row.trajectory : nullptr);
+  row.status = RunStatusName(m.status);
+  row.steps = m.steps;
+  row.reached = m.reached;
+  row.max_sigma = m.max_sigma;
+  row.mean_sigma = m.mean_sigma;
+  row.path_length_a = m.path_length_a;
+  row.path_length_b = m.path_length_b;
+  row.error = m.error;
+  row.wall_us = m.wall_us;
+  result.final_error_a = m.final_error_a;
+  result.final_error_b = m.final_error_b;
+  if (reference && reference->ok) {
+    row.optimal_time = reference->optimal_time;
+    if (reference->optimal_time > 0.0 && m.status != RunStatus::kError) {
+      const double ratio = static_cast<double>(m.steps) * instance.dt / reference->optimal_time;
+      if (std::isfinite(ratio)) {
+        row.ratio = ratio;
+      } else {
+        row.status = "error";
+        row.error = "ratio = steps * dt / optimal_time = " + std::to_string(m.steps) + " * " +
+                    FormatNumber(instance.dt) + " / " + FormatNumber(reference->optimal_time) +
+                    " overflows double precision; rescale the instance";
+      }
+    }
+  }
+}
+
 RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
                    ReferenceCache* cache, const std::atomic<bool>* stop) {
-  RunRecord row;
+  PointResult result;
+  RunRecord& row = result.row;
   row.point_index = index;
   row.point_key = input.plan.PointKey(index);
   try {
@@ -93,58 +153,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     row.params_json = resolved.dump();
     if (record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
     const Instance instance = BuildInstance(config.instance, config.run.dt);
-    const PaperFrame frame = DescribeForRecord(config.instance, instance);
-    row.L = frame.L;
-    row.alpha_deg = frame.alpha_deg;
-    row.beta_deg = frame.beta_deg;
-    std::optional<ReferenceResult> reference;
-    if (config.solver) {
-      const PluginInfo& solver = *config.solver->plugin;
-      const ParamArguments& values = config.solver->values;
-      // The time is solved as for any run, recorded or not, so recording changes no number.
-      reference = cache != nullptr ? cache->Solve(solver, values, instance)
-                                   : SolveReference(solver, values, instance);
-      if (record && reference->ok) {
-        // The motion is sampled every dt, or every k dt when dt would give more than
-        // kMaxReferenceSamples samples: bounded memory, and still on the run's time grid.
-        const double per_dt = reference->optimal_time / instance.dt;
-        const double k =
-            std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
-        const ReferenceResult sampled = SolveReference(solver, values, instance, k * instance.dt);
-        if (sampled.ok) {
-          row.optimal.reserve(sampled.trajectory.size());
-          for (const ReferenceSample& p : sampled.trajectory) row.optimal.push_back(p);
-        }
-      }
-    }
-    const RunMetrics m = Simulate(
-        *config.world.plugin, config.world.values, *config.controller.plugin,
-        config.controller.values, instance,
-        SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
-        record ? &row.trajectory : nullptr);
-    row.status = RunStatusName(m.status);
-    row.steps = m.steps;
-    row.reached = m.reached;
-    row.max_sigma = m.max_sigma;
-    row.mean_sigma = m.mean_sigma;
-    row.path_length_a = m.path_length_a;
-    row.path_length_b = m.path_length_b;
-    row.error = m.error;
-    row.wall_us = m.wall_us;
-    if (reference && reference->ok) {
-      row.optimal_time = reference->optimal_time;
-      if (reference->optimal_time > 0.0 && m.status != RunStatus::kError) {
-        const double ratio = static_cast<double>(m.steps) * instance.dt / reference->optimal_time;
-        if (std::isfinite(ratio)) {
-          row.ratio = ratio;
-        } else {
-          row.status = "error";
-          row.error = "ratio = steps * dt / optimal_time = " + std::to_string(m.steps) + " * " +
-                      FormatNumber(instance.dt) + " / " + FormatNumber(reference->optimal_time) +
-                      " overflows double precision; rescale the instance";
-        }
-      }
-    }
+    RunResolvedPoint(config, instance, record, cache, stop, result);
   } catch (const std::exception& e) {
     row.status = "error";
     row.error = e.what();
@@ -152,7 +161,7 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
     if (row.world.empty()) row.world = "?";
     if (row.params_json.empty()) row.params_json = "{}";
   }
-  return row;
+  return std::move(result.row);
 }
 
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {

@@ -14,10 +14,14 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "config.h"
+#include "instance.h"
 #include "plugin_registry.h"
+#include "reference.h"
 #include "results_store.h"
 #include "sweep.h"
 
@@ -74,6 +78,24 @@ class ReferenceCache {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A point's results: its DB row, and what a row leaves out but a single run reports.
+struct PointResult {
+  RunRecord row;
+  double final_error_a = 0.0, final_error_b = 0.0;  ///< |g - p| of each robot at the end
+  std::optional<ReferenceResult> reference;         ///< the solver's answer, without motion
+};
+
+/// The part of a point after its config is resolved and its instance built: paper frame,
+/// reference solve (if [solver]; sampled into row.optimal when `record`), simulation (recorded
+/// into row.trajectory when `record`) and ratio. Fills every field of the row but point_index,
+/// point_key, controller, world, solver and params_json, in place, so that what was filled before
+/// a throw stays. The sweep's points and a single run both go through it, so each number is
+/// computed in one place. A ratio that overflows makes the row an error. `cache` and `stop` may
+/// be null (see RunPoint).
+/// @throws what the solver or the plugins throw (RunPoint turns it into an error row).
+void RunResolvedPoint(const ExperimentConfig& config, const Instance& instance, bool record,
+                      ReferenceCache* cache, const std::atomic<bool>* stop, PointResult& result);
 
 /// One point: config, instance, reference solve (if [solver]) and simulation, as a DB row, with
 /// the trajectories when [run] record selects it. A point that fails in any way is a row with

@@ -60,6 +60,7 @@ set(LADDER_FIXTURE_ROOT ${FIXTURE_ROOT} CACHE INTERNAL "Folder of the test-fixtu
 add_executable(engine_test
   config_test.cc
   crc32_test.cc
+  experiment_test.cc
   instance_test.cc
   plugin_registry_test.cc
   record_filter_test.cc

@@ -1,0 +1,221 @@
+// The experiment lifecycle as an engine API (experiment.h), without the CLI: a single run is the
+// one point of a sweep, a sweep's experiment starts and resumes under the refusal rules, and a
+// refused resume changes nothing stored.
+#include "experiment.h"
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "config.h"
+#include "error.h"
+#include "plugin_harness.h"
+
+namespace ladder {
+namespace {
+
+constexpr const char* kSingle = R"(
+name = "single"
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[solver]
+plugin = "lower_bound"
+[instance]
+L = 300
+alpha_deg = 20
+)";
+
+constexpr const char* kSweep = R"(
+name = "lifecycle"
+[world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[solver]
+plugin = "lower_bound"
+[instance]
+L = 200
+alpha_deg = 10
+[sweep]
+"instance.alpha_deg" = { from = 10, to = 80, step = 10 }
+"controller.gain" = [0.25, 1.0]
+)";
+
+const PluginRegistry& Registry() {
+  return testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "ladder-experiment-XXXXXX");
+    path_ = mkdtemp(pattern.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Experiment, TheFingerprintChangesWithTheTextAndWithEachOverrideAndTheirOrder) {
+  const std::string a = ConfigFingerprint(kSweep, {});
+  EXPECT_EQ(a.size(), 64u);
+  EXPECT_EQ(a, ConfigFingerprint(kSweep, {}));
+  EXPECT_NE(a, ConfigFingerprint(std::string(kSweep) + " ", {}));
+  const std::string one = ConfigFingerprint(kSweep, {"instance.L=300"});
+  EXPECT_NE(a, one);
+  EXPECT_NE(one, ConfigFingerprint(kSweep, {"instance.L=301"}));
+  EXPECT_NE(ConfigFingerprint(kSweep, {"instance.L=300", "controller.gain=2"}),
+            ConfigFingerprint(kSweep, {"controller.gain=2", "instance.L=300"}));
+}
+
+TEST(Experiment, ASingleRunIsTheOnePointOfASweep) {
+  const ExperimentConfig config = ParseConfig(kSingle, "single.toml", {}, Registry());
+  const PointResult single = RunSingle(config);
+  const SweepInput input{kSingle, "single.toml", {}, SweepPlan::Parse(kSingle, "single.toml")};
+  ASSERT_EQ(input.plan.size(), 1u);
+  const RunRecord point = RunPoint(input, 0, Registry());
+  const RunRecord& s = single.row;
+  EXPECT_EQ(s.status, "reached");
+  EXPECT_EQ(s.status, point.status);
+  EXPECT_EQ(s.steps, point.steps);
+  EXPECT_EQ(s.reached, point.reached);
+  EXPECT_EQ(s.L, point.L);
+  EXPECT_EQ(s.alpha_deg, point.alpha_deg);
+  EXPECT_EQ(s.beta_deg, point.beta_deg);
+  ASSERT_TRUE(s.optimal_time.has_value());
+  EXPECT_EQ(s.optimal_time, point.optimal_time);
+  ASSERT_TRUE(s.ratio.has_value());
+  EXPECT_EQ(s.ratio, point.ratio);
+  EXPECT_EQ(*s.ratio, static_cast<double>(s.steps) * config.run.dt / *s.optimal_time);
+  EXPECT_EQ(s.max_sigma, point.max_sigma);
+  EXPECT_EQ(s.mean_sigma, point.mean_sigma);
+  EXPECT_EQ(s.path_length_a, point.path_length_a);
+  EXPECT_EQ(s.path_length_b, point.path_length_b);
+  ASSERT_TRUE(single.reference.has_value());
+  EXPECT_TRUE(single.reference->ok);
+  EXPECT_LE(single.final_error_a, config.run.tolerance);
+  EXPECT_LE(single.final_error_b, config.run.tolerance);
+  EXPECT_TRUE(s.trajectory.empty());
+  EXPECT_TRUE(s.optimal.empty());
+}
+
+TEST(Experiment, ASingleRunOfAnInstanceItCannotBuildNamesTheInstanceTable) {
+  const ExperimentConfig config =
+      ParseConfig(kSingle, "single.toml", {"instance.L=1e9"}, Registry());
+  try {
+    RunSingle(config);
+    FAIL() << "L beyond a million ladder lengths must be refused";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(config.instance_location + ": ", 0), 0u) << e.what();
+  }
+}
+
+TEST(Experiment, StartsRunsAndResumesStoringEachPointOnce) {
+  const TempDir dir;
+  const SweepInput input{kSweep, "lifecycle.toml", {}, SweepPlan::Parse(kSweep, "l.toml")};
+  ExperimentOptions options;
+  options.db = dir.File("r.db");
+  options.threads = 2;
+  int64_t id = 0;
+  {
+    Experiment e(input, Registry(), options);
+    EXPECT_EQ(e.db(), options.db);
+    EXPECT_EQ(e.threads(), 2);
+    EXPECT_EQ(e.already_stored(), 0u);
+    EXPECT_EQ(e.status(), "running");
+    const SweepSummary s = e.Run();
+    EXPECT_EQ(s.points, input.plan.size());
+    EXPECT_EQ(e.status(), "done");
+    EXPECT_THROW(e.Run(), std::logic_error);
+    id = e.id();
+  }
+  options.resume = true;
+  Experiment again(input, Registry(), options);
+  EXPECT_EQ(again.id(), id);
+  EXPECT_EQ(again.already_stored(), input.plan.size());
+  EXPECT_EQ(again.Run().points, 0u);
+  EXPECT_EQ(again.status(), "done");
+}
+
+TEST(Experiment, ARefusedResumeSaysWhyAndChangesNothingStored) {
+  const TempDir dir;
+  const SweepPlan plan = SweepPlan::Parse(kSweep, "l.toml");
+  ExperimentOptions options;
+  options.db = dir.File("r.db");
+  options.threads = 1;
+  options.shard_count = 2;
+  {
+    const SweepInput input{kSweep, "lifecycle.toml", {}, plan};
+    Experiment(input, Registry(), options).Run();
+  }
+  const std::string before = Bytes(options.db);
+  options.resume = true;
+  auto refusal = [&](const std::vector<std::string>& overrides, const ExperimentOptions& o) {
+    const SweepInput input{kSweep, "lifecycle.toml", overrides, plan};
+    try {
+      Experiment e(input, Registry(), o);
+      return std::string("not refused");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_NE(refusal({"instance.L=300"}, options).find("differ from those experiment 1"),
+            std::string::npos);
+  ExperimentOptions other_shard = options;
+  other_shard.shard_index = 1;
+  EXPECT_NE(refusal({}, other_shard).find("resume it with --shard 0/2"), std::string::npos);
+  ExperimentOptions missing = options;
+  missing.db = dir.File("missing.db");
+  EXPECT_NE(refusal({}, missing).find("there is no results DB"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(missing.db));
+  EXPECT_EQ(Bytes(options.db), before);
+  // And the right shard still resumes.
+  EXPECT_EQ(refusal({}, options), "not refused");
+}
+
+TEST(Experiment, WarningsAboutThePluginsReachTheCallerEvenWhenTheResumeIsRefused) {
+  const TempDir dir;
+  // The shadow folder holds a second go_to_goal: a warning names every copy.
+  PluginRegistry registry;
+  registry.Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins",
+                 std::string(LADDER_FIXTURE_ROOT) + "/shadow"});
+  const SweepPlan plan = SweepPlan::Parse(kSweep, "l.toml");
+  ExperimentOptions options;
+  options.db = dir.File("r.db");
+  std::vector<std::string> warnings;
+  options.warn = [&](const std::string& w) { warnings.push_back(w); };
+  {
+    const SweepInput input{kSweep, "lifecycle.toml", {}, plan};
+    Experiment(input, registry, options).Run();
+  }
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("go_to_goal"), std::string::npos) << warnings[0];
+  // A refused resume still says it: the copy that won may be why the resume is refused.
+  warnings.clear();
+  options.resume = true;
+  const SweepInput changed{kSweep, "lifecycle.toml", {"instance.L=300"}, plan};
+  EXPECT_THROW(Experiment(changed, registry, options), InputError);
+  EXPECT_EQ(warnings.size(), 1u);
+}
+
+}  // namespace
+}  // namespace ladder
