@@ -44,27 +44,59 @@ namespace {
 using PartIntegral = int (*)(double phi, double k, gsl_mode_t mode, gsl_sf_result* result);
 using WholeIntegral = int (*)(double k, gsl_mode_t mode, gsl_sf_result* result);
 
-double ReducedIntegral(PartIntegral part, WholeIntegral whole, const char* name, double phi,
-                       double k) {
-  const Reduced p = ReducePhi(phi);
-  gsl_sf_result r, complete{0.0, 0.0};
-  const double value = Check(part(p.r, k, GSL_PREC_DOUBLE, &r), r, name, phi, k);
-  if (p.n == 0.0) return value;
-  return value + 2.0 * p.n * Check(whole(k, GSL_PREC_DOUBLE, &complete), complete, name, phi, k);
-}
+enum class Kind { kF, kE, kD };
+
+// F, E or D of any phi, with the complete integral of the last modulus remembered per kind.
+// Both ends of an interval, and the grid's deltas at one c, need the same complete integral;
+// GSL computes it (another Carlson integral) in full every time. Reuse gives the same bits: it is
+// the same function of the same k.
+class Integrals {
+ public:
+  double Value(Kind kind, double phi, double k) {
+    static constexpr std::array<PartIntegral, 3> kPart = {&gsl_sf_ellint_F_e, &gsl_sf_ellint_E_e,
+                                                          &gsl_sf_ellint_D_e};
+    static constexpr std::array<const char*, 3> kName = {"F", "E", "D"};
+    const auto i = static_cast<size_t>(kind);
+    const Reduced p = ReducePhi(phi);
+    gsl_sf_result r;
+    const double value = Check(kPart[i](p.r, k, GSL_PREC_DOUBLE, &r), r, kName[i], phi, k);
+    if (p.n == 0.0) return value;
+    return value + 2.0 * p.n * Complete(i, phi, k);
+  }
+
+ private:
+  double Complete(size_t i, double phi, double k) {
+    static constexpr std::array<WholeIntegral, 3> kWhole = {
+        &gsl_sf_ellint_Kcomp_e, &gsl_sf_ellint_Ecomp_e, &gsl_sf_ellint_Dcomp_e};
+    static constexpr std::array<const char*, 3> kName = {"F", "E", "D"};
+    Entry& e = complete_[i];
+    if (!(e.k == k)) {  // also when nothing is remembered yet (NaN)
+      gsl_sf_result complete{0.0, 0.0};
+      e.value = Check(kWhole[i](k, GSL_PREC_DOUBLE, &complete), complete, kName[i], phi, k);
+      e.k = k;
+    }
+    return e.value;
+  }
+
+  struct Entry {
+    double k = std::numeric_limits<double>::quiet_NaN();
+    double value = 0.0;
+  };
+  std::array<Entry, 3> complete_;
+};
 
 }  // namespace
 
 double EllipticF(double phi, double k) {
-  return ReducedIntegral(&gsl_sf_ellint_F_e, &gsl_sf_ellint_Kcomp_e, "F", phi, k);
+  return Integrals().Value(Kind::kF, phi, k);
 }
 
 double EllipticE(double phi, double k) {
-  return ReducedIntegral(&gsl_sf_ellint_E_e, &gsl_sf_ellint_Ecomp_e, "E", phi, k);
+  return Integrals().Value(Kind::kE, phi, k);
 }
 
 double EllipticD(double phi, double k) {
-  return ReducedIntegral(&gsl_sf_ellint_D_e, &gsl_sf_ellint_Dcomp_e, "D", phi, k);
+  return Integrals().Value(Kind::kD, phi, k);
 }
 
 bool Theorem1Holds(double a, double b, double L) {
@@ -81,49 +113,80 @@ double WrapAngle(double x) {
   return w;
 }
 
-// F, E or D integrated from phi1 to phi2 (phi1 < phi2) with modulus k > 0. For k < 1 any
-// interval works. For k >= 1 the integrands are real only where k |sin(phi)| < 1, so the
-// interval must lie inside one cell (m pi - asin(1/k), m pi + asin(1/k)); both ends are then
-// shifted by m pi (the integrands have period pi) into GSL's range |phi| <= pi/2.
-enum class Kind { kF, kE, kD };
-double Integral(Kind kind, double phi, double k) {
-  switch (kind) {
-    case Kind::kF:
-      return EllipticF(phi, k);
-    case Kind::kE:
-      return EllipticE(phi, k);
-    default:
-      return EllipticD(phi, k);
-  }
-}
-double IntervalIntegral(Kind kind, double phi1, double phi2, double k) {
-  if (k < 1.0) return Integral(kind, phi2, k) - Integral(kind, phi1, k);
+// For k >= 1 the integrands are real only where k |sin(phi)| < 1, so an interval must lie inside
+// one cell (m pi - asin(1/k), m pi + asin(1/k)); its ends shifted by m pi (the integrands have
+// period pi) are then in GSL's range |phi| <= pi/2.
+struct Cell {
+  bool inside;
+  double r1, r2;
+};
+Cell CellOf(double phi1, double phi2, double k) {
   const double m = std::nearbyint(0.5 * (phi1 + phi2) / kPi);
   const double r1 = phi1 - m * kPi, r2 = phi2 - m * kPi;
   const double edge = std::asin(1.0 / k);
-  // Outside the cell the ladder would reach theta' = 0: no such motion. Reported as NaN, not as
-  // an exception, because the root finder probes such points all the time.
-  if (!(r1 > -edge && r2 < edge)) return std::numeric_limits<double>::quiet_NaN();
-  return Integral(kind, r2, k) - Integral(kind, r1, k);
+  return {r1 > -edge && r2 < edge, r1, r2};
 }
+
+// Equations (12)-(14) of one instance (a, b, L), in the cancellation-free form of
+// docs/reference-solver.md section 8. The search evaluates them about a thousand times per
+// instance; what does not depend on (c, delta) is computed once, and the complete integrals are
+// shared, with the same arithmetic in the same order as a single evaluation, so every value is
+// the same to the last bit.
+class Equations {
+ public:
+  Equations(double a, double b, double L)
+      : a_(a),
+        b_(b),
+        L_(L),
+        half_cos_(0.5 * (std::cos(a) - std::cos(b))),
+        half_sin_(0.5 * (std::sin(a) - std::sin(b))) {}
+
+  double a() const { return a_; }
+  double b() const { return b_; }
+  double L() const { return L_; }
+  double half_cos() const { return half_cos_; }
+  double half_sin() const { return half_sin_; }
+
+  Eigen::Vector2d Residual(double c, double delta) {
+    const double sa = std::sin(a_ + delta), sb = std::sin(b_ + delta);
+    const double root_a = std::sqrt(std::max(0.0, 1.0 - c * c * sa * sa));
+    const double root_b = std::sqrt(std::max(0.0, 1.0 - c * c * sb * sb));
+    // P = [sqrt(1 - c^2 sin^2(a+d)) - sqrt(1 - c^2 sin^2(b+d))] / (2c), rationalised.
+    const double P = c * (sb * sb - sa * sa) / (2.0 * (root_a + root_b));
+    // Q = [F(b+d) - F(a+d) - E(b+d) + E(a+d)] / (2c) = c [D(b+d) - D(a+d)] / 2.
+    const double Q = 0.5 * c * Interval(Kind::kD, a_ + delta, b_ + delta, c);
+    const double cd = std::cos(delta), sd = std::sin(delta);
+    return Eigen::Vector2d(half_cos_ + cd * P + sd * Q - L_, half_sin_ - sd * P + cd * Q);
+  }
+
+  double Time(double c, double delta) {
+    return 0.5 * Interval(Kind::kF, a_ + delta, b_ + delta, c);
+  }
+
+ private:
+  // F, E or D integrated from phi1 to phi2 (phi1 < phi2) with modulus k > 0.
+  double Interval(Kind kind, double phi1, double phi2, double k) {
+    if (k < 1.0) return integrals_.Value(kind, phi2, k) - integrals_.Value(kind, phi1, k);
+    const Cell cell = CellOf(phi1, phi2, k);
+    // Outside the cell the ladder would reach theta' = 0: no such motion. Reported as NaN, not
+    // as an exception, because the root finder probes such points all the time.
+    if (!cell.inside) return std::numeric_limits<double>::quiet_NaN();
+    return integrals_.Value(kind, cell.r2, k) - integrals_.Value(kind, cell.r1, k);
+  }
+
+  double a_, b_, L_;
+  double half_cos_, half_sin_;  // 0.5 (cos a - cos b), 0.5 (sin a - sin b)
+  Integrals integrals_;
+};
 
 }  // namespace
 
 Eigen::Vector2d Theorem2Residual(double c, double delta, double a, double b, double L) {
-  const double sa = std::sin(a + delta), sb = std::sin(b + delta);
-  const double root_a = std::sqrt(std::max(0.0, 1.0 - c * c * sa * sa));
-  const double root_b = std::sqrt(std::max(0.0, 1.0 - c * c * sb * sb));
-  // P = [sqrt(1 - c^2 sin^2(a+d)) - sqrt(1 - c^2 sin^2(b+d))] / (2c), rationalised.
-  const double P = c * (sb * sb - sa * sa) / (2.0 * (root_a + root_b));
-  // Q = [F(b+d) - F(a+d) - E(b+d) + E(a+d)] / (2c) = c [D(b+d) - D(a+d)] / 2.
-  const double Q = 0.5 * c * IntervalIntegral(Kind::kD, a + delta, b + delta, c);
-  const double cd = std::cos(delta), sd = std::sin(delta);
-  return Eigen::Vector2d(0.5 * (std::cos(a) - std::cos(b)) + cd * P + sd * Q - L,
-                         0.5 * (std::sin(a) - std::sin(b)) - sd * P + cd * Q);
+  return Equations(a, b, L).Residual(c, delta);
 }
 
 double Theorem2Time(double c, double delta, double a, double b) {
-  return 0.5 * IntervalIntegral(Kind::kF, a + delta, b + delta, c);
+  return Equations(a, b, 0.0).Time(c, delta);
 }
 
 namespace {
@@ -139,7 +202,8 @@ double WFromC(double c) {
 }
 
 struct RootProblem {
-  double a, b, L, side;
+  Equations* equations;
+  double side;
 };
 
 int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
@@ -147,7 +211,7 @@ int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
   const double c = CFromW(gsl_vector_get(x, 0), p->side);
   if (!(c > 0.0 && std::isfinite(c) && c != 1.0)) return GSL_EDOM;
   try {
-    const Eigen::Vector2d r = Theorem2Residual(c, gsl_vector_get(x, 1), p->a, p->b, p->L);
+    const Eigen::Vector2d r = p->equations->Residual(c, gsl_vector_get(x, 1));
     if (!std::isfinite(r.x()) || !std::isfinite(r.y())) return GSL_EDOM;
     gsl_vector_set(f, 0, r.x());
     gsl_vector_set(f, 1, r.y());
@@ -157,30 +221,283 @@ int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
   }
 }
 
+struct Start {
+  double norm, c, delta;
+};
+
+bool ByNorm(const Start& x, const Start& y) {
+  return x.norm < y.norm;
+}
+
+// The max norm of (12)-(13) at a grid point, or NaN when the point is not a start (no motion, or
+// GSL refused).
+double GridNorm(Equations& eq, double c, double delta) {
+  try {
+    return eq.Residual(c, delta).lpNorm<Eigen::Infinity>();
+  } catch (const std::domain_error&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+// The grid of starting points (c values times equally spaced deltas), and which of its points
+// have the smallest residuals: the search refines those. The plain way evaluates the residual
+// at every point and sorts; that is most of the search's time, and nearly every point is far
+// from a root. Here a point is evaluated only if a lower bound on its residual, cheap and proven
+// (below), does not already exceed the residual of `starts` points evaluated exactly. The
+// points kept, their residuals and their order are the plain way's, unless two of them have
+// the same residual (the plain way's sort then orders them in a way only the whole grid
+// decides); the caller checks whether such an order can matter, and asks for the plain way.
+class Grid {
+ public:
+  Grid(Equations& eq, const SearchGrid& search)
+      : eq_(eq), search_(search), columns_(static_cast<size_t>(search.delta_count)) {
+    norms_.assign(search.c_values.size() * columns_, kNotEvaluated);
+  }
+
+  double Delta(size_t j) const {
+    return -kPi + 2.0 * kPi * static_cast<int>(j) / search_.delta_count;
+  }
+
+  // The plain way: every point, in order, sorted by residual; the best `starts`.
+  std::vector<Start> Plain() {
+    std::vector<Start> grid;
+    grid.reserve(norms_.size());
+    for (size_t i = 0; i < search_.c_values.size(); ++i) {
+      for (size_t j = 0; j < columns_; ++j) {
+        const double n = Norm(i, j);
+        if (std::isfinite(n)) grid.push_back({n, search_.c_values[i], Delta(j)});
+      }
+    }
+    std::sort(grid.begin(), grid.end(), ByNorm);
+    if (grid.size() > search_.starts) grid.resize(search_.starts);
+    return grid;
+  }
+
+  // The same points found by bounds, in the same order except among points of equal residual,
+  // and followed by any points whose residual equals that of the last one.
+  std::vector<Start> Bounded();
+
+ private:
+  static constexpr double kNotEvaluated = -1.0;
+
+  double Norm(size_t i, size_t j) {
+    double& n = norms_[i * columns_ + j];
+    if (n == kNotEvaluated) n = GridNorm(eq_, search_.c_values[i], Delta(j));
+    return n;
+  }
+
+  Equations& eq_;
+  const SearchGrid& search_;
+  size_t columns_;
+  std::vector<double> norms_;  // NaN: not a start
+};
+
+std::vector<Start> Grid::Bounded() {
+  // Per delta: what the bound needs of the angles.
+  struct Angles {
+    double delta, cd, sd, sa, sb, s2a, s2b, span;
+  };
+  std::vector<Angles> angles(columns_);
+  for (size_t j = 0; j < columns_; ++j) {
+    Angles& g = angles[j];
+    g.delta = Delta(j);
+    g.cd = std::cos(g.delta);
+    g.sd = std::sin(g.delta);
+    const double phi1 = eq_.a() + g.delta, phi2 = eq_.b() + g.delta;
+    g.sa = std::sin(phi1);
+    g.sb = std::sin(phi2);
+    g.s2a = std::sin(2.0 * phi1);
+    g.s2b = std::sin(2.0 * phi2);
+    g.span = phi2 - phi1;
+  }
+  // A lower bound on the max norm of (r1, r2) at every point that may be a start. For 0 < c < 1,
+  // Q = (c/2) I with I = integral of sin^2 / sqrt(1 - c^2 sin^2) from a + delta to b + delta, and
+  // 1 <= 1/sqrt(1 - c^2 sin^2) <= 1/sqrt(1 - c^2) gives S <= I <= S / sqrt(1 - c^2) with
+  // S = integral of sin^2 = span/2 - (sin 2(b+delta) - sin 2(a+delta))/4, in closed form; P is
+  // exact. So r1 = half_cos + cos(delta) P - L + sin(delta) Q and r2 = half_sin - sin(delta) P +
+  // cos(delta) Q lie in intervals, and the bound is the larger distance of those from 0. A
+  // margin of 1e-9 of the terms' size covers the rounding of both the bound and the residual
+  // (GSL's integrals are good to about 1e-15). For c >= 1 there is no bound: a point inside its
+  // cell is evaluated, and a point outside is no start (the residual is NaN there).
+  struct Candidate {
+    double bound;
+    size_t index;
+  };
+  std::vector<Candidate> candidates;
+  candidates.reserve(norms_.size());
+  for (size_t i = 0; i < search_.c_values.size(); ++i) {
+    const double c = search_.c_values[i];
+    for (size_t j = 0; j < columns_; ++j) {
+      const Angles& g = angles[j];
+      const size_t index = i * columns_ + j;
+      if (!(c > 0.0 && c < 1.0)) {
+        if (c >= 1.0 && !CellOf(eq_.a() + g.delta, eq_.b() + g.delta, c).inside) {
+          norms_[index] = std::numeric_limits<double>::quiet_NaN();
+          continue;
+        }
+        candidates.push_back({-std::numeric_limits<double>::infinity(), index});
+        continue;
+      }
+      const double root_a = std::sqrt(std::max(0.0, 1.0 - c * c * g.sa * g.sa));
+      const double root_b = std::sqrt(std::max(0.0, 1.0 - c * c * g.sb * g.sb));
+      const double P = c * (g.sb * g.sb - g.sa * g.sa) / (2.0 * (root_a + root_b));
+      const double S = std::max(0.0, 0.5 * g.span - 0.25 * (g.s2b - g.s2a));
+      const double q_low = 0.5 * c * S, q_high = q_low / std::sqrt(1.0 - c * c);
+      const double base1 = eq_.half_cos() + g.cd * P - eq_.L();
+      const double base2 = eq_.half_sin() - g.sd * P;
+      auto distance = [](double base, double f, double lo, double hi) {
+        const double x = base + f * lo, y = base + f * hi;
+        return std::max({0.0, std::min(x, y), -std::max(x, y)});
+      };
+      const double bound =
+          std::max(distance(base1, g.sd, q_low, q_high), distance(base2, g.cd, q_low, q_high));
+      const double margin = 1e-9 * (1.0 + std::abs(eq_.L()) + std::abs(P) + q_high);
+      // A NaN bound (it cannot arise from the terms above, but it would break the ordering below)
+      // means the point is evaluated.
+      const double key = bound - margin;
+      candidates.push_back(
+          {std::isnan(key) ? -std::numeric_limits<double>::infinity() : key, index});
+    }
+  }
+  // Evaluate the `starts` points of smallest bound, then every other point whose bound does not
+  // exceed the residual of the `starts`-th best point evaluated so far (a threshold that only
+  // falls). A point left out has a residual above that threshold, so it is not among the best.
+  const size_t want = search_.starts;
+  std::vector<Start> evaluated;
+  std::vector<double> best;  // the smallest finite residuals so far, at most `want`, sorted
+  auto evaluate = [&](const Candidate& cand) {
+    const size_t i = cand.index / columns_, j = cand.index % columns_;
+    const double n = Norm(i, j);
+    if (!std::isfinite(n)) return;
+    evaluated.push_back({n, search_.c_values[i], angles[j].delta});
+    if (best.size() < want || n < best.back()) {
+      best.insert(std::upper_bound(best.begin(), best.end(), n), n);
+      if (best.size() > want) best.pop_back();
+    }
+  };
+  auto threshold = [&] {
+    return best.size() < want ? std::numeric_limits<double>::infinity() : best.back();
+  };
+  const size_t first = std::min(want, candidates.size());
+  std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(first),
+                   candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
+  for (size_t k = 0; k < first; ++k) evaluate(candidates[k]);
+  for (size_t k = first; k < candidates.size(); ++k) {
+    if (!(candidates[k].bound > threshold())) evaluate(candidates[k]);
+  }
+  std::sort(evaluated.begin(), evaluated.end(), ByNorm);
+  // Points of the same residual as the last one kept stay too: which of them the plain way
+  // keeps depends on its sort (see FindExtremals).
+  size_t keep = std::min(want, evaluated.size());
+  while (keep > 0 && keep < evaluated.size() && evaluated[keep].norm == evaluated[keep - 1].norm) {
+    ++keep;
+  }
+  evaluated.resize(keep);
+  return evaluated;
+}
+
+// Where one start's hybrid iteration ends: a candidate (c, delta), or nothing.
+struct Outcome {
+  bool candidate = false;
+  double c = 0.0, delta = 0.0;
+};
+
+class RootSearch {
+ public:
+  RootSearch(Equations& eq, double tolerance)
+      : eq_(eq),
+        tolerance_(tolerance),
+        problem_{&eq, -1.0},
+        function_{&RootFunction, 2, &problem_},
+        solver_(gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 2),
+                &gsl_multiroot_fsolver_free),
+        x_(gsl_vector_alloc(2), &gsl_vector_free) {}
+
+  // The iteration from one start is a fixed function of the start; each start's outcome is
+  // remembered, so ordering the same starts again costs nothing.
+  Outcome Run(const Start& s) {
+    for (const auto& [c, delta, outcome] : done_) {
+      if (c == s.c && delta == s.delta) return outcome;
+    }
+    const Outcome o = Iterate(s);
+    done_.push_back({s.c, s.delta, o});
+    return o;
+  }
+
+ private:
+  Outcome Iterate(const Start& s) {
+    Outcome o;
+    problem_.side = s.c < 1.0 ? -1.0 : 1.0;
+    gsl_vector_set(x_.get(), 0, WFromC(s.c));
+    gsl_vector_set(x_.get(), 1, s.delta);
+    if (gsl_multiroot_fsolver_set(solver_.get(), &function_, x_.get()) != GSL_SUCCESS) return o;
+    int status = GSL_CONTINUE;
+    for (int iteration = 0; iteration < 200 && status == GSL_CONTINUE; ++iteration) {
+      if (gsl_multiroot_fsolver_iterate(solver_.get()) != GSL_SUCCESS) break;
+      status = gsl_multiroot_test_residual(solver_.get()->f, tolerance_);
+    }
+    // Near c = 1 the equations are so steep that rounding c to a double alone leaves residuals
+    // up to about 1e-7, and the solver stops there ("no progress"). Such a point is still a
+    // candidate: integrating its motion decides whether it is accepted.
+    if (status != GSL_SUCCESS &&
+        gsl_multiroot_test_residual(solver_.get()->f, 1e-6 * std::max(1.0, eq_.L())) !=
+            GSL_SUCCESS) {
+      return o;
+    }
+    o.c = CFromW(gsl_vector_get(solver_.get()->x, 0), problem_.side);
+    o.delta = WrapAngle(gsl_vector_get(solver_.get()->x, 1));
+    o.candidate = o.c > 0.0 && std::isfinite(o.c) && o.c != 1.0;
+    return o;
+  }
+
+  struct Done {
+    double c, delta;
+    Outcome outcome;
+  };
+  Equations& eq_;
+  double tolerance_;
+  RootProblem problem_;
+  gsl_multiroot_function function_;
+  std::unique_ptr<gsl_multiroot_fsolver, decltype(&gsl_multiroot_fsolver_free)> solver_;
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x_;
+  std::vector<Done> done_;
+};
+
+// Adds a start's candidate to `found` unless it repeats one found before (c within 1e-9
+// relative and delta within 1e-9) or its time is not a finite positive number. Returns whether
+// it was added. The time is computed only for a candidate that is new.
+bool Collect(Equations& eq, const Outcome& o, std::vector<Extremal>* found) {
+  if (!o.candidate) return false;
+  const bool duplicate = std::any_of(found->begin(), found->end(), [&](const Extremal& f) {
+    return std::abs(f.c - o.c) < 1e-9 * std::max(1.0, o.c) &&
+           std::abs(WrapAngle(f.delta - o.delta)) < 1e-9;
+  });
+  if (duplicate) return false;
+  Extremal e;
+  e.c = o.c;
+  e.delta = o.delta;
+  try {
+    e.time = eq.Time(e.c, e.delta);
+    e.residual = eq.Residual(e.c, e.delta).lpNorm<Eigen::Infinity>();
+  } catch (const std::domain_error&) {
+    return false;
+  }
+  if (!std::isfinite(e.time) || e.time <= 0.0) return false;
+  found->push_back(e);
+  return true;
+}
+
 }  // namespace
 
 std::vector<Extremal> FindExtremals(double a, double b, double L, const SearchGrid& search) {
+  Equations eq(a, b, L);
   // Starting points: c from pure rotation about the centre (c -> 0) through almost the Theorem 1
   // motion (c -> 1, delta -> pi/2) to motions that turn little and glide along the ladder
   // (c > 1), delta all round; the best few by residual are refined.
-  struct Start {
-    double norm, c, delta;
-  };
-  std::vector<Start> grid;
-  grid.reserve(search.c_values.size() * static_cast<size_t>(search.delta_count));
-  for (double c : search.c_values) {
-    for (int j = 0; j < search.delta_count; ++j) {
-      const double delta = -kPi + 2.0 * kPi * j / search.delta_count;
-      try {
-        const double n = Theorem2Residual(c, delta, a, b, L).lpNorm<Eigen::Infinity>();
-        if (std::isfinite(n)) grid.push_back({n, c, delta});
-      } catch (const std::domain_error&) {
-      }
-    }
-  }
-  std::sort(grid.begin(), grid.end(),
-            [](const Start& x, const Start& y) { return x.norm < y.norm; });
-  if (grid.size() > search.starts) grid.resize(search.starts);
+  Grid grid(eq, search);
+  std::vector<Start> starts = search.bounded ? grid.Bounded() : grid.Plain();
+  const size_t grid_starts = starts.size();
   // For c -> 1 the motion lingers, gliding along its own axis, where sin(theta + delta) = +-1;
   // the roots' basins in delta are then far narrower than any fixed grid. Start with the
   // lingering angle theta* = +-pi/2 - delta at several places between a and b.
@@ -190,85 +507,72 @@ std::vector<Extremal> FindExtremals(double a, double b, double L, const SearchGr
       const double theta = a + (b - a) * j / search.linger_positions;
       for (double cell : {kPi / 2, -kPi / 2}) {
         const double delta = WrapAngle(cell - theta);
-        try {
-          const double n = Theorem2Residual(1.0 - gap, delta, a, b, L).lpNorm<Eigen::Infinity>();
-          if (std::isfinite(n)) lingering.push_back({n, 1.0 - gap, delta});
-        } catch (const std::domain_error&) {
-        }
+        const double n = GridNorm(eq, 1.0 - gap, delta);
+        if (std::isfinite(n)) lingering.push_back({n, 1.0 - gap, delta});
       }
     }
   }
-  std::sort(lingering.begin(), lingering.end(),
-            [](const Start& x, const Start& y) { return x.norm < y.norm; });
+  std::sort(lingering.begin(), lingering.end(), ByNorm);
   if (lingering.size() > search.linger_starts) lingering.resize(search.linger_starts);
-  grid.insert(grid.end(), lingering.begin(), lingering.end());
   // Near c = 0 (instances close to a pure rotation about the midpoint) the residual is
   // r0 + c g(delta) to first order; start where c g(delta) best cancels r0.
-  const Eigen::Vector2d r0 = Theorem2Residual(0.0, 0.0, a, b, L);
+  const Eigen::Vector2d r0 = eq.Residual(0.0, 0.0);
   std::vector<Start> small;
   constexpr double kProbe = 1e-6;
   for (int j = 0; j < search.delta_count; ++j) {
     const double delta = -kPi + 2.0 * kPi * j / search.delta_count;
-    const Eigen::Vector2d g = (Theorem2Residual(kProbe, delta, a, b, L) - r0) / kProbe;
+    const Eigen::Vector2d g = (eq.Residual(kProbe, delta) - r0) / kProbe;
     const double c = -g.dot(r0) / g.squaredNorm();
     if (std::isfinite(c) && c > 0.0 && c < 0.5) {
       small.push_back({(r0 + c * g).norm(), c, delta});
     }
   }
-  std::sort(small.begin(), small.end(),
-            [](const Start& x, const Start& y) { return x.norm < y.norm; });
+  std::sort(small.begin(), small.end(), ByNorm);
   if (small.size() > search.small_starts) small.resize(search.small_starts);
-  grid.insert(grid.end(), small.begin(), small.end());
+  auto append = [](std::vector<Start>& to, const std::vector<Start>& more) {
+    to.insert(to.end(), more.begin(), more.end());
+  };
+  append(starts, lingering);
+  append(starts, small);
 
-  RootProblem problem{a, b, L, -1.0};
-  gsl_multiroot_function function{&RootFunction, 2, &problem};
-  std::unique_ptr<gsl_multiroot_fsolver, decltype(&gsl_multiroot_fsolver_free)> solver(
-      gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 2), &gsl_multiroot_fsolver_free);
-  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(2), &gsl_vector_free);
-
-  std::vector<Extremal> found;
   const double tolerance = 1e-12 * std::max(1.0, L);
-  // c = 0, the pure rotation about the ladder's midpoint, is a root only on special instances
-  // and lies outside the solver's c > 0; it is checked directly.
-  if (Theorem2Residual(0.0, 0.0, a, b, L).lpNorm<Eigen::Infinity>() <= 1e3 * tolerance) {
-    Extremal rotation;
-    rotation.time = 0.5 * (b - a);
-    rotation.residual = Theorem2Residual(0.0, 0.0, a, b, L).lpNorm<Eigen::Infinity>();
-    found.push_back(rotation);
+  RootSearch roots(eq, tolerance);
+  // Every start, in order; a candidate that repeats an earlier one is dropped, so the order
+  // decides which of two nearly equal candidates is kept.
+  auto search_all = [&](const std::vector<Start>& order, std::vector<bool>* added) {
+    std::vector<Extremal> found;
+    // c = 0, the pure rotation about the ladder's midpoint, is a root only on special instances
+    // and lies outside the solver's c > 0; it is checked directly.
+    const double r0_norm = r0.lpNorm<Eigen::Infinity>();
+    if (r0_norm <= 1e3 * tolerance) {
+      Extremal rotation;
+      rotation.time = 0.5 * (b - a);
+      rotation.residual = r0_norm;
+      found.push_back(rotation);
+    }
+    for (const Start& s : order) {
+      const bool a_new_one = Collect(eq, roots.Run(s), &found);
+      if (added != nullptr) added->push_back(a_new_one);
+    }
+    return found;
+  };
+  std::vector<bool> added;
+  std::vector<Extremal> found = search_all(starts, &added);
+  // Grid points of equal residual are in an order of this search's own, not the plain way's,
+  // and at the end all of them are taken where the plain way takes some. Neither can matter if
+  // none of them added a candidate: what a start adds is a fixed function of the start and of
+  // what was found before it, so each of them, taken in any order or not at all, adds nothing to
+  // what was found before all of them. Otherwise the plain way's order is computed and the
+  // starts are taken again in it (their outcomes are remembered).
+  bool ambiguous = false;
+  for (size_t k = 0; search.bounded && k + 1 < grid_starts; ++k) {
+    if (starts[k].norm == starts[k + 1].norm && (added[k] || added[k + 1])) ambiguous = true;
   }
-  for (const Start& s : grid) {
-    problem.side = s.c < 1.0 ? -1.0 : 1.0;
-    gsl_vector_set(x.get(), 0, WFromC(s.c));
-    gsl_vector_set(x.get(), 1, s.delta);
-    if (gsl_multiroot_fsolver_set(solver.get(), &function, x.get()) != GSL_SUCCESS) continue;
-    int status = GSL_CONTINUE;
-    for (int iteration = 0; iteration < 200 && status == GSL_CONTINUE; ++iteration) {
-      if (gsl_multiroot_fsolver_iterate(solver.get()) != GSL_SUCCESS) break;
-      status = gsl_multiroot_test_residual(solver.get()->f, tolerance);
-    }
-    // Near c = 1 the equations are so steep that rounding c to a double alone leaves residuals
-    // up to about 1e-7, and the solver stops there ("no progress"). Such a point is still a
-    // candidate: integrating its motion decides whether it is accepted.
-    if (status != GSL_SUCCESS &&
-        gsl_multiroot_test_residual(solver.get()->f, 1e-6 * std::max(1.0, L)) != GSL_SUCCESS) {
-      continue;
-    }
-    Extremal e;
-    e.c = CFromW(gsl_vector_get(solver.get()->x, 0), problem.side);
-    e.delta = WrapAngle(gsl_vector_get(solver.get()->x, 1));
-    if (!(e.c > 0.0 && std::isfinite(e.c) && e.c != 1.0)) continue;
-    try {
-      e.time = Theorem2Time(e.c, e.delta, a, b);
-      e.residual = Theorem2Residual(e.c, e.delta, a, b, L).lpNorm<Eigen::Infinity>();
-    } catch (const std::domain_error&) {
-      continue;
-    }
-    if (!std::isfinite(e.time) || e.time <= 0.0) continue;
-    const bool duplicate = std::any_of(found.begin(), found.end(), [&](const Extremal& f) {
-      return std::abs(f.c - e.c) < 1e-9 * std::max(1.0, e.c) &&
-             std::abs(WrapAngle(f.delta - e.delta)) < 1e-9;
-    });
-    if (!duplicate) found.push_back(e);
+  if (ambiguous) {
+    std::vector<Start> plain = grid.Plain();
+    append(plain, lingering);
+    append(plain, small);
+    found = search_all(plain, nullptr);
   }
   std::sort(found.begin(), found.end(), [](const Extremal& x, const Extremal& y) {
     return x.time != y.time ? x.time < y.time : x.delta < y.delta;

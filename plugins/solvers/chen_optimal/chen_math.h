@@ -61,6 +61,10 @@ struct SearchGrid {
   size_t linger_starts = 8;
   /// Extra starts for small c, from the linearisation of the equations about c = 0.
   size_t small_starts = 4;
+  /// Evaluate only the grid points whose residual a proven lower bound does not rule out of the
+  /// best `starts` (docs/reference-solver.md section 9). The extremals are the same, bit for
+  /// bit, as with false, which evaluates every point.
+  bool bounded = true;
 };
 
 /// Every distinct solution c > 0 that GSL's hybrid solver finds from the grid's starting points,

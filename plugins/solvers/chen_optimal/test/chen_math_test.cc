@@ -2,7 +2,9 @@
 #include <gsl/gsl_errno.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 
@@ -130,6 +132,50 @@ TEST_F(ChenMath, DefaultSearchFindsTheFastestRootOfADenseSearch) {
     ++compared;
   }
   EXPECT_GE(compared, 6);
+}
+
+// Skipping the grid points that a lower bound rules out changes no bit of the search's answer:
+// the same extremals (c, delta, time, residual) as evaluating every grid point, on the paper's
+// family in both senses (whose grids hold many points of exactly equal residual) and on random
+// instances. The paper's case is checked bit for bit by PaperDigest as well.
+TEST_F(ChenMath, BoundedGridGivesTheSameExtremalsBitForBitAsThePlainGrid) {
+  SearchGrid plain;
+  plain.bounded = false;
+  auto same = [&](double a, double b, double L) {
+    const std::vector<Extremal> bounded = FindExtremals(a, b, L);
+    const std::vector<Extremal> every = FindExtremals(a, b, L, plain);
+    ASSERT_EQ(bounded.size(), every.size()) << "a=" << a << " b=" << b << " L=" << L;
+    for (size_t i = 0; i < bounded.size(); ++i) {
+      EXPECT_EQ(std::bit_cast<uint64_t>(bounded[i].c), std::bit_cast<uint64_t>(every[i].c));
+      EXPECT_EQ(std::bit_cast<uint64_t>(bounded[i].delta), std::bit_cast<uint64_t>(every[i].delta));
+      EXPECT_EQ(std::bit_cast<uint64_t>(bounded[i].time), std::bit_cast<uint64_t>(every[i].time));
+      EXPECT_EQ(std::bit_cast<uint64_t>(bounded[i].residual),
+                std::bit_cast<uint64_t>(every[i].residual));
+    }
+  };
+  int compared = 0;
+  for (double L : {1.0, 2.0, 4.0}) {
+    for (double alpha_deg = 0.5; alpha_deg < 30.0; alpha_deg += 1.5) {
+      for (bool mirrored : {false, true}) {
+        const double alpha = alpha_deg * kDeg, beta = kPi - alpha;
+        const double a = mirrored ? -alpha : alpha;
+        double gap = std::fmod((mirrored ? -beta : beta) - a, 2 * kPi);
+        if (gap <= 0) gap += 2 * kPi;
+        if (Theorem1Holds(a, a + gap, L)) continue;
+        same(a, a + gap, L);
+        ++compared;
+      }
+    }
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    const double a = -kPi + 2 * kPi * u(rng), b = a + 2 * kPi * u(rng), L = 5 * u(rng);
+    if (Theorem1Holds(a, b, L)) continue;
+    same(a, b, L);
+    ++compared;
+  }
+  EXPECT_GE(compared, 80);
 }
 
 TEST_F(ChenMath, Theorem1MotionKeepsBothSpeedsAndTheLengthAndEndsAtTheGoal) {
