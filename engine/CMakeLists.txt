@@ -54,7 +54,8 @@ target_link_libraries(ladder_engine
   PUBLIC ladder_sdk ladder_crc32 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
-add_executable(ladder cli/main.cc cli/commands.cc cli/new_plugin.cc cli/reports_loader.cc)
+add_executable(ladder cli/main.cc cli/commands.cc cli/keys_command.cc cli/new_plugin.cc
+                      cli/reports_loader.cc)
 # No OpenCV here: `report` and `render` load the reports module (reports/module) when they run,
 # so every other command starts without its libraries (docs/design.md). Building ladder builds
 # the module too.

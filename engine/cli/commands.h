@@ -102,6 +102,13 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options);
 /// `ladder solve (--L X --alpha-deg A | --a-start X,Y ...) [--json]`. Returns the exit code.
 int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options);
 
+struct KeysOptions {
+  bool json = false;
+};
+/// `ladder keys [--json]`: every engine key with its type, default, range and description.
+/// Returns the exit code.
+int RunKeysCommand(const KeysOptions& options);
+
 }  // namespace ladder
 
 #endif  // LADDER_CLI_COMMANDS_H_

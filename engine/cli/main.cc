@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
                    "Load one library and report its plugin table, or why it is not a plugin")
       ->type_name("LIB.so");
 
+  ladder::KeysOptions keys_options;
+  CLI::App* keys = app.add_subcommand(
+      "keys", "List the engine's own config keys: [instance], [run] and the top level's");
+  keys->add_flag("--json", keys_options.json, "Print a JSON array instead of a table");
+
   ladder::NewPluginOptions new_plugin_options;
   CLI::App* new_plugin = app.add_subcommand(
       "new-plugin", "Write a plugin project (CMake, source, test, config) for the installed SDK");
@@ -211,6 +216,7 @@ int main(int argc, char** argv) {
     }
     if (plugins->parsed()) return ladder::RunPluginsCommand(global, plugins_options);
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
+    if (keys->parsed()) return ladder::RunKeysCommand(keys_options);
     if (new_plugin->parsed()) return ladder::RunNewPluginCommand(global, new_plugin_options);
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     if (query->parsed()) return ladder::RunQueryCommand(query_options);

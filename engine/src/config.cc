@@ -5,12 +5,16 @@
 #include <toml++/toml.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "error.h"
@@ -20,13 +24,13 @@
 namespace ladder {
 namespace {
 
-const std::vector<std::string> kTopLevelKeys = {"name",   "description", "world", "controller",
-                                                "solver", "instance",    "run",   "sweep"};
-const std::vector<std::string> kInstanceKeys = {
-    "ladder_length", "robot_radius", "max_speed", "L",     "alpha_deg",
-    "a_start",       "b_start",      "a_goal",    "b_goal"};
-const std::vector<std::string> kRunKeys = {
-    "tolerance", "max_steps", "dt", "record", "max_points", "max_wall_s", "max_recorded_steps"};
+// The top level's tables; its other keys are the engine keys of table "".
+const std::vector<std::string> kTopLevelTables = {"world",    "controller", "solver",
+                                                  "instance", "run",        "sweep"};
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// 2^63, the first double beyond int64: an int parameter given as a float this large has no int64.
+constexpr double kTwoTo63 = 9223372036854775808.0;
 
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
   for (const std::string& s : list) {
@@ -46,17 +50,120 @@ std::string Describe(const toml::node& node) {
   return "a date or time";
 }
 
-std::string DescribeSpec(const ladder_param_spec& p, const char* default_text) {
+// A default or bound of an int parameter as an integer (100000, not 1e+05); int64's own beyond
+// int64 (a double cannot hold int64's maximum, and 2^63 is no integer a config can give).
+std::string IntText(double value) {
+  if (value >= kTwoTo63) return std::to_string(std::numeric_limits<int64_t>::max());
+  if (value <= -kTwoTo63) return std::to_string(std::numeric_limits<int64_t>::min());
+  return std::to_string(static_cast<int64_t>(value));
+}
+
+// One declared parameter as the resolver reads it: a plugin's (from its table, always with a
+// default) or an engine key's (EngineKeys()).
+struct Declared {
+  ladder_param_spec spec;
+  const char* default_text = nullptr;  ///< string parameters
+  bool has_default = true;
+  EngineKeyShape shape = EngineKeyShape::kValue;
+};
+
+// "s (double, default 3, range [0, 100])": a declaration as messages quote it.
+std::string DescribeDeclared(const Declared& d) {
+  const ladder_param_spec& p = d.spec;
+  if (d.shape == EngineKeyShape::kPoint) {
+    return std::string(p.name) + " (point [x, y] of two finite numbers, no default)";
+  }
   std::string out = std::string(p.name) + " (" + ParamTypeName(p.type);
-  if (p.type == LADDER_PARAM_STRING) {
-    out += std::string(", default \"") + (default_text != nullptr ? default_text : "") + "\"";
+  if (!d.has_default) {
+    out += ", no default";
+  } else if (p.type == LADDER_PARAM_STRING) {
+    out += std::string(", default \"") + (d.default_text != nullptr ? d.default_text : "") + "\"";
   } else if (p.type == LADDER_PARAM_BOOL) {
     out += std::string(", default ") + (p.default_value != 0.0 ? "true" : "false");
+  } else if (p.type == LADDER_PARAM_INT) {
+    out += ", default " + IntText(p.default_value);
   } else {
-    out += ", default " + FormatNumber(p.default_value) + ", range [" + FormatNumber(p.min_value) +
-           ", " + FormatNumber(p.max_value) + "]";
+    out += ", default " + FormatNumber(p.default_value);
   }
+  if (p.type == LADDER_PARAM_DOUBLE || p.type == LADDER_PARAM_INT) out += ", range " + RangeText(p);
   return out + ")";
+}
+
+// The declarations of one table, with their names and descriptions for messages.
+struct Declarations {
+  std::vector<Declared> declared;
+  std::vector<std::string> names;
+  std::vector<std::string> described;
+
+  explicit Declarations(std::vector<Declared> in) : declared(std::move(in)) {
+    for (const Declared& d : declared) {
+      names.emplace_back(d.spec.name);
+      described.push_back(DescribeDeclared(d));
+    }
+  }
+};
+
+// The declarations of one engine table, in EngineKeys() order; made once, as every point of a
+// sweep reads them.
+const Declarations& EngineTable(const std::string& table) {
+  static const std::map<std::string, Declarations> tables = [] {
+    std::map<std::string, std::vector<Declared>> declared;
+    for (const EngineKey& key : EngineKeys()) {
+      declared[key.table].push_back(
+          Declared{key.param.spec, key.param.default_text, key.has_default(), key.shape});
+    }
+    std::map<std::string, Declarations> out;
+    for (auto& [name, list] : declared) out.emplace(name, Declarations(std::move(list)));
+    return out;
+  }();
+  return tables.at(table);
+}
+
+// Edits (insertions, deletions, substitutions, swaps of two neighbours: gian, gain) that turn `a`
+// into `b`.
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    for (size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string Lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// "; did you mean 'max_speed'?" for the allowed name nearest an unknown `key`, or "" when none is
+// near: within a third of the longer name in edits (case aside), or one name inside the other
+// (speed, max_speed). A one-letter key is near only a name that differs in case (l, L).
+std::string DidYouMean(const std::string& key, const std::vector<std::string>& names) {
+  // No declared name is this long; the distance's table would grow with the key's length.
+  if (key.size() > 100) return "";
+  const std::string lower = Lowercase(key);
+  const std::string* best = nullptr;
+  size_t best_distance = std::numeric_limits<size_t>::max();
+  for (const std::string& name : names) {
+    const std::string other = Lowercase(name);
+    const size_t distance = EditDistance(lower, other);
+    const bool inside =
+        std::min(lower.size(), other.size()) >= 3 &&
+        (other.find(lower) != std::string::npos || lower.find(other) != std::string::npos);
+    const bool near = 3 * distance <= std::max(lower.size(), other.size()) || inside;
+    if (near && distance < best_distance) {
+      best = &name;
+      best_distance = distance;
+    }
+  }
+  return best == nullptr ? "" : "; did you mean '" + *best + "'?";
 }
 
 // Reads values out of the parsed document, knowing where each came from.
@@ -117,10 +224,8 @@ class ConfigReader {
       if (key == axis || key.rfind(axis + ".", 0) == 0) return where;
     }
     if (overridden_.count(key) > 0) return override_flag_ + " " + key;
-    if (const toml::source_position* begin = Begin(node)) {
-      return source_ + ":" + std::to_string(begin->line) + ":" + std::to_string(begin->column);
-    }
-    return source_;
+    if (const toml::source_position* begin = Begin(node)) return TomlLocation(source_, *begin);
+    return TomlLocation(source_);
   }
 
   [[noreturn]] void Fail(const std::string& key, const toml::node* node,
@@ -169,26 +274,156 @@ class ConfigReader {
     return *node.as_table();
   }
 
-  void RefuseUnknownKeys(const std::string& section, const toml::table& table,
-                         const std::vector<std::string>& known) const {
-    for (auto&& [k, v] : table) {
+  // Where an unknown key is: the key itself in the file (the value may be a whole table), or the
+  // --set argument or sweep axis that gave it.
+  std::string KeyWhere(const std::string& full, const toml::key& k, const toml::node& v) const {
+    return overridden_.count(full) > 0 || Swept(full) || k.source().begin.line == 0
+               ? Where(full, &v)
+               : TomlLocation(source_, k.source().begin);
+  }
+
+  // The top level: its engine keys and tables (every table's own keys are checked by Resolve).
+  void RefuseUnknownTopLevelKeys(const toml::table& root) const {
+    static const std::vector<std::string> known = [] {
+      std::vector<std::string> out = EngineTable("").names;
+      out.insert(out.end(), kTopLevelTables.begin(), kTopLevelTables.end());
+      return out;
+    }();
+    for (auto&& [k, v] : root) {
       const std::string key(k.str());
       if (!Contains(known, key)) {
-        const std::string full = section.empty() ? key : section + "." + key;
-        const std::string where =
-            overridden_.count(full) > 0 || Swept(full) || k.source().begin.line == 0
-                ? Where(full, &v)
-                : TomlLocation(source_, k.source().begin);
-        throw InputError(
-            where + ": " + "unknown key '" + full + "'; the keys allowed " +
-            (section.empty() ? std::string("at the top level") : "in [" + section + "]") +
-            " are: " + Join(known, ", "));
+        throw InputError(KeyWhere(key, k, v) + ": unknown key '" + key +
+                         "'; the keys allowed at the top level are: " + Join(known, ", ") +
+                         DidYouMean(key, known));
       }
     }
   }
 
+  // Who declares the parameters of a table, as its messages name it.
+  struct Declarer {
+    std::string section;  ///< the table: "controller", "run", ...
+    std::string owner;    ///< "controller 'alg2'" or "[run]"
+    bool plugin;          ///< a plugin's parameters (else the engine's keys)
+  };
+
+  // One declared parameter's resolved value.
+  struct Value {
+    const toml::node* node = nullptr;  ///< as the config gives it; null when absent
+    bool set = false;                  ///< has a value: the one given, or the default
+    double number = 0.0;               ///< double, int (rounded to a double) and bool (0 or 1)
+    int64_t integer = 0;               ///< int: exactly as given (a double holds 2^53 at most)
+    std::string text;                  ///< string
+    Vec2 point = Vec2::Zero();         ///< point
+  };
+
+  struct ResolvedTable {
+    std::vector<Value> values;    ///< one per declaration, in order
+    nlohmann::ordered_json json;  ///< name -> typed value, for every value that is set
+    const Declarations* declarations = nullptr;
+
+    const Value& At(std::string_view name) const {
+      for (size_t i = 0; i < declarations->names.size(); ++i) {
+        if (name == declarations->names[i]) return values[i];
+      }
+      throw std::logic_error("no declaration of " + std::string(name));
+    }
+  };
+
+  // The value of declaration `d` given as `node` for `key`, checked against its type and range;
+  // `allowed` ("controller 'alg2' declares s (double, ...)") ends every message about it.
+  Value ResolveValue(const std::string& key, const toml::node& node, const Declared& d,
+                     const std::string& allowed) const {
+    Value value;
+    value.node = &node;
+    value.set = true;
+    if (d.shape == EngineKeyShape::kPoint) {
+      value.point = Point(key, node);
+    } else if (d.spec.type == LADDER_PARAM_STRING) {
+      value.text = TextValue(key, node, allowed);
+    } else {
+      value.number = ParamValue(key, node, d.spec, allowed, &value.integer);
+    }
+    return value;
+  }
+
+  // Every value of `table` that `declared` declares, checked, with the defaults of the others: the
+  // one resolution of plugin parameters and engine keys. Keys it does not declare (but `extra`,
+  // plugin = "...") are refused, saying which are allowed and which one was perhaps meant.
+  ResolvedTable Resolve(const Declarer& declarer, const toml::table& table,
+                        const Declarations& declarations,
+                        const std::vector<std::string>& extra = {}) const {
+    const std::vector<Declared>& declared = declarations.declared;
+    const std::vector<std::string>& names = declarations.names;
+    const std::vector<std::string>& described = declarations.described;
+    for (auto&& [k, v] : table) {
+      const std::string key(k.str());
+      if (Contains(names, key) || Contains(extra, key)) continue;
+      const std::string full = declarer.section + "." + key;
+      const std::string what =
+          declarer.plugin ? "unknown parameter '" + key + "' for " + declarer.owner + "; " +
+                                (declared.empty() ? std::string("it has no parameters")
+                                                  : "its parameters are: " + Join(described, "; "))
+                          : "unknown key '" + full + "'; the keys allowed in [" + declarer.section +
+                                "] are: " + Join(names, ", ");
+      throw InputError(KeyWhere(full, k, v) + ": " + what + DidYouMean(key, names));
+    }
+    ResolvedTable out;
+    out.declarations = &declarations;
+    out.values.resize(declared.size());
+    for (size_t i = 0; i < declared.size(); ++i) {
+      const Declared& d = declared[i];
+      const ladder_param_spec& spec = d.spec;
+      Value& value = out.values[i];
+      if (const toml::node* node = table.get(spec.name)) {
+        value = ResolveValue(declarer.section + "." + spec.name, *node, d,
+                             declarer.owner + " declares " + described[i]);
+      } else if (d.has_default) {
+        value.set = true;
+        value.number = spec.default_value;
+        if (spec.type == LADDER_PARAM_INT) value.integer = static_cast<int64_t>(spec.default_value);
+        if (spec.type == LADDER_PARAM_STRING && d.default_text != nullptr) {
+          value.text = d.default_text;
+        }
+      }
+      if (!value.set) continue;
+      if (d.shape == EngineKeyShape::kPoint) {
+        out.json[spec.name] = nlohmann::ordered_json::array({value.point.x(), value.point.y()});
+      } else if (spec.type == LADDER_PARAM_STRING) {
+        out.json[spec.name] = value.text;
+      } else if (spec.type == LADDER_PARAM_BOOL) {
+        out.json[spec.name] = value.number != 0.0;
+      } else if (spec.type == LADDER_PARAM_INT) {
+        // A plugin receives the double; the engine keeps its own ints exactly.
+        out.json[spec.name] = declarer.plugin ? static_cast<int64_t>(value.number) : value.integer;
+      } else {
+        out.json[spec.name] = value.number;
+      }
+    }
+    return out;
+  }
+
+  // The engine keys of [section] in `table`.
+  ResolvedTable ResolveEngineTable(const std::string& section, const toml::table& table) const {
+    return Resolve(Declarer{section, "[" + section + "]", false}, table, EngineTable(section));
+  }
+
+  // One engine key's value given as `node` (`table.get(name)`), checked as ResolveEngineTable
+  // checks it.
+  Value ResolveEngineKey(const std::string& section, const std::string& name,
+                         const toml::node& node) const {
+    const Declarations& table = EngineTable(section);
+    for (size_t i = 0; i < table.names.size(); ++i) {
+      if (name == table.names[i]) {
+        return ResolveValue(section + "." + name, node, table.declared[i],
+                            "[" + section + "] declares " + table.described[i]);
+      }
+    }
+    throw std::logic_error("no engine key " + section + "." + name);
+  }
+
+  // A number parameter's value (bool: 0 or 1); an int's exact value also in `*integer`.
   double ParamValue(const std::string& key, const toml::node& node, const ladder_param_spec& spec,
-                    const std::string& allowed) const {
+                    const std::string& allowed, int64_t* integer) const {
     double v = 0.0;
     switch (spec.type) {
       case LADDER_PARAM_BOOL:
@@ -215,9 +450,18 @@ class ConfigReader {
           Fail(key, &node, key + " = " + FormatNumber(v) + " is not a finite number; " + allowed);
         }
     }
-    if (v < spec.min_value || v > spec.max_value) {
+    // An integral float of 2^63 or more is in an unbounded int's range but has no int64.
+    if (v < spec.min_value || v > spec.max_value ||
+        (spec.type == LADDER_PARAM_INT && !node.is_integer() && std::abs(v) >= kTwoTo63)) {
       Fail(key, &node,
-           key + " = " + FormatNumber(v) + " is out of range; " + allowed + " — " + spec.doc);
+           key + " = " +
+               (spec.type == LADDER_PARAM_INT && node.is_integer()
+                    ? std::to_string(node.value<int64_t>().value())
+                    : FormatNumber(v)) +
+               " is out of range; " + allowed + " — " + spec.doc);
+    }
+    if (spec.type == LADDER_PARAM_INT) {
+      *integer = node.is_integer() ? node.value<int64_t>().value() : static_cast<int64_t>(v);
     }
     return v;
   }
@@ -262,45 +506,21 @@ class ConfigReader {
       Fail(section + ".plugin", name_node, e.what());
     }
     const PluginInfo& info = *choice.plugin;
-    const std::string owner = std::string(KindName(kind)) + " '" + name + "'";
-    std::vector<std::string> declared;
+    std::vector<Declared> list;
     for (uint32_t i = 0; i < info.table->param_count; ++i) {
-      declared.push_back(DescribeSpec(info.table->params[i], info.DefaultText(i)));
+      list.push_back(Declared{info.table->params[i], info.DefaultText(i)});
     }
-    for (auto&& [k, v] : table) {
-      const std::string key(k.str());
-      if (key == "plugin") continue;
-      if (info.FindParam(key) == nullptr) {
-        Fail(section + "." + key, &v,
-             "unknown parameter '" + key + "' for " + owner + "; " +
-                 (declared.empty() ? std::string("it has no parameters")
-                                   : "its parameters are: " + Join(declared, "; ")));
-      }
-    }
+    const Declarations declared(std::move(list));
+    const ResolvedTable resolved =
+        Resolve(Declarer{section, std::string(KindName(kind)) + " '" + name + "'", true}, table,
+                declared, {"plugin"});
     choice.params["plugin"] = name;
+    for (auto&& [key, value] : resolved.json.items()) choice.params[key] = value;
     choice.values.texts.resize(info.table->param_count);
     for (uint32_t i = 0; i < info.table->param_count; ++i) {
-      const ladder_param_spec& spec = info.table->params[i];
-      const std::string key = section + "." + spec.name;
-      const toml::node* value = table.get(spec.name);
-      const std::string allowed = owner + " declares " + declared[i];
-      if (spec.type == LADDER_PARAM_STRING) {
-        std::string text = info.DefaultText(i);
-        if (value != nullptr) text = TextValue(key, *value, allowed);
-        choice.values.numbers.push_back(0.0);
-        choice.params[spec.name] = text;
-        choice.values.texts[i] = std::move(text);
-        continue;
-      }
-      const double v =
-          value == nullptr ? spec.default_value : ParamValue(key, *value, spec, allowed);
-      choice.values.numbers.push_back(v);
-      if (spec.type == LADDER_PARAM_BOOL) {
-        choice.params[spec.name] = v != 0.0;
-      } else if (spec.type == LADDER_PARAM_INT) {
-        choice.params[spec.name] = static_cast<int64_t>(v);
-      } else {
-        choice.params[spec.name] = v;
+      choice.values.numbers.push_back(resolved.values[i].number);
+      if (declared.declared[i].spec.type == LADDER_PARAM_STRING) {
+        choice.values.texts[i] = resolved.values[i].text;
       }
     }
     return choice;
@@ -314,14 +534,13 @@ class ConfigReader {
            "a_start, b_start, a_goal, b_goal");
     }
     const toml::table& table = Table("instance", *node);
-    RefuseUnknownKeys("instance", table, kInstanceKeys);
+    // Types and ranges first; then what one key says about another: the paper's family or the
+    // explicit points, complete, never mixed.
+    const ResolvedTable resolved = ResolveEngineTable("instance", table);
     InstanceSpec spec;
-    auto number = [&](const char* key, double* out) {
-      if (const toml::node* n = table.get(key)) *out = Number(std::string("instance.") + key, *n);
-    };
-    number("ladder_length", &spec.ladder_length);
-    number("robot_radius", &spec.robot_radius);
-    number("max_speed", &spec.max_speed);
+    spec.ladder_length = resolved.At("ladder_length").number;
+    spec.robot_radius = resolved.At("robot_radius").number;
+    spec.max_speed = resolved.At("max_speed").number;
     const bool family = table.contains("L") || table.contains("alpha_deg");
     const char* point_keys[] = {"a_start", "b_start", "a_goal", "b_goal"};
     bool any_point = false;
@@ -340,19 +559,19 @@ class ConfigReader {
         }
       }
       spec.paper_family = true;
-      number("L", &spec.L);
-      number("alpha_deg", &spec.alpha_deg);
+      spec.L = resolved.At("L").number;
+      spec.alpha_deg = resolved.At("alpha_deg").number;
     } else if (any_point) {
       spec.paper_family = false;
       Vec2* outs[] = {&spec.a_start, &spec.b_start, &spec.a_goal, &spec.b_goal};
       for (int i = 0; i < 4; ++i) {
-        const toml::node* p = table.get(point_keys[i]);
-        if (p == nullptr) {
+        const Value& p = resolved.At(point_keys[i]);
+        if (!p.set) {
           Fail("instance", node,
                std::string("[instance] gives explicit points but no ") + point_keys[i] +
                    "; give all of a_start, b_start, a_goal, b_goal as [x, y]");
         }
-        *outs[i] = Point(std::string("instance.") + point_keys[i], *p);
+        *outs[i] = p.point;
       }
     } else {
       Fail("instance", node,
@@ -363,60 +582,22 @@ class ConfigReader {
   }
 
   RunSettings Run(const toml::table& root) const {
-    RunSettings run;
     const toml::node* node = root.get("run");
-    if (node == nullptr) return run;
-    const toml::table& table = Table("run", *node);
-    RefuseUnknownKeys("run", table, kRunKeys);
-    if (const toml::node* n = table.get("tolerance")) {
-      run.tolerance = Number("run.tolerance", *n);
-      if (run.tolerance <= 0.0) Fail("run.tolerance", n, "run.tolerance must be > 0");
-      // Its square is the arrival test's bound: beyond 1e154 it is infinite and every run
-      // "arrives" at step 0.
-      if (run.tolerance > kMaxMagnitude) {
-        Fail("run.tolerance", n,
-             "run.tolerance = " + FormatNumber(run.tolerance) + " is too large: at most " +
-                 FormatNumber(kMaxMagnitude) + ", so that the arrival test cannot overflow");
-      }
-    }
-    if (const toml::node* n = table.get("dt")) {
-      run.dt = Number("run.dt", *n);
-      if (run.dt <= 0.0) Fail("run.dt", n, "run.dt must be > 0");
-    }
-    if (const toml::node* n = table.get("max_steps")) {
-      if (!n->is_integer()) {
-        Fail("run.max_steps", n, "run.max_steps must be an integer, not " + Describe(*n));
-      }
-      run.max_steps = n->value<int64_t>().value();
-      if (run.max_steps < 0 || run.max_steps > 1'000'000'000'000LL) {
-        Fail("run.max_steps", n, "run.max_steps must be in [0, 1e12]");
-      }
-    }
-    if (const toml::node* n = table.get("max_points")) {
-      if (!n->is_integer() || n->value<int64_t>().value() < 1) {
-        Fail("run.max_points", n, "run.max_points must be an integer >= 1");
-      }
-      run.max_points = n->value<int64_t>().value();
-    }
-    if (const toml::node* n = table.get("max_wall_s")) {
-      run.max_wall_s = Number("run.max_wall_s", *n);
-      if (run.max_wall_s < 0.0) {
-        Fail("run.max_wall_s", n,
-             "run.max_wall_s must be >= 0 (seconds of wall-clock time per run; 0: no limit)");
-      }
-    }
-    if (const toml::node* n = table.get("max_recorded_steps")) {
-      if (!n->is_integer() || n->value<int64_t>().value() < 0) {
-        Fail("run.max_recorded_steps", n,
-             "run.max_recorded_steps must be an integer >= 0, not " + Describe(*n));
-      }
-      run.max_recorded_steps = n->value<int64_t>().value();
-    }
-    if (const toml::node* n = table.get("record")) {
-      run.record = String("run.record", *n);
-      if (run.record.empty()) {
-        Fail("run.record", n, "run.record must be \"none\", \"all\" or a filter, not empty");
-      }
+    const toml::table none;
+    const ResolvedTable resolved =
+        ResolveEngineTable("run", node == nullptr ? none : Table("run", *node));
+    RunSettings run;
+    run.tolerance = resolved.At("tolerance").number;
+    run.max_steps = resolved.At("max_steps").integer;
+    run.dt = resolved.At("dt").number;
+    run.record = resolved.At("record").text;
+    run.max_points = resolved.At("max_points").integer;
+    run.max_wall_s = resolved.At("max_wall_s").number;
+    run.max_recorded_steps = resolved.At("max_recorded_steps").integer;
+    // A filter's syntax and keys are checked with the sweep's points (ValidateSweep).
+    if (run.record.empty()) {
+      Fail("run.record", resolved.At("record").node,
+           "run.record must be \"none\", \"all\" or a filter, not empty");
     }
     return run;
   }
@@ -572,7 +753,7 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   MapOrigins(root, doc.root, &origins);
 
   const ConfigReader reader(source_name, doc.overridden, "--set", swept, &origins);
-  reader.RefuseUnknownKeys("", root, kTopLevelKeys);
+  reader.RefuseUnknownTopLevelKeys(root);
 
   ExperimentConfig config;
   config.source_path = source_name;
@@ -712,6 +893,101 @@ PluginChoice ResolvePluginArguments(const std::string& section, ladder_kind kind
   // Messages about the plugin name point at the --<section> flag, about parameters at --param.
   const ConfigReader reader("--" + section, overridden, "--param");
   return reader.Plugin(root, section, kind, registry);
+}
+
+const std::vector<EngineKey>& EngineKeys() {
+  using Shape = EngineKeyShape;
+  constexpr double kTiny = std::numeric_limits<double>::denorm_min();  // the least double > 0
+  constexpr long long kInt64Max = std::numeric_limits<int64_t>::max();
+  static const std::vector<EngineKey> keys = {
+      {"",
+       StringParam("name", "",
+                   "the experiment's name; it names the default results DB results/<name>.db, so "
+                   "a plain name without '/'"),
+       "the file's name without its extension"},
+      {"", StringParam("description", "", "free text, checked to be a string, otherwise unused"),
+       "no description"},
+      {"instance",
+       DoubleParam("ladder_length", 100.0, kMinMagnitude, kMaxMagnitude,
+                   "l: the ladder's length (paper: 100; the range keeps a run's arithmetic from "
+                   "overflowing)")},
+      {"instance",
+       DoubleParam("robot_radius", 10.0, 0.0, kMaxMagnitude, "r: each robot's radius (paper: 10)")},
+      {"instance",
+       DoubleParam("max_speed", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "v: each robot's largest speed (paper: 1; the range keeps a run's arithmetic "
+                   "from overflowing)")},
+      {"instance",
+       DoubleParam("L", 0.0, 0.0, kInfinity,
+                   "the paper's family, with alpha_deg: the distance B travels, at most a million "
+                   "ladder lengths"),
+       "give the explicit points instead"},
+      {"instance",
+       DoubleParam("alpha_deg", 0.0, 0.0, 180.0,
+                   "the paper's family, with L: alpha in degrees, beta = 180 - alpha (the paper "
+                   "uses 0 < alpha <= 90)"),
+       "give the explicit points instead"},
+      {"instance", DoubleParam("a_start", 0.0, -kInfinity, kInfinity, "robot A's start [x, y]"),
+       "give L and alpha_deg instead", Shape::kPoint},
+      {"instance", DoubleParam("b_start", 0.0, -kInfinity, kInfinity, "robot B's start [x, y]"),
+       "give L and alpha_deg instead", Shape::kPoint},
+      {"instance", DoubleParam("a_goal", 0.0, -kInfinity, kInfinity, "robot A's goal [x, y]"),
+       "give L and alpha_deg instead", Shape::kPoint},
+      {"instance", DoubleParam("b_goal", 0.0, -kInfinity, kInfinity, "robot B's goal [x, y]"),
+       "give L and alpha_deg instead", Shape::kPoint},
+      {"run",
+       DoubleParam("tolerance", 0.5, kTiny, kMaxMagnitude,
+                   "epsilon of the arrival test |g_R - p_R| <= epsilon for both robots (> 0, and "
+                   "at most 1e100 so that its square cannot overflow)")},
+      {"run", IntParam("max_steps", 100000, 0, 1'000'000'000'000LL,
+                       "a run that has not arrived after this many steps ends with timeout")},
+      {"run",
+       DoubleParam("dt", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "the control period: positions advance by w * dt (the range keeps a run's "
+                   "arithmetic from overflowing: rescale the units beyond it)")},
+      {"run",
+       StringParam("record", "none",
+                   "which runs of the results DB keep their trajectories: \"none\", \"all\" or a "
+                   "filter such as instance.L == 200")},
+      {"run", IntParam("max_points", kDefaultMaxPoints, 1, kInt64Max,
+                       "a sweep with more points is refused before anything runs")},
+      {"run", DoubleParam("max_wall_s", 0.0, 0.0, kInfinity,
+                          "wall-clock seconds one run may take before it ends with timeout (0: no "
+                          "limit)")},
+      {"run",
+       IntParam("max_recorded_steps", 1'000'000, 0, kInt64Max,
+                "the largest max_steps of a run that record selects (a recorded run keeps every "
+                "state, about 100 bytes each)")},
+  };
+  return keys;
+}
+
+std::string EngineKey::DottedName() const {
+  return *table == '\0' ? std::string(param.spec.name) : std::string(table) + "." + param.spec.name;
+}
+
+std::string EngineKey::TypeName() const {
+  return shape == EngineKeyShape::kPoint ? "point" : ParamTypeName(param.spec.type);
+}
+
+std::string RangeText(const ladder_param_spec& spec) {
+  if (spec.type == LADDER_PARAM_INT) {
+    return "[" + IntText(spec.min_value) + ", " + IntText(spec.max_value) + "]";
+  }
+  if (spec.type == LADDER_PARAM_DOUBLE) {
+    return "[" + FormatNumber(spec.min_value) + ", " + FormatNumber(spec.max_value) + "]";
+  }
+  return "";
+}
+
+uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent) {
+  const toml::node* run = root.get("run");
+  const toml::node* node =
+      run != nullptr && run->is_table() ? run->as_table()->get("max_points") : nullptr;
+  if (node == nullptr) return absent;
+  const ConfigReader reader(source_name, {});
+  // At least 1 (its declared range), so the cast keeps the value.
+  return static_cast<uint64_t>(reader.ResolveEngineKey("run", "max_points", *node).integer);
 }
 
 nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {

@@ -22,18 +22,53 @@ struct PluginChoice {
   nlohmann::ordered_json params;  ///< name -> value, typed (bool/int/double/string), every one
 };
 
-/// [run]
+/// The default of [run] max_points, the limit on the number of points of a sweep.
+inline constexpr int64_t kDefaultMaxPoints = 10'000'000;
+
+/// [run]. The defaults are those EngineKeys() declares (a unit test holds them equal).
 struct RunSettings {
-  double tolerance = 0.5;           ///< epsilon of the arrival test |g_R - p_R| <= epsilon
-  int64_t max_steps = 100000;       ///< timeout
-  double dt = 1.0;                  ///< control period
-  std::string record = "none";      ///< which runs keep full trajectories (results DB)
-  int64_t max_points = 10'000'000;  ///< limit on the number of points of a sweep
-  double max_wall_s = 0.0;          ///< wall-clock limit of one run in seconds (0: none)
+  double tolerance = 0.5;                  ///< epsilon of the arrival test |g_R - p_R| <= epsilon
+  int64_t max_steps = 100000;              ///< timeout
+  double dt = 1.0;                         ///< control period
+  std::string record = "none";             ///< which runs keep full trajectories (results DB)
+  int64_t max_points = kDefaultMaxPoints;  ///< limit on the number of points of a sweep
+  double max_wall_s = 0.0;                 ///< wall-clock limit of one run in seconds (0: none)
   /// The largest max_steps of a run that [run] record selects: a recorded run keeps every state
   /// (t = 0 .. steps) in memory and in the DB, about 100 bytes each.
   int64_t max_recorded_steps = 1'000'000;
 };
+
+/// The shape of an engine key's value: one value of its ParamSpec's type, or a point [x, y] of two
+/// such numbers (an explicit instance's a_start, b_start, a_goal, b_goal).
+enum class EngineKeyShape { kValue, kPoint };
+
+/// One key of the engine's own tables (the top level's name and description, [instance], [run]),
+/// declared as a plugin declares a parameter: a ParamSpec gives its name, type, default, range
+/// and one-line description, and a config's values are checked against it by the code that checks
+/// plugin parameters, in the same words (docs/user-guide.md, "Configs"). Keys with rules that a
+/// range cannot say (a [run] record filter, an instance given either as the paper's family or as
+/// points) are checked further after that.
+struct EngineKey {
+  const char* table;  ///< "" for the top level, "instance" or "run"
+  ParamSpec param;
+  /// For a key without a default: what leaving it out means (e.g. the file's stem for name);
+  /// nullptr for a key that has the default param declares.
+  const char* absent = nullptr;
+  EngineKeyShape shape = EngineKeyShape::kValue;
+
+  bool has_default() const { return absent == nullptr; }
+  /// "name" at the top level, else "table.name": the key as --set and [sweep] write it.
+  std::string DottedName() const;
+  /// "double", "int", "bool", "string", or "point" for a point of doubles.
+  std::string TypeName() const;
+};
+
+/// Every engine key, in the order of the tables' lists: what `ladder keys` prints.
+const std::vector<EngineKey>& EngineKeys();
+
+/// "[min, max]" of a number parameter as messages and listings write it (an int's bounds beyond
+/// int64 as int64's own); "" for bool and string parameters.
+std::string RangeText(const ladder_param_spec& spec);
 
 /// One parsed, validated config.
 struct ExperimentConfig {

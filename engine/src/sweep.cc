@@ -142,13 +142,8 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
 SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_name,
                            uint64_t max_points) {
   const toml::table root = ParseTomlDocument(text, source_name);
-  if (const toml::node* n = root.at_path("run.max_points").node()) {
-    if (!n->is_integer() || n->value<int64_t>().value() < 1) {
-      throw InputError(Location(source_name, *n) + ": run.max_points must be an integer >= 1");
-    }
-    max_points = static_cast<uint64_t>(n->value<int64_t>().value());
-  }
-  const InputError too_many(source_name + ": the sweep has more than " +
+  max_points = ConfigMaxPoints(root, source_name, max_points);
+  const InputError too_many(TomlLocation(source_name) + ": the sweep has more than " +
                             std::to_string(max_points) +
                             " points; narrow it, split it with --shard, or raise [run] max_points");
   SweepPlan plan;
@@ -187,7 +182,7 @@ SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_na
     plan.axes_.push_back(std::move(axis));
   }
   if (plan.size_ > max_points) {
-    throw InputError(source_name + ": the sweep has " + std::to_string(plan.size_) +
+    throw InputError(TomlLocation(source_name) + ": the sweep has " + std::to_string(plan.size_) +
                      " points, more than the limit of " + std::to_string(max_points) +
                      "; narrow it, split it with --shard, or raise [run] max_points");
   }
@@ -253,7 +248,7 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
           try {
             CheckRecordable(c.run);
           } catch (const InputError& e) {
-            throw InputError(source_name + ": " + e.what());
+            throw InputError(TomlLocation(source_name) + ": " + e.what());
           }
         }
         if (recorded) CheckRecordable(c.run);
@@ -277,7 +272,7 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
           it->second[key] = false;
         }
       } catch (const InputError& e) {
-        throw InputError(source_name + ": " + e.what());
+        throw InputError(TomlLocation(source_name) + ": " + e.what());
       }
     }
     if (!it->second.empty()) {
@@ -336,8 +331,9 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
   for (const auto& [filter, keys] : filter_keys) {
     for (const auto& [key, seen] : keys) {
       if (!seen) {
-        throw InputError(source_name + ": [run] record: no point of the sweep has the key '" + key +
-                         "' (in \"" + filter +
+        throw InputError(TomlLocation(source_name) +
+                         ": [run] record: no point of the sweep has the key '" + key + "' (in \"" +
+                         filter +
                          "\"); use keys of the resolved config such as instance.L, "
                          "instance.alpha_deg, controller.plugin, controller.s");
       }

@@ -24,13 +24,14 @@ struct SweepAxis {
 class SweepPlan {
  public:
   /// Default limit on the number of points ([run] max_points overrides it).
-  static constexpr uint64_t kDefaultMaxPoints = 10'000'000;
+  static constexpr uint64_t kDefaultMaxPoints = static_cast<uint64_t>(ladder::kDefaultMaxPoints);
 
   /// Reads [sweep] from a config's text. Values are a list, a range {from, to, step} (inclusive,
   /// computed as from + i * step so that no error accumulates), or a list of tables (a whole
   /// section per value, e.g. several [controller] tables). @throws InputError for an empty list,
   /// an empty range, a zero or wrong-signed step, a value that is not a number in a range, or
-  /// more points than `max_points`.
+  /// more points than `max_points`, or than the text's [run] max_points (checked against its
+  /// declaration in EngineKeys(), by the code that checks it in a resolved config).
   static SweepPlan Parse(const std::string& text, const std::string& source_name,
                          uint64_t max_points = kDefaultMaxPoints);
 

@@ -22,6 +22,11 @@ inline std::string TomlLocation(const std::string& source, const toml::source_po
   return source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column);
 }
 
+/// The place of a message about a whole file, or a value that is in no file: `source` alone.
+inline std::string TomlLocation(const std::string& source) {
+  return source;
+}
+
 /// How many documents ParseTomlDocument has parsed (ConfigDocument::TextParses reports it).
 inline std::atomic<uint64_t>& TomlDocumentParses() {
   static std::atomic<uint64_t> count{0};
@@ -46,6 +51,12 @@ inline double NumberValue(const toml::node& node) {
   if (const toml::value<int64_t>* i = node.as_integer()) return static_cast<double>(i->get());
   return node.as_floating_point()->get();
 }
+
+/// [run] max_points of a config document, or `absent` when it has none (nor a [run] table), checked
+/// against its declaration in EngineKeys() by the code that checks every engine key and plugin
+/// parameter (config.cc): SweepPlan::Parse reads it before any config is resolved.
+/// @throws InputError "source:line:column: run.max_points = ... is out of range; ..." and the like.
+uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent);
 
 }  // namespace ladder
 

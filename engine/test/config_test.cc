@@ -6,10 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <string>
 
 #include "error.h"
 #include "plugin_harness.h"
+#include "text.h"
 
 namespace ladder {
 namespace {
@@ -234,7 +237,7 @@ TEST_F(ConfigTest, IntegersBeyondTwoToThe53AreReadAsTheNearestDouble) {
       "[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n";
   EXPECT_EQ(Parse(points + "[instance]\nL = 9007199254740993\nalpha_deg = 1\n").instance.L,
             9007199254740992.0);
-  EXPECT_EQ(Parse(kGood, {"instance.L=-9223372036854775808"}).instance.L, -9223372036854775808.0);
+  EXPECT_EQ(Parse(kGood, {"instance.L=9223372036854775807"}).instance.L, 9223372036854775808.0);
   const std::string e = ErrorOf(kGood, {"controller.gain=9007199254740993"});
   EXPECT_NE(e.find("controller.gain = 9007199254740992 is out of range"), std::string::npos) << e;
 }
@@ -321,9 +324,11 @@ TEST_F(ConfigTest, OnlyRegularFilesUpToTheSizeLimitAreRead) {
 // tolerance = 1e308 squared is infinite: every run "arrived" at step 0.
 TEST_F(ConfigTest, AToleranceWhoseSquareWouldOverflowIsRefused) {
   const std::string e = ErrorOf(kGood, {"run.tolerance=1e308"});
-  EXPECT_NE(e.find("--set run.tolerance: run.tolerance = 1e+308 is too large: at most 1e+100"),
+  EXPECT_NE(e.find("--set run.tolerance: run.tolerance = 1e+308 is out of range; [run] declares "
+                   "tolerance (double, default 0.5, range [5e-324, 1e+100]) — "),
             std::string::npos)
       << e;
+  EXPECT_NE(e.find("so that its square cannot overflow"), std::string::npos) << e;
   EXPECT_EQ(Parse(kGood, {"run.tolerance=1e100"}).run.tolerance, 1e100);
 }
 
@@ -331,7 +336,10 @@ TEST_F(ConfigTest, MaxRecordedStepsIsANonNegativeInteger) {
   EXPECT_EQ(Parse(kGood).run.max_recorded_steps, 1'000'000);
   EXPECT_EQ(Parse(kGood, {"run.max_recorded_steps=5"}).run.max_recorded_steps, 5);
   const std::string e = ErrorOf(kGood, {"run.max_recorded_steps=-1"});
-  EXPECT_NE(e.find("run.max_recorded_steps must be an integer >= 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("run.max_recorded_steps = -1 is out of range; [run] declares max_recorded_steps "
+                   "(int, default 1000000, range [0, 9223372036854775807])"),
+            std::string::npos)
+      << e;
   EXPECT_THROW(Parse(kGood, {"run.max_recorded_steps=1.5"}), InputError);
   RunSettings run;
   run.max_steps = 11;
@@ -348,6 +356,162 @@ TEST_F(ConfigTest, MaxRecordedStepsIsANonNegativeInteger) {
   }
   run.max_recorded_steps = 11;
   EXPECT_NO_THROW(CheckRecordable(run));
+}
+
+// The engine's keys are declared as plugin parameters are; the structs' defaults are theirs.
+TEST_F(ConfigTest, EngineKeysDeclareTheDefaultsOfTheSettings) {
+  const RunSettings run;
+  const InstanceSpec instance;
+  std::map<std::string, const EngineKey*> by_key;
+  for (const EngineKey& key : EngineKeys()) {
+    EXPECT_TRUE(by_key.emplace(key.DottedName(), &key).second) << key.DottedName() << " twice";
+    EXPECT_TRUE(std::string(key.table).empty() || std::string(key.table) == "instance" ||
+                std::string(key.table) == "run")
+        << key.table;
+    EXPECT_TRUE(key.has_default() || std::string(key.absent).size() > 0) << key.DottedName();
+    EXPECT_GT(std::string(key.param.spec.doc).size(), 0u) << key.DottedName();
+  }
+  auto number = [&](const std::string& key) { return by_key.at(key)->param.spec.default_value; };
+  EXPECT_EQ(number("run.tolerance"), run.tolerance);
+  EXPECT_EQ(number("run.max_steps"), static_cast<double>(run.max_steps));
+  EXPECT_EQ(number("run.dt"), run.dt);
+  EXPECT_EQ(std::string(by_key.at("run.record")->param.default_text), run.record);
+  EXPECT_EQ(number("run.max_points"), static_cast<double>(run.max_points));
+  EXPECT_EQ(number("run.max_wall_s"), run.max_wall_s);
+  EXPECT_EQ(number("run.max_recorded_steps"), static_cast<double>(run.max_recorded_steps));
+  EXPECT_EQ(number("instance.ladder_length"), instance.ladder_length);
+  EXPECT_EQ(number("instance.robot_radius"), instance.robot_radius);
+  EXPECT_EQ(number("instance.max_speed"), instance.max_speed);
+  for (const char* key : {"name", "description", "instance.L", "instance.alpha_deg",
+                          "instance.a_start", "instance.b_goal"}) {
+    EXPECT_FALSE(by_key.at(key)->has_default()) << key;
+  }
+  EXPECT_EQ(by_key.at("instance.a_start")->TypeName(), "point");
+  EXPECT_EQ(by_key.at("run.max_steps")->TypeName(), "int");
+  EXPECT_EQ(RangeText(by_key.at("run.max_steps")->param.spec), "[0, 1000000000000]");
+  EXPECT_EQ(RangeText(by_key.at("run.dt")->param.spec), "[1e-100, 1e+100]");
+  EXPECT_EQ(RangeText(by_key.at("run.max_points")->param.spec), "[1, 9223372036854775807]");
+  EXPECT_EQ(RangeText(by_key.at("run.record")->param.spec), "");
+  // A config that leaves [run] out resolves to the same settings as one that gives every default.
+  const ExperimentConfig omitted = Parse(kGood, {"run.tolerance=0.5"});
+  std::vector<std::string> every;
+  for (const EngineKey& key : EngineKeys()) {
+    if (std::string(key.table) != "run") continue;
+    const ladder_param_spec& spec = key.param.spec;
+    every.push_back(key.DottedName() + "=" +
+                    (spec.type == LADDER_PARAM_STRING ? std::string(key.param.default_text)
+                                                      : FormatNumber(spec.default_value)));
+  }
+  const ExperimentConfig given = Parse(kGood, every);
+  EXPECT_EQ(given.ResolvedJson(), omitted.ResolvedJson());
+  EXPECT_EQ(given.run.max_points, omitted.run.max_points);
+  EXPECT_EQ(given.run.max_recorded_steps, omitted.run.max_recorded_steps);
+}
+
+// Range and type errors of engine keys come from the code that checks plugin parameters, in its
+// words: the value, the declaration with its range, and the key's description.
+TEST_F(ConfigTest, EngineKeysAreCheckedInTheWordsOfPluginParameters) {
+  std::string e = ErrorOf(kGood, {"run.dt=0"});
+  EXPECT_EQ(e.rfind("--set run.dt: run.dt = 0 is out of range; [run] declares dt (double, "
+                    "default 1, range [1e-100, 1e+100]) — the control period",
+                    0),
+            0u)
+      << e;
+  e = ErrorOf(kGood, {"controller.gain=2"});
+  EXPECT_NE(e.find("controller.gain = 2 is out of range; controller 'go_to_goal' declares gain "
+                   "(double, default "),
+            std::string::npos)
+      << e;
+  e = ErrorOf(std::string(kGood) + "max_steps = 1.5\n");
+  EXPECT_EQ(e.rfind("cfg.toml:12:13: run.max_steps must be an integer, not number 1.5; [run] "
+                    "declares max_steps (int, default 100000, range [0, 1000000000000])",
+                    0),
+            0u)
+      << e;
+  e = ErrorOf(kGood, {"instance.alpha_deg=200"});
+  EXPECT_EQ(e.rfind("--set instance.alpha_deg: instance.alpha_deg = 200 is out of range; "
+                    "[instance] declares alpha_deg (double, no default, range [0, 180])",
+                    0),
+            0u)
+      << e;
+  e = ErrorOf(kGood, {"instance.ladder_length=-100"});
+  EXPECT_NE(e.find("instance.ladder_length = -100 is out of range; [instance] declares "
+                   "ladder_length (double, default 100, range [1e-100, 1e+100])"),
+            std::string::npos)
+      << e;
+  e = ErrorOf(kGood, {"run.record=5"});
+  EXPECT_NE(e.find("run.record must be a string, not integer 5 (write it in quotes"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(ErrorOf(kGood, {"run.record=\"\""}).find("not empty"), std::string::npos);
+  e = ErrorOf(kGood, {"run.max_points=0"});
+  EXPECT_NE(e.find("run.max_points = 0 is out of range; [run] declares max_points (int, default "
+                   "10000000, range [1, 9223372036854775807])"),
+            std::string::npos)
+      << e;
+  // An integral float of 2^63 fits the range of an unbounded int but is no int64.
+  e = ErrorOf(kGood, {"run.max_points=9223372036854775808.0"});
+  EXPECT_NE(e.find("run.max_points = 9223372036854775808 is out of range"), std::string::npos) << e;
+}
+
+// An int key is kept exactly, beyond 2^53 too, and takes an integral float as a plugin's int does.
+TEST_F(ConfigTest, EngineIntKeysAreExactAndTakeIntegralFloats) {
+  EXPECT_EQ(Parse(kGood, {"run.max_points=9007199254740993"}).run.max_points, 9007199254740993);
+  EXPECT_EQ(Parse(kGood, {"run.max_points=9223372036854775807"}).run.max_points,
+            std::numeric_limits<int64_t>::max());
+  const ExperimentConfig c = Parse(kGood, {"run.max_steps=2000.0"});
+  EXPECT_EQ(c.run.max_steps, 2000);
+  EXPECT_EQ(c.ResolvedJson()["run"]["max_steps"].dump(), "2000");
+  EXPECT_EQ(Parse(kGood, {"run.max_wall_s=0"}).ResolvedJson()["run"].size(), 4u);
+  EXPECT_EQ(Parse(kGood, {"run.tolerance=5e-324"}).run.tolerance, 5e-324);
+}
+
+TEST_F(ConfigTest, UnknownKeysAndParametersSayWhichOneWasPerhapsMeant) {
+  std::string e = ErrorOf(kGood, {"run.tolerence=1"});
+  EXPECT_EQ(e.rfind("--set run.tolerence: unknown key 'run.tolerence'; the keys allowed in [run] "
+                    "are: tolerance, max_steps, dt, record, max_points, max_wall_s, "
+                    "max_recorded_steps; did you mean 'tolerance'?",
+                    0),
+            0u)
+      << e;
+  e = ErrorOf(kGood, {"instance.speed=1"});
+  EXPECT_NE(e.find("unknown key 'instance.speed'"), std::string::npos) << e;
+  EXPECT_NE(e.find("; did you mean 'max_speed'?"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"instance.l=100"});
+  EXPECT_NE(e.find("did you mean 'L'?"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"controller.gian=1"});
+  EXPECT_NE(e.find("unknown parameter 'gian' for controller 'go_to_goal'; its parameters are: "),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("; did you mean 'gain'?"), std::string::npos) << e;
+  e = ErrorOf(std::string("instances = 1\n") + kGood);
+  EXPECT_NE(e.find("unknown key 'instances'; the keys allowed at the top level are: name, "
+                   "description, world, controller, solver, instance, run, sweep; did you mean "
+                   "'instance'?"),
+            std::string::npos)
+      << e;
+  // Nothing near: no guess.
+  e = ErrorOf(kGood, {"controller.q=1"});
+  EXPECT_EQ(e.find("did you mean"), std::string::npos) << e;
+  e = ErrorOf(kGood, {"run.colour=1"});
+  EXPECT_EQ(e.find("did you mean"), std::string::npos) << e;
+}
+
+// An unknown key is located at the key in the file, for engine keys and plugin parameters alike.
+TEST_F(ConfigTest, AnUnknownKeyIsLocatedAtTheKey) {
+  EXPECT_EQ(ErrorOf(std::string(kGood) + "  colour = 3\n").rfind("cfg.toml:12:3: unknown key", 0),
+            0u);
+  const std::string plugin = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+    speed = 1
+[instance]
+L = 400
+alpha_deg = 45
+)";
+  EXPECT_EQ(ErrorOf(plugin).rfind("cfg.toml:5:5: unknown parameter 'speed'", 0), 0u)
+      << ErrorOf(plugin);
 }
 
 }  // namespace

@@ -137,6 +137,42 @@ TEST(SweepPlan, TooManyPointsAreRefusedWithTheLimit) {
   EXPECT_EQ(SweepPlan::kDefaultMaxPoints, 10'000'000u);
 }
 
+// [run] max_points is checked once, by the config reader's code for every engine key: the plan
+// refuses a bad one in the words and at the place a resolved config does.
+TEST(SweepPlan, MaxPointsIsCheckedAsTheConfigChecksIt) {
+  const std::string zero = kBase + "[run]\nmax_points = 0\n[sweep]\n\"instance.L\" = [1, 2]\n";
+  std::string plan_error;
+  try {
+    SweepPlan::Parse(zero, "s.toml");
+  } catch (const InputError& e) {
+    plan_error = e.what();
+  }
+  EXPECT_EQ(plan_error.rfind("s.toml:9:14: run.max_points = 0 is out of range; [run] declares "
+                             "max_points (int, default 10000000, range [1, "
+                             "9223372036854775807]) — ",
+                             0),
+            0u)
+      << plan_error;
+  std::string config_error;
+  try {
+    ConfigDocument(zero, "s.toml", {}).Resolve(Fixtures());
+  } catch (const InputError& e) {
+    config_error = e.what();
+  }
+  EXPECT_EQ(plan_error, config_error);
+  EXPECT_THROW(SweepPlan::Parse(kBase + "[run]\nmax_points = \"3\"\n", "s.toml"), InputError);
+  // An integral float is an int, as for a plugin's int parameter.
+  const std::string two = kBase + "[run]\nmax_points = 2.0\n[sweep]\n\"instance.L\" = [1, 2, 3]\n";
+  try {
+    SweepPlan::Parse(two, "s.toml");
+    ADD_FAILURE() << "3 points were accepted under max_points = 2.0";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 2 points"), std::string::npos) << e.what();
+  }
+  // A [run] that is not a table is the config reader's to refuse.
+  EXPECT_EQ(SweepPlan::Parse("run = 3\n" + kBase, "s.toml").size(), 1u);
+}
+
 // Found by tests/fuzz (sweep_grammar): a range's values were all made before the limit was
 // checked, so { from = 0, to = 1e9, step = 1 } asked for some 32 GB under any max_points.
 TEST(SweepPlan, ARangeOverTheLimitIsRefusedBeforeItsValuesAreMade) {
@@ -204,7 +240,10 @@ TEST(ValidateSweep, UnknownKeysAndBadValuesNameThePoint) {
   EXPECT_NE(e.find("sweep point controller.gain=7"), std::string::npos) << e;
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
   e = ErrorOf("\"instance.alpha_deg\" = [10, 200]\n");
-  EXPECT_NE(e.find("alpha_deg must be in [0, 180]"), std::string::npos) << e;
+  EXPECT_NE(e.find("instance.alpha_deg = 200 is out of range; [instance] declares alpha_deg "
+                   "(double, no default, range [0, 180])"),
+            std::string::npos)
+      << e;
   e = ErrorOf("\"controller.plugin\" = [\"go_to_goal\", \"nope\"]\n");
   EXPECT_NE(e.find("unknown controller plugin 'nope'"), std::string::npos) << e;
 }
@@ -247,7 +286,7 @@ TEST(ValidateSweep, ParsesTheConfigTextOnceWhateverTheNumberOfPoints) {
 // positions; messages about the file's own values must still say where they are.
 TEST(ValidateSweep, MessagesAboutTheFileKeepTheirLineAndColumnInEveryPoint) {
   std::string e = ErrorOf("\"instance.L\" = [200, 300]\n[run]\ntolerance = -1\n");
-  EXPECT_NE(e.find("sweep point instance.L=200: s.toml:11:13: run.tolerance must be > 0"),
+  EXPECT_NE(e.find("sweep point instance.L=200: s.toml:11:13: run.tolerance = -1 is out of range"),
             std::string::npos)
       << e;
   const std::string points =

@@ -160,3 +160,11 @@ target_compile_definitions(paper_digest_test PRIVATE LADDER_CLI="$<TARGET_FILE:l
 add_dependencies(paper_digest_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(paper_digest_test PROPERTIES TIMEOUT 300)
+
+# `ladder keys`: every listed engine key at its default is accepted by `ladder run`, and a value
+# outside a listed range is refused quoting that range.
+add_executable(keys_cli_test keys_cli_test.cc)
+target_link_libraries(keys_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json)
+target_compile_definitions(keys_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+add_dependencies(keys_cli_test ladder ladder_plugin_alg2 ladder_plugin_ideal_spring)
+gtest_discover_tests(keys_cli_test)

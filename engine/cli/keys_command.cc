@@ -1,0 +1,115 @@
+// `ladder keys [--json]`: the engine's own config keys, as EngineKeys() declares them and the
+// config reader checks them, for people, editors and tools (docs/user-guide.md, "ladder keys").
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "config.h"
+#include "text.h"
+
+namespace ladder {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+bool IsNumber(const EngineKey& key) {
+  const int32_t type = key.param.spec.type;
+  return key.shape == EngineKeyShape::kValue &&
+         (type == LADDER_PARAM_DOUBLE || type == LADDER_PARAM_INT);
+}
+
+// A default or bound as `ladder plugins --json` writes one: an int as an integer (int64's maximum
+// for a bound beyond it), an infinite bound as null.
+Json NumberJson(const EngineKey& key, double value) {
+  if (!std::isfinite(value)) return nullptr;
+  if (key.param.spec.type != LADDER_PARAM_INT) return value;
+  constexpr double kTwoTo63 = 9223372036854775808.0;
+  if (value >= kTwoTo63) return std::numeric_limits<int64_t>::max();
+  if (value <= -kTwoTo63) return std::numeric_limits<int64_t>::min();
+  return static_cast<int64_t>(value);
+}
+
+Json DefaultJson(const EngineKey& key) {
+  if (!key.has_default()) return nullptr;
+  const ladder_param_spec& spec = key.param.spec;
+  if (spec.type == LADDER_PARAM_STRING) {
+    return key.param.default_text != nullptr ? key.param.default_text : "";
+  }
+  if (spec.type == LADDER_PARAM_BOOL) return spec.default_value != 0.0;
+  return NumberJson(key, spec.default_value);
+}
+
+Json KeyJson(const EngineKey& key) {
+  Json out{{"key", key.DottedName()},
+           {"table", key.table},
+           {"name", key.param.spec.name},
+           {"type", key.TypeName()},
+           {"default", DefaultJson(key)}};
+  if (IsNumber(key)) {
+    out["min"] = NumberJson(key, key.param.spec.min_value);
+    out["max"] = NumberJson(key, key.param.spec.max_value);
+    out["range"] = RangeText(key.param.spec);
+  }
+  out["doc"] = key.param.spec.doc;
+  out["absent"] = key.has_default() ? Json(nullptr) : Json(key.absent);
+  return out;
+}
+
+std::string DefaultText(const EngineKey& key) {
+  if (!key.has_default()) return "none";
+  const ladder_param_spec& spec = key.param.spec;
+  if (spec.type == LADDER_PARAM_STRING) {
+    return "\"" + std::string(key.param.default_text != nullptr ? key.param.default_text : "") +
+           "\"";
+  }
+  if (spec.type == LADDER_PARAM_BOOL) return spec.default_value != 0.0 ? "true" : "false";
+  // An int as an integer (100000, not 1e+05), as the config reader's messages write it.
+  if (spec.type == LADDER_PARAM_INT) return NumberJson(key, spec.default_value).dump();
+  return FormatNumber(spec.default_value);
+}
+
+std::string AllowedText(const EngineKey& key) {
+  if (key.shape == EngineKeyShape::kPoint) return "[x, y], finite";
+  if (IsNumber(key)) return RangeText(key.param.spec);
+  if (key.param.spec.type == LADDER_PARAM_BOOL) return "true, false";
+  return "text";
+}
+
+}  // namespace
+
+int RunKeysCommand(const KeysOptions& options) {
+  const std::vector<EngineKey>& keys = EngineKeys();
+  if (options.json) {
+    Json out = Json::array();
+    for (const EngineKey& key : keys) out.push_back(KeyJson(key));
+    std::cout << out.dump() << "\n";
+    return 0;
+  }
+  std::vector<std::vector<std::string>> rows = {{"KEY", "TYPE", "DEFAULT", "RANGE", "DESCRIPTION"}};
+  for (const EngineKey& key : keys) {
+    std::string doc = key.param.spec.doc;
+    if (!key.has_default()) doc += " (absent: " + std::string(key.absent) + ")";
+    rows.push_back({key.DottedName(), key.TypeName(), DefaultText(key), AllowedText(key), doc});
+  }
+  std::vector<size_t> widths(rows.front().size(), 0);
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) widths[i] = std::max(widths[i], row[i].size());
+  }
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t i = 0; i < row.size(); ++i) {
+      line += row[i];
+      if (i + 1 < row.size()) line += std::string(widths[i] - row[i].size() + 2, ' ');
+    }
+    std::cout << line << "\n";
+  }
+  return 0;
+}
+
+}  // namespace ladder

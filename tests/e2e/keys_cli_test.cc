@@ -1,0 +1,161 @@
+// `ladder keys`: what it lists is what the config reader accepts and refuses. Every listed key at
+// its listed default is accepted, and a value just outside a listed range is refused, quoting that
+// range, by the real `ladder run`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+
+namespace ladder {
+namespace {
+
+using testing::CliResult;
+using Json = nlohmann::json;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args, "");
+}
+
+// A config of the paper's family that leaves every engine key but L and alpha_deg out.
+std::string Config() {
+  return testing::WriteTextFile(testing::ScratchDir(::testing::TempDir(), "ladder-keys"), "k.toml",
+                                "name = \"k\"\n[world]\nplugin = \"ideal_spring\"\n"
+                                "[controller]\nplugin = \"alg2\"\n[instance]\nL = 200\n"
+                                "alpha_deg = 30\n");
+}
+
+Json Keys() {
+  const CliResult r = Ladder({"keys", "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  return Json::parse(r.out);
+}
+
+// A value as --set reads it: JSON's text of a number or a quoted string is TOML's too.
+std::string SetArgument(const Json& key, const Json& value) {
+  return key["key"].get<std::string>() + "=" + value.dump();
+}
+
+TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
+  const Json keys = Keys();
+  ASSERT_TRUE(keys.is_array());
+  std::vector<std::string> names;
+  for (const Json& k : keys) {
+    for (const char* field : {"key", "table", "name", "type", "default", "doc", "absent"}) {
+      EXPECT_TRUE(k.contains(field)) << k.dump() << " has no " << field;
+    }
+    const std::string type = k["type"];
+    if (type == "double" || type == "int") {
+      EXPECT_TRUE(k.contains("min") && k.contains("max") && k.contains("range")) << k.dump();
+    }
+    EXPECT_EQ(k["default"].is_null(), !k["absent"].is_null()) << k.dump();
+    names.push_back(k["key"]);
+  }
+  for (const char* expected :
+       {"name", "description", "instance.ladder_length", "instance.robot_radius",
+        "instance.max_speed", "instance.L", "instance.alpha_deg", "instance.a_start",
+        "instance.b_start", "instance.a_goal", "instance.b_goal", "run.tolerance", "run.max_steps",
+        "run.dt", "run.record", "run.max_points", "run.max_wall_s", "run.max_recorded_steps"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  EXPECT_EQ(names.size(), 18u);
+  const Json& steps = keys[12];
+  EXPECT_EQ(steps["key"], "run.max_steps");
+  EXPECT_EQ(steps["type"], "int");
+  EXPECT_EQ(steps["default"].dump(), "100000");
+  EXPECT_EQ(steps["range"], "[0, 1000000000000]");
+}
+
+// The table: one line per key, in the order of the JSON, under a header.
+TEST(KeysCli, TheTableListsTheSameKeys) {
+  const Json keys = Keys();
+  const CliResult r = Ladder({"keys"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> lines;
+  size_t begin = 0;
+  while (begin < r.out.size()) {
+    const size_t end = r.out.find('\n', begin);
+    lines.push_back(r.out.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  ASSERT_EQ(lines.size(), keys.size() + 1) << r.out;
+  EXPECT_EQ(lines[0].rfind("KEY ", 0), 0u) << lines[0];
+  for (size_t i = 0; i < keys.size(); ++i) {
+    EXPECT_EQ(lines[i + 1].rfind(keys[i]["key"].get<std::string>() + " ", 0), 0u) << lines[i + 1];
+  }
+}
+
+TEST(KeysCli, EveryKeyAtItsListedDefaultIsAccepted) {
+  const std::string config = Config();
+  std::vector<std::string> all = {"run", config, "--dry-run"};
+  for (const Json& key : Keys()) {
+    if (key["default"].is_null()) continue;
+    const std::string set = SetArgument(key, key["default"]);
+    const CliResult one = Ladder({"run", config, "--dry-run", "--set", set});
+    EXPECT_EQ(one.exit_code, 0) << set << ": " << one.err;
+    all.emplace_back("--set");
+    all.push_back(set);
+  }
+  EXPECT_GT(all.size(), 3u);
+  const CliResult together = Ladder(all);
+  EXPECT_EQ(together.exit_code, 0) << together.err;
+}
+
+// Just below a finite minimum and just above a finite maximum (an int's bound beyond int64 cannot
+// be passed in a config, and is left out).
+std::vector<Json> OutsideValues(const Json& key) {
+  std::vector<Json> out;
+  const bool is_int = key["type"] == "int";
+  if (const Json& min = key["min"]; !min.is_null()) {
+    const double m = min.get<double>();
+    if (is_int) {
+      if (m > -9e18) out.emplace_back(min.get<int64_t>() - 1);
+    } else {
+      out.emplace_back(m > 0 ? 0.0 : m == 0 ? -1.0 : m * 2);
+    }
+  }
+  if (const Json& max = key["max"]; !max.is_null()) {
+    const double m = max.get<double>();
+    if (is_int) {
+      if (m < 9e18) out.emplace_back(max.get<int64_t>() + 1);
+    } else {
+      out.emplace_back(m > 0 ? m * 10 : m == 0 ? 1.0 : m / 2);
+    }
+  }
+  return out;
+}
+
+TEST(KeysCli, AValueOutsideAListedRangeIsRefusedQuotingTheRange) {
+  const std::string config = Config();
+  int checked = 0;
+  for (const Json& key : Keys()) {
+    if (!key.contains("range")) continue;
+    const std::string name = key["key"];
+    const std::string declares =
+        "declares " + key["name"].get<std::string>() + " (" + key["type"].get<std::string>();
+    for (const Json& value : OutsideValues(key)) {
+      const std::string set = SetArgument(key, value);
+      const CliResult r = Ladder({"run", config, "--dry-run", "--set", set});
+      EXPECT_EQ(r.exit_code, 2) << set << ": " << r.err;
+      EXPECT_EQ(r.out, "") << set;
+      EXPECT_EQ(r.err.rfind("ladder: error: --set " + name + ": " + name + " = ", 0), 0u)
+          << set << ": " << r.err;
+      EXPECT_NE(r.err.find(" is out of range; "), std::string::npos) << set << ": " << r.err;
+      EXPECT_NE(r.err.find(declares), std::string::npos) << set << ": " << r.err;
+      EXPECT_NE(r.err.find("range " + key["range"].get<std::string>() + ")"), std::string::npos)
+          << set << ": " << r.err;
+      ++checked;
+    }
+  }
+  // Every number key of [instance] and [run] has at least one finite bound.
+  EXPECT_GE(checked, 15);
+}
+
+}  // namespace
+}  // namespace ladder
