@@ -99,6 +99,11 @@ std::vector<std::string> PluginInfo::DefaultTexts() const {
   return texts;
 }
 
+bool PluginInfo::HasExclusiveResources() const {
+  return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 &&
+         table->exclusive_resources != nullptr;
+}
+
 PluginBuild PluginInfo::Build() const {
   PluginBuild build;
   if (table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_2) return build;

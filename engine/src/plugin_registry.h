@@ -68,6 +68,8 @@ struct PluginInfo {
   bool HasTextTable() const;
   /// The table's build_flags, read only when the table is large enough to hold them.
   PluginBuild Build() const;
+  /// Whether its instances may name exclusive resources (ABI 1.3: exclusive_resources is set).
+  bool HasExclusiveResources() const;
 };
 
 /// The environment variable that lets the loader use libraries it refuses as unsafe (below).

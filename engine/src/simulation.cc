@@ -55,6 +55,37 @@ PluginObject::~PluginObject() {
   table_->destroy(self_);
 }
 
+std::vector<std::string> PluginObject::ExclusiveResources() const {
+  if (table_->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_3 || table_->exclusive_resources == nullptr) {
+    return {};
+  }
+  auto fail = [&](const std::string& why) {
+    return RuntimeFailure(std::string(KindName(table_->kind)) + " '" + table_->name +
+                          "' could not name its exclusive resources: " + why);
+  };
+  // Far more than a few endpoints need; a plugin that needs more says so in its error.
+  std::string names(4096, '\0');
+  char error[512] = "";
+  if (table_->exclusive_resources(self_, names.data(), names.size(), error, sizeof error) !=
+      LADDER_OK) {
+    throw fail(error[0] != '\0' ? error : "no reason given");
+  }
+  const size_t end = names.find('\0');
+  if (end == std::string::npos) throw fail("the list of names is not NUL-terminated");
+  names.resize(end);
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start < names.size()) {
+    const size_t newline = names.find('\n', start);
+    if (newline == std::string::npos) throw fail("the last name is not ended by a newline");
+    std::string name = names.substr(start, newline - start);
+    if (name.empty()) throw fail("an empty name");
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(std::move(name));
+    start = newline + 1;
+  }
+  return out;
+}
+
 namespace {
 
 inline double Norm(const ladder_vec2& v) {

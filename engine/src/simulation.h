@@ -54,6 +54,10 @@ class PluginObject {
   PluginObject& operator=(const PluginObject&) = delete;
   void* get() const { return self_; }
   const ladder_plugin& table() const { return *table_; }
+  /// The resources this instance holds exclusively (ABI 1.3), in the order the plugin names
+  /// them, without repeats; empty when the plugin names none or predates 1.3.
+  /// @throws RuntimeFailure with the plugin's message when it fails or names a malformed list.
+  std::vector<std::string> ExclusiveResources() const;
 
  private:
   const ladder_plugin* table_;

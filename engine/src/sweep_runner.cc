@@ -22,6 +22,7 @@
 
 #include "config.h"
 #include "error.h"
+#include "exclusive_scheduler.h"
 #include "instance.h"
 #include "interrupt.h"
 #include "record_filter.h"
@@ -134,34 +135,91 @@ void RunResolvedPoint(const ExperimentConfig& config, const Instance& instance, 
   }
 }
 
-RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
-                   ReferenceCache* cache, const std::atomic<bool>* stop) {
+namespace {
+
+// A point whose config is resolved, not yet run: its row holds the point, the plugin names and
+// params_json, or is already the error row when resolving failed (then config is empty).
+struct ResolvedPoint {
   PointResult result;
-  RunRecord& row = result.row;
+  std::optional<ExperimentConfig> config;
+  bool record = false;
+};
+
+void MakeErrorRow(RunRecord& row, const std::exception& e) {
+  row.status = "error";
+  row.error = e.what();
+  if (row.controller.empty()) row.controller = "?";
+  if (row.world.empty()) row.world = "?";
+  if (row.params_json.empty()) row.params_json = "{}";
+}
+
+ResolvedPoint ResolvePoint(const SweepInput& input, uint64_t index,
+                           const PluginRegistry& registry) {
+  ResolvedPoint p;
+  RunRecord& row = p.result.row;
   row.point_index = index;
-  row.point_key = input.plan.PointKey(index);
   try {
-    const ExperimentConfig config = input.document.Resolve(registry, input.plan.Overrides(index));
+    row.point_key = input.plan.PointKey(index);
+    ExperimentConfig& config =
+        p.config.emplace(input.document.Resolve(registry, input.plan.Overrides(index)));
     row.controller = config.controller.plugin->name();
     row.world = config.world.plugin->name();
     if (config.solver) row.solver = config.solver->plugin->name();
     nlohmann::ordered_json resolved = config.ResolvedJson();
-    const bool record =
+    p.record =
         config.run.record != "none" && RecordFilter::Parse(config.run.record).Matches(resolved);
     // What to store is not a parameter of the run (and would repeat the filter in every row).
     resolved["run"].erase("record");
     row.params_json = resolved.dump();
-    if (record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
-    const Instance instance = BuildInstance(config.instance, config.run.dt);
-    RunResolvedPoint(config, instance, record, cache, stop, result);
   } catch (const std::exception& e) {
-    row.status = "error";
-    row.error = e.what();
-    if (row.controller.empty()) row.controller = "?";
-    if (row.world.empty()) row.world = "?";
-    if (row.params_json.empty()) row.params_json = "{}";
+    p.config.reset();
+    MakeErrorRow(row, e);
   }
-  return std::move(result.row);
+  return p;
+}
+
+RunRecord FinishPoint(ResolvedPoint&& p, ReferenceCache* cache, const std::atomic<bool>* stop) {
+  if (p.config) {
+    try {
+      const ExperimentConfig& config = *p.config;
+      if (p.record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
+      const Instance instance = BuildInstance(config.instance, config.run.dt);
+      RunResolvedPoint(config, instance, p.record, cache, stop, p.result);
+    } catch (const std::exception& e) {
+      MakeErrorRow(p.result.row, e);
+    }
+  }
+  return std::move(p.result.row);
+}
+
+// A point of a sweep whose plugins name exclusive resources, as the scheduler holds it.
+struct ExclusivePoint {
+  uint64_t ordinal = 0, index = 0;
+  std::vector<std::string> resources;
+  ResolvedPoint point;
+};
+
+// The exclusive resources of a point's plugins (ABI 1.3), each once. Asked of instances made for
+// the purpose: the run makes its own.
+std::vector<std::string> PointResources(const ExperimentConfig& config) {
+  std::vector<std::string> out;
+  auto add = [&](const PluginInfo& info, const ParamArguments& values) {
+    if (!info.HasExclusiveResources()) return;
+    for (std::string& r : PluginObject(info, values).ExclusiveResources()) {
+      if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(std::move(r));
+    }
+  };
+  add(*config.world.plugin, config.world.values);
+  add(*config.controller.plugin, config.controller.values);
+  if (config.solver) add(*config.solver->plugin, config.solver->values);
+  return out;
+}
+
+}  // namespace
+
+RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
+                   ReferenceCache* cache, const std::atomic<bool>* stop) {
+  return FinishPoint(ResolvePoint(input, index, registry), cache, stop);
 }
 
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
@@ -531,6 +589,21 @@ class ActiveSweep {
   ActiveSweep& operator=(const ActiveSweep&) = delete;
 };
 
+// Whether a point of the sweep may use a plugin that names exclusive resources. When the sweep's
+// plugins cannot be listed (a point fails to resolve), yes: asking costs time, not correctness.
+bool MayNameExclusiveResources(const SweepInput& input, const PluginRegistry& registry) {
+  try {
+    for (const PluginRecord& p : SweepPlugins(input, registry)) {
+      const std::optional<ladder_kind> kind = KindFromName(p.kind);
+      const PluginInfo* info = kind ? registry.Find(*kind, p.name) : nullptr;
+      if (info == nullptr || info->HasExclusiveResources()) return true;
+    }
+    return false;
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+
 }  // namespace
 
 SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, ResultsStore& store,
@@ -553,6 +626,54 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
       std::clamp<uint64_t>(planned / (static_cast<uint64_t>(threads) * 64), 1, 32);
   ReferenceCache cache;
   SweepWriter writer(input, store, experiment_id, options, planned);
+  // Only a sweep with a plugin that may name exclusive resources pays for asking each point.
+  const bool exclusive = MayNameExclusiveResources(input, registry);
+  ExclusiveScheduler<ExclusivePoint> scheduler;
+  // Runs a point whose resources (if any) the caller holds, and stores or abandons its row.
+  auto run = [&](uint64_t ordinal, uint64_t index, ResolvedPoint&& point) {
+    if (writer.stopping()) {
+      writer.Abandoned(ordinal, index);
+      return;
+    }
+    writer.Started(index);
+    t_running_point = index + 1;
+    RunRecord row = FinishPoint(std::move(point), &cache, &writer.stop());
+    t_running_point = 0;
+    // A run stopped by the stop flag is no result: --resume runs it again.
+    if (row.status == RunStatusName(RunStatus::kInterrupted)) {
+      writer.Abandoned(ordinal, index);
+    } else {
+      writer.Finished(ordinal, index, std::move(row));
+    }
+  };
+  // A point of a sweep with exclusive resources: run now, or left to the worker holding one of
+  // its resources; then the points this worker's release makes runnable, until there are none.
+  auto run_exclusive = [&](uint64_t ordinal, uint64_t index) {
+    ExclusivePoint w{ordinal, index, {}, ResolvePoint(input, index, registry)};
+    if (w.point.config) {
+      try {
+        w.resources = PointResources(*w.point.config);
+      } catch (const std::exception& e) {
+        w.point.config.reset();
+        MakeErrorRow(w.point.result.row, e);
+      }
+    }
+    if (w.resources.empty()) {
+      run(ordinal, index, std::move(w.point));
+      return;
+    }
+    if (!scheduler.AcquireOrWait(w)) return;
+    std::vector<ExclusivePoint> mine;
+    mine.push_back(std::move(w));
+    while (!mine.empty()) {
+      ExclusivePoint next = std::move(mine.back());
+      mine.pop_back();
+      run(next.ordinal, next.index, std::move(next.point));
+      for (ExclusivePoint& handed : scheduler.Release(next.resources)) {
+        mine.push_back(std::move(handed));
+      }
+    }
+  };
   uint64_t next = options.shard_index;
   uint64_t next_ordinal = 0;
   {
@@ -586,19 +707,12 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
                     for (size_t j = 0; j < chunk->points.size(); ++j) {
                       const uint64_t index = chunk->points[j];
                       const uint64_t ordinal = chunk->first_ordinal + j;
-                      if (writer.stopping()) {
-                        writer.Abandoned(ordinal, index);
-                        continue;
-                      }
-                      writer.Started(index);
-                      t_running_point = index + 1;
-                      RunRecord row = RunPoint(input, index, registry, &cache, &writer.stop());
-                      t_running_point = 0;
-                      // A run stopped by the stop flag is no result: --resume runs it again.
-                      if (row.status == RunStatusName(RunStatus::kInterrupted)) {
+                      if (exclusive) {
+                        run_exclusive(ordinal, index);
+                      } else if (writer.stopping()) {
                         writer.Abandoned(ordinal, index);
                       } else {
-                        writer.Finished(ordinal, index, std::move(row));
+                        run(ordinal, index, ResolvePoint(input, index, registry));
                       }
                     }
                   }));

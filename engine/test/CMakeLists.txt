@@ -28,6 +28,8 @@ ladder_fixture(nan_velocity plugins faulty_controller.cc
 ladder_fixture(text_param plugins text_param_controller.cc)
 # Slow, hanging or exit()ing on purpose: the sweep's stop, wall-clock limit and exit() handling.
 ladder_fixture(stubborn plugins stubborn_controller.cc)
+# A world that names an exclusive resource (ABI 1.3) and fails a run that meets another holding it.
+ladder_fixture(exclusive exclusive exclusive_world.cc)
 # A plugin built against ABI 1.0 (its table ends at solver_solve): still usable.
 ladder_fixture(abi_1_0 abi_1_0 raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
                RAW_STRUCT_SIZE=LADDER_PLUGIN_MIN_SIZE_V1_0)
@@ -60,6 +62,7 @@ set(LADDER_FIXTURE_ROOT ${FIXTURE_ROOT} CACHE INTERNAL "Folder of the test-fixtu
 add_executable(engine_test
   config_test.cc
   crc32_test.cc
+  exclusive_scheduler_test.cc
   experiment_test.cc
   instance_test.cc
   plugin_registry_test.cc

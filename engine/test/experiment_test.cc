@@ -217,5 +217,48 @@ TEST(Experiment, WarningsAboutThePluginsReachTheCallerEvenWhenTheResumeIsRefused
   EXPECT_EQ(warnings.size(), 1u);
 }
 
+constexpr const char* kExclusive = R"(
+name = "exclusive"
+[world]
+plugin = "exclusive"
+[controller]
+plugin = "go_to_goal"
+[instance]
+L = 200
+alpha_deg = 10
+[sweep]
+"instance.alpha_deg" = [10, 20, 30, 40, 50, 60, 70, 80]
+)";
+
+// The sweep runner, not the plugin, keeps two runs off one resource (ABI 1.3): the fixture world
+// fails any run that finds its resource held, so a wrong schedule shows as error rows.
+TEST(Experiment, PointsNamingACommonExclusiveResourceNeverRunAtOnce) {
+  PluginRegistry registry;
+  registry.Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins",
+                 std::string(LADDER_FIXTURE_ROOT) + "/exclusive"});
+  auto sweep = [&](const std::string& config, const std::vector<std::string>& overrides) {
+    const TempDir dir;
+    const SweepInput input{config, "exclusive.toml", overrides, SweepPlan::Parse(config, "x")};
+    ExperimentOptions options;
+    options.db = dir.File("x.db");
+    options.threads = 4;
+    return Experiment(input, registry, options).Run();
+  };
+  // One resource for all: one run at a time, every run reaches its goal.
+  const SweepSummary one = sweep(kExclusive, {});
+  EXPECT_EQ(one.points, 8u);
+  EXPECT_EQ(one.reached, 8u);
+  EXPECT_EQ(one.error, 0u);
+  // Two resources, alternating: still never two runs on one.
+  const SweepSummary two =
+      sweep(std::string(kExclusive) + R"("world.resource" = ["r0", "r1"])" + "\n", {});
+  EXPECT_EQ(two.points, 16u);
+  EXPECT_EQ(two.reached, 16u);
+  // The check is live: undeclared, four threads at once meet on the resource.
+  const SweepSummary undeclared = sweep(kExclusive, {"world.declare=false", "world.hold_ms=200"});
+  EXPECT_EQ(undeclared.points, 8u);
+  EXPECT_GT(undeclared.error, 0u);
+}
+
 }  // namespace
 }  // namespace ladder

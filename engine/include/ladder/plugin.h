@@ -25,6 +25,12 @@
 // the library boundary and reported to the engine as an error with its what() text; the engine
 // then ends that run with status "error". One object is created per robot (controllers) or per
 // run (worlds, solvers); keep all state in the object, never in statics.
+//
+// A plugin of any kind whose instances use something physical that two runs must not use at
+// once (the robots at two endpoints) also implements
+// `std::vector<std::string> ExclusiveResources() const`, naming those things (ABI 1.3): the
+// engine never runs two instances that name a common resource at the same time, so the plugin
+// needs no lock of its own.
 #ifndef LADDER_PLUGIN_H_
 #define LADDER_PLUGIN_H_
 
@@ -38,6 +44,9 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "ladder/plugin_abi.h"
 
@@ -108,6 +117,8 @@ class ParamValues {
   const char* const* texts_;
 };
 
+/// The one conversion between the C ABI's ladder_vec2 and Vec2, both ways: C++ code converts at
+/// the table's boundary and computes on Vec2 only (docs/design.md, "Geometry: one type").
 inline Vec2 ToVec2(const ladder_vec2& v) {
   return Vec2(v.x, v.y);
 }
@@ -255,8 +266,39 @@ struct Schema {
   }();
 };
 
+// Whether T names exclusive resources: `std::vector<std::string> ExclusiveResources() const`.
+template <class T, class = void>
+struct NamesExclusiveResources : std::false_type {};
+template <class T>
+struct NamesExclusiveResources<T,
+                               std::void_t<decltype(std::declval<const T&>().ExclusiveResources())>>
+    : std::true_type {};
+
 template <class T>
 struct Common {
+  // ABI 1.3: the names, each ended by a newline, NUL-terminated.
+  static int32_t ExclusiveResources(void* self, char* names, size_t names_size, char* error,
+                                    size_t error_size) noexcept {
+    return Guard(error, error_size, [&] {
+      std::string list;
+      for (const std::string& name : static_cast<const T*>(self)->ExclusiveResources()) {
+        if (name.empty() || name.find_first_of(std::string_view("\n\0", 2)) != std::string::npos) {
+          throw std::invalid_argument(
+              "an exclusive resource's name must be a non-empty text "
+              "without newline or NUL");
+        }
+        list += name;
+        list += '\n';
+      }
+      if (list.size() + 1 > names_size) {
+        throw std::length_error("the names of the exclusive resources take " +
+                                std::to_string(list.size() + 1) + " bytes; the engine gives " +
+                                std::to_string(names_size));
+      }
+      std::memcpy(names, list.c_str(), list.size() + 1);
+    });
+  }
+
   static void* CreateWithTexts(const double* values, const char* const* texts, uint32_t count,
                                char* error, size_t error_size) {
     T* created = nullptr;
@@ -287,6 +329,9 @@ struct Common {
     table.param_default_texts = count == 0 ? nullptr : Schema<T>::kTexts.data();
     table.create_with_texts = &CreateWithTexts;
     table.build_flags = build_flags;
+    if constexpr (NamesExclusiveResources<T>::value) {
+      table.exclusive_resources = &ExclusiveResources;
+    }
     return table;
   }
 };

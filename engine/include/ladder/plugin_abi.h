@@ -32,7 +32,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 2u
+#define LADDER_ABI_MINOR 3u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
@@ -191,7 +191,18 @@ typedef struct ladder_plugin {
   /* LADDER_BUILD_* bits, filled by the SDK's export macro from the preprocessor state of the
    * plugin's own compilation. 0 (or a table too small to hold the field) means unknown. */
   uint32_t build_flags;
-  /* ABI 1.3+ fields go here, and only here. */
+
+  /* --- ABI 1.3: exclusive resources --- */
+  /* Optional (NULL: the instance holds nothing exclusively). Names the physical things this
+   * instance uses that no other instance may use at the same time, such as the robots at two
+   * network endpoints: writes the names into `names`, each ended by '\n', the whole NUL-terminated
+   * ("" for none), and returns LADDER_OK, or LADDER_ERROR with a message (e.g. when the names do
+   * not fit in names_size). A name is any text without '\n' or NUL. The engine asks once per run,
+   * before reset, and never runs two instances that name a common resource at the same time: the
+   * sweep runner schedules them, so a plugin needs no lock of its own. */
+  int32_t (*exclusive_resources)(void* self, char* names, size_t names_size, char* error,
+                                 size_t error_size);
+  /* ABI 1.4+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */
@@ -205,6 +216,10 @@ typedef struct ladder_plugin {
 /* The smallest table that says how it was built: everything up to build_flags. */
 #define LADDER_PLUGIN_MIN_SIZE_V1_2 \
   ((uint32_t)(offsetof(ladder_plugin, build_flags) + sizeof(uint32_t)))
+
+/* The smallest table that may name exclusive resources: everything up to exclusive_resources. */
+#define LADDER_PLUGIN_MIN_SIZE_V1_3 \
+  ((uint32_t)(offsetof(ladder_plugin, exclusive_resources) + sizeof(void*)))
 
 /* The entry point. `host_abi_major` lets a plugin that supports several majors pick a table;
  * returning NULL means "I cannot serve this host". */

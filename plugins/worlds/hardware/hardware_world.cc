@@ -5,14 +5,12 @@
 // of either robot (no answer within timeout_ms, garbage only, an error report, a fault or a
 // watchdog stop in its state) sends stop to both and ends the run with an error naming the robot.
 #include <chrono>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "ladder/plugin.h"
 #include "robot_driver.h"
@@ -22,47 +20,6 @@ namespace ladder::hardware {
 using link::Endpoint;
 using link::LinkError;
 using link::RobotDriver;
-
-// One run at a time per robot: a sweep on several threads waits for the robots instead of
-// connecting twice (the robots would refuse the second engine). This is the one piece of state
-// shared by instances, and it guards a physical resource, not a computation.
-class EndpointLease {
- public:
-  explicit EndpointLease(std::set<std::string> endpoints) : endpoints_(std::move(endpoints)) {
-    std::unique_lock lock(mutex());
-    cv().wait(lock, [&] {
-      for (const std::string& e : endpoints_) {
-        if (busy().count(e) > 0) return false;
-      }
-      return true;
-    });
-    busy().insert(endpoints_.begin(), endpoints_.end());
-  }
-  ~EndpointLease() {
-    {
-      std::lock_guard lock(mutex());
-      for (const std::string& e : endpoints_) busy().erase(e);
-    }
-    cv().notify_all();
-  }
-  EndpointLease(const EndpointLease&) = delete;
-  EndpointLease& operator=(const EndpointLease&) = delete;
-
- private:
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static std::condition_variable& cv() {
-    static std::condition_variable c;
-    return c;
-  }
-  static std::set<std::string>& busy() {
-    static std::set<std::string> b;
-    return b;
-  }
-  std::set<std::string> endpoints_;
-};
 
 class HardwareWorld {
  public:
@@ -111,9 +68,15 @@ class HardwareWorld {
   HardwareWorld(const HardwareWorld&) = delete;
   HardwareWorld& operator=(const HardwareWorld&) = delete;
 
+  // The two robots: the sweep runner never runs two instances naming one of them at once (ABI
+  // 1.3), so a sweep on several threads takes turns on a robot pair instead of connecting twice
+  // (the robot would refuse the second engine), and runs other pairs in parallel.
+  std::vector<std::string> ExclusiveResources() const {
+    return {"robot at " + a_endpoint_.ToString(), "robot at " + b_endpoint_.ToString()};
+  }
+
   void Reset(const Instance& instance, WorldState* state) {
     if (a_) throw std::logic_error("the hardware world is reset once per run");
-    lease_.emplace(std::set<std::string>{a_endpoint_.ToString(), b_endpoint_.ToString()});
     a_.emplace("robot A", a_endpoint_, timeout_);
     b_.emplace("robot B", b_endpoint_, timeout_);
     link::Configure configure;
@@ -204,7 +167,6 @@ class HardwareWorld {
   std::chrono::steady_clock::duration period_;
   std::chrono::milliseconds timeout_;
   bool lockstep_;
-  std::optional<EndpointLease> lease_;
   std::optional<RobotDriver> a_, b_;
   std::chrono::steady_clock::time_point next_tick_;
 };

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_runner.h"
+#include "experiment.h"
 #include "instance.h"
 #include "plugin_harness.h"
 #include "robotd_process.h"
@@ -100,20 +101,44 @@ TEST(HardwareWorld, ConsecutiveRunsEachStartAfresh) {
   EXPECT_EQ(first.path_length_a, second.path_length_a);
 }
 
-// Two threads of a sweep never drive the same robots at once: the second waits for the first.
-TEST(HardwareWorld, RunsOnSeveralThreadsTakeTurnsOnTheRobots) {
+// The world names both robots as exclusive resources (ABI 1.3), and holds no lock of its own:
+// keeping two runs off one robot pair is the sweep runner's work (below).
+TEST(HardwareWorld, NamesBothRobotsAsItsExclusiveResources) {
+  const PluginInfo& w = Registry().Require(LADDER_KIND_WORLD, "hardware");
+  ASSERT_TRUE(w.HasExclusiveResources());
+  const PluginObject world(w, HardwareArgs("127.0.0.1:7500", "127.0.0.1:7501", true));
+  EXPECT_EQ(world.ExclusiveResources(),
+            (std::vector<std::string>{"robot at 127.0.0.1:7500", "robot at 127.0.0.1:7501"}));
+}
+
+// A sweep on several threads never drives the same robots at once: the runs take turns, and the
+// emulator never sees a second engine. (Not run under ThreadSanitizer, which cannot follow the
+// oneTBB pipeline: hence its own suite name.)
+TEST(HardwareSweep, RunsOnSeveralThreadsTakeTurnsOnTheRobots) {
   testing::RobotdProcess robotd(LADDER_ROBOTD, {"--lockstep"}, LogPath("threads"));
-  const ParamArguments args = HardwareArgs(robotd.EndpointA(), robotd.EndpointB(), true);
-  RunMetrics results[3];
-  std::thread threads[3];
-  for (int i = 0; i < 3; ++i) {
-    threads[i] = std::thread([&, i] { results[i] = RunAlg2(args, PaperInstance()); });
-  }
-  for (std::thread& t : threads) t.join();
-  for (const RunMetrics& m : results) {
-    EXPECT_EQ(m.status, RunStatus::kReached) << m.error;
-    EXPECT_EQ(m.steps, results[0].steps);
-  }
+  const std::string config = R"(
+[world]
+plugin = "hardware"
+lockstep = true
+a_endpoint = ")" + robotd.EndpointA() +
+                             R"("
+b_endpoint = ")" + robotd.EndpointB() +
+                             R"("
+[controller]
+plugin = "alg2"
+[instance]
+L = 400
+alpha_deg = 45
+[sweep]
+"instance.alpha_deg" = [40, 45, 50, 55]
+)";
+  const SweepInput input{config, "threads.toml", {}, SweepPlan::Parse(config, "threads.toml")};
+  ExperimentOptions options;
+  options.db = testing::ScratchDir(::testing::TempDir(), "ladder-hardware-sweep") + "/r.db";
+  options.threads = 3;
+  const SweepSummary s = Experiment(input, Registry(), options).Run();
+  EXPECT_EQ(s.points, 4u);
+  EXPECT_EQ(s.reached, 4u) << robotd.Log();
   EXPECT_EQ(robotd.Log().find("already has an engine"), std::string::npos) << robotd.Log();
 }
 
