@@ -1,9 +1,10 @@
 # The robot link: the wire protocol, the driver library (linked by the hardware world plugin, so it
-# needs nothing of the engine but CRC-32) and ladder-robotd, the emulator of the two robots behind
-# it. docs/hardware.md describes the protocol.
+# needs nothing of the engine but CRC-32, and the SDK's header for Vec2, the type of its messages'
+# points) and ladder-robotd, the emulator of the two robots behind it. docs/hardware.md describes
+# the protocol.
 add_library(ladder_robot_link STATIC src/robot_link.cc src/robot_driver.cc src/tcp.cc)
 target_include_directories(ladder_robot_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ladder_robot_link PRIVATE ladder_crc32)
+target_link_libraries(ladder_robot_link PUBLIC ladder_sdk PRIVATE ladder_crc32)
 
 # The emulator steps the spring-damper model the spring_damper world steps (engine/physics).
 add_library(ladder_robot_emulator STATIC src/emulator.cc)

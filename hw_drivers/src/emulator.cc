@@ -76,10 +76,9 @@ std::string Format(const Vec2& v) {
 }
 
 bool SameInstance(const Configure& a, const Configure& b) {
-  return a.a_start[0] == b.a_start[0] && a.a_start[1] == b.a_start[1] &&
-         a.b_start[0] == b.b_start[0] && a.b_start[1] == b.b_start[1] &&
-         a.ladder_length == b.ladder_length && a.robot_radius == b.robot_radius &&
-         a.max_speed == b.max_speed && a.dt == b.dt && a.lockstep == b.lockstep;
+  return a.a_start == b.a_start && a.b_start == b.b_start && a.ladder_length == b.ladder_length &&
+         a.robot_radius == b.robot_radius && a.max_speed == b.max_speed && a.dt == b.dt &&
+         a.lockstep == b.lockstep;
 }
 
 }  // namespace
@@ -114,20 +113,18 @@ struct Emulator::Impl {
     State s;
     s.t = model_ready ? model.time() : 0.0;
     if (model_ready) {
-      const Vec2 p = model.robot(r), v = model.robot_velocity(r), e = model.End(r),
-                 f = model.Sensed(r);
-      s.position[0] = p.x() + Noise();
-      s.position[1] = p.y() + Noise();
-      s.velocity[0] = v.x();
-      s.velocity[1] = v.y();
-      s.ladder_end[0] = e.x();
-      s.ladder_end[1] = e.y();
-      s.force[0] = f.x() + Noise();
-      s.force[1] = f.y() + Noise();
+      // The noise is drawn in this order (x before y, the position before the force), so that a
+      // seed gives the same states.
+      s.position = model.robot(r);
+      s.position.x() += Noise();
+      s.position.y() += Noise();
+      s.velocity = model.robot_velocity(r);
+      s.ladder_end = model.End(r);
+      s.force = model.Sensed(r);
+      s.force.x() += Noise();
+      s.force.y() += Noise();
     } else if (instance) {
-      const double* start = r == 0 ? instance->a_start : instance->b_start;
-      s.position[0] = start[0];
-      s.position[1] = start[1];
+      s.position = r == 0 ? instance->a_start : instance->b_start;
     }
     const Session& session = sessions[r];
     s.status = session.watchdog  ? RobotStatus::kStoppedByWatchdog
@@ -202,8 +199,8 @@ struct Emulator::Impl {
                                sessions[1 - r].configured;
     if (!joins_partner) {
       Instance i;
-      i.a_start = Vec2(c.a_start[0], c.a_start[1]);
-      i.b_start = Vec2(c.b_start[0], c.b_start[1]);
+      i.a_start = c.a_start;
+      i.b_start = c.b_start;
       i.a_goal = i.a_start;
       i.b_goal = i.b_start;
       i.ladder_length = c.ladder_length;
@@ -263,7 +260,7 @@ struct Emulator::Impl {
               Answer(r, Error{3, "a velocity command while not active"});
               return;
             }
-            s.command = Vec2(m.vx, m.vy);
+            s.command = m.velocity;
             s.has_command = true;
             s.last_command = now;
             if (s.watchdog)

@@ -27,6 +27,11 @@ class Writer {
     std::memcpy(&bits, &v, 8);
     for (int i = 0; i < 8; ++i) out.push_back(static_cast<uint8_t>(bits >> (8 * i)));
   }
+  // A vector on the wire: x, then y.
+  void Vec(const Vec2& v) {
+    F64(v.x());
+    F64(v.y());
+  }
   std::vector<uint8_t> out;
 };
 
@@ -52,6 +57,12 @@ class Reader {
     std::memcpy(v, &bits, 8);
     return std::isfinite(*v);
   }
+  // Both numbers are read even when the first is not finite, so the reading goes on in step.
+  bool Vec(Vec2* v) {
+    const bool x = F64(&v->x());
+    const bool y = F64(&v->y());
+    return x && y;
+  }
   size_t left() const { return n_ - at_; }
   const uint8_t* here() const { return data_ + at_; }
   void Skip(size_t k) { at_ += k; }
@@ -75,19 +86,16 @@ void Put(Writer& w, const Message& m) {
           w.U8(msg.minor);
           w.U8(msg.robot);
         } else if constexpr (std::is_same_v<T, Configure>) {
-          for (double v : {msg.a_start[0], msg.a_start[1], msg.b_start[0], msg.b_start[1],
-                           msg.ladder_length, msg.robot_radius, msg.max_speed, msg.dt}) {
-            w.F64(v);
-          }
+          w.Vec(msg.a_start);
+          w.Vec(msg.b_start);
+          for (double v : {msg.ladder_length, msg.robot_radius, msg.max_speed, msg.dt}) w.F64(v);
           w.U8(msg.lockstep ? 1 : 0);
         } else if constexpr (std::is_same_v<T, Velocity>) {
-          w.F64(msg.vx);
-          w.F64(msg.vy);
+          w.Vec(msg.velocity);
         } else if constexpr (std::is_same_v<T, State>) {
-          for (double v :
-               {msg.t, msg.position[0], msg.position[1], msg.velocity[0], msg.velocity[1],
-                msg.ladder_end[0], msg.ladder_end[1], msg.force[0], msg.force[1]}) {
-            w.F64(v);
+          w.F64(msg.t);
+          for (const Vec2* v : {&msg.position, &msg.velocity, &msg.ladder_end, &msg.force}) {
+            w.Vec(*v);
           }
           w.U8(static_cast<uint8_t>(msg.status));
         } else if constexpr (std::is_same_v<T, Error>) {
@@ -130,9 +138,9 @@ std::optional<Message> Parse(uint8_t type, const uint8_t* p, size_t n, std::stri
     case MessageType::kConfigure: {
       if (!exact(8 * 8 + 1, "a configure")) return std::nullopt;
       Configure c;
-      bool ok = true;
-      for (double* v : {&c.a_start[0], &c.a_start[1], &c.b_start[0], &c.b_start[1],
-                        &c.ladder_length, &c.robot_radius, &c.max_speed, &c.dt}) {
+      bool ok = r.Vec(&c.a_start);
+      ok = r.Vec(&c.b_start) && ok;
+      for (double* v : {&c.ladder_length, &c.robot_radius, &c.max_speed, &c.dt}) {
         ok = r.F64(v) && ok;
       }
       uint8_t lockstep = 0;
@@ -155,18 +163,15 @@ std::optional<Message> Parse(uint8_t type, const uint8_t* p, size_t n, std::stri
     case MessageType::kVelocity: {
       if (!exact(16, "a velocity")) return std::nullopt;
       Velocity v;
-      const bool ok = r.F64(&v.vx) && r.F64(&v.vy);
+      const bool ok = r.Vec(&v.velocity);
       if (!finite(ok, "a velocity")) return std::nullopt;
       return v;
     }
     case MessageType::kState: {
       if (!exact(9 * 8 + 1, "a state")) return std::nullopt;
       State s;
-      bool ok = true;
-      for (double* v : {&s.t, &s.position[0], &s.position[1], &s.velocity[0], &s.velocity[1],
-                        &s.ladder_end[0], &s.ladder_end[1], &s.force[0], &s.force[1]}) {
-        ok = r.F64(v) && ok;
-      }
+      bool ok = r.F64(&s.t);
+      for (Vec2* v : {&s.position, &s.velocity, &s.ladder_end, &s.force}) ok = r.Vec(v) && ok;
       uint8_t status = 0;
       r.U8(&status);
       if (!finite(ok, "a state")) return std::nullopt;

@@ -27,6 +27,8 @@
 #include <variant>
 #include <vector>
 
+#include "ladder/plugin.h"
+
 namespace ladder::link {
 
 inline constexpr uint8_t kLinkVersionMajor = 1;
@@ -49,25 +51,31 @@ enum class MessageType : uint8_t {
 };
 const char* MessageTypeName(MessageType t);
 
+// Points and vectors are Vec2 here; on the wire each is its x then its y, and only the codec
+// (robot_link.cc) reads and writes them as numbers.
 struct Hello {
   uint8_t major = kLinkVersionMajor, minor = kLinkVersionMinor;
   uint8_t robot = 0;  ///< 0: A, 1: B
 };
 struct Configure {
-  double a_start[2] = {0, 0}, b_start[2] = {0, 0};
+  Vec2 a_start = Vec2::Zero(), b_start = Vec2::Zero();
   double ladder_length = 100, robot_radius = 10, max_speed = 1, dt = 1;
   bool lockstep = false;  ///< the robot advances one control step per velocity command
 };
 struct Activate {};
 struct Deactivate {};
+/// The commanded velocity, made from a Vec2 or from its x and y.
 struct Velocity {
-  double vx = 0, vy = 0;
+  Velocity() = default;
+  explicit Velocity(const Vec2& v) : velocity(v) {}
+  Velocity(double vx, double vy) : velocity(vx, vy) {}
+  Vec2 velocity = Vec2::Zero();
 };
 enum class RobotStatus : uint8_t { kOk = 0, kStoppedByWatchdog = 1, kStopped = 2, kFault = 3 };
 struct State {
   double t = 0;
-  double position[2] = {0, 0}, velocity[2] = {0, 0};
-  double ladder_end[2] = {0, 0}, force[2] = {0, 0};
+  Vec2 position = Vec2::Zero(), velocity = Vec2::Zero();
+  Vec2 ladder_end = Vec2::Zero(), force = Vec2::Zero();
   RobotStatus status = RobotStatus::kOk;
 };
 struct Heartbeat {};

@@ -69,10 +69,8 @@ class Served {
 
 Configure PaperConfigure(const Instance& i, bool lockstep) {
   Configure c;
-  c.a_start[0] = i.a_start.x();
-  c.a_start[1] = i.a_start.y();
-  c.b_start[0] = i.b_start.x();
-  c.b_start[1] = i.b_start.y();
+  c.a_start = i.a_start;
+  c.b_start = i.b_start;
   c.ladder_length = i.ladder_length;
   c.robot_radius = i.robot_radius;
   c.max_speed = i.max_speed;
@@ -102,17 +100,17 @@ TEST(Emulator, InLockstepItsMotionIsTheSpringDamperModelsStepForStep) {
   model.Reset(instance);
   int steps = 0;
   for (; steps < 2000; ++steps) {
-    const Vec2 pa(sa.position[0], sa.position[1]), pb(sb.position[0], sb.position[1]);
+    const Vec2 pa = sa.position, pb = sb.position;
     if ((pa - instance.a_goal).norm() < 0.5 && (pb - instance.b_goal).norm() < 0.5) break;
     const Vec2 ca = ToGoal(pa, instance.a_goal), cb = ToGoal(pb, instance.b_goal);
-    a.Write(Velocity{ca.x(), ca.y()});
-    b.Write(Velocity{cb.x(), cb.y()});
+    a.Write(Velocity{ca});
+    b.Write(Velocity{cb});
     sa = a.Read();
     sb = b.Read();
     model.Step(ca, cb);
-    ASSERT_EQ(sa.position[0], model.robot(0).x()) << "step " << steps;
-    ASSERT_EQ(sb.position[1], model.robot(1).y()) << "step " << steps;
-    ASSERT_EQ(sa.force[0], model.Sensed(0).x()) << "step " << steps;
+    ASSERT_EQ(sa.position.x(), model.robot(0).x()) << "step " << steps;
+    ASSERT_EQ(sb.position.y(), model.robot(1).y()) << "step " << steps;
+    ASSERT_EQ(sa.force.x(), model.Sensed(0).x()) << "step " << steps;
     EXPECT_EQ(sa.t, steps + 1.0);
   }
   EXPECT_GE(steps, 399);
@@ -131,17 +129,17 @@ TEST(Emulator, ItsWatchdogBrakesTheRobotsOfASilentEngine) {
   a.Connect(0);
   a.Configure(PaperConfigure(instance, false));
   a.Activate();
-  a.Write(Velocity{1.0, 0.0});  // then silence
+  a.Write(Velocity{Vec2(1.0, 0.0)});  // then silence
   double fastest = 0.0;
   State last;
   for (auto until = std::chrono::steady_clock::now() + 1500ms;
        std::chrono::steady_clock::now() < until;) {
     last = a.Read();
-    fastest = std::max(fastest, std::hypot(last.velocity[0], last.velocity[1]));
+    fastest = std::max(fastest, last.velocity.norm());
   }
   EXPECT_GT(fastest, 0.5) << "the robot never moved";
   EXPECT_EQ(last.status, RobotStatus::kStoppedByWatchdog);
-  EXPECT_LT(std::hypot(last.velocity[0], last.velocity[1]), 1e-9) << "the robot did not stop";
+  EXPECT_LT(last.velocity.norm(), 1e-9) << "the robot did not stop";
 }
 
 TEST(Emulator, RandomBytesDoNotHurtIt) {
@@ -225,7 +223,7 @@ void ServesARealEngine(const Endpoint& endpoint, uint8_t robot) {
   ASSERT_NO_THROW(driver.Connect(robot));
   ASSERT_NO_THROW(driver.Configure(PaperConfigure(instance, false)));
   ASSERT_NO_THROW(driver.Activate());
-  ASSERT_NO_THROW(driver.Write(Velocity{1.0, 0.0}));
+  ASSERT_NO_THROW(driver.Write(Velocity{Vec2(1.0, 0.0)}));
   ASSERT_NO_THROW(driver.Deactivate());
 }
 

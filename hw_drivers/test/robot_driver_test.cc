@@ -40,7 +40,8 @@ class FakeRobot {
 
 // Answers hello and then behaves as a kinematic robot in lockstep: p += v dt per command.
 void GoodRobot(Connection& c) {
-  double p[2] = {0, 0}, t = 0;
+  Vec2 p = Vec2::Zero();
+  double t = 0;
   for (;;) {
     std::optional<Frame> f = c.Receive(5000ms);
     if (!f) return;
@@ -50,20 +51,16 @@ void GoodRobot(Connection& c) {
       continue;
     }
     if (const auto* conf = std::get_if<Configure>(&f->message)) {
-      p[0] = conf->a_start[0];
-      p[1] = conf->a_start[1];
+      p = conf->a_start;
     } else if (const auto* v = std::get_if<Velocity>(&f->message)) {
-      p[0] += v->vx;
-      p[1] += v->vy;
+      p += v->velocity;
       t += 1;
-      s.velocity[0] = v->vx;
-      s.velocity[1] = v->vy;
+      s.velocity = v->velocity;
     } else if (std::holds_alternative<Stop>(f->message)) {
       s.status = RobotStatus::kStopped;
     }
     s.t = t;
-    s.position[0] = p[0];
-    s.position[1] = p[1];
+    s.position = p;
     c.Send(s);
   }
 }
@@ -90,21 +87,20 @@ TEST(RobotDriver, TheWholeLifecycleInLockstep) {
   RobotDriver d("robot A", robot.endpoint(), 2000ms);
   d.Connect(0);
   Configure conf;
-  conf.a_start[0] = 5;
-  conf.a_start[1] = 7;
+  conf.a_start = Vec2(5, 7);
   conf.lockstep = true;
-  EXPECT_EQ(d.Configure(conf).position[0], 5);
+  EXPECT_EQ(d.Configure(conf).position.x(), 5);
   EXPECT_EQ(d.lifecycle(), RobotDriver::Lifecycle::kInactive);
   d.Activate();
   for (int i = 0; i < 10; ++i) {
-    d.Write(Velocity{1.0, -0.5});
+    d.Write(Velocity{Vec2(1.0, -0.5)});
     const State s = d.Read();
-    EXPECT_DOUBLE_EQ(s.position[0], 5 + (i + 1));
-    EXPECT_DOUBLE_EQ(s.position[1], 7 - 0.5 * (i + 1));
+    EXPECT_DOUBLE_EQ(s.position.x(), 5 + (i + 1));
+    EXPECT_DOUBLE_EQ(s.position.y(), 7 - 0.5 * (i + 1));
   }
   const State last = d.Deactivate();
   EXPECT_EQ(d.lifecycle(), RobotDriver::Lifecycle::kInactive);
-  EXPECT_DOUBLE_EQ(last.position[0], 15);
+  EXPECT_DOUBLE_EQ(last.position.x(), 15);
   d.Close();
   EXPECT_EQ(d.lifecycle(), RobotDriver::Lifecycle::kFinalized);
 }
@@ -177,7 +173,7 @@ TEST(RobotDriver, ARobotThatHangsUpMidRun) {
   d.Configure(Configure{});
   d.Activate();
   const std::string why = FailureOf([&] {
-    d.Write(Velocity{1, 0});
+    d.Write(Velocity{Vec2(1, 0)});
     d.Read();
   });
   EXPECT_NE(why.find("robot B"), std::string::npos) << why;

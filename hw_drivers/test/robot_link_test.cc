@@ -16,20 +16,19 @@ namespace {
 
 std::vector<Message> Samples() {
   Configure c;
-  c.a_start[0] = 70.7;
-  c.a_start[1] = 70.7;
-  c.b_start[1] = -0.0;
+  c.a_start = Vec2(70.7, 70.7);
+  c.b_start.y() = -0.0;
   c.lockstep = true;
   State s;
   s.t = 12;
-  s.position[0] = 1.5;
-  s.force[1] = -3.25;
+  s.position.x() = 1.5;
+  s.force.y() = -3.25;
   s.status = RobotStatus::kStoppedByWatchdog;
   return {Hello{1, 0, 1},
           c,
           Activate{},
           Deactivate{},
-          Velocity{0.6, -0.8},
+          Velocity{Vec2(0.6, -0.8)},
           s,
           Heartbeat{},
           Stop{},
@@ -83,7 +82,7 @@ TEST(RobotLink, EveryMessageRoundTripsInAnyChunking) {
 }
 
 TEST(RobotLink, TheFrameLayoutIsTheDocumentedOne) {
-  const std::vector<uint8_t> f = Encode(Velocity{1.0, 0.0}, 0x01020304);
+  const std::vector<uint8_t> f = Encode(Velocity{Vec2(1.0, 0.0)}, 0x01020304);
   ASSERT_EQ(f.size(), kHeaderSize + 16 + kCrcSize);
   EXPECT_EQ(f[0], 'L');
   EXPECT_EQ(f[1], 'R');
@@ -97,6 +96,53 @@ TEST(RobotLink, TheFrameLayoutIsTheDocumentedOne) {
   double vx;
   std::memcpy(&vx, &f[12], 8);
   EXPECT_EQ(vx, 1.0);
+}
+
+// The numbers of a payload, little-endian doubles from its first byte.
+std::vector<double> PayloadNumbers(const std::vector<uint8_t>& frame, size_t count) {
+  std::vector<double> out(count);
+  for (size_t i = 0; i < count; ++i) {
+    uint64_t bits = 0;
+    for (int k = 0; k < 8; ++k) bits |= uint64_t{frame[kHeaderSize + 8 * i + k]} << (8 * k);
+    std::memcpy(&out[i], &bits, 8);
+  }
+  return out;
+}
+
+// The messages hold Vec2; on the wire each vector is its x, then its y, in the documented order.
+TEST(RobotLink, VectorsAreXThenYInTheDocumentedOrder) {
+  Configure c;
+  c.a_start = Vec2(1, 2);
+  c.b_start = Vec2(3, 4);
+  c.ladder_length = 5;
+  c.robot_radius = 6;
+  c.max_speed = 7;
+  c.dt = 8;
+  const std::vector<uint8_t> cf = Encode(c, 1);
+  ASSERT_EQ(cf.size(), kHeaderSize + 8 * 8 + 1 + kCrcSize);
+  EXPECT_EQ(PayloadNumbers(cf, 8), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8}));
+  State s;
+  s.t = 1;
+  s.position = Vec2(2, 3);
+  s.velocity = Vec2(4, 5);
+  s.ladder_end = Vec2(6, 7);
+  s.force = Vec2(8, 9);
+  const std::vector<uint8_t> sf = Encode(s, 1);
+  ASSERT_EQ(sf.size(), kHeaderSize + 9 * 8 + 1 + kCrcSize);
+  EXPECT_EQ(PayloadNumbers(sf, 9), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  const std::vector<uint8_t> vf = Encode(Velocity{Vec2(0.6, -0.8)}, 1);
+  EXPECT_EQ(PayloadNumbers(vf, 2), (std::vector<double>{0.6, -0.8}));
+  // And back: each number lands in its vector's component.
+  Decoder d;
+  d.Feed(sf.data(), sf.size());
+  Frame frame;
+  std::string why;
+  ASSERT_EQ(d.Next(&frame, &why), Decoder::Result::kFrame) << why;
+  const State& back = std::get<State>(frame.message);
+  EXPECT_EQ(back.position, Vec2(2, 3));
+  EXPECT_EQ(back.velocity, Vec2(4, 5));
+  EXPECT_EQ(back.ladder_end, Vec2(6, 7));
+  EXPECT_EQ(back.force, Vec2(8, 9));
 }
 
 TEST(RobotLink, EverySingleBitFlipIsRefusedAndTheNextFrameStillArrives) {
@@ -155,7 +201,7 @@ TEST(RobotLink, MalformedFramesSayWhatIsWrong) {
     ASSERT_FALSE(errors.empty()) << c.says;
     EXPECT_NE(errors.front().find(c.says), std::string::npos) << errors.front();
   }
-  EXPECT_THROW(Encode(Velocity{std::nan(""), 0}, 0), std::invalid_argument);
+  EXPECT_THROW(Encode(Velocity{Vec2(std::nan(""), 0)}, 0), std::invalid_argument);
   EXPECT_THROW(Encode(Error{1, std::string(600, 'x')}, 0), std::invalid_argument);
 }
 

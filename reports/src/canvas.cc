@@ -18,9 +18,11 @@ constexpr double kFontCapHeight = 22.0;  // pixels of a capital at scale 1 (cv::
 constexpr int kShift = 4;                // sub-pixel bits for OpenCV's drawing calls
 constexpr double kOne = 1 << kShift;
 
-cv::Point Fixed(cv::Point2d p) {
-  return cv::Point(static_cast<int>(std::lround(p.x * kOne)),
-                   static_cast<int>(std::lround(p.y * kOne)));
+// The one conversion of a point to OpenCV's: a Vec2 in pixels to the fixed-point pixel (kShift
+// fractional bits) that the drawing calls take.
+cv::Point Fixed(const Vec2& p) {
+  return cv::Point(static_cast<int>(std::lround(p.x() * kOne)),
+                   static_cast<int>(std::lround(p.y() * kOne)));
 }
 
 int Thickness(const ImageSize& size, double width_pt) {
@@ -87,7 +89,7 @@ cv::Size2d Canvas::TextSize(const std::string& text, double points) const {
   return {static_cast<double>(s.width), static_cast<double>(s.height + baseline)};
 }
 
-void Canvas::Text(const std::string& text, cv::Point2d at, double points, Color color, Align align,
+void Canvas::Text(const std::string& text, const Vec2& at, double points, Color color, Align align,
                   VAlign valign, double angle_deg) {
   if (text.empty()) return;
   const double scale = FontScale(size_, points);
@@ -104,7 +106,7 @@ void Canvas::Text(const std::string& text, cv::Point2d at, double points, Color 
   } else if (angle_deg != 0.0) {
     throw std::invalid_argument("text can be drawn at 0 or 90 degrees only");
   }
-  double x = at.x, y = at.y;
+  double x = at.x(), y = at.y();
   if (align == Align::kCenter) x -= tile.cols / 2.0;
   if (align == Align::kRight) x -= tile.cols;
   if (valign == VAlign::kMiddle) y -= tile.rows / 2.0;
@@ -128,12 +130,11 @@ void Canvas::Text(const std::string& text, cv::Point2d at, double points, Color 
   }
 }
 
-void Canvas::Line(cv::Point2d a, cv::Point2d b, Color color, double width_pt, bool dashed) {
+void Canvas::Line(const Vec2& a, const Vec2& b, Color color, double width_pt, bool dashed) {
   Polyline({a, b}, color, width_pt, dashed);
 }
 
-void Canvas::Polyline(const std::vector<cv::Point2d>& points, Color color, double width_pt,
-                      bool dashed) {
+void Canvas::Polyline(const std::vector<Vec2>& points, Color color, double width_pt, bool dashed) {
   const int thickness = Thickness(size_, width_pt);
   if (!dashed) {
     for (size_t i = 1; i < points.size(); ++i) {
@@ -146,8 +147,8 @@ void Canvas::Polyline(const std::vector<cv::Point2d>& points, Color color, doubl
   const double dash = size_.Px(6.0), gap = size_.Px(4.0);
   double phase = 0.0;  // distance into the current dash+gap period
   for (size_t i = 1; i < points.size(); ++i) {
-    const cv::Point2d d = points[i] - points[i - 1];
-    const double length = std::hypot(d.x, d.y);
+    const Vec2 d = points[i] - points[i - 1];
+    const double length = std::hypot(d.x(), d.y());
     double done = 0.0;
     while (done < length) {
       const bool on = phase < dash;
@@ -163,18 +164,30 @@ void Canvas::Polyline(const std::vector<cv::Point2d>& points, Color color, doubl
   }
 }
 
-void Canvas::Circle(cv::Point2d center, double radius_px, Color color, double width_pt,
+void Canvas::Circle(const Vec2& center, double radius_px, Color color, double width_pt,
                     bool filled) {
   cv::circle(image_, Fixed(center), static_cast<int>(std::lround(radius_px * kOne)), color.Bgr(),
              filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
 }
 
-void Canvas::Rect(cv::Rect2d r, Color color, double width_pt, bool filled) {
-  cv::rectangle(image_, Fixed(r.tl()), Fixed(r.br()), color.Bgr(),
-                filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
+void Canvas::Rect(const cv::Rect2d& r, Color color, double width_pt, bool filled) {
+  cv::rectangle(image_, Fixed(Vec2(r.x, r.y)), Fixed(Vec2(r.x + r.width, r.y + r.height)),
+                color.Bgr(), filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
 }
 
-void Canvas::DrawMarker(cv::Point2d at, Marker marker, Color color, double size_pt) {
+void Canvas::Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px) {
+  cv::Mat roi = image_(cell);
+  roi.setTo(fill.Bgr());
+  const int spacing = std::max(3, static_cast<int>(std::lround(spacing_px)));
+  const int from = cell.x + cell.y, to = from + cell.width + cell.height;
+  for (int k = (from / spacing) * spacing; k <= to; k += spacing) {
+    const int s = k - from;  // x + y = s in the cell's coordinates
+    cv::line(roi, cv::Point(s, 0), cv::Point(s - cell.height, cell.height), hatch.Bgr(), 1,
+             cv::LINE_AA);
+  }
+}
+
+void Canvas::DrawMarker(const Vec2& at, Marker marker, Color color, double size_pt) {
   const double h = size_.Px(size_pt) / 2.0;
   switch (marker) {
     case Marker::kNone:
@@ -183,24 +196,24 @@ void Canvas::DrawMarker(cv::Point2d at, Marker marker, Color color, double size_
       Circle(at, h, color, 1.0, true);
       return;
     case Marker::kSquare:
-      Rect(cv::Rect2d(at.x - h, at.y - h, 2 * h, 2 * h), color, 1.0, true);
+      Rect(cv::Rect2d(at.x() - h, at.y() - h, 2 * h, 2 * h), color, 1.0, true);
       return;
     case Marker::kTriangle:
     case Marker::kDiamond: {
       std::vector<cv::Point> p;
       if (marker == Marker::kTriangle) {
-        p = {Fixed({at.x, at.y - h * 1.15}), Fixed({at.x + h, at.y + h * 0.85}),
-             Fixed({at.x - h, at.y + h * 0.85})};
+        p = {Fixed(Vec2(at.x(), at.y() - h * 1.15)), Fixed(Vec2(at.x() + h, at.y() + h * 0.85)),
+             Fixed(Vec2(at.x() - h, at.y() + h * 0.85))};
       } else {
-        p = {Fixed({at.x, at.y - h * 1.25}), Fixed({at.x + h, at.y}),
-             Fixed({at.x, at.y + h * 1.25}), Fixed({at.x - h, at.y})};
+        p = {Fixed(Vec2(at.x(), at.y() - h * 1.25)), Fixed(Vec2(at.x() + h, at.y())),
+             Fixed(Vec2(at.x(), at.y() + h * 1.25)), Fixed(Vec2(at.x() - h, at.y()))};
       }
       cv::fillConvexPoly(image_, p, color.Bgr(), cv::LINE_AA, kShift);
       return;
     }
     case Marker::kCross:
-      Line({at.x - h, at.y - h}, {at.x + h, at.y + h}, color, 1.5);
-      Line({at.x - h, at.y + h}, {at.x + h, at.y - h}, color, 1.5);
+      Line(Vec2(at.x() - h, at.y() - h), Vec2(at.x() + h, at.y() + h), color, 1.5);
+      Line(Vec2(at.x() - h, at.y() + h), Vec2(at.x() + h, at.y() - h), color, 1.5);
       return;
   }
 }

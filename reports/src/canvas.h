@@ -1,6 +1,7 @@
 // The drawing basics every report image shares: an image sized from inches and DPI, text at a
 // size in points, the colour-blind-safe palette, markers, and PNG output that records the DPI.
-// Built on OpenCV (core, imgproc, imgcodecs); everything anti-aliased.
+// Built on OpenCV (core, imgproc, imgcodecs); everything anti-aliased. Points are ladder::Vec2 in
+// pixels; OpenCV's points are made only inside the drawing calls (canvas.cc).
 #ifndef LADDER_REPORTS_CANVAS_H_
 #define LADDER_REPORTS_CANVAS_H_
 
@@ -9,6 +10,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "ladder/plugin.h"
 
 namespace ladder::reports {
 
@@ -58,17 +61,19 @@ class Canvas {
   const cv::Mat& image() const { return image_; }
 
   /// Text of height `points` (cap height), anchored at `at` (pixels) as aligned.
-  void Text(const std::string& text, cv::Point2d at, double points, Color color,
+  void Text(const std::string& text, const Vec2& at, double points, Color color,
             Align align = Align::kLeft, VAlign valign = VAlign::kBottom, double angle_deg = 0.0);
   /// Width and height in pixels that Text() would use.
   cv::Size2d TextSize(const std::string& text, double points) const;
 
-  void Line(cv::Point2d a, cv::Point2d b, Color color, double width_pt, bool dashed = false);
-  void Polyline(const std::vector<cv::Point2d>& points, Color color, double width_pt,
-                bool dashed = false);
-  void Circle(cv::Point2d center, double radius_px, Color color, double width_pt, bool filled);
-  void Rect(cv::Rect2d r, Color color, double width_pt, bool filled);
-  void DrawMarker(cv::Point2d at, Marker marker, Color color, double size_pt);
+  void Line(const Vec2& a, const Vec2& b, Color color, double width_pt, bool dashed = false);
+  void Polyline(const std::vector<Vec2>& points, Color color, double width_pt, bool dashed = false);
+  void Circle(const Vec2& center, double radius_px, Color color, double width_pt, bool filled);
+  void Rect(const cv::Rect2d& r, Color color, double width_pt, bool filled);
+  void DrawMarker(const Vec2& at, Marker marker, Color color, double size_pt);
+  /// Fills the whole pixels `cell` with `fill` and draws thin `hatch` diagonals x + y = k *
+  /// spacing across it (image coordinates, so that neighbouring cells' hatching joins up).
+  void Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px);
 
   /// Writes a PNG that records the DPI (pHYs chunk). @throws std::runtime_error naming the file.
   void WritePng(const std::string& path) const;

@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -300,10 +299,11 @@ std::pair<double, double> LabelOverhang(const Canvas& c, const std::vector<Tick>
 // Geometry.
 
 // Liang-Barsky: clips the segment a-b to `r`; false if nothing of it is inside.
-bool ClipSegment(cv::Point2d& a, cv::Point2d& b, const cv::Rect2d& r) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
+bool ClipSegment(Vec2& a, Vec2& b, const cv::Rect2d& r) {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
   const std::array<double, 4> p = {-dx, dx, -dy, dy};
-  const std::array<double, 4> q = {a.x - r.x, r.x + r.width - a.x, a.y - r.y, r.y + r.height - a.y};
+  const std::array<double, 4> q = {a.x() - r.x, r.x + r.width - a.x(), a.y() - r.y,
+                                   r.y + r.height - a.y()};
   double t0 = 0.0, t1 = 1.0;
   for (int i = 0; i < 4; ++i) {
     if (p[i] == 0.0) {
@@ -319,18 +319,19 @@ bool ClipSegment(cv::Point2d& a, cv::Point2d& b, const cv::Rect2d& r) {
       t1 = std::min(t1, t);
     }
   }
-  const cv::Point2d start = a;
-  a = start + cv::Point2d(dx, dy) * t0;
-  b = start + cv::Point2d(dx, dy) * t1;
+  const Vec2 start = a;
+  a = start + Vec2(dx, dy) * t0;
+  b = start + Vec2(dx, dy) * t1;
   return true;
 }
 
-bool Inside(cv::Point2d p, const cv::Rect2d& r) {
-  return p.x >= r.x && p.x <= r.x + r.width && p.y >= r.y && p.y <= r.y + r.height;
+bool Inside(const Vec2& p, const cv::Rect2d& r) {
+  return p.x() >= r.x && p.x() <= r.x + r.width && p.y() >= r.y && p.y() <= r.y + r.height;
 }
 
-bool Usable(cv::Point2d p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::abs(p.x) < 1e300 && std::abs(p.y) < 1e300;
+bool Usable(const Vec2& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::abs(p.x()) < 1e300 &&
+         std::abs(p.y()) < 1e300;
 }
 
 // The whole pixels of `area` (its frame lies on the border pixels).
@@ -411,14 +412,14 @@ void DrawGrid(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
   const cv::Rect2d& a = f.area;
   for (const Tick& t : d.x_ticks) {
     if (!t.major) continue;
-    const double x = f.ToPixel(t.value, f.y_log ? f.y_min : 0.0).x;
+    const double x = f.ToPixel(t.value, f.y_log ? f.y_min : 0.0).x();
     if (x > a.x + 0.5 && x < a.x + a.width - 0.5) {
       c.Line({x, a.y}, {x, a.y + a.height}, kGrid, kGridWidthPt);
     }
   }
   for (const Tick& t : d.y_ticks) {
     if (!t.major) continue;
-    const double y = f.ToPixel(f.x_log ? f.x_min : 0.0, t.value).y;
+    const double y = f.ToPixel(f.x_log ? f.x_min : 0.0, t.value).y();
     if (y > a.y + 0.5 && y < a.y + a.height - 0.5) {
       c.Line({a.x, y}, {a.x + a.width, y}, kGrid, kGridWidthPt);
     }
@@ -433,7 +434,7 @@ void DrawAxes(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
   c.Rect(a, kAxis, kFrameWidthPt, false);
   const double bottom = a.y + a.height;
   for (const Tick& t : d.x_ticks) {
-    const double x = f.ToPixel(t.value, f.y_log ? f.y_min : 0.0).x;
+    const double x = f.ToPixel(t.value, f.y_log ? f.y_min : 0.0).x();
     if (!(x >= a.x - 0.5 && x <= a.x + a.width + 0.5)) continue;
     c.Line({x, bottom}, {x, bottom + (t.major ? tick : minor)}, kAxis, kFrameWidthPt);
     if (t.major)
@@ -441,7 +442,7 @@ void DrawAxes(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
   }
   const double centering = DigitCentering(c, kTickLabelPt);
   for (const Tick& t : d.y_ticks) {
-    const double y = f.ToPixel(f.x_log ? f.x_min : 0.0, t.value).y;
+    const double y = f.ToPixel(f.x_log ? f.x_min : 0.0, t.value).y();
     if (!(y >= a.y - 0.5 && y <= bottom + 0.5)) continue;
     c.Line({a.x, y}, {a.x - (t.major ? tick : minor), y}, kAxis, kFrameWidthPt);
     if (t.major) {
@@ -491,20 +492,19 @@ void CollectValues(const LinePlot& plot, std::vector<double>& xs, std::vector<do
   }
 }
 
-std::vector<cv::Point2d> ToPixels(const PlotFrame& f, const Series& s) {
-  std::vector<cv::Point2d> p(s.x.size());
+std::vector<Vec2> ToPixels(const PlotFrame& f, const Series& s) {
+  std::vector<Vec2> p(s.x.size());
   for (size_t i = 0; i < p.size(); ++i) {
     p[i] = f.ToPixel(s.x[i], s.y[i]);
-    if (!Usable(p[i])) p[i] = {kNaN, kNaN};
+    if (!Usable(p[i])) p[i] = Vec2(kNaN, kNaN);
   }
   return p;
 }
 
 // The visible pieces of a series' line: runs of consecutive drawable points, clipped to `area`.
-std::vector<std::vector<cv::Point2d>> VisibleRuns(const std::vector<cv::Point2d>& p,
-                                                  const cv::Rect2d& area) {
-  std::vector<std::vector<cv::Point2d>> runs;
-  std::vector<cv::Point2d> run;
+std::vector<std::vector<Vec2>> VisibleRuns(const std::vector<Vec2>& p, const cv::Rect2d& area) {
+  std::vector<std::vector<Vec2>> runs;
+  std::vector<Vec2> run;
   const auto finish = [&] {
     if (run.size() >= 2) runs.push_back(std::move(run));
     run = {};
@@ -514,7 +514,7 @@ std::vector<std::vector<cv::Point2d>> VisibleRuns(const std::vector<cv::Point2d>
       finish();
       continue;
     }
-    cv::Point2d a = p[i - 1], b = p[i];
+    Vec2 a = p[i - 1], b = p[i];
     if (!ClipSegment(a, b, area)) {
       finish();
       continue;
@@ -587,16 +587,16 @@ struct LineLayout {
 
 // Consecutive points in the same pixel column reduced to the first, lowest, highest and last
 // (in their order): the same pixels drawn, far fewer segments for dense series.
-std::vector<cv::Point2d> ColumnReduce(const std::vector<cv::Point2d>& run) {
+std::vector<Vec2> ColumnReduce(const std::vector<Vec2>& run) {
   if (run.size() <= 4) return run;
-  std::vector<cv::Point2d> out;
+  std::vector<Vec2> out;
   size_t begin = 0;
   while (begin < run.size()) {
-    const double column = std::floor(run[begin].x);
+    const double column = std::floor(run[begin].x());
     size_t end = begin + 1, low = begin, high = begin;
-    while (end < run.size() && std::floor(run[end].x) == column) {
-      if (run[end].y < run[low].y) low = end;
-      if (run[end].y > run[high].y) high = end;
+    while (end < run.size() && std::floor(run[end].x()) == column) {
+      if (run[end].y() < run[low].y()) low = end;
+      if (run[end].y() > run[high].y()) high = end;
       ++end;
     }
     if (end - begin <= 4) {
@@ -616,21 +616,20 @@ std::vector<cv::Point2d> ColumnReduce(const std::vector<cv::Point2d>& run) {
 
 // A run without the points closer than `min_px` to the last one kept (always keeping its ends):
 // sub-pixel detail that only costs drawing time.
-std::vector<cv::Point2d> Decimate(const std::vector<cv::Point2d>& run, double min_px) {
+std::vector<Vec2> Decimate(const std::vector<Vec2>& run, double min_px) {
   if (run.size() <= 2) return run;
-  std::vector<cv::Point2d> out = {run.front()};
+  std::vector<Vec2> out = {run.front()};
   for (size_t i = 1; i + 1 < run.size(); ++i) {
-    const cv::Point2d d = run[i] - out.back();
-    if (d.x * d.x + d.y * d.y >= min_px * min_px) out.push_back(run[i]);
+    const Vec2 d = run[i] - out.back();
+    if (d.x() * d.x() + d.y() * d.y() >= min_px * min_px) out.push_back(run[i]);
   }
   out.push_back(run.back());
   return out;
 }
 
 // The polylines drawn for a series: its visible runs, simplified below the pixel level.
-std::vector<std::vector<cv::Point2d>> DrawnRuns(const std::vector<cv::Point2d>& p,
-                                                const cv::Rect2d& area) {
-  std::vector<std::vector<cv::Point2d>> runs = VisibleRuns(p, area);
+std::vector<std::vector<Vec2>> DrawnRuns(const std::vector<Vec2>& p, const cv::Rect2d& area) {
+  std::vector<std::vector<Vec2>> runs = VisibleRuns(p, area);
   for (auto& run : runs) run = Decimate(ColumnReduce(run), 0.5);
   return runs;
 }
@@ -645,16 +644,17 @@ class Occupancy {
         rows_(static_cast<int>(area.height / cell_) + 1),
         used_(static_cast<size_t>(cols_) * static_cast<size_t>(rows_), false) {}
 
-  void Mark(cv::Point2d p) {
+  void Mark(const Vec2& p) {
     if (!Inside(p, area_)) return;
-    const int col = std::min(cols_ - 1, static_cast<int>((p.x - area_.x) / cell_));
-    const int row = std::min(rows_ - 1, static_cast<int>((p.y - area_.y) / cell_));
+    const int col = std::min(cols_ - 1, static_cast<int>((p.x() - area_.x) / cell_));
+    const int row = std::min(rows_ - 1, static_cast<int>((p.y() - area_.y) / cell_));
     used_[static_cast<size_t>(row) * static_cast<size_t>(cols_) + static_cast<size_t>(col)] = true;
   }
 
-  void MarkSegment(cv::Point2d a, cv::Point2d b) {
-    const cv::Point2d d = b - a;
-    const int steps = std::min(100000, static_cast<int>(std::hypot(d.x, d.y) / (cell_ / 2)) + 1);
+  void MarkSegment(const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const int steps =
+        std::min(100000, static_cast<int>(std::hypot(d.x(), d.y()) / (cell_ / 2)) + 1);
     for (int k = 0; k <= steps; ++k) Mark(a + d * (static_cast<double>(k) / steps));
   }
 
@@ -663,7 +663,7 @@ class Occupancy {
     size_t n = 0;
     for (int row = 0; row < rows_; ++row) {
       for (int col = 0; col < cols_; ++col) {
-        const cv::Point2d centre(area_.x + (col + 0.5) * cell_, area_.y + (row + 0.5) * cell_);
+        const Vec2 centre(area_.x + (col + 0.5) * cell_, area_.y + (row + 0.5) * cell_);
         if (used_[static_cast<size_t>(row) * static_cast<size_t>(cols_) +
                   static_cast<size_t>(col)] &&
             Inside(centre, r)) {
@@ -684,8 +684,8 @@ class Occupancy {
 Occupancy DataOccupancy(const LinePlot& plot, const PlotFrame& f, double cell) {
   Occupancy grid(f.area, cell);
   for (const Series& s : plot.series) {
-    const std::vector<cv::Point2d> p = ToPixels(f, s);
-    for (const cv::Point2d& q : p) {
+    const std::vector<Vec2> p = ToPixels(f, s);
+    for (const Vec2& q : p) {
       if (Usable(q)) grid.Mark(q);
     }
     if (!s.line) continue;
@@ -798,7 +798,7 @@ LineLayout DoLayoutLinePlot(const LinePlot& plot, const Canvas& c, const ImageSi
 
 void DrawSeries(Canvas& c, const PlotFrame& f, const Series& s, size_t index) {
   const Color color = s.color.value_or(PaletteColor(index));
-  const std::vector<cv::Point2d> p = ToPixels(f, s);
+  const std::vector<Vec2> p = ToPixels(f, s);
   if (s.line) {
     for (const auto& run : DrawnRuns(p, f.area)) c.Polyline(run, color, s.line_width_pt, s.dashed);
   }
@@ -806,13 +806,13 @@ void DrawSeries(Canvas& c, const PlotFrame& f, const Series& s, size_t index) {
   const Marker marker = s.marker.value_or(PaletteMarker(index));
   if (marker == Marker::kNone) return;
   const size_t drawable = static_cast<size_t>(
-      std::count_if(p.begin(), p.end(), [](cv::Point2d q) { return Usable(q); }));
+      std::count_if(p.begin(), p.end(), [](const Vec2& q) { return Usable(q); }));
   // Markers on a line are thinned so dense series stay readable; a scatter shows every point.
   const size_t stride =
       s.line ? std::max<size_t>(1, (drawable + kMaxMarkersPerSeries - 1) / kMaxMarkersPerSeries)
              : 1;
   size_t k = 0;
-  for (const cv::Point2d& q : p) {
+  for (const Vec2& q : p) {
     if (!Usable(q)) continue;
     if (k++ % stride == 0 && Inside(q, f.area)) c.DrawMarker(q, marker, color, kMarkerPt);
   }
@@ -1019,19 +1019,6 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   return out;
 }
 
-void HatchMissing(cv::Mat& image, const cv::Rect& cell, double spacing_px) {
-  cv::Mat roi = image(cell);
-  roi.setTo(kMissingFill.Bgr());
-  // Diagonals x + y = k * spacing in image coordinates, so neighbouring cells join up.
-  const int spacing = std::max(3, static_cast<int>(std::lround(spacing_px)));
-  const int from = cell.x + cell.y, to = from + cell.width + cell.height;
-  for (int k = (from / spacing) * spacing; k <= to; k += spacing) {
-    const int s = k - from;  // x + y = s in the cell's coordinates
-    cv::line(roi, cv::Point(s, 0), cv::Point(s - cell.height, cell.height), kMissingHatch.Bgr(), 1,
-             cv::LINE_AA);
-  }
-}
-
 // The legend of a categorical map: a swatch per category, top down, with its label beside it.
 void DrawCategoryLegend(Canvas& c, const HeatMap& map, const HeatLayout& l) {
   const ImageSize& s = c.size();
@@ -1113,12 +1100,12 @@ std::vector<Tick> AxisTicks(double lo, double hi, bool log, int max_major) {
   return LinearTicks(lo, hi, max_major, any);
 }
 
-cv::Point2d PlotFrame::ToPixel(double x, double y) const {
+Vec2 PlotFrame::ToPixel(double x, double y) const {
   const double tx = Fwd(x, x_log), ty = Fwd(y, y_log);
   const double x0 = Fwd(x_min, x_log), x1 = Fwd(x_max, x_log);
   const double y0 = Fwd(y_min, y_log), y1 = Fwd(y_max, y_log);
-  return {area.x + (tx - x0) / (x1 - x0) * area.width,
-          area.y + area.height - (ty - y0) / (y1 - y0) * area.height};
+  return Vec2(area.x + (tx - x0) / (x1 - x0) * area.width,
+              area.y + area.height - (ty - y0) / (y1 - y0) * area.height);
 }
 
 PlotFrame LayoutLinePlot(const LinePlot& plot, const ImageSize& size) {
@@ -1177,8 +1164,12 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
   const cv::Rect inner = PixelRect(f.area, image);
   const std::vector<double> x_edges = CellEdges(map.xs), y_edges = CellEdges(map.ys);
   const bool categorical = !map.categories.empty();
-  const auto px = [&](double x) { return static_cast<int>(std::lround(f.ToPixel(x, f.y_min).x)); };
-  const auto py = [&](double y) { return static_cast<int>(std::lround(f.ToPixel(f.x_min, y).y)); };
+  const auto px = [&](double x) {
+    return static_cast<int>(std::lround(f.ToPixel(x, f.y_min).x()));
+  };
+  const auto py = [&](double y) {
+    return static_cast<int>(std::lround(f.ToPixel(f.x_min, y).y()));
+  };
   for (size_t iy = 0; iy < map.ys.size(); ++iy) {
     const int top = py(y_edges[iy + 1]), bottom = py(y_edges[iy]);
     for (size_t ix = 0; ix < map.xs.size(); ++ix) {
@@ -1189,7 +1180,7 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
       const bool known_category =
           z >= 0.0 && z < static_cast<double>(map.categories.size()) && z == std::floor(z);
       if (std::isnan(z) || (categorical && !known_category)) {
-        HatchMissing(image, cell, c.size().Px(4.0));
+        c.Hatch(cell, kMissingFill, kMissingHatch, c.size().Px(4.0));
       } else if (categorical) {
         image(cell).setTo(map.categories[static_cast<size_t>(z)].color.Bgr());
       } else {

@@ -64,7 +64,7 @@ struct PlotFrame {
   bool x_log = false, y_log = false;
   /// Pixel of a data point (y grows upwards); NaN coordinates for a non-positive value on a log
   /// axis. Points outside the ranges map outside `area`.
-  cv::Point2d ToPixel(double x, double y) const;
+  Vec2 ToPixel(double x, double y) const;
   cv::Rect2d legend;     ///< the legend box in pixels (empty if no legend)
   cv::Rect2d color_bar;  ///< heat maps: the colour bar in pixels (empty otherwise)
 };

@@ -405,19 +405,19 @@ RunInfo ReadRun(const std::string& db, int64_t run_id, const std::string& where)
 }
 
 // The goals of a run's instance, from its resolved parameters.
-std::pair<cv::Point2d, cv::Point2d> Goals(const RunInfo& run) {
+std::pair<Vec2, Vec2> Goals(const RunInfo& run) {
   const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
   auto number = [&](const char* key, double fallback) {
     return inst.contains(key) && inst[key].is_number() ? inst[key].get<double>() : fallback;
   };
   if (inst.contains("a_goal") && inst.contains("b_goal")) {
-    return {{inst["a_goal"][0].get<double>(), inst["a_goal"][1].get<double>()},
-            {inst["b_goal"][0].get<double>(), inst["b_goal"][1].get<double>()}};
+    return {Vec2(inst["a_goal"][0].get<double>(), inst["a_goal"][1].get<double>()),
+            Vec2(inst["b_goal"][0].get<double>(), inst["b_goal"][1].get<double>())};
   }
   const Instance i = PaperFamilyInstance(
       number("L", run.L), number("alpha_deg", run.alpha_deg), number("ladder_length", 100.0),
       number("robot_radius", 10.0), number("max_speed", 1.0), 1.0);
-  return {{i.a_goal.x(), i.a_goal.y()}, {i.b_goal.x(), i.b_goal.y()}};
+  return {i.a_goal, i.b_goal};
 }
 
 double RobotRadius(const RunInfo& run) {
@@ -625,9 +625,9 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
 
 }  // namespace
 
-bool OneOfManyOptima(double optimal_time, cv::Point2d a_start, cv::Point2d b_start,
-                     cv::Point2d a_goal, cv::Point2d b_goal, double max_speed) {
-  const double da = cv::norm(a_goal - a_start), db = cv::norm(b_goal - b_start);
+bool OneOfManyOptima(double optimal_time, const Vec2& a_start, const Vec2& b_start,
+                     const Vec2& a_goal, const Vec2& b_goal, double max_speed) {
+  const double da = (a_goal - a_start).norm(), db = (b_goal - b_start).norm();
   const double far = std::max(da, db), bound = far / max_speed;
   if (!(max_speed > 0) || !std::isfinite(bound) || !std::isfinite(optimal_time)) return false;
   return std::abs(optimal_time - bound) <= 1e-9 * std::max(1.0, bound) &&

@@ -36,8 +36,8 @@ struct ReportSummary {
 /// the farther robot's straight path is then forced; the nearer one has time to spare and the
 /// ladder may turn in many ways. A pure translation (both distances equal) is unique, and so is a
 /// motion slower than the bound (Theorem 2).
-bool OneOfManyOptima(double optimal_time, cv::Point2d a_start, cv::Point2d b_start,
-                     cv::Point2d a_goal, cv::Point2d b_goal, double max_speed);
+bool OneOfManyOptima(double optimal_time, const Vec2& a_start, const Vec2& b_start,
+                     const Vec2& a_goal, const Vec2& b_goal, double max_speed);
 
 /// The spec used when none is given: paper.toml beside the executable's share folder if
 /// installed, else the source tree's reports/specs/paper.toml.

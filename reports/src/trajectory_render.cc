@@ -14,10 +14,10 @@ namespace {
 // World coordinates to pixels: equal scale on both axes, y up, the scene centred in `area`.
 struct View {
   double scale = 1.0;
-  cv::Point2d world_center, pixel_center;
-  cv::Point2d operator()(cv::Point2d p) const {
-    return {pixel_center.x + (p.x - world_center.x) * scale,
-            pixel_center.y - (p.y - world_center.y) * scale};
+  Vec2 world_center = Vec2::Zero(), pixel_center = Vec2::Zero();
+  Vec2 operator()(const Vec2& p) const {
+    return Vec2(pixel_center.x() + (p.x() - world_center.x()) * scale,
+                pixel_center.y() - (p.y() - world_center.y()) * scale);
   }
 };
 
@@ -30,10 +30,10 @@ void CheckMotion(const Motion& m, const char* what) {
   }
 }
 
-cv::Point2d EndA(const Motion& m, size_t i) {
+const Vec2& EndA(const Motion& m, size_t i) {
   return m.end_a.empty() ? m.a[i] : m.end_a[i];
 }
-cv::Point2d EndB(const Motion& m, size_t i) {
+const Vec2& EndB(const Motion& m, size_t i) {
   return m.end_b.empty() ? m.b[i] : m.end_b[i];
 }
 
@@ -134,9 +134,9 @@ struct Layout {
 
 Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& canvas) {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-  auto grow = [&](cv::Point2d p, double r) {
-    x0 = std::min(x0, p.x - r), x1 = std::max(x1, p.x + r);
-    y0 = std::min(y0, p.y - r), y1 = std::max(y1, p.y + r);
+  auto grow = [&](const Vec2& p, double r) {
+    x0 = std::min(x0, p.x() - r), x1 = std::max(x1, p.x() + r);
+    y0 = std::min(y0, p.y() - r), y1 = std::max(y1, p.y() + r);
   };
   auto grow_motion = [&](const Motion& m) {
     for (size_t i = 0; i < m.size(); ++i) {
@@ -162,9 +162,9 @@ Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& 
                            size.height_px() - top - size.Px(6) - pad - legend_h);
   const double w = std::max(x1 - x0, 1e-9), h = std::max(y1 - y0, 1e-9);
   layout.view.scale = std::min(layout.area.width / w, layout.area.height / h);
-  layout.view.world_center = {(x0 + x1) / 2, (y0 + y1) / 2};
-  layout.view.pixel_center = {layout.area.x + layout.area.width / 2,
-                              layout.area.y + layout.area.height / 2};
+  layout.view.world_center = Vec2((x0 + x1) / 2, (y0 + y1) / 2);
+  layout.view.pixel_center =
+      Vec2(layout.area.x + layout.area.width / 2, layout.area.y + layout.area.height / 2);
   return layout;
 }
 
@@ -219,7 +219,7 @@ void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
   }
   const double x = FooterLegend(c, v, y, k, true);
   // A scale bar of one ladder length at the right, when it fits beside the legend.
-  const double world = cv::norm(EndA(v.motion, 0) - EndB(v.motion, 0));
+  const double world = (EndA(v.motion, 0) - EndB(v.motion, 0)).norm();
   const double length = world * layout.view.scale;
   const double right = size.width_px() - size.Px(12);
   const std::string label = Format("%.4g", world) + " (ladder)";
@@ -233,9 +233,8 @@ void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
   }
 }
 
-std::vector<cv::Point2d> Path(const std::vector<cv::Point2d>& points, size_t upto,
-                              const View& view) {
-  std::vector<cv::Point2d> out;
+std::vector<Vec2> Path(const std::vector<Vec2>& points, size_t upto, const View& view) {
+  std::vector<Vec2> out;
   out.reserve(upto + 1);
   for (size_t i = 0; i <= upto && i < points.size(); ++i) out.push_back(view(points[i]));
   return out;
@@ -258,8 +257,8 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
   const double r = v.robot_radius * view.scale;
   // Start and goal disks.
   for (int robot = 0; robot < 2; ++robot) {
-    const cv::Point2d start = robot == 0 ? m.a.front() : m.b.front();
-    const cv::Point2d goal = robot == 0 ? v.goal_a : v.goal_b;
+    const Vec2& start = robot == 0 ? m.a.front() : m.b.front();
+    const Vec2& goal = robot == 0 ? v.goal_a : v.goal_b;
     const Color color = RobotColor(robot);
     const Color light{static_cast<uint8_t>((color.r + 2 * 255) / 3),
                       static_cast<uint8_t>((color.g + 2 * 255) / 3),
@@ -267,7 +266,7 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
     c.Circle(view(goal), r, light, 1.0, true);
     c.Circle(view(goal), r, color, 1.0, false);
     c.Circle(view(start), r, color, 1.0, false);
-    c.Text(robot == 0 ? "A" : "B", view(start) + cv::Point2d(r + c.size().Px(2), 0), 9, color,
+    c.Text(robot == 0 ? "A" : "B", view(start) + Vec2(r + c.size().Px(2), 0), 9, color,
            Align::kLeft, VAlign::kMiddle);
   }
   // Ladder snapshots, evenly spaced in time up to `upto`.
@@ -290,7 +289,7 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
   if (frame) {
     DrawLadder(c, m, upto, view, kBlack, 2.5);
     for (int robot = 0; robot < 2; ++robot) {
-      const cv::Point2d p = robot == 0 ? m.a[upto] : m.b[upto];
+      const Vec2& p = robot == 0 ? m.a[upto] : m.b[upto];
       c.Circle(view(p), r, RobotColor(robot), 1.0, true);
     }
   }

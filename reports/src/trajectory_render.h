@@ -17,8 +17,8 @@ namespace ladder::reports {
 /// robots; empty: the ladder is drawn between the robots).
 struct Motion {
   std::vector<double> t;
-  std::vector<cv::Point2d> a, b;
-  std::vector<cv::Point2d> end_a, end_b;
+  std::vector<Vec2> a, b;
+  std::vector<Vec2> end_a, end_b;
   std::vector<double> sigma_a, sigma_b;  ///< percent; empty when not known
   size_t size() const { return t.size(); }
 };
@@ -29,7 +29,7 @@ struct TrajectoryView {
   Motion motion;
   std::optional<Motion> overlay;  ///< drawn dashed (e.g. the optimal motion)
   std::string motion_label = "motion", overlay_label = "optimal";
-  cv::Point2d goal_a, goal_b;
+  Vec2 goal_a = Vec2::Zero(), goal_b = Vec2::Zero();
   double robot_radius = 10.0;
   int snapshots = 12;  ///< ladder positions drawn, evenly spaced in time (first and last included)
 };

@@ -24,8 +24,8 @@ bool InRect(const cv::Rect2d& r, double x, double y) {
 }
 
 // Whether a pixel within `radius` of `at` is within `tolerance` of `color`.
-bool ColorNear(const cv::Mat& image, cv::Point2d at, int radius, Color color, int tolerance = 40) {
-  const int cx = static_cast<int>(std::lround(at.x)), cy = static_cast<int>(std::lround(at.y));
+bool ColorNear(const cv::Mat& image, const Vec2& at, int radius, Color color, int tolerance = 40) {
+  const int cx = static_cast<int>(std::lround(at.x())), cy = static_cast<int>(std::lround(at.y()));
   for (int y = cy - radius; y <= cy + radius; ++y) {
     for (int x = cx - radius; x <= cx + radius; ++x) {
       if (x < 0 || y < 0 || x >= image.cols || y >= image.rows) continue;
@@ -66,6 +66,17 @@ cv::Rect ToInt(const cv::Rect2d& r) {
 }
 
 // Non-white pixels in the outer `ring` pixels of the image.
+// The rectangle with corners a and b, in either order.
+cv::Rect2d Between(const Vec2& a, const Vec2& b) {
+  const double x = std::min(a.x(), b.x()), y = std::min(a.y(), b.y());
+  return cv::Rect2d(x, y, std::max(a.x(), b.x()) - x, std::max(a.y(), b.y()) - y);
+}
+
+// The pixel a point falls in.
+cv::Vec3b At(const cv::Mat& image, const Vec2& p) {
+  return image.at<cv::Vec3b>(static_cast<int>(p.y()), static_cast<int>(p.x()));
+}
+
 int InkAtBorder(const cv::Mat& image, int ring) {
   return NonWhite(image, cv::Rect(0, 0, image.cols, image.rows)) -
          NonWhite(image, cv::Rect(ring, ring, image.cols - 2 * ring, image.rows - 2 * ring));
@@ -122,8 +133,8 @@ TEST(LinePlot, SeriesIsDrawnWhereToPixelSays) {
       for (double t : {0.0, 0.3, 0.7}) {
         const double x = s.x[i] + t * (s.x[i + 1] - s.x[i]);
         const double y = s.y[i] + t * (s.y[i + 1] - s.y[i]);
-        const cv::Point2d p = f.ToPixel(x, y);
-        EXPECT_TRUE(InRect(f.area, p.x, p.y)) << x << ", " << y;
+        const Vec2 p = f.ToPixel(x, y);
+        EXPECT_TRUE(InRect(f.area, p.x(), p.y())) << x << ", " << y;
         EXPECT_TRUE(ColorNear(c.image(), p, 2, PaletteColor(0)))
             << "no series pixel at " << x << ", " << y << " (" << size.dpi << " dpi)";
       }
@@ -169,9 +180,10 @@ TEST(LinePlot, NothingOfASeriesOutsideTheFrame) {
         << size.dpi << " dpi";
     EXPECT_GT(CountColor(c.image(), PaletteColor(0), f.area, false, legend), 100);
     // The line towards the far point runs up to the frame.
-    const cv::Point2d from = f.ToPixel(5, 5), to = f.ToPixel(50, -40);
-    cv::Point2d edge = from;
-    while (InRect(f.area, edge.x + (to.x - from.x) * 1e-3, edge.y + (to.y - from.y) * 1e-3)) {
+    const Vec2 from = f.ToPixel(5, 5), to = f.ToPixel(50, -40);
+    Vec2 edge = from;
+    while (InRect(f.area, edge.x() + (to.x() - from.x()) * 1e-3,
+                  edge.y() + (to.y() - from.y()) * 1e-3)) {
       edge += (to - from) * 1e-3;
     }
     EXPECT_TRUE(ColorNear(c.image(), edge - (to - from) * 2e-3, 3, PaletteColor(0)));
@@ -207,15 +219,15 @@ TEST(LinePlot, LegendShowsTheSeriesAwayFromTheData) {
     EXPECT_GT(CountColor(c.image(), PaletteColor(0), f.legend, false, {}, 30), 0);
     EXPECT_GT(CountColor(c.image(), PaletteColor(1), f.legend, false, {}, 30), 0);
     // Not over the data in the upper right.
-    const cv::Point2d centre(f.legend.x + f.legend.width / 2, f.legend.y + f.legend.height / 2);
-    const cv::Point2d middle = f.ToPixel(5.0, 5.0);
-    EXPECT_FALSE(centre.x > middle.x && centre.y < middle.y);
-    EXPECT_EQ((f.legend & cv::Rect2d(f.ToPixel(7, 10), f.ToPixel(10, 7))).area(), 0);
+    const Vec2 centre(f.legend.x + f.legend.width / 2, f.legend.y + f.legend.height / 2);
+    const Vec2 middle = f.ToPixel(5.0, 5.0);
+    EXPECT_FALSE(centre.x() > middle.x() && centre.y() < middle.y());
+    EXPECT_EQ((f.legend & Between(f.ToPixel(7, 10), f.ToPixel(10, 7))).area(), 0);
   }
   plot.legend = LegendPlace::kUpperRight;
   const PlotFrame ur = LayoutLinePlot(plot, kSizes[0]);
-  EXPECT_GT(ur.legend.x, ur.ToPixel(5, 5).x);
-  EXPECT_LT(ur.legend.y, ur.ToPixel(5, 5).y);
+  EXPECT_GT(ur.legend.x, ur.ToPixel(5, 5).x());
+  EXPECT_LT(ur.legend.y, ur.ToPixel(5, 5).y());
   plot.legend = LegendPlace::kOutsideRight;
   const PlotFrame out = LayoutLinePlot(plot, kSizes[0]);
   EXPECT_GE(out.legend.x, out.area.x + out.area.width);
@@ -235,10 +247,10 @@ TEST(LinePlot, LogAxisIsEvenInDecades) {
   plot.series.push_back(s);
   const PlotFrame f = LayoutLinePlot(plot, kSizes[1]);
   EXPECT_TRUE(f.x_log);
-  EXPECT_NEAR(f.ToPixel(10, 1).x, (f.ToPixel(1, 1).x + f.ToPixel(100, 1).x) / 2, 1.0);
-  EXPECT_NEAR(f.ToPixel(1, 0.1).y, (f.ToPixel(1, 0.01).y + f.ToPixel(1, 1).y) / 2, 1.0);
-  EXPECT_GT(f.ToPixel(100, 1).x - f.ToPixel(10, 1).x, 50);
-  EXPECT_TRUE(std::isnan(f.ToPixel(0, 1).x));
+  EXPECT_NEAR(f.ToPixel(10, 1).x(), (f.ToPixel(1, 1).x() + f.ToPixel(100, 1).x()) / 2, 1.0);
+  EXPECT_NEAR(f.ToPixel(1, 0.1).y(), (f.ToPixel(1, 0.01).y() + f.ToPixel(1, 1).y()) / 2, 1.0);
+  EXPECT_GT(f.ToPixel(100, 1).x() - f.ToPixel(10, 1).x(), 50);
+  EXPECT_TRUE(std::isnan(f.ToPixel(0, 1).x()));
   // Non-positive values are skipped without a crash, and the line is drawn.
   s.x = {-1, 0, 1, 10, 100};
   s.y = {1, 2, 0, 5, 50};
@@ -451,9 +463,7 @@ TEST(HeatMap, CellsAreViridisOfTheirValue) {
     ASSERT_EQ(c.image().cols, size.width_px());
     for (size_t iy = 0; iy < map.ys.size(); ++iy) {
       for (size_t ix = 0; ix < map.xs.size(); ++ix) {
-        const cv::Point2d p = f.ToPixel(map.xs[ix], map.ys[iy]);
-        const cv::Vec3b pixel =
-            c.image().at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
+        const cv::Vec3b pixel = At(c.image(), f.ToPixel(map.xs[ix], map.ys[iy]));
         const double z = map.z[iy * map.xs.size() + ix];
         if (std::isnan(z)) {
           int nearest = 255;
@@ -466,14 +476,8 @@ TEST(HeatMap, CellsAreViridisOfTheirValue) {
       }
     }
     // Uneven cells: the cell of x = 8 spans 6..10.
-    const cv::Point2d inside = f.ToPixel(9.8, 0.1), next = f.ToPixel(5.8, 0.1);
-    EXPECT_LE(
-        Distance(c.image().at<cv::Vec3b>(static_cast<int>(inside.y), static_cast<int>(inside.x)),
-                 Viridis(3 / 11.0)),
-        2);
-    EXPECT_LE(Distance(c.image().at<cv::Vec3b>(static_cast<int>(next.y), static_cast<int>(next.x)),
-                       Viridis(2 / 11.0)),
-              2);
+    EXPECT_LE(Distance(At(c.image(), f.ToPixel(9.8, 0.1)), Viridis(3 / 11.0)), 2);
+    EXPECT_LE(Distance(At(c.image(), f.ToPixel(5.8, 0.1)), Viridis(2 / 11.0)), 2);
     // The colour bar: right of the cells, inside the image, dark at the bottom, yellow on top.
     const cv::Rect2d& bar = f.color_bar;
     ASSERT_GT(bar.area(), 0);
@@ -507,10 +511,7 @@ TEST(HeatMap, CategoricalCellsTakeTheirCategorysColourAndTheLegendShowsThem) {
   for (const ImageSize& size : kSizes) {
     const Canvas c = RenderHeatMap(map, size);
     const PlotFrame f = LayoutHeatMap(map, size);
-    const auto at = [&](double x, double y) {
-      const cv::Point2d p = f.ToPixel(x, y);
-      return c.image().at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
-    };
+    const auto at = [&](double x, double y) { return At(c.image(), f.ToPixel(x, y)); };
     EXPECT_LE(Distance(at(1, 10), colours[0]), 1);
     EXPECT_LE(Distance(at(2, 10), colours[1]), 1);
     EXPECT_LE(Distance(at(3, 10), kTieColor), 1);
@@ -564,10 +565,7 @@ TEST(HeatMap, FixedColourRangeClamps) {
   map.z_max = 6.0;
   const Canvas c = RenderHeatMap(map, kSizes[0]);
   const PlotFrame f = LayoutHeatMap(map, kSizes[0]);
-  const auto at = [&](double x, double y) {
-    const cv::Point2d p = f.ToPixel(x, y);
-    return c.image().at<cv::Vec3b>(static_cast<int>(p.y), static_cast<int>(p.x));
-  };
+  const auto at = [&](double x, double y) { return At(c.image(), f.ToPixel(x, y)); };
   EXPECT_LE(Distance(at(1, 0.1), Viridis(0.0)), 2);  // z = 0 below the range
   EXPECT_LE(Distance(at(1, 0.2), Viridis(0.5)), 2);  // z = 4
   EXPECT_LE(Distance(at(8, 0.3), Viridis(1.0)), 2);  // z = 11 above
@@ -651,7 +649,7 @@ TEST(LinePlot, DegenerateInputsStillRender) {
     EXPECT_EQ(InkAtBorder(c.image(), 2), 0);
   }
   const PlotFrame one = LayoutLinePlot(plots[2], size);
-  EXPECT_TRUE(InRect(one.area, one.ToPixel(3, 7).x, one.ToPixel(3, 7).y));
+  EXPECT_TRUE(InRect(one.area, one.ToPixel(3, 7).x(), one.ToPixel(3, 7).y()));
   EXPECT_TRUE(
       ColorNear(RenderLinePlot(plots[2], size).image(), one.ToPixel(3, 7), 1, PaletteColor(0)))
       << "a lone point shows as its marker";

@@ -178,8 +178,7 @@ TEST_F(PaperLikeReport, BestSAndBestCMapsDrawTiesInTheTieColour) {
 TEST(OptimalMotion, OnlyTheoremOneMotionsWithSlackAreOneOfMany) {
   const auto many = [](double L, double alpha, double time, double v = 1.0) {
     const Instance i = PaperFamilyInstance(L, alpha, 100.0, 10.0, v, 1.0);
-    return OneOfManyOptima(time, {i.a_start.x(), i.a_start.y()}, {i.b_start.x(), i.b_start.y()},
-                           {i.a_goal.x(), i.a_goal.y()}, {i.b_goal.x(), i.b_goal.y()}, v);
+    return OneOfManyOptima(time, i.a_start, i.b_start, i.a_goal, i.b_goal, v);
   };
   for (double L : {200.0, 400.0, 1600.0}) {
     for (double alpha : {16.0, 45.0, 89.0}) {

@@ -18,10 +18,10 @@ TrajectoryView Turning() {
   v.notes = {"N = 300 steps"};
   for (int i = 0; i <= 300; ++i) {
     const double t = i, angle = M_PI / 2 - M_PI / 4 * i / 300.0;
-    const cv::Point2d b(i, 0);
+    const Vec2 b(i, 0);
     v.motion.t.push_back(t);
     v.motion.b.push_back(b);
-    v.motion.a.push_back(b + cv::Point2d(100 * std::cos(angle), 100 * std::sin(angle)));
+    v.motion.a.emplace_back(b + Vec2(100 * std::cos(angle), 100 * std::sin(angle)));
     v.motion.sigma_a.push_back(1.0);
     v.motion.sigma_b.push_back(2.0);
   }
@@ -82,8 +82,8 @@ TEST(TrajectoryRender, AnOverlayAddsItsDashedPaths) {
   TrajectoryView v = Turning();
   const Canvas plain = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
   Motion o = v.motion;
-  for (cv::Point2d& p : o.b) p.y -= 30;  // a path well apart from the motion's
-  for (cv::Point2d& p : o.a) p.y -= 30;
+  for (Vec2& p : o.b) p.y() -= 30;  // a path well apart from the motion's
+  for (Vec2& p : o.a) p.y() -= 30;
   o.sigma_a.clear();
   o.sigma_b.clear();
   v.overlay = o;

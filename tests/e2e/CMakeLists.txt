@@ -161,6 +161,13 @@ add_dependencies(paper_digest_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(paper_digest_test PROPERTIES TIMEOUT 300)
 
+# One geometry type (docs/design.md): the sources use ladder::Vec2, with the C ABI's vector, the
+# wire's numbers and OpenCV's points each at its one boundary.
+add_executable(geometry_types_test geometry_types_test.cc)
+target_link_libraries(geometry_types_test PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(geometry_types_test PRIVATE LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(geometry_types_test)
+
 # `ladder keys`: every listed engine key at its default is accepted by `ladder run`, and a value
 # outside a listed range is refused quoting that range.
 add_executable(keys_cli_test keys_cli_test.cc)

@@ -136,12 +136,8 @@ Expected Model(const uint8_t* b, size_t n) {
 bool SameBits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
-template <size_t N>
-bool SameBits(const double (&a)[N], const double (&b)[N]) {
-  for (size_t i = 0; i < N; ++i) {
-    if (!SameBits(a[i], b[i])) return false;
-  }
-  return true;
+bool SameBits(const Vec2& a, const Vec2& b) {
+  return SameBits(a.x(), b.x()) && SameBits(a.y(), b.y());
 }
 
 bool Equal(const Message& x, const Message& y) {
@@ -158,7 +154,7 @@ bool Equal(const Message& x, const Message& y) {
                  SameBits(a.robot_radius, b.robot_radius) && SameBits(a.max_speed, b.max_speed) &&
                  SameBits(a.dt, b.dt) && a.lockstep == b.lockstep;
         } else if constexpr (std::is_same_v<T, Velocity>) {
-          return SameBits(a.vx, b.vx) && SameBits(a.vy, b.vy);
+          return SameBits(a.velocity, b.velocity);
         } else if constexpr (std::is_same_v<T, State>) {
           return SameBits(a.t, b.t) && SameBits(a.position, b.position) &&
                  SameBits(a.velocity, b.velocity) && SameBits(a.ladder_end, b.ladder_end) &&

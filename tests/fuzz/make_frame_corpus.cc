@@ -31,9 +31,8 @@ struct Named {
 // One or more samples of every message type, with the edges of their fields.
 std::vector<Named> Samples() {
   Configure configure;
-  configure.a_start[0] = 70.7107;
-  configure.a_start[1] = 70.7107;
-  configure.b_start[1] = -0.0;
+  configure.a_start = Vec2(70.7107, 70.7107);
+  configure.b_start.y() = -0.0;
   configure.ladder_length = 200;
   configure.robot_radius = 0;
   configure.max_speed = 1.5;
@@ -44,14 +43,14 @@ std::vector<Named> Samples() {
   free_running.dt = std::numeric_limits<double>::denorm_min();
   State state;
   state.t = 12.5;
-  state.position[0] = 1.5;
-  state.velocity[1] = -0.25;
-  state.ladder_end[0] = 100;
-  state.force[1] = -3.25;
+  state.position.x() = 1.5;
+  state.velocity.y() = -0.25;
+  state.ladder_end.x() = 100;
+  state.force.y() = -3.25;
   state.status = RobotStatus::kStoppedByWatchdog;
   State fault;
   fault.t = std::numeric_limits<double>::max();
-  fault.force[0] = std::numeric_limits<double>::lowest();
+  fault.force.x() = std::numeric_limits<double>::lowest();
   fault.status = RobotStatus::kFault;
   return {
       {"hello-a", Hello{1, 0, 0}},
@@ -60,7 +59,7 @@ std::vector<Named> Samples() {
       {"configure-free", free_running},
       {"activate", Activate{}},
       {"deactivate", Deactivate{}},
-      {"velocity", Velocity{0.6, -0.8}},
+      {"velocity", Velocity{Vec2(0.6, -0.8)}},
       {"state-watchdog", state},
       {"state-fault", fault},
       {"heartbeat", Heartbeat{}},
@@ -176,7 +175,7 @@ int main(int argc, char** argv) {
 
   // Bit flips in every field of a velocity frame (magic, version, type, sequence, length, header
   // check, payload, CRC), followed by an intact frame the decoder must still find.
-  const Bytes velocity = Encode(Velocity{0.6, -0.8}, 77);
+  const Bytes velocity = Encode(Velocity{ladder::Vec2(0.6, -0.8)}, 77);
   for (size_t byte : {size_t{0}, size_t{1}, size_t{2}, size_t{3}, size_t{5}, size_t{8}, size_t{9},
                       size_t{10}, size_t{12}, size_t{20}, size_t{27}, size_t{29}}) {
     Bytes flipped = velocity;

@@ -80,10 +80,8 @@ class HardwareWorld {
     a_.emplace("robot A", a_endpoint_, timeout_);
     b_.emplace("robot B", b_endpoint_, timeout_);
     link::Configure configure;
-    configure.a_start[0] = instance.a_start.x();
-    configure.a_start[1] = instance.a_start.y();
-    configure.b_start[0] = instance.b_start.x();
-    configure.b_start[1] = instance.b_start.y();
+    configure.a_start = instance.a_start;
+    configure.b_start = instance.b_start;
     configure.ladder_length = instance.ladder_length;
     configure.robot_radius = instance.robot_radius;
     configure.max_speed = instance.max_speed;
@@ -111,8 +109,8 @@ class HardwareWorld {
         const auto now = std::chrono::steady_clock::now();
         if (next_tick_ < now) next_tick_ = now + period_;
       }
-      a_->Write(link::Velocity{command_a.x(), command_a.y()});
-      b_->Write(link::Velocity{command_b.x(), command_b.y()});
+      a_->Write(link::Velocity{command_a});
+      b_->Write(link::Velocity{command_b});
       const link::State sa = lockstep_ ? a_->Read() : a_->ReadLatest();
       const link::State sb = lockstep_ ? b_->Read() : b_->ReadLatest();
       Report(sa, sb, state);
@@ -155,10 +153,10 @@ class HardwareWorld {
     Check(sb, "robot B");
     int r = 0;
     for (const link::State* s : {&sa, &sb}) {
-      state->position[r] = Vec2(s->position[0], s->position[1]);
-      state->ladder_end[r] = Vec2(s->ladder_end[0], s->ladder_end[1]);
+      state->position[r] = s->position;
+      state->ladder_end[r] = s->ladder_end;
       state->spring[r] = state->ladder_end[r] - state->position[r];
-      state->force[r] = Vec2(s->force[0], s->force[1]);
+      state->force[r] = s->force;
       ++r;
     }
   }
