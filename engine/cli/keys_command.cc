@@ -57,6 +57,9 @@ Json KeyJson(const EngineKey& key) {
     out["range"] = RangeText(key.param.spec);
   }
   out["doc"] = key.param.spec.doc;
+  out["in_params"] = key.in_params == InParams::kAlways          ? "always"
+                     : key.in_params == InParams::kUnlessDefault ? "unless default"
+                                                                 : "never";
   out["absent"] = key.has_default() ? Json(nullptr) : Json(key.absent);
   return out;
 }

@@ -65,6 +65,7 @@ struct Declared {
   const char* default_text = nullptr;  ///< string parameters
   bool has_default = true;
   EngineKeyShape shape = EngineKeyShape::kValue;
+  InParams in_params = InParams::kAlways;
 };
 
 // "s (double, default 3, range [0, 100])": a declaration as messages quote it.
@@ -109,8 +110,8 @@ const Declarations& EngineTable(const std::string& table) {
   static const std::map<std::string, Declarations> tables = [] {
     std::map<std::string, std::vector<Declared>> declared;
     for (const EngineKey& key : EngineKeys()) {
-      declared[key.table].push_back(
-          Declared{key.param.spec, key.param.default_text, key.has_default(), key.shape});
+      declared[key.table].push_back(Declared{key.param.spec, key.param.default_text,
+                                             key.has_default(), key.shape, key.in_params});
     }
     std::map<std::string, Declarations> out;
     for (auto& [name, list] : declared) out.emplace(name, Declarations(std::move(list)));
@@ -385,7 +386,13 @@ class ConfigReader {
           value.text = d.default_text;
         }
       }
-      if (!value.set) continue;
+      if (!value.set || d.in_params == InParams::kNever) continue;
+      if (d.in_params == InParams::kUnlessDefault &&
+          (spec.type == LADDER_PARAM_STRING
+               ? value.text == (d.default_text != nullptr ? d.default_text : "")
+               : value.number == spec.default_value)) {
+        continue;
+      }
       if (d.shape == EngineKeyShape::kPoint) {
         out.json[spec.name] = nlohmann::ordered_json::array({value.point.x(), value.point.y()});
       } else if (spec.type == LADDER_PARAM_STRING) {
@@ -526,7 +533,8 @@ class ConfigReader {
     return choice;
   }
 
-  InstanceSpec Instance(const toml::table& root) const {
+  // [instance], and its values as params into `json`.
+  InstanceSpec Instance(const toml::table& root, nlohmann::ordered_json* json) const {
     const toml::node* node = root.get("instance");
     if (node == nullptr) {
       Fail("instance", nullptr,
@@ -537,6 +545,7 @@ class ConfigReader {
     // Types and ranges first; then what one key says about another: the paper's family or the
     // explicit points, complete, never mixed.
     const ResolvedTable resolved = ResolveEngineTable("instance", table);
+    *json = resolved.json;
     InstanceSpec spec;
     spec.ladder_length = resolved.At("ladder_length").number;
     spec.robot_radius = resolved.At("robot_radius").number;
@@ -581,11 +590,13 @@ class ConfigReader {
     return spec;
   }
 
-  RunSettings Run(const toml::table& root) const {
+  // [run], and its values as params into `json`.
+  RunSettings Run(const toml::table& root, nlohmann::ordered_json* json) const {
     const toml::node* node = root.get("run");
     const toml::table none;
     const ResolvedTable resolved =
         ResolveEngineTable("run", node == nullptr ? none : Table("run", *node));
+    *json = resolved.json;
     RunSettings run;
     run.tolerance = resolved.At("tolerance").number;
     run.max_steps = resolved.At("max_steps").integer;
@@ -794,9 +805,9 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   if (root.contains("solver")) {
     config.solver = reader.Plugin(root, "solver", LADDER_KIND_SOLVER, registry);
   }
-  config.instance = reader.Instance(root);
+  config.instance = reader.Instance(root, &config.instance_params);
   config.instance_location = reader.Where("instance", root.get("instance"));
-  config.run = reader.Run(root);
+  config.run = reader.Run(root, &config.run_params);
   if (const toml::node* n = doc.sweep.get("sweep")) {
     reader.Table("sweep", *n);
     config.has_sweep = true;
@@ -904,9 +915,9 @@ const std::vector<EngineKey>& EngineKeys() {
        StringParam("name", "",
                    "the experiment's name; it names the default results DB results/<name>.db, so "
                    "a plain name without '/'"),
-       "the file's name without its extension"},
+       "the file's name without its extension", Shape::kValue, InParams::kNever},
       {"", StringParam("description", "", "free text, checked to be a string, otherwise unused"),
-       "no description"},
+       "no description", Shape::kValue, InParams::kNever},
       {"instance",
        DoubleParam("ladder_length", 100.0, kMinMagnitude, kMaxMagnitude,
                    "l: the ladder's length (paper: 100; the range keeps a run's arithmetic from "
@@ -949,15 +960,22 @@ const std::vector<EngineKey>& EngineKeys() {
        StringParam("record", "none",
                    "which runs of the results DB keep their trajectories: \"none\", \"all\" or a "
                    "filter such as instance.L == 200")},
-      {"run", IntParam("max_points", kDefaultMaxPoints, 1, kInt64Max,
-                       "a sweep with more points is refused before anything runs")},
-      {"run", DoubleParam("max_wall_s", 0.0, 0.0, kInfinity,
-                          "wall-clock seconds one run may take before it ends with timeout (0: no "
-                          "limit)")},
+      // The limits of the engine are not parameters of a run; max_wall_s is in params only when
+      // set, so that the rows of configs without it keep their params_json.
+      {"run",
+       IntParam("max_points", kDefaultMaxPoints, 1, kInt64Max,
+                "a sweep with more points is refused before anything runs"),
+       nullptr, Shape::kValue, InParams::kNever},
+      {"run",
+       DoubleParam("max_wall_s", 0.0, 0.0, kInfinity,
+                   "wall-clock seconds one run may take before it ends with timeout (0: no "
+                   "limit)"),
+       nullptr, Shape::kValue, InParams::kUnlessDefault},
       {"run",
        IntParam("max_recorded_steps", 1'000'000, 0, kInt64Max,
                 "the largest max_steps of a run that record selects (a recorded run keeps every "
-                "state, about 100 bytes each)")},
+                "state, about 100 bytes each)"),
+       nullptr, Shape::kValue, InParams::kNever},
   };
   return keys;
 }
@@ -995,27 +1013,8 @@ nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {
   j["world"] = world.params;
   j["controller"] = controller.params;
   if (solver) j["solver"] = solver->params;
-  nlohmann::ordered_json inst;
-  inst["ladder_length"] = instance.ladder_length;
-  inst["robot_radius"] = instance.robot_radius;
-  inst["max_speed"] = instance.max_speed;
-  if (instance.paper_family) {
-    inst["L"] = instance.L;
-    inst["alpha_deg"] = instance.alpha_deg;
-  } else {
-    auto point = [](const Vec2& p) { return nlohmann::ordered_json::array({p.x(), p.y()}); };
-    inst["a_start"] = point(instance.a_start);
-    inst["b_start"] = point(instance.b_start);
-    inst["a_goal"] = point(instance.a_goal);
-    inst["b_goal"] = point(instance.b_goal);
-  }
-  j["instance"] = inst;
-  j["run"] = {{"tolerance", run.tolerance},
-              {"max_steps", run.max_steps},
-              {"dt", run.dt},
-              {"record", run.record}};
-  // Only when set, so that the rows of configs without it keep their params_json.
-  if (run.max_wall_s > 0.0) j["run"]["max_wall_s"] = run.max_wall_s;
+  j["instance"] = instance_params;
+  j["run"] = run_params;
   return j;
 }
 

@@ -42,6 +42,11 @@ struct RunSettings {
 /// such numbers (an explicit instance's a_start, b_start, a_goal, b_goal).
 enum class EngineKeyShape { kValue, kPoint };
 
+/// Whether a resolved config's params (ExperimentConfig::ResolvedJson, a row's params_json) hold an
+/// engine key: always (when it has a value), only when it is not its default (so that the rows of
+/// configs without it keep their params_json), or never (a limit of the engine, not of the run).
+enum class InParams { kAlways, kUnlessDefault, kNever };
+
 /// One key of the engine's own tables (the top level's name and description, [instance], [run]),
 /// declared as a plugin declares a parameter: a ParamSpec gives its name, type, default, range
 /// and one-line description, and a config's values are checked against it by the code that checks
@@ -55,6 +60,7 @@ struct EngineKey {
   /// nullptr for a key that has the default param declares.
   const char* absent = nullptr;
   EngineKeyShape shape = EngineKeyShape::kValue;
+  InParams in_params = InParams::kAlways;
 
   bool has_default() const { return absent == nullptr; }
   /// "name" at the top level, else "table.name": the key as --set and [sweep] write it.
@@ -84,6 +90,10 @@ struct ExperimentConfig {
   InstanceSpec instance;
   std::string instance_location;  ///< "file:line:column" of [instance], for messages
   RunSettings run;
+  /// [instance] and [run] as resolved: name -> typed value, in EngineKeys() order, each key as its
+  /// InParams says (the JSON of a plugin's values is PluginChoice::params).
+  nlohmann::ordered_json instance_params;
+  nlohmann::ordered_json run_params;
   bool has_sweep = false;
 
   /// Every resolved setting: plugins with all parameters, instance, run.

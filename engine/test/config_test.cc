@@ -466,6 +466,35 @@ TEST_F(ConfigTest, EngineIntKeysAreExactAndTakeIntegralFloats) {
   EXPECT_EQ(Parse(kGood, {"run.tolerance=5e-324"}).run.tolerance, 5e-324);
 }
 
+// The params of [instance] and [run] come from the resolver, in declaration order, each key as
+// its InParams says: the same JSON as when they were written out by hand.
+TEST_F(ConfigTest, ResolvedParamsOfEngineKeysFollowTheirDeclarations) {
+  const ExperimentConfig c = Parse(kGood);
+  EXPECT_EQ(
+      c.ResolvedJson()["instance"].dump(),
+      R"({"ladder_length":100.0,"robot_radius":10.0,"max_speed":1.0,"L":400.0,"alpha_deg":45.0})");
+  EXPECT_EQ(c.ResolvedJson()["run"].dump(),
+            R"({"tolerance":0.25,"max_steps":100000,"dt":1.0,"record":"none"})");
+  const ExperimentConfig w =
+      Parse(kGood, {"run.max_wall_s=0.3", "run.max_points=5", "run.max_recorded_steps=7"});
+  EXPECT_EQ(w.ResolvedJson()["run"].dump(),
+            R"({"tolerance":0.25,"max_steps":100000,"dt":1.0,"record":"none","max_wall_s":0.3})");
+  const std::string points = R"([world]
+plugin = "kinematic"
+[controller]
+plugin = "go_to_goal"
+[instance]
+b_goal = [300, 100]
+a_start = [0, 0]
+b_start = [0, 100]
+a_goal = [300, 0]
+robot_radius = 5
+)";
+  EXPECT_EQ(Parse(points).ResolvedJson()["instance"].dump(),
+            R"({"ladder_length":100.0,"robot_radius":5.0,"max_speed":1.0,"a_start":[0.0,0.0],)"
+            R"("b_start":[0.0,100.0],"a_goal":[300.0,0.0],"b_goal":[300.0,100.0]})");
+}
+
 TEST_F(ConfigTest, UnknownKeysAndParametersSayWhichOneWasPerhapsMeant) {
   std::string e = ErrorOf(kGood, {"run.tolerence=1"});
   EXPECT_EQ(e.rfind("--set run.tolerence: unknown key 'run.tolerence'; the keys allowed in [run] "

@@ -47,7 +47,8 @@ TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
   ASSERT_TRUE(keys.is_array());
   std::vector<std::string> names;
   for (const Json& k : keys) {
-    for (const char* field : {"key", "table", "name", "type", "default", "doc", "absent"}) {
+    for (const char* field :
+         {"key", "table", "name", "type", "default", "doc", "absent", "in_params"}) {
       EXPECT_TRUE(k.contains(field)) << k.dump() << " has no " << field;
     }
     const std::string type = k["type"];
