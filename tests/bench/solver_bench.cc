@@ -1,6 +1,8 @@
 // Time per solve of the reference solver (chen_optimal) through the plugin ABI, single thread,
 // on instances that need Theorem 2 (the elliptic-integral equations, both senses, validation by
-// integration). Target: under 2 ms per instance.
+// integration); and the 720 solves of configs/paper.toml's instances, all statuses, as a sweep
+// does them once each. Target (issue 14): under 0.2 ms per Theorem 2 solve; what limits it while
+// the paper's results stay the same bit for bit is in docs/reference-solver.md section 9.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -78,7 +80,32 @@ void BM_RandomTheorem2(benchmark::State& state) {
   SolveAll(state, instances);
 }
 
+// The instances of configs/paper.toml (L = 200..1600 step 200, alpha = 1..90 deg): 17 need
+// Theorem 2, the others are Theorem 1 or a translation.
+void BM_PaperSweepInstances(benchmark::State& state) {
+  std::vector<Instance> instances;
+  for (int L = 200; L <= 1600; L += 200) {
+    for (int alpha = 1; alpha <= 90; ++alpha) {
+      instances.push_back(PaperFamilyInstance(L, alpha, 100, 10, 1, 1));
+    }
+  }
+  const std::vector<double> values = Solver().DefaultValues();
+  int64_t sweeps = 0;
+  for (auto _ : state) {
+    for (const Instance& i : instances) {
+      const ReferenceResult r = SolveReference(Solver(), values, i);
+      if (!r.ok) state.SkipWithError(r.message.c_str());
+      benchmark::DoNotOptimize(r.optimal_time);
+    }
+    ++sweeps;
+  }
+  state.counters["ms_per_sweep"] = benchmark::Counter(
+      static_cast<double>(sweeps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
+      benchmark::Counter::kIs1000);
+}
+
 BENCHMARK(BM_PaperFamilyTheorem2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperSweepInstances)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomTheorem2)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -201,17 +203,35 @@ double WFromC(double c) {
   return std::log(std::abs(1.0 - c));
 }
 
+// A starting point of the root finder. `r` is the residual at (c, delta) when the grid has
+// evaluated it (`known`).
+struct Start {
+  double norm, c, delta;
+  Eigen::Vector2d r = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  bool known = false;
+};
+
+bool SameBits(double x, double y) {
+  return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y);
+}
+
 struct RootProblem {
   Equations* equations;
   double side;
+  // The solver's first evaluation is at the start, and c = 1 - e^w of w = log(1 - c) gives c
+  // back exactly for most grid values: the grid's residual there is then the same value.
+  const Start* start;
 };
 
 int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
   const auto* p = static_cast<const RootProblem*>(params);
   const double c = CFromW(gsl_vector_get(x, 0), p->side);
   if (!(c > 0.0 && std::isfinite(c) && c != 1.0)) return GSL_EDOM;
+  const double delta = gsl_vector_get(x, 1);
   try {
-    const Eigen::Vector2d r = p->equations->Residual(c, gsl_vector_get(x, 1));
+    const bool at_start = p->start != nullptr && p->start->known && SameBits(c, p->start->c) &&
+                          SameBits(delta, p->start->delta);
+    const Eigen::Vector2d r = at_start ? p->start->r : p->equations->Residual(c, delta);
     if (!std::isfinite(r.x()) || !std::isfinite(r.y())) return GSL_EDOM;
     gsl_vector_set(f, 0, r.x());
     gsl_vector_set(f, 1, r.y());
@@ -221,22 +241,21 @@ int RootFunction(const gsl_vector* x, void* params, gsl_vector* f) {
   }
 }
 
-struct Start {
-  double norm, c, delta;
-};
-
 bool ByNorm(const Start& x, const Start& y) {
   return x.norm < y.norm;
 }
 
-// The max norm of (12)-(13) at a grid point, or NaN when the point is not a start (no motion, or
-// GSL refused).
-double GridNorm(Equations& eq, double c, double delta) {
+// (12)-(13) at a grid point with its max norm; the norm is NaN when the point is not a start (no
+// motion, or GSL refused).
+Start GridPoint(Equations& eq, double c, double delta) {
+  Start s{std::numeric_limits<double>::quiet_NaN(), c, delta};
   try {
-    return eq.Residual(c, delta).lpNorm<Eigen::Infinity>();
+    s.r = eq.Residual(c, delta);
+    s.norm = s.r.lpNorm<Eigen::Infinity>();
+    s.known = true;
   } catch (const std::domain_error&) {
-    return std::numeric_limits<double>::quiet_NaN();
   }
+  return s;
 }
 
 // The grid of starting points (c values times equally spaced deltas), and which of its points
@@ -251,7 +270,7 @@ class Grid {
  public:
   Grid(Equations& eq, const SearchGrid& search)
       : eq_(eq), search_(search), columns_(static_cast<size_t>(search.delta_count)) {
-    norms_.assign(search.c_values.size() * columns_, kNotEvaluated);
+    points_.assign(search.c_values.size() * columns_, Start{kNotEvaluated, 0.0, 0.0});
   }
 
   double Delta(size_t j) const {
@@ -261,11 +280,11 @@ class Grid {
   // The plain way: every point, in order, sorted by residual; the best `starts`.
   std::vector<Start> Plain() {
     std::vector<Start> grid;
-    grid.reserve(norms_.size());
+    grid.reserve(points_.size());
     for (size_t i = 0; i < search_.c_values.size(); ++i) {
       for (size_t j = 0; j < columns_; ++j) {
-        const double n = Norm(i, j);
-        if (std::isfinite(n)) grid.push_back({n, search_.c_values[i], Delta(j)});
+        const Start& s = Point(i, j);
+        if (std::isfinite(s.norm)) grid.push_back(s);
       }
     }
     std::sort(grid.begin(), grid.end(), ByNorm);
@@ -280,16 +299,16 @@ class Grid {
  private:
   static constexpr double kNotEvaluated = -1.0;
 
-  double Norm(size_t i, size_t j) {
-    double& n = norms_[i * columns_ + j];
-    if (n == kNotEvaluated) n = GridNorm(eq_, search_.c_values[i], Delta(j));
-    return n;
+  const Start& Point(size_t i, size_t j) {
+    Start& s = points_[i * columns_ + j];
+    if (s.norm == kNotEvaluated) s = GridPoint(eq_, search_.c_values[i], Delta(j));
+    return s;
   }
 
   Equations& eq_;
   const SearchGrid& search_;
   size_t columns_;
-  std::vector<double> norms_;  // NaN: not a start
+  std::vector<Start> points_;  // norm kNotEvaluated: not yet; NaN: not a start
 };
 
 std::vector<Start> Grid::Bounded() {
@@ -324,7 +343,7 @@ std::vector<Start> Grid::Bounded() {
     size_t index;
   };
   std::vector<Candidate> candidates;
-  candidates.reserve(norms_.size());
+  candidates.reserve(points_.size());
   for (size_t i = 0; i < search_.c_values.size(); ++i) {
     const double c = search_.c_values[i];
     for (size_t j = 0; j < columns_; ++j) {
@@ -332,7 +351,7 @@ std::vector<Start> Grid::Bounded() {
       const size_t index = i * columns_ + j;
       if (!(c > 0.0 && c < 1.0)) {
         if (c >= 1.0 && !CellOf(eq_.a() + g.delta, eq_.b() + g.delta, c).inside) {
-          norms_[index] = std::numeric_limits<double>::quiet_NaN();
+          points_[index].norm = std::numeric_limits<double>::quiet_NaN();
           continue;
         }
         candidates.push_back({-std::numeric_limits<double>::infinity(), index});
@@ -366,10 +385,10 @@ std::vector<Start> Grid::Bounded() {
   std::vector<Start> evaluated;
   std::vector<double> best;  // the smallest finite residuals so far, at most `want`, sorted
   auto evaluate = [&](const Candidate& cand) {
-    const size_t i = cand.index / columns_, j = cand.index % columns_;
-    const double n = Norm(i, j);
+    const Start& s = Point(cand.index / columns_, cand.index % columns_);
+    const double n = s.norm;
     if (!std::isfinite(n)) return;
-    evaluated.push_back({n, search_.c_values[i], angles[j].delta});
+    evaluated.push_back(s);
     if (best.size() < want || n < best.back()) {
       best.insert(std::upper_bound(best.begin(), best.end(), n), n);
       if (best.size() > want) best.pop_back();
@@ -408,7 +427,7 @@ class RootSearch {
   RootSearch(Equations& eq, double tolerance)
       : eq_(eq),
         tolerance_(tolerance),
-        problem_{&eq, -1.0},
+        problem_{&eq, -1.0, nullptr},
         function_{&RootFunction, 2, &problem_},
         solver_(gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 2),
                 &gsl_multiroot_fsolver_free),
@@ -429,6 +448,7 @@ class RootSearch {
   Outcome Iterate(const Start& s) {
     Outcome o;
     problem_.side = s.c < 1.0 ? -1.0 : 1.0;
+    problem_.start = &s;  // read only during this iteration, replaced by the next start
     gsl_vector_set(x_.get(), 0, WFromC(s.c));
     gsl_vector_set(x_.get(), 1, s.delta);
     if (gsl_multiroot_fsolver_set(solver_.get(), &function_, x_.get()) != GSL_SUCCESS) return o;
@@ -507,8 +527,8 @@ std::vector<Extremal> FindExtremals(double a, double b, double L, const SearchGr
       const double theta = a + (b - a) * j / search.linger_positions;
       for (double cell : {kPi / 2, -kPi / 2}) {
         const double delta = WrapAngle(cell - theta);
-        const double n = GridNorm(eq, 1.0 - gap, delta);
-        if (std::isfinite(n)) lingering.push_back({n, 1.0 - gap, delta});
+        const Start s = GridPoint(eq, 1.0 - gap, delta);
+        if (std::isfinite(s.norm)) lingering.push_back(s);
       }
     }
   }
