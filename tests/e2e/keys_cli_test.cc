@@ -92,6 +92,32 @@ TEST(KeysCli, TheTableListsTheSameKeys) {
   }
 }
 
+// docs/user-guide.md's tables of [instance] and [run] say what `ladder keys` says: for every key of
+// one value, its type, default and range (a string's default quoted, without a range).
+TEST(KeysCli, TheUserGuideTablesAreTheList) {
+  const std::string guide =
+      testing::ReadWholeFile(std::string(LADDER_SOURCE_DIR) + "/docs/user-guide.md");
+  ASSERT_FALSE(guide.empty());
+  int rows = 0;
+  for (const Json& key : Keys()) {
+    const std::string table = key["table"];
+    const std::string type = key["type"];
+    if (table.empty() || type == "point") continue;
+    std::string default_text = key["default"].is_null() ? "none" : key["default"].dump();
+    if (key["default"].is_number_float() &&
+        key["default"].get<double>() == std::floor(key["default"].get<double>())) {
+      default_text = std::to_string(key["default"].get<int64_t>());  // 100, not 100.0
+    }
+    if (type == "string") default_text = "`" + default_text + "`";
+    const std::string range = key.contains("range") ? key["range"].get<std::string>() + " " : "";
+    const std::string row = "| `" + key["name"].get<std::string>() + "` | " + type + " | " +
+                            default_text + " | " + range + "| ";
+    EXPECT_NE(guide.find(row), std::string::npos) << "docs/user-guide.md has no row " << row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 12);
+}
+
 TEST(KeysCli, EveryKeyAtItsListedDefaultIsAccepted) {
   const std::string config = Config();
   std::vector<std::string> all = {"run", config, "--dry-run"};
