@@ -169,7 +169,8 @@ target_compile_definitions(geometry_types_test PRIVATE LADDER_SOURCE_DIR="${PROJ
 gtest_discover_tests(geometry_types_test)
 
 # `ladder keys`: every listed engine key at its default is accepted by `ladder run`, a value
-# outside a listed range is refused quoting that range, and docs/user-guide.md's tables are the list.
+# outside a listed range is refused quoting that range, and docs/user-guide.md's tables are the
+# list.
 add_executable(keys_cli_test keys_cli_test.cc)
 target_link_libraries(keys_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(keys_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
