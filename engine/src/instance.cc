@@ -14,20 +14,12 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-std::string Point(const Vec2& p) {
-  return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ")";
-}
-
-bool Finite(const Vec2& p) {
-  return std::isfinite(p.x()) && std::isfinite(p.y());
-}
-
 void CheckPair(const Vec2& a, const Vec2& b, const char* a_name, const char* b_name,
                double ladder_length) {
   const double length = (a - b).norm();
   if (length == 0.0) {
     throw InputError(std::string("instance: robots A and B coincide at ") + a_name + " = " +
-                     b_name + " = " + Point(a) +
+                     b_name + " = " + PointText(a) +
                      "; they must be ladder_length = " + FormatNumber(ladder_length) + " apart");
   }
   if (std::abs(length - ladder_length) > kLadderLengthRelTolerance * ladder_length) {
@@ -114,8 +106,8 @@ void ValidateInstance(const Instance& inst) {
                 {"a_goal", inst.a_goal},
                 {"b_goal", inst.b_goal}};
   for (const auto& p : points) {
-    if (!Finite(p.p)) {
-      throw InputError(std::string("instance: ") + p.name + " = " + Point(p.p) +
+    if (!p.p.allFinite()) {
+      throw InputError(std::string("instance: ") + p.name + " = " + PointText(p.p) +
                        " is not a pair of finite numbers");
     }
   }
@@ -156,7 +148,7 @@ void ValidateInstance(const Instance& inst) {
   for (const auto& p : points) {
     const double extent = std::max(std::abs(p.p.x()), std::abs(p.p.y()));
     if (extent > kMaxExtentInLadderLengths * inst.ladder_length) {
-      throw InputError(std::string("instance: ") + p.name + " = " + Point(p.p) +
+      throw InputError(std::string("instance: ") + p.name + " = " + PointText(p.p) +
                        " is too far out: coordinates must be at most " +
                        FormatNumber(kMaxExtentInLadderLengths) + " ladder lengths (" +
                        FormatNumber(kMaxExtentInLadderLengths * inst.ladder_length) +
@@ -193,6 +185,10 @@ PaperFrame DescribeForRecord(const InstanceSpec& spec, const Instance& instance)
   frame.alpha_deg = spec.alpha_deg;
   frame.beta_deg = 180.0 - spec.alpha_deg;
   return frame;
+}
+
+std::string PointText(const Vec2& p) {
+  return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ")";
 }
 
 }  // namespace ladder

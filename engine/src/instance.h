@@ -2,6 +2,8 @@
 #ifndef LADDER_ENGINE_INSTANCE_H_
 #define LADDER_ENGINE_INSTANCE_H_
 
+#include <string>
+
 #include "ladder/plugin.h"
 
 namespace ladder {
@@ -27,6 +29,9 @@ Instance PaperFamilyInstance(double L, double alpha_deg, double ladder_length, d
 
 /// Builds the instance and checks it (ValidateInstance). @throws InputError
 Instance BuildInstance(const InstanceSpec& spec, double dt);
+
+/// "(x, y)" with FormatNumber's shortest round-trip digits, for messages.
+std::string PointText(const Vec2& p);
 
 /// Relative tolerance on |AB| = |A'B'| = l for explicit points.
 inline constexpr double kLadderLengthRelTolerance = 1e-6;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "error.h"
+#include "instance.h"
 #include "text.h"
 
 namespace ladder {
@@ -86,25 +87,6 @@ std::vector<std::string> PluginObject::ExclusiveResources() const {
   return out;
 }
 
-namespace {
-
-inline double Norm(const ladder_vec2& v) {
-  return std::sqrt(v.x * v.x + v.y * v.y);
-}
-inline double Distance2(const ladder_vec2& a, const ladder_vec2& b) {
-  const double dx = a.x - b.x, dy = a.y - b.y;
-  return dx * dx + dy * dy;
-}
-inline bool Finite(const ladder_vec2& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y);
-}
-
-std::string VecText(const ladder_vec2& v) {
-  return "(" + FormatNumber(v.x) + ", " + FormatNumber(v.y) + ")";
-}
-
-}  // namespace
-
 RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_values,
                     const PluginInfo& controller_info, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
@@ -135,6 +117,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   const std::string ctrl_name = std::string("controller '") + ct.name + "'";
 
   const ladder_instance c_instance = ToC(instance);
+  const Vec2 goal[2] = {instance.a_goal, instance.b_goal};
   char error[512] = "";
   ladder_world_state state{};
   if (wt.world_reset(world->get(), &c_instance, &state, error, sizeof error) != LADDER_OK) {
@@ -175,8 +158,8 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   std::string timeout_message;
   int64_t t = 0;
   for (;; ++t) {
-    const double sigma_a = sigma_scale * Norm(state.spring[0]);
-    const double sigma_b = sigma_scale * Norm(state.spring[1]);
+    const double sigma_a = sigma_scale * ToVec2(state.spring[0]).norm();
+    const double sigma_b = sigma_scale * ToVec2(state.spring[1]).norm();
     sigma_sum += sigma_a + sigma_b;
     sigma_max = std::max(sigma_max, std::max(sigma_a, sigma_b));
     if (trajectory != nullptr) {
@@ -184,8 +167,8 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
                              ToVec2(state.position[1]), ToVec2(state.ladder_end[0]),
                              ToVec2(state.ladder_end[1]), sigma_a, sigma_b});
     }
-    if (Distance2(state.position[0], c_instance.a_goal) <= tolerance2 &&
-        Distance2(state.position[1], c_instance.b_goal) <= tolerance2) {
+    if ((ToVec2(state.position[0]) - goal[0]).squaredNorm() <= tolerance2 &&
+        (ToVec2(state.position[1]) - goal[1]).squaredNorm() <= tolerance2) {
       m.status = RunStatus::kReached;
       break;
     }
@@ -221,30 +204,30 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
       obs[r].force = state.force[r];
       if (compute(controllers[r], &obs[r], &commands[r], error, sizeof error) != LADDER_OK) {
         failure = ctrl_name + robot(r) + " failed at step " + std::to_string(t) + ": " + error;
-      } else if (!Finite(commands[r])) {
+      } else if (!ToVec2(commands[r]).allFinite()) {
         failure = ctrl_name + robot(r) + " returned the non-finite velocity " +
-                  VecText(commands[r]) + " at step " + std::to_string(t);
+                  PointText(ToVec2(commands[r])) + " at step " + std::to_string(t);
       }
     }
     if (!failure.empty()) break;
-    const ladder_vec2 before_a = state.position[0];
-    const ladder_vec2 before_b = state.position[1];
+    const Vec2 before[2] = {ToVec2(state.position[0]), ToVec2(state.position[1])};
     if (step(world->get(), commands, &state, error, sizeof error) != LADDER_OK) {
       failure = world_name + " failed at step " + std::to_string(t) + ": " + error;
       break;
     }
-    if (!Finite(state.position[0]) || !Finite(state.position[1])) {
+    const Vec2 after[2] = {ToVec2(state.position[0]), ToVec2(state.position[1])};
+    if (!after[0].allFinite() || !after[1].allFinite()) {
       failure = world_name + " reported a non-finite position after step " + std::to_string(t);
       break;
     }
-    m.path_length_a += std::sqrt(Distance2(state.position[0], before_a));
-    m.path_length_b += std::sqrt(Distance2(state.position[1], before_b));
+    m.path_length_a += (after[0] - before[0]).norm();
+    m.path_length_b += (after[1] - before[1]).norm();
   }
   m.steps = t;
   m.max_sigma = sigma_max;
   m.mean_sigma = sigma_sum / (2.0 * static_cast<double>(t + 1));
-  m.final_error_a = std::sqrt(Distance2(state.position[0], c_instance.a_goal));
-  m.final_error_b = std::sqrt(Distance2(state.position[1], c_instance.b_goal));
+  m.final_error_a = (ToVec2(state.position[0]) - goal[0]).norm();
+  m.final_error_b = (ToVec2(state.position[1]) - goal[1]).norm();
   // A plugin can drive a sum or a square past double range with every position finite; an
   // infinite or NaN metric is no result, so the run ends with an error saying which, and the
   // metric is NaN (stored as NULL, printed as null).

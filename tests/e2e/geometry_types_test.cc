@@ -129,24 +129,13 @@ bool Listed(const std::vector<std::string>& list, const std::string& path) {
   return std::find(list.begin(), list.end(), path) != list.end();
 }
 
-// Expects every hit of `pattern` to be in an `allowed` file, and every file of `pending` (places
-// another change converts) to still have one, so that the list is shortened when it is done.
+// Expects every hit of `pattern` (in the files under `under`) to be in an `allowed` file.
 void ExpectOnlyIn(const std::regex& pattern, const std::string& what,
-                  const std::vector<std::string>& allowed,
-                  const std::vector<std::string>& pending = {}, const std::string& under = "") {
-  std::vector<std::string> pending_seen;
+                  const std::vector<std::string>& allowed, const std::string& under = "") {
   for (const Hit& h : Find(pattern, under)) {
-    if (Listed(pending, h.path)) {
-      pending_seen.push_back(h.path);
-      continue;
-    }
     if (Listed(allowed, h.path)) continue;
     ADD_FAILURE() << h.path << ":" << h.line << ": '" << h.text << "': " << what
                   << " (docs/design.md, \"Geometry: one type\")";
-  }
-  for (const std::string& p : pending) {
-    if (Listed(pending_seen, p)) continue;
-    ADD_FAILURE() << p << " no longer has " << what << ": take it off this test's pending list";
   }
 }
 
@@ -197,9 +186,7 @@ TEST(GeometryTypes, NoHelpersOnTheCAbiVector) {
   ExpectOnlyIn(std::regex(R"([(,]\s*(const\s+)?ladder_vec2\b)"),
                "a function of ladder_vec2; convert with ToVec2 and use Vec2's own operations",
                {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
-                "engine/src/reference.cc"},
-               // Its norm, distance, finiteness and text helpers await the engine's change.
-               {"engine/src/simulation.cc"});
+                "engine/src/reference.cc"});
 }
 
 // The robot link's numbers on the wire are two doubles a vector; only its codec sees them so.
@@ -207,7 +194,7 @@ TEST(GeometryTypes, TheWireVectorsAreVec2OutsideTheCodec) {
   ExpectOnlyIn(
       std::regex(R"(\bdouble\s*[&*]?\s*\w+\s*\[\s*2\s*\]|std::array<\s*double\s*,\s*2\s*>)"),
       "a pair of doubles as a vector in the drivers; use ladder::Vec2",
-      {"hw_drivers/src/robot_link.cc"}, {}, "hw_drivers/");
+      {"hw_drivers/src/robot_link.cc"}, "hw_drivers/");
 }
 
 }  // namespace
