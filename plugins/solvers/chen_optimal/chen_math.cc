@@ -312,6 +312,7 @@ class Grid {
 };
 
 std::vector<Start> Grid::Bounded() {
+  if (search_.starts == 0) return {};
   // Per delta: what the bound needs of the angles.
   struct Angles {
     double delta, cd, sd, sa, sb, s2a, s2b, span;

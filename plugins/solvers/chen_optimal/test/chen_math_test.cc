@@ -176,6 +176,18 @@ TEST_F(ChenMath, BoundedGridGivesTheSameExtremalsBitForBitAsThePlainGrid) {
     ++compared;
   }
   EXPECT_GE(compared, 80);
+  // With no grid starts at all, only the lingering and small-c starts are searched, both ways.
+  SearchGrid none, none_plain;
+  none.starts = 0;
+  none_plain.starts = 0;
+  none_plain.bounded = false;
+  const double alpha = 5 * kDeg;
+  const std::vector<Extremal> x = FindExtremals(alpha, kPi - alpha, 2.0, none);
+  const std::vector<Extremal> y = FindExtremals(alpha, kPi - alpha, 2.0, none_plain);
+  ASSERT_EQ(x.size(), y.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<uint64_t>(x[i].time), std::bit_cast<uint64_t>(y[i].time));
+  }
 }
 
 TEST_F(ChenMath, Theorem1MotionKeepsBothSpeedsAndTheLengthAndEndsAtTheGoal) {
