@@ -456,10 +456,10 @@ namespace {
 // "X,Y" as two finite numbers. @throws InputError naming the flag.
 Vec2 ParsePoint(const std::string& flag, const std::string& text) {
   const std::vector<std::string> parts = Split(text, ',');
-  double xy[2];
+  Vec2 xy = Vec2::Zero();
   bool ok = parts.size() == 2;
-  for (size_t i = 0; ok && i < 2; ++i) {
-    const std::string part(Trim(parts[i]));
+  for (int i = 0; ok && i < 2; ++i) {
+    const std::string part(Trim(parts[static_cast<size_t>(i)]));
     size_t used = 0;
     try {
       xy[i] = std::stod(part, &used);
@@ -473,7 +473,7 @@ Vec2 ParsePoint(const std::string& flag, const std::string& text) {
     throw InputError(flag + " '" + text + "' is not a point; write two finite numbers X,Y, e.g. " +
                      flag + " 0,100");
   }
-  return Vec2(xy[0], xy[1]);
+  return xy;
 }
 
 void RequireFinite(const std::string& flag, double value, bool positive) {

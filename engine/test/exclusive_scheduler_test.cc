@@ -22,6 +22,7 @@ struct Item {
 
 std::vector<int> Ids(const std::vector<Item>& items) {
   std::vector<int> ids;
+  ids.reserve(items.size());
   for (const Item& i : items) ids.push_back(i.id);
   return ids;
 }
@@ -64,6 +65,7 @@ TEST(ExclusiveScheduler, ManyWorkersNeverShareAResourceAndRunEveryItemOnce) {
     for (const std::string& r : item.resources) in_use[r[0] - 'a'].fetch_sub(1);
   };
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       std::mt19937 rng(static_cast<unsigned>(t + 1));

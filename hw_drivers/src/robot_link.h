@@ -68,7 +68,6 @@ struct Deactivate {};
 struct Velocity {
   Velocity() = default;
   explicit Velocity(const Vec2& v) : velocity(v) {}
-  Velocity(double vx, double vy) : velocity(vx, vy) {}
   Vec2 velocity = Vec2::Zero();
 };
 enum class RobotStatus : uint8_t { kOk = 0, kStoppedByWatchdog = 1, kStopped = 2, kFault = 3 };

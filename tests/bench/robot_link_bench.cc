@@ -34,10 +34,8 @@ void BM_LockstepRoundTrip(benchmark::State& state) {
   std::thread server([&] { emulator->Run(stop); });
   const Instance i = PaperFamilyInstance(1e6, 45, 100, 10, 1, 1);  // far goals: never arrives
   Configure c;
-  c.a_start[0] = i.a_start.x();
-  c.a_start[1] = i.a_start.y();
-  c.b_start[0] = i.b_start.x();
-  c.b_start[1] = i.b_start.y();
+  c.a_start = i.a_start;
+  c.b_start = i.b_start;
   c.lockstep = true;
   RobotDriver a("robot A", Endpoint{"127.0.0.1", emulator->port()}, 2000ms);
   RobotDriver b("robot B", Endpoint{"127.0.0.1", static_cast<uint16_t>(emulator->port() + 1)},
@@ -51,8 +49,8 @@ void BM_LockstepRoundTrip(benchmark::State& state) {
   std::vector<double> us;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    a.Write(Velocity{1, 0});
-    b.Write(Velocity{1, 0});
+    a.Write(Velocity{Vec2(1, 0)});
+    b.Write(Velocity{Vec2(1, 0)});
     benchmark::DoNotOptimize(a.Read());
     benchmark::DoNotOptimize(b.Read());
     us.push_back(
