@@ -369,7 +369,8 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const std::string text = ReadConfigText(options.config_path);
-  const SweepPlan plan = SweepPlan::Parse(text, options.config_path);
+  const SweepPlan plan =
+      SweepPlan::Parse(text, options.config_path, SweepPlan::kDefaultMaxPoints, options.overrides);
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }

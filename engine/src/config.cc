@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -998,7 +999,25 @@ std::string RangeText(const ladder_param_spec& spec) {
   return "";
 }
 
-uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent) {
+uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent,
+                         const std::vector<std::string>& overrides) {
+  // The last --set of run.max_points wins over the file, as in a resolved config. Only that
+  // override is applied (to a table of its own), so the file's nodes keep their positions.
+  std::optional<std::string> set;
+  for (const std::string& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq != std::string::npos && Trim(std::string_view(o).substr(0, eq)) == "run.max_points") {
+      set = o;
+    }
+  }
+  if (set) {
+    toml::table overridden;
+    std::set<std::string> keys;
+    ApplyOverride(overridden, *set, &keys);
+    const ConfigReader reader(source_name, keys);
+    const toml::node* node = overridden.at_path("run.max_points").node();
+    return static_cast<uint64_t>(reader.ResolveEngineKey("run", "max_points", *node).integer);
+  }
   const toml::node* run = root.get("run");
   const toml::node* node =
       run != nullptr && run->is_table() ? run->as_table()->get("max_points") : nullptr;

@@ -140,12 +140,13 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
 }  // namespace
 
 SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_name,
-                           uint64_t max_points) {
+                           uint64_t max_points, const std::vector<std::string>& overrides) {
   const toml::table root = ParseTomlDocument(text, source_name);
-  max_points = ConfigMaxPoints(root, source_name, max_points);
-  const InputError too_many(TomlLocation(source_name) + ": the sweep has more than " +
-                            std::to_string(max_points) +
-                            " points; narrow it, split it with --shard, or raise [run] max_points");
+  max_points = ConfigMaxPoints(root, source_name, max_points, overrides);
+  const InputError too_many(
+      TomlLocation(source_name) + ": the sweep has more than " + std::to_string(max_points) +
+      " points; narrow it, split it with --shard, or raise [run] max_points (or --set "
+      "run.max_points=N)");
   SweepPlan plan;
   const toml::node* sweep_node = root.get("sweep");
   if (sweep_node == nullptr) return plan;

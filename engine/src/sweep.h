@@ -32,8 +32,10 @@ class SweepPlan {
   /// an empty range, a zero or wrong-signed step, a value that is not a number in a range, or
   /// more points than `max_points`, or than the text's [run] max_points (checked against its
   /// declaration in EngineKeys(), by the code that checks it in a resolved config).
+  /// `overrides` are the --set arguments: a run.max_points among them wins over the text's.
   static SweepPlan Parse(const std::string& text, const std::string& source_name,
-                         uint64_t max_points = kDefaultMaxPoints);
+                         uint64_t max_points = kDefaultMaxPoints,
+                         const std::vector<std::string>& overrides = {});
 
   uint64_t size() const { return size_; }
   const std::vector<SweepAxis>& axes() const { return axes_; }

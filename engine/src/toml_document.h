@@ -56,7 +56,9 @@ inline double NumberValue(const toml::node& node) {
 /// against its declaration in EngineKeys() by the code that checks every engine key and plugin
 /// parameter (config.cc): SweepPlan::Parse reads it before any config is resolved.
 /// @throws InputError "source:line:column: run.max_points = ... is out of range; ..." and the like.
-uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent);
+/// With `overrides` (the --set arguments), the last one of run.max_points wins over the file.
+uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name, uint64_t absent,
+                         const std::vector<std::string>& overrides = {});
 
 }  // namespace ladder
 

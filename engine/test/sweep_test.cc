@@ -173,6 +173,35 @@ TEST(SweepPlan, MaxPointsIsCheckedAsTheConfigChecksIt) {
   EXPECT_EQ(SweepPlan::Parse("run = 3\n" + kBase, "s.toml").size(), 1u);
 }
 
+// --set run.max_points sets a sweep's limit as it sets the key of a resolved config: the last one
+// wins over the file, and a bad one is refused in the config's words, naming the --set.
+TEST(SweepPlan, SetRunMaxPointsWinsOverTheFile) {
+  const std::string big = kBase + "[run]\nmax_points = 3\n[sweep]\n\"instance.L\" = [1, 2, 3, 4]\n";
+  const uint64_t kLimit = SweepPlan::kDefaultMaxPoints;
+  EXPECT_THROW(SweepPlan::Parse(big, "s.toml", kLimit, {"controller.gain=2"}), InputError);
+  EXPECT_EQ(SweepPlan::Parse(big, "s.toml", kLimit, {"run.max_points=4"}).size(), 4u);
+  EXPECT_EQ(
+      SweepPlan::Parse(big, "s.toml", kLimit, {"run.max_points=2", " run.max_points = 5"}).size(),
+      4u);
+  EXPECT_THROW(SweepPlan::Parse(big, "s.toml", kLimit, {"run.max_points=5", "run.max_points=2"}),
+               InputError);
+  const std::string small = kBase + "[sweep]\n\"instance.L\" = [1, 2, 3]\n";
+  EXPECT_THROW(SweepPlan::Parse(small, "s.toml", kLimit, {"run.max_points=2"}), InputError);
+  std::string plan_error, config_error;
+  try {
+    SweepPlan::Parse(small, "s.toml", kLimit, {"run.max_points=0"});
+  } catch (const InputError& e) {
+    plan_error = e.what();
+  }
+  try {
+    ConfigDocument(small, "s.toml", {"run.max_points=0"}).Resolve(Fixtures());
+  } catch (const InputError& e) {
+    config_error = e.what();
+  }
+  EXPECT_EQ(plan_error.rfind("--set run.max_points", 0), 0u) << plan_error;
+  EXPECT_EQ(plan_error, config_error);
+}
+
 // Found by tests/fuzz (sweep_grammar): a range's values were all made before the limit was
 // checked, so { from = 0, to = 1e9, step = 1 } asked for some 32 GB under any max_points.
 TEST(SweepPlan, ARangeOverTheLimitIsRefusedBeforeItsValuesAreMade) {
