@@ -5,6 +5,8 @@
 // a second (then it is written without waiting). So the DB holds the same rows whatever the number
 // of threads (wall_us aside, which is a measurement), though not always in the same order (row
 // ids), and a finished point is stored within about a second whatever runs beside it.
+// Points whose plugins name exclusive resources (ABI 1.3: a robot) never run beside another point
+// naming one of the same; one that must wait holds no worker (exclusive_scheduler.h).
 // The writer is also the sweep's watchdog: Ctrl-C or SIGTERM stops the runs in flight at their
 // next step, a second signal (or a plugin calling exit()) stores what is finished, marks the
 // experiment interrupted and ends the process at once.
