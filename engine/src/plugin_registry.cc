@@ -100,8 +100,7 @@ std::vector<std::string> PluginInfo::DefaultTexts() const {
 }
 
 bool PluginInfo::HasExclusiveResources() const {
-  return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 &&
-         table->exclusive_resources != nullptr;
+  return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 && table->exclusive_resources != nullptr;
 }
 
 PluginBuild PluginInfo::Build() const {

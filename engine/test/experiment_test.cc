@@ -5,13 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
+#include "cli_runner.h"
 #include "config.h"
 #include "error.h"
 #include "plugin_harness.h"
@@ -52,27 +50,9 @@ const PluginRegistry& Registry() {
   return testing::RegistryOf(std::string(LADDER_FIXTURE_ROOT) + "/plugins");
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "ladder-experiment-XXXXXX");
-    path_ = mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
-
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+// A new results DB in this test program's scratch folder.
+std::string NewDb(const std::string& name) {
+  return testing::FreshDbPath(testing::ScratchDir(::testing::TempDir(), "ladder-experiment"), name);
 }
 
 TEST(Experiment, TheFingerprintChangesWithTheTextAndWithEachOverrideAndTheirOrder) {
@@ -130,10 +110,9 @@ TEST(Experiment, ASingleRunOfAnInstanceItCannotBuildNamesTheInstanceTable) {
 }
 
 TEST(Experiment, StartsRunsAndResumesStoringEachPointOnce) {
-  const TempDir dir;
   const SweepInput input{kSweep, "lifecycle.toml", {}, SweepPlan::Parse(kSweep, "l.toml")};
   ExperimentOptions options;
-  options.db = dir.File("r.db");
+  options.db = NewDb("starts.db");
   options.threads = 2;
   int64_t id = 0;
   {
@@ -157,17 +136,16 @@ TEST(Experiment, StartsRunsAndResumesStoringEachPointOnce) {
 }
 
 TEST(Experiment, ARefusedResumeSaysWhyAndChangesNothingStored) {
-  const TempDir dir;
   const SweepPlan plan = SweepPlan::Parse(kSweep, "l.toml");
   ExperimentOptions options;
-  options.db = dir.File("r.db");
+  options.db = NewDb("refused.db");
   options.threads = 1;
   options.shard_count = 2;
   {
     const SweepInput input{kSweep, "lifecycle.toml", {}, plan};
     Experiment(input, Registry(), options).Run();
   }
-  const std::string before = Bytes(options.db);
+  const std::string before = testing::ReadWholeFile(options.db);
   options.resume = true;
   auto refusal = [&](const std::vector<std::string>& overrides, const ExperimentOptions& o) {
     const SweepInput input{kSweep, "lifecycle.toml", overrides, plan};
@@ -184,23 +162,22 @@ TEST(Experiment, ARefusedResumeSaysWhyAndChangesNothingStored) {
   other_shard.shard_index = 1;
   EXPECT_NE(refusal({}, other_shard).find("resume it with --shard 0/2"), std::string::npos);
   ExperimentOptions missing = options;
-  missing.db = dir.File("missing.db");
+  missing.db = NewDb("missing.db");
   EXPECT_NE(refusal({}, missing).find("there is no results DB"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(missing.db));
-  EXPECT_EQ(Bytes(options.db), before);
+  EXPECT_EQ(testing::ReadWholeFile(options.db), before);
   // And the right shard still resumes.
   EXPECT_EQ(refusal({}, options), "not refused");
 }
 
 TEST(Experiment, WarningsAboutThePluginsReachTheCallerEvenWhenTheResumeIsRefused) {
-  const TempDir dir;
   // The shadow folder holds a second go_to_goal: a warning names every copy.
   PluginRegistry registry;
   registry.Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins",
                  std::string(LADDER_FIXTURE_ROOT) + "/shadow"});
   const SweepPlan plan = SweepPlan::Parse(kSweep, "l.toml");
   ExperimentOptions options;
-  options.db = dir.File("r.db");
+  options.db = NewDb("warnings.db");
   std::vector<std::string> warnings;
   options.warn = [&](const std::string& w) { warnings.push_back(w); };
   {
@@ -236,11 +213,11 @@ TEST(Experiment, PointsNamingACommonExclusiveResourceNeverRunAtOnce) {
   PluginRegistry registry;
   registry.Scan({std::string(LADDER_FIXTURE_ROOT) + "/plugins",
                  std::string(LADDER_FIXTURE_ROOT) + "/exclusive"});
+  int sweeps = 0;
   auto sweep = [&](const std::string& config, const std::vector<std::string>& overrides) {
-    const TempDir dir;
     const SweepInput input{config, "exclusive.toml", overrides, SweepPlan::Parse(config, "x")};
     ExperimentOptions options;
-    options.db = dir.File("x.db");
+    options.db = NewDb("exclusive-" + std::to_string(++sweeps) + ".db");
     options.threads = 4;
     return Experiment(input, registry, options).Run();
   };
