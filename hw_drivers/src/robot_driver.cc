@@ -106,7 +106,7 @@ State RobotDriver::Configure(const link::Configure& configure) {
   } catch (const LinkError& e) {
     Fail(e.what());
   }
-  const State s = ExpectState("the state after configure");
+  State s = ExpectState("the state after configure");
   lifecycle_ = Lifecycle::kInactive;
   return s;
 }
@@ -118,7 +118,7 @@ State RobotDriver::Activate() {
   } catch (const LinkError& e) {
     Fail(e.what());
   }
-  const State s = ExpectState("the state after activate");
+  State s = ExpectState("the state after activate");
   lifecycle_ = Lifecycle::kActive;
   return s;
 }
