@@ -6,15 +6,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
+#include <shared_mutex>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -702,6 +706,51 @@ void RefuseNulKeys(const toml::node& node, const std::string& source_name) {
   }
 }
 
+// Where each swept key's value comes from: its axis in [sweep] ("file:line:column"), or
+// "[sweep] key" for a key the file's [sweep] does not write as written.
+std::map<std::string, std::string> SweptLocations(const std::set<std::string>& keys,
+                                                  const toml::table& sweep_document,
+                                                  const std::string& source_name) {
+  std::map<std::string, std::string> swept;
+  const toml::table* sweep = sweep_document["sweep"].as_table();
+  for (const std::string& key : keys) {
+    const toml::node* axis = sweep != nullptr ? sweep->get(key) : nullptr;
+    swept[key] = axis != nullptr && axis->source().begin.line > 0
+                     ? TomlLocation(source_name, axis->source().begin)
+                     : "[sweep] " + key;
+  }
+  return swept;
+}
+
+// The config's name (`name`, or the file's stem); then `description` is checked to be a string.
+std::string ResolveName(const ConfigReader& reader, const toml::table& root,
+                        const std::string& source_name) {
+  std::string name;
+  if (const toml::node* n = root.get("name")) {
+    name = reader.String("name", *n);
+    // It names the default results DB, results/<name>.db: a plain file name only.
+    if (name.find('\0') != std::string::npos) {
+      reader.Fail("name", n,
+                  "name = \"" + Printable(name) +
+                      "\" contains a NUL character, which would cut the default results DB "
+                      "results/<name>.db short; give a plain name (e.g. name = \"small\")");
+    }
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos) {
+      reader.Fail("name", n,
+                  "name = \"" + name +
+                      "\" cannot name the default results DB results/<name>.db; give a plain "
+                      "name without '/' (e.g. name = \"small\")");
+    }
+  } else {
+    const size_t slash = source_name.find_last_of('/');
+    std::string stem = slash == std::string::npos ? source_name : source_name.substr(slash + 1);
+    const size_t dot = stem.rfind('.');
+    name = dot == std::string::npos || dot == 0 ? stem : stem.substr(0, dot);
+  }
+  if (const toml::node* n = root.get("description")) reader.String("description", *n);
+  return name;
+}
+
 }  // namespace
 
 struct ConfigDocument::Impl {
@@ -749,18 +798,9 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   const Impl& doc = *impl_;
   const std::string& source_name = doc.source_name;
   toml::table root = doc.root;
-  std::map<std::string, std::string> swept;
-  if (!sweep_point.empty()) {
-    const toml::table* sweep = doc.sweep["sweep"].as_table();
-    std::set<std::string> keys;
-    for (const std::string& o : sweep_point) ApplyOverride(root, o, &keys, "[sweep]");
-    for (const std::string& key : keys) {
-      const toml::node* axis = sweep != nullptr ? sweep->get(key) : nullptr;
-      swept[key] = axis != nullptr && axis->source().begin.line > 0
-                       ? TomlLocation(source_name, axis->source().begin)
-                       : "[sweep] " + key;
-    }
-  }
+  std::set<std::string> keys;
+  for (const std::string& o : sweep_point) ApplyOverride(root, o, &keys, "[sweep]");
+  const std::map<std::string, std::string> swept = SweptLocations(keys, doc.sweep, source_name);
   Origins origins;
   MapOrigins(root, doc.root, &origins);
 
@@ -770,29 +810,7 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   ExperimentConfig config;
   config.source_path = source_name;
   config.overrides = doc.overrides;
-  if (const toml::node* n = root.get("name")) {
-    config.name = reader.String("name", *n);
-    // It names the default results DB, results/<name>.db: a plain file name only.
-    if (config.name.find('\0') != std::string::npos) {
-      reader.Fail("name", n,
-                  "name = \"" + Printable(config.name) +
-                      "\" contains a NUL character, which would cut the default results DB "
-                      "results/<name>.db short; give a plain name (e.g. name = \"small\")");
-    }
-    if (config.name.empty() || config.name == "." || config.name == ".." ||
-        config.name.find('/') != std::string::npos) {
-      reader.Fail("name", n,
-                  "name = \"" + config.name +
-                      "\" cannot name the default results DB results/<name>.db; give a plain "
-                      "name without '/' (e.g. name = \"small\")");
-    }
-  } else {
-    const size_t slash = source_name.find_last_of('/');
-    std::string stem = slash == std::string::npos ? source_name : source_name.substr(slash + 1);
-    const size_t dot = stem.rfind('.');
-    config.name = dot == std::string::npos || dot == 0 ? stem : stem.substr(0, dot);
-  }
-  if (const toml::node* n = root.get("description")) reader.String("description", *n);
+  config.name = ResolveName(reader, root, source_name);
 
   for (const char* section : {"world", "controller"}) {
     if (!root.contains(section)) {
@@ -813,6 +831,184 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
     reader.Table("sweep", *n);
     config.has_sweep = true;
   }
+  return config;
+}
+
+namespace {
+
+// The sections a point resolves apart (PointResolver), in the order ConfigDocument::Resolve reads
+// them.
+constexpr const char* kPointSections[] = {"world", "controller", "solver", "instance", "run"};
+constexpr size_t kPointSectionCount = std::size(kPointSections);
+
+// The section a sweep override sets (its key's first dotted name), or kPointSectionCount for
+// any other key or a malformed argument (ApplyOverride says what is wrong with it).
+size_t PointSectionOf(const std::string& argument) {
+  const size_t eq = argument.find('=');
+  if (eq == std::string::npos) return kPointSectionCount;
+  const std::string_view key = Trim(std::string_view(argument).substr(0, eq));
+  const std::string_view first = key.substr(0, key.find('.'));
+  for (size_t i = 0; i < kPointSectionCount; ++i) {
+    if (first == kPointSections[i]) return i;
+  }
+  return kPointSectionCount;
+}
+
+// One section of a point, resolved alone.
+struct ResolvedSection {
+  std::optional<PluginChoice> plugin;  ///< world, controller, solver (none: no [solver])
+  InstanceSpec instance;
+  nlohmann::ordered_json params;  ///< [instance] or [run] as resolved
+  std::string location;           ///< where [instance] is
+  RunSettings run;
+};
+
+}  // namespace
+
+struct PointResolver::Impl {
+  ConfigDocument document;
+  const PluginRegistry& registry;
+  bool whole_only = false;  ///< the document's top level fails: every point says how, as a whole
+  std::string name;
+  bool has_sweep = false;
+
+  mutable std::shared_mutex mutex;
+  /// section index, then each override as its length and text -> the section; null: it fails
+  mutable std::unordered_map<std::string, std::shared_ptr<const ResolvedSection>> sections;
+  mutable std::atomic<uint64_t> resolved{0}, reused{0}, whole{0};
+
+  Impl(ConfigDocument d, const PluginRegistry& r) : document(std::move(d)), registry(r) {}
+
+  // Section `index` of a point whose overrides of it are `overrides`, read from a copy of that
+  // section alone exactly as ConfigDocument::Resolve reads it from a copy of the whole document.
+  // Null if resolving it fails: the point is then resolved as a whole, for its exact error.
+  std::shared_ptr<const ResolvedSection> Compute(
+      size_t index, const std::vector<const std::string*>& overrides) const {
+    const ConfigDocument::Impl& doc = *document.impl_;
+    const std::string section = kPointSections[index];
+    try {
+      toml::table root;
+      const toml::node* original = doc.root.get(section);
+      if (original != nullptr) {
+        original->visit([&](auto& n) { root.insert(section, n); });
+      }
+      std::set<std::string> keys;
+      for (const std::string* o : overrides) ApplyOverride(root, *o, &keys, "[sweep]");
+      Origins origins;
+      const toml::node* copy = root.get(section);
+      if (original != nullptr && copy != nullptr) MapOrigins(*copy, *original, &origins);
+      const ConfigReader reader(doc.source_name, doc.overridden, "--set",
+                                SweptLocations(keys, doc.sweep, doc.source_name), &origins);
+      auto out = std::make_shared<ResolvedSection>();
+      switch (index) {
+        case 0:
+        case 1:
+          if (copy == nullptr) return nullptr;  // "missing [world]"
+          out->plugin = reader.Plugin(
+              root, section, index == 0 ? LADDER_KIND_WORLD : LADDER_KIND_CONTROLLER, registry);
+          break;
+        case 2:
+          if (copy != nullptr)
+            out->plugin = reader.Plugin(root, section, LADDER_KIND_SOLVER, registry);
+          break;
+        case 3:
+          out->instance = reader.Instance(root, &out->params);
+          out->location = reader.Where("instance", copy);
+          break;
+        default:
+          out->run = reader.Run(root, &out->params);
+      }
+      return out;
+    } catch (const InputError&) {
+      return nullptr;
+    }
+  }
+
+  // Section `index` of a point: from the cache, or resolved (and cached while there is room).
+  std::shared_ptr<const ResolvedSection> Section(
+      size_t index, const std::vector<const std::string*>& overrides) const {
+    std::string key(1, static_cast<char>('0' + index));
+    for (const std::string* o : overrides) {
+      key += std::to_string(o->size());
+      key += ':';
+      key += *o;
+    }
+    {
+      const std::shared_lock lock(mutex);
+      const auto it = sections.find(key);
+      if (it != sections.end()) {
+        reused.fetch_add(1, std::memory_order_relaxed);
+        return it->second;
+      }
+    }
+    std::shared_ptr<const ResolvedSection> section = Compute(index, overrides);
+    resolved.fetch_add(1, std::memory_order_relaxed);
+    const std::unique_lock lock(mutex);
+    if (sections.size() < kMaxCachedSections) sections.emplace(std::move(key), section);
+    return section;
+  }
+};
+
+PointResolver::PointResolver(ConfigDocument document, const PluginRegistry& registry)
+    : impl_(std::make_unique<Impl>(std::move(document), registry)) {
+  const ConfigDocument::Impl& doc = *impl_->document.impl_;
+  // What ConfigDocument::Resolve checks of the top level, which no override of a section changes;
+  // if it fails, it fails for every point, each resolved as a whole to say so.
+  try {
+    const ConfigReader reader(doc.source_name, doc.overridden);
+    reader.RefuseUnknownTopLevelKeys(doc.root);
+    impl_->name = ResolveName(reader, doc.root, doc.source_name);
+    if (const toml::node* n = doc.sweep.get("sweep")) {
+      reader.Table("sweep", *n);
+      impl_->has_sweep = true;
+    }
+  } catch (const InputError&) {
+    impl_->whole_only = true;
+  }
+}
+
+PointResolver::~PointResolver() = default;
+
+const ConfigDocument& PointResolver::document() const {
+  return impl_->document;
+}
+
+PointResolver::Counts PointResolver::counts() const {
+  return {impl_->resolved.load(), impl_->reused.load(), impl_->whole.load()};
+}
+
+ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_point) const {
+  const Impl& impl = *impl_;
+  auto whole = [&] {
+    impl.whole.fetch_add(1, std::memory_order_relaxed);
+    return impl.document.Resolve(impl.registry, sweep_point);
+  };
+  if (impl.whole_only) return whole();
+  std::vector<const std::string*> groups[kPointSectionCount];
+  for (const std::string& o : sweep_point) {
+    const size_t index = PointSectionOf(o);
+    if (index == kPointSectionCount) return whole();
+    groups[index].push_back(&o);
+  }
+  std::shared_ptr<const ResolvedSection> sections[kPointSectionCount];
+  for (size_t i = 0; i < kPointSectionCount; ++i) {
+    sections[i] = impl.Section(i, groups[i]);
+    if (sections[i] == nullptr) return whole();
+  }
+  const ConfigDocument::Impl& doc = *impl.document.impl_;
+  ExperimentConfig config;
+  config.name = impl.name;
+  config.source_path = doc.source_name;
+  config.overrides = doc.overrides;
+  config.world = *sections[0]->plugin;
+  config.controller = *sections[1]->plugin;
+  config.solver = sections[2]->plugin;
+  config.instance = sections[3]->instance;
+  config.instance_params = sections[3]->params;
+  config.instance_location = sections[3]->location;
+  config.run = sections[4]->run;
+  config.run_params = sections[4]->params;
+  config.has_sweep = impl.has_sweep;
   return config;
 }
 

@@ -132,8 +132,42 @@ class ConfigDocument {
   static uint64_t TextParses();
 
  private:
+  friend class PointResolver;
   struct Impl;
   std::shared_ptr<const Impl> impl_;
+};
+
+/// The points of one document, each resolved exactly as ConfigDocument::Resolve resolves it (the
+/// same config, or the same error), at a fraction of the cost for a sweep: a point's [world],
+/// [controller], [solver], [instance] and [run] depend only on the overrides that touch them, so
+/// each is resolved once for each distinct set of those and then shared. A sweep of 14
+/// controllers over 720 instances resolves 14 + 720 sections, not 10080 whole configs. A point
+/// with an override outside those sections, or one that fails, is resolved as a whole
+/// (ConfigDocument::Resolve), so its error is exactly that one. At most kMaxCachedSections
+/// sections are kept; beyond that they are resolved for each point. Thread-safe. The registry
+/// must outlive the resolver (the configs point into it).
+class PointResolver {
+ public:
+  static constexpr size_t kMaxCachedSections = 8192;
+
+  PointResolver(ConfigDocument document, const PluginRegistry& registry);
+  ~PointResolver();
+  PointResolver(const PointResolver&) = delete;
+  PointResolver& operator=(const PointResolver&) = delete;
+
+  /// ConfigDocument::Resolve(registry, sweep_point). @throws InputError as it does.
+  ExperimentConfig Resolve(const std::vector<std::string>& sweep_point = {}) const;
+
+  const ConfigDocument& document() const;
+  /// How many sections have been resolved and how many points were served from them (tests).
+  struct Counts {
+    uint64_t sections_resolved = 0, sections_reused = 0, whole_points = 0;
+  };
+  Counts counts() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// @throws InputError saying the cap and how to raise it when `run` may record more steps than

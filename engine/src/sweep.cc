@@ -233,9 +233,10 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const std::string& text,
 SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
                          const PluginRegistry& registry, uint64_t exhaustive_limit) {
   const std::string& source_name = document.source_name();
+  const PointResolver resolver(document, registry);
   auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
     try {
-      ExperimentConfig c = document.Resolve(registry, point);
+      ExperimentConfig c = resolver.Resolve(point);
       BuildInstance(c.instance, c.run.dt);
       // Only a run that may exceed the cap needs its filter evaluated; a malformed filter is
       // reported below, once, for the whole file.

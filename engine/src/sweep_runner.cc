@@ -153,30 +153,55 @@ void MakeErrorRow(RunRecord& row, const std::exception& e) {
   if (row.params_json.empty()) row.params_json = "{}";
 }
 
-ResolvedPoint ResolvePoint(const SweepInput& input, uint64_t index,
-                           const PluginRegistry& registry) {
-  ResolvedPoint p;
-  RunRecord& row = p.result.row;
-  row.point_index = index;
-  try {
-    row.point_key = input.plan.PointKey(index);
-    ExperimentConfig& config =
-        p.config.emplace(input.document.Resolve(registry, input.plan.Overrides(index)));
-    row.controller = config.controller.plugin->name();
-    row.world = config.world.plugin->name();
-    if (config.solver) row.solver = config.solver->plugin->name();
-    nlohmann::ordered_json resolved = config.ResolvedJson();
-    p.record =
-        config.run.record != "none" && RecordFilter::Parse(config.run.record).Matches(resolved);
-    // What to store is not a parameter of the run (and would repeat the filter in every row).
-    resolved["run"].erase("record");
-    row.params_json = resolved.dump();
-  } catch (const std::exception& e) {
-    p.config.reset();
-    MakeErrorRow(row, e);
+// Reads the points of one sweep: the config of each from a PointResolver, which resolves each
+// section once for the points that share it, and each [run] record filter parsed once.
+class PointReader {
+ public:
+  PointReader(const SweepInput& input, const PluginRegistry& registry)
+      : input_(input), resolver_(input.document, registry) {}
+
+  ResolvedPoint Resolve(uint64_t index) const {
+    ResolvedPoint p;
+    RunRecord& row = p.result.row;
+    row.point_index = index;
+    try {
+      row.point_key = input_.plan.PointKey(index);
+      ExperimentConfig& config = p.config.emplace(resolver_.Resolve(input_.plan.Overrides(index)));
+      row.controller = config.controller.plugin->name();
+      row.world = config.world.plugin->name();
+      if (config.solver) row.solver = config.solver->plugin->name();
+      nlohmann::ordered_json resolved = config.ResolvedJson();
+      p.record = config.run.record != "none" && Filter(config.run.record).Matches(resolved);
+      // What to store is not a parameter of the run (and would repeat the filter in every row).
+      resolved["run"].erase("record");
+      row.params_json = resolved.dump();
+    } catch (const std::exception& e) {
+      p.config.reset();
+      MakeErrorRow(row, e);
+    }
+    return p;
   }
-  return p;
-}
+
+ private:
+  // The filter `text` parsed, once for each of a few distinct texts (a sweep has one, as a rule).
+  RecordFilter Filter(const std::string& text) const {
+    {
+      const std::lock_guard lock(mutex_);
+      const auto it = filters_.find(text);
+      if (it != filters_.end()) return it->second;
+    }
+    RecordFilter filter = RecordFilter::Parse(text);
+    const std::lock_guard lock(mutex_);
+    if (filters_.size() < kMaxCachedFilters) filters_.emplace(text, filter);
+    return filter;
+  }
+
+  static constexpr size_t kMaxCachedFilters = 64;
+  const SweepInput& input_;
+  PointResolver resolver_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::string, RecordFilter> filters_;
+};
 
 RunRecord FinishPoint(ResolvedPoint&& p, ReferenceCache* cache, const std::atomic<bool>* stop) {
   if (p.config) {
@@ -219,13 +244,14 @@ std::vector<std::string> PointResources(const ExperimentConfig& config) {
 
 RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry& registry,
                    ReferenceCache* cache, const std::atomic<bool>* stop) {
-  return FinishPoint(ResolvePoint(input, index, registry), cache, stop);
+  return FinishPoint(PointReader(input, registry).Resolve(index), cache, stop);
 }
 
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
   std::set<const PluginInfo*> used;
+  const PointResolver resolver(input.document, registry);
   auto collect = [&](const std::vector<std::string>& point) {
-    const ExperimentConfig c = input.document.Resolve(registry, point);
+    const ExperimentConfig c = resolver.Resolve(point);
     used.insert(c.world.plugin);
     used.insert(c.controller.plugin);
     if (c.solver) used.insert(c.solver->plugin);
@@ -625,6 +651,7 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
   const uint64_t chunk_size =
       std::clamp<uint64_t>(planned / (static_cast<uint64_t>(threads) * 64), 1, 32);
   ReferenceCache cache;
+  const PointReader points(input, registry);
   SweepWriter writer(input, store, experiment_id, options, planned);
   // Only a sweep with a plugin that may name exclusive resources pays for asking each point.
   const bool exclusive = MayNameExclusiveResources(input, registry);
@@ -649,7 +676,7 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
   // A point of a sweep with exclusive resources: run now, or left to the worker holding one of
   // its resources; then the points this worker's release makes runnable, until there are none.
   auto run_exclusive = [&](uint64_t ordinal, uint64_t index) {
-    ExclusivePoint w{ordinal, index, {}, ResolvePoint(input, index, registry)};
+    ExclusivePoint w{ordinal, index, {}, points.Resolve(index)};
     if (w.point.config) {
       try {
         w.resources = PointResources(*w.point.config);
@@ -712,7 +739,7 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
                       } else if (writer.stopping()) {
                         writer.Abandoned(ordinal, index);
                       } else {
-                        run(ordinal, index, ResolvePoint(input, index, registry));
+                        run(ordinal, index, points.Resolve(index));
                       }
                     }
                   }));

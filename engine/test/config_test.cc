@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
 
 #include "error.h"
 #include "plugin_harness.h"
+#include "sweep.h"
 #include "text.h"
 
 namespace ladder {
@@ -541,6 +543,105 @@ alpha_deg = 45
 )";
   EXPECT_EQ(ErrorOf(plugin).rfind("cfg.toml:5:5: unknown parameter 'speed'", 0), 0u)
       << ErrorOf(plugin);
+}
+
+// Everything a resolved config holds, as text, or the error resolving it gave.
+std::string Everything(const std::function<ExperimentConfig()>& resolve) {
+  try {
+    const ExperimentConfig c = resolve();
+    std::string out = c.name + "|" + c.source_path + "|" + Join(c.overrides, ";") + "|" + c.text +
+                      "|" + c.ResolvedJson().dump() + "|" + c.instance_location + "|" +
+                      (c.has_sweep ? "sweep" : "-");
+    auto plugin = [&](const PluginChoice& p) {
+      out += "|" + std::to_string(reinterpret_cast<std::uintptr_t>(p.plugin)) + ":";
+      for (double v : p.values.numbers) out += FormatNumber(v) + ",";
+      for (const std::string& t : p.values.texts) out += t + ",";
+    };
+    plugin(c.world);
+    plugin(c.controller);
+    if (c.solver) plugin(*c.solver);
+    const InstanceSpec& i = c.instance;
+    for (double v : {i.ladder_length, i.robot_radius, i.max_speed, i.L, i.alpha_deg, i.a_start.x(),
+                     i.a_start.y(), i.b_start.x(), i.b_start.y(), i.a_goal.x(), i.a_goal.y(),
+                     i.b_goal.x(), i.b_goal.y()}) {
+      out += "|" + FormatNumber(v);
+    }
+    out += i.paper_family ? "|family" : "|points";
+    const RunSettings& r = c.run;
+    out += "|" + FormatNumber(r.tolerance) + "|" + std::to_string(r.max_steps) + "|" +
+           FormatNumber(r.dt) + "|" + r.record + "|" + std::to_string(r.max_points) + "|" +
+           FormatNumber(r.max_wall_s) + "|" + std::to_string(r.max_recorded_steps);
+    return out;
+  } catch (const InputError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+// The resolver reads each section of a point apart and shares it between the points that set it
+// alike; every point, good or bad, must come out exactly as ConfigDocument::Resolve makes it.
+TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
+  const std::string base = std::string(kGood) + "[solver]\nplugin = \"lower_bound\"\n";
+  const std::vector<std::string> documents = {
+      // Plugins swept as tables and by parameter; instance and run axes; a bad value in some
+      // points (gain > 1, tolerance < 0, an explicit point beside the family).
+      base +
+          "[sweep]\ncontroller = [{plugin = \"go_to_goal\", gain = 0.25}, "
+          "{plugin = \"text_param\", route = \"stay\"}, {plugin = \"go_to_goal\", gain = 2}]\n"
+          "\"instance.L\" = [200, 300]\n\"run.tolerance\" = [0.5, -1]\n",
+      base + "[sweep]\n\"controller.gain\" = [0, 0.5, 1, 1.5]\n\"instance.a_start\" = [[0, 1]]\n",
+      // A [solver] made by an axis; [run] absent from the file.
+      "[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n[instance]\nL = 9\n"
+      "alpha_deg = 3\n[sweep]\n\"solver.plugin\" = [\"lower_bound\", \"no_such_solver\"]\n"
+      "\"run.max_steps\" = [10, 20]\n",
+      // [controller] only from the sweep; a top-level axis (resolved as a whole point).
+      "[world]\nplugin = \"kinematic\"\n[instance]\nL = 9\nalpha_deg = 3\n[sweep]\n"
+      "controller = [{plugin = \"go_to_goal\"}, {plugin = \"nope\"}]\nname = [\"a\", \"b/c\"]\n",
+      // A bad top level: every point says so.
+      base + "colour = 3\n[sweep]\n\"instance.L\" = [1, 2]\n",
+      "name = \"..\"\n" + std::string(kGood).substr(11) + "[sweep]\n\"instance.L\" = [1, 2]\n",
+  };
+  for (const std::string& text : documents) {
+    SCOPED_TRACE(text);
+    const ConfigDocument document(text, "cfg.toml", {"instance.max_speed=2"});
+    const PointResolver resolver(document, registry());
+    std::vector<std::vector<std::string>> points;
+    try {
+      const SweepPlan plan = SweepPlan::Parse(text, "cfg.toml");
+      for (uint64_t i = 0; i < plan.size(); ++i) points.push_back(plan.Overrides(i));
+    } catch (const InputError&) {
+    }
+    // And overrides no [sweep] makes: malformed, repeated, several of one section, out of order.
+    points.push_back({});
+    points.push_back({"instance.L=oops", "controller.gain=0.5"});
+    points.push_back({"controller.gain=0.5", "controller.gain=0.75", "instance.L=5"});
+    points.push_back({"run.dt=0.5", "world.plugin=kinematic", "controller.count=7"});
+    points.push_back({"instance.L 3"});
+    points.push_back({"sweep.x=1"});
+    points.push_back({" instance . L=3"});
+    points.push_back({"instance={L = 1, alpha_deg = 2}"});
+    for (int pass = 0; pass < 2; ++pass) {  // the second pass is served from the cache
+      for (const std::vector<std::string>& point : points) {
+        EXPECT_EQ(Everything([&] { return resolver.Resolve(point); }),
+                  Everything([&] { return document.Resolve(registry(), point); }))
+            << Join(point, "; ");
+      }
+    }
+  }
+}
+
+TEST_F(ConfigTest, PointResolverResolvesEachSectionOnceForThePointsThatShareIt) {
+  const std::string text =
+      std::string(kGood) +
+      "[sweep]\n\"controller.gain\" = [0, 0.5, 1]\n"
+      "\"instance.L\" = [100, 200, 300, 400]\n\"instance.alpha_deg\" = [1, 2]\n";
+  const SweepPlan plan = SweepPlan::Parse(text, "cfg.toml");
+  const PointResolver resolver(ConfigDocument(text, "cfg.toml", {}), registry());
+  for (uint64_t i = 0; i < plan.size(); ++i) resolver.Resolve(plan.Overrides(i));
+  const PointResolver::Counts counts = resolver.counts();
+  // world, solver (none) and run once; 3 controllers; 4 x 2 instances.
+  EXPECT_EQ(counts.sections_resolved, 1u + 1u + 1u + 3u + 8u);
+  EXPECT_EQ(counts.sections_resolved + counts.sections_reused, 5 * plan.size());
+  EXPECT_EQ(counts.whole_points, 0u);
 }
 
 }  // namespace
