@@ -836,6 +836,39 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
 
 namespace {
 
+// ParamsJson() from each table's JSON dumped (run's without record): the compact dump of the
+// object ResolvedJson() makes, written out.
+std::string JoinParamsJson(const std::string& world, const std::string& controller,
+                           const std::string* solver, const std::string& instance,
+                           const std::string& run) {
+  std::string out;
+  out.reserve(world.size() + controller.size() + (solver != nullptr ? solver->size() : 0) +
+              instance.size() + run.size() + 64);
+  out += "{\"world\":";
+  out += world;
+  out += ",\"controller\":";
+  out += controller;
+  if (solver != nullptr) {
+    out += ",\"solver\":";
+    out += *solver;
+  }
+  out += ",\"instance\":";
+  out += instance;
+  out += ",\"run\":";
+  out += run;
+  out += '}';
+  return out;
+}
+
+std::string RunJsonWithoutRecord(nlohmann::ordered_json run) {
+  run.erase("record");
+  return run.dump();
+}
+
+}  // namespace
+
+namespace {
+
 // The sections a point resolves apart (PointResolver), in the order ConfigDocument::Resolve reads
 // them.
 constexpr const char* kPointSections[] = {"world", "controller", "solver", "instance", "run"};
@@ -861,6 +894,7 @@ struct ResolvedSection {
   nlohmann::ordered_json params;  ///< [instance] or [run] as resolved
   std::string location;           ///< where [instance] is
   RunSettings run;
+  std::string json;  ///< the section's JSON dumped, as ParamsJson() has it (no run.record)
 };
 
 }  // namespace
@@ -918,6 +952,9 @@ struct PointResolver::Impl {
         default:
           out->run = reader.Run(root, &out->params);
       }
+      if (out->plugin) out->json = out->plugin->params.dump();
+      if (index == 3) out->json = out->params.dump();
+      if (index == 4) out->json = RunJsonWithoutRecord(out->params);
       return out;
     } catch (const InputError&) {
       return nullptr;
@@ -977,11 +1014,14 @@ PointResolver::Counts PointResolver::counts() const {
   return {impl_->resolved.load(), impl_->reused.load(), impl_->whole.load()};
 }
 
-ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_point) const {
+ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_point,
+                                        std::string* params_json) const {
   const Impl& impl = *impl_;
   auto whole = [&] {
     impl.whole.fetch_add(1, std::memory_order_relaxed);
-    return impl.document.Resolve(impl.registry, sweep_point);
+    ExperimentConfig config = impl.document.Resolve(impl.registry, sweep_point);
+    if (params_json != nullptr) *params_json = config.ParamsJson();
+    return config;
   };
   if (impl.whole_only) return whole();
   std::vector<const std::string*> groups[kPointSectionCount];
@@ -1009,6 +1049,11 @@ ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_po
   config.run = sections[4]->run;
   config.run_params = sections[4]->params;
   config.has_sweep = impl.has_sweep;
+  if (params_json != nullptr) {
+    *params_json = JoinParamsJson(sections[0]->json, sections[1]->json,
+                                  sections[2]->plugin ? &sections[2]->json : nullptr,
+                                  sections[3]->json, sections[4]->json);
+  }
   return config;
 }
 
@@ -1221,6 +1266,22 @@ uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name
   const ConfigReader reader(source_name, {});
   // At least 1 (its declared range), so the cast keeps the value.
   return static_cast<uint64_t>(reader.ResolveEngineKey("run", "max_points", *node).integer);
+}
+
+std::string ExperimentConfig::ParamsJson() const {
+  const std::string solver_json = solver ? solver->params.dump() : std::string();
+  return JoinParamsJson(world.params.dump(), controller.params.dump(),
+                        solver ? &solver_json : nullptr, instance_params.dump(),
+                        RunJsonWithoutRecord(run_params));
+}
+
+const nlohmann::ordered_json* ExperimentConfig::Table(std::string_view name) const {
+  if (name == "world") return &world.params;
+  if (name == "controller") return &controller.params;
+  if (name == "solver") return solver ? &solver->params : nullptr;
+  if (name == "instance") return &instance_params;
+  if (name == "run") return &run_params;
+  return nullptr;
 }
 
 nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {

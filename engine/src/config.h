@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "instance.h"
@@ -98,6 +99,12 @@ struct ExperimentConfig {
 
   /// Every resolved setting: plugins with all parameters, instance, run.
   nlohmann::ordered_json ResolvedJson() const;
+  /// One table of ResolvedJson(): "world", "controller", "solver", "instance" or "run"; null for
+  /// any other name and for "solver" without a solver.
+  const nlohmann::ordered_json* Table(std::string_view name) const;
+  /// ResolvedJson() without run.record, dumped: what a results row stores as params_json (what
+  /// to store is not a parameter of the run, and would repeat the filter in every row).
+  std::string ParamsJson() const;
 };
 
 /// The largest config file ReadConfigText reads: 16 MiB, far more than any sweep of the
@@ -155,8 +162,10 @@ class PointResolver {
   PointResolver(const PointResolver&) = delete;
   PointResolver& operator=(const PointResolver&) = delete;
 
-  /// ConfigDocument::Resolve(registry, sweep_point). @throws InputError as it does.
-  ExperimentConfig Resolve(const std::vector<std::string>& sweep_point = {}) const;
+  /// ConfigDocument::Resolve(registry, sweep_point). @throws InputError as it does. With
+  /// `params_json`, also the config's ParamsJson(), from the sections' JSON dumped once each.
+  ExperimentConfig Resolve(const std::vector<std::string>& sweep_point = {},
+                           std::string* params_json = nullptr) const;
 
   const ConfigDocument& document() const;
   /// How many sections have been resolved and how many points were served from them (tests).

@@ -542,12 +542,16 @@ class Parser {
   Token token_;
 };
 
-const nlohmann::ordered_json* Lookup(const nlohmann::ordered_json& root,
-                                     const std::vector<std::string>& path) {
-  const nlohmann::ordered_json* node = &root;
-  for (const std::string& part : path) {
+// The resolved config a filter reads, table by table.
+using Tables = std::function<const nlohmann::ordered_json*(std::string_view)>;
+
+// The value at `path` (at least two names: a table and a key in it), or null.
+const nlohmann::ordered_json* Lookup(const Tables& tables, const std::vector<std::string>& path) {
+  if (path.empty()) return nullptr;
+  const nlohmann::ordered_json* node = tables(path.front());
+  for (size_t i = 1; i < path.size() && node != nullptr; ++i) {
     if (!node->is_object()) return nullptr;
-    const auto it = node->find(part);
+    const auto it = node->find(path[i]);
     if (it == node->end()) return nullptr;
     node = &*it;
   }
@@ -569,7 +573,7 @@ int EqualTo(const nlohmann::ordered_json& value, const Node::Literal& literal) {
   return value.get<bool>() == std::get<bool>(literal) ? 1 : 0;
 }
 
-bool Compare(const Node& node, const nlohmann::ordered_json& resolved) {
+bool Compare(const Node& node, const Tables& resolved) {
   const nlohmann::ordered_json* value = Lookup(resolved, node.path);
   if (value == nullptr) return false;  // an absent key makes every comparison false
   switch (node.op) {
@@ -609,7 +613,7 @@ bool Compare(const Node& node, const nlohmann::ordered_json& resolved) {
   }
 }
 
-bool Evaluate(const Node& node, const nlohmann::ordered_json& resolved) {
+bool Evaluate(const Node& node, const Tables& resolved) {
   switch (node.kind) {
     case Node::Kind::kOr:
       for (const NodePtr& child : node.children) {
@@ -660,9 +664,17 @@ RecordFilter RecordFilter::Parse(const std::string& text) {
 }
 
 bool RecordFilter::Matches(const nlohmann::ordered_json& resolved) const {
+  return Matches([&](std::string_view table) -> const nlohmann::ordered_json* {
+    if (!resolved.is_object()) return nullptr;
+    const auto it = resolved.find(table);
+    return it == resolved.end() ? nullptr : &*it;
+  });
+}
+
+bool RecordFilter::Matches(const Tables& tables) const {
   if (all_) return true;
   if (root_ == nullptr) return false;
-  return Evaluate(*root_, resolved);
+  return Evaluate(*root_, tables);
 }
 
 bool RecordFilter::records_nothing() const {

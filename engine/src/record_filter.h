@@ -5,9 +5,11 @@
 #ifndef LADDER_ENGINE_RECORD_FILTER_H_
 #define LADDER_ENGINE_RECORD_FILTER_H_
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ladder {
@@ -21,6 +23,10 @@ class RecordFilter {
   /// Whether the run whose resolved config is `resolved` (ExperimentConfig::ResolvedJson())
   /// keeps its trajectory.
   bool Matches(const nlohmann::ordered_json& resolved) const;
+  /// The same, for a resolved config given table by table: `table(name)` is what `resolved[name]`
+  /// would be ("instance" for instance.L), or null for a table it does not have.
+  bool Matches(
+      const std::function<const nlohmann::ordered_json*(std::string_view table)>& table) const;
 
   bool records_nothing() const;
   /// The dotted keys the filter reads, in order of first appearance, without repeats.

@@ -166,15 +166,15 @@ class PointReader {
     row.point_index = index;
     try {
       row.point_key = input_.plan.PointKey(index);
-      ExperimentConfig& config = p.config.emplace(resolver_.Resolve(input_.plan.Overrides(index)));
+      ExperimentConfig& config =
+          p.config.emplace(resolver_.Resolve(input_.plan.Overrides(index), &row.params_json));
       row.controller = config.controller.plugin->name();
       row.world = config.world.plugin->name();
       if (config.solver) row.solver = config.solver->plugin->name();
-      nlohmann::ordered_json resolved = config.ResolvedJson();
-      p.record = config.run.record != "none" && Filter(config.run.record).Matches(resolved);
-      // What to store is not a parameter of the run (and would repeat the filter in every row).
-      resolved["run"].erase("record");
-      row.params_json = resolved.dump();
+      p.record = config.run.record != "none" &&
+                 Filter(config.run.record).Matches([&](std::string_view table) {
+                   return config.Table(table);
+                 });
     } catch (const std::exception& e) {
       p.config.reset();
       MakeErrorRow(row, e);

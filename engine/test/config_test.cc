@@ -13,6 +13,7 @@
 
 #include "error.h"
 #include "plugin_harness.h"
+#include "record_filter.h"
 #include "sweep.h"
 #include "text.h"
 
@@ -545,10 +546,28 @@ alpha_deg = 45
       << ErrorOf(plugin);
 }
 
-// Everything a resolved config holds, as text, or the error resolving it gave.
-std::string Everything(const std::function<ExperimentConfig()>& resolve) {
+// Everything a resolved config holds, as text, or the error resolving it gave. `resolve` may
+// also give the row's params_json, which must be ResolvedJson() without run.record.
+std::string Everything(const std::function<ExperimentConfig(std::string*)>& resolve) {
   try {
-    const ExperimentConfig c = resolve();
+    std::string params_json = "(not given)";
+    const ExperimentConfig c = resolve(&params_json);
+    nlohmann::ordered_json stored = c.ResolvedJson();
+    stored["run"].erase("record");
+    EXPECT_EQ(c.ParamsJson(), stored.dump());
+    if (params_json != "(not given)") {
+      EXPECT_EQ(params_json, stored.dump());
+    }
+    // A filter reads the tables as it reads the whole resolved config.
+    for (const char* text :
+         {"instance.L == 200", "controller.plugin == \"go_to_goal\" && controller.gain > 0.3",
+          "solver.plugin != \"x\" || run.tolerance <= 0.5", "instance in [1, 2]", "nope.x == 1",
+          "run.record == \"none\""}) {
+      const RecordFilter filter = RecordFilter::Parse(text);
+      EXPECT_EQ(filter.Matches(c.ResolvedJson()), filter.Matches([&](std::string_view t) {
+        return c.Table(t);
+      })) << text;
+    }
     std::string out = c.name + "|" + c.source_path + "|" + Join(c.overrides, ";") + "|" + c.text +
                       "|" + c.ResolvedJson().dump() + "|" + c.instance_location + "|" +
                       (c.has_sweep ? "sweep" : "-");
@@ -621,8 +640,8 @@ TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
     points.push_back({"instance={L = 1, alpha_deg = 2}"});
     for (int pass = 0; pass < 2; ++pass) {  // the second pass is served from the cache
       for (const std::vector<std::string>& point : points) {
-        EXPECT_EQ(Everything([&] { return resolver.Resolve(point); }),
-                  Everything([&] { return document.Resolve(registry(), point); }))
+        EXPECT_EQ(Everything([&](std::string* json) { return resolver.Resolve(point, json); }),
+                  Everything([&](std::string*) { return document.Resolve(registry(), point); }))
             << Join(point, "; ");
       }
     }
