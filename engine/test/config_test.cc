@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "error.h"
 #include "plugin_harness.h"
@@ -644,6 +645,38 @@ TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
                   Everything([&](std::string*) { return document.Resolve(registry(), point); }))
             << Join(point, "; ");
       }
+    }
+  }
+}
+
+// Under ThreadSanitizer too (scripts/test): threads fill one resolver's cache at once.
+TEST_F(ConfigTest, PointResolverServesManyThreadsAtOnce) {
+  const std::string text = std::string(kGood) +
+                           "[sweep]\n\"controller.gain\" = [0, 0.5, 1, 2]\n"
+                           "\"instance.L\" = [100, 200, 300, 400, 500]\n";
+  const SweepPlan plan = SweepPlan::Parse(text, "cfg.toml");
+  const ConfigDocument document(text, "cfg.toml", {});
+  std::vector<std::string> expected;
+  for (uint64_t i = 0; i < plan.size(); ++i) {
+    expected.push_back(
+        Everything([&](std::string*) { return document.Resolve(registry(), plan.Overrides(i)); }));
+  }
+  const PointResolver resolver(document, registry());
+  std::vector<std::vector<std::string>> got(4);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < got.size(); ++t) {
+    threads.emplace_back([&, t] {
+      for (uint64_t i = 0; i < plan.size(); ++i) {
+        const uint64_t point = (i + 5 * t) % plan.size();  // each thread from elsewhere
+        got[t].push_back(Everything(
+            [&](std::string* json) { return resolver.Resolve(plan.Overrides(point), json); }));
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (size_t t = 0; t < got.size(); ++t) {
+    for (uint64_t i = 0; i < plan.size(); ++i) {
+      EXPECT_EQ(got[t][i], expected[(i + 5 * t) % plan.size()]) << "thread " << t;
     }
   }
 }
