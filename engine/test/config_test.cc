@@ -610,12 +610,14 @@ TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
           "\"instance.L\" = [200, 300]\n\"run.tolerance\" = [0.5, -1]\n",
       base + "[sweep]\n\"controller.gain\" = [0, 0.5, 1, 1.5]\n\"instance.a_start\" = [[0, 1]]\n",
       // A [solver] made by an axis; [run] absent from the file.
-      "[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n[instance]\nL = 9\n"
-      "alpha_deg = 3\n[sweep]\n\"solver.plugin\" = [\"lower_bound\", \"no_such_solver\"]\n"
-      "\"run.max_steps\" = [10, 20]\n",
+      std::string("[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n") +
+          "[instance]\nL = 9\nalpha_deg = 3\n[sweep]\n"
+          "\"solver.plugin\" = [\"lower_bound\", \"no_such_solver\"]\n\"run.max_steps\" = [10, "
+          "20]\n",
       // [controller] only from the sweep; a top-level axis (resolved as a whole point).
-      "[world]\nplugin = \"kinematic\"\n[instance]\nL = 9\nalpha_deg = 3\n[sweep]\n"
-      "controller = [{plugin = \"go_to_goal\"}, {plugin = \"nope\"}]\nname = [\"a\", \"b/c\"]\n",
+      std::string("[world]\nplugin = \"kinematic\"\n[instance]\nL = 9\nalpha_deg = 3\n") +
+          "[sweep]\ncontroller = [{plugin = \"go_to_goal\"}, {plugin = \"nope\"}]\n"
+          "name = [\"a\", \"b/c\"]\n",
       // A bad top level: every point says so.
       base + "colour = 3\n[sweep]\n\"instance.L\" = [1, 2]\n",
       "name = \"..\"\n" + std::string(kGood).substr(11) + "[sweep]\n\"instance.L\" = [1, 2]\n",
@@ -631,7 +633,7 @@ TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
     } catch (const InputError&) {
     }
     // And overrides no [sweep] makes: malformed, repeated, several of one section, out of order.
-    points.push_back({});
+    points.emplace_back();
     points.push_back({"instance.L=oops", "controller.gain=0.5"});
     points.push_back({"controller.gain=0.5", "controller.gain=0.75", "instance.L=5"});
     points.push_back({"run.dt=0.5", "world.plugin=kinematic", "controller.count=7"});
