@@ -865,10 +865,6 @@ std::string RunJsonWithoutRecord(nlohmann::ordered_json run) {
   return run.dump();
 }
 
-}  // namespace
-
-namespace {
-
 // The sections a point resolves apart (PointResolver), in the order ConfigDocument::Resolve reads
 // them.
 constexpr const char* kPointSections[] = {"world", "controller", "solver", "instance", "run"};
@@ -942,8 +938,9 @@ struct PointResolver::Impl {
               root, section, index == 0 ? LADDER_KIND_WORLD : LADDER_KIND_CONTROLLER, registry);
           break;
         case 2:
-          if (copy != nullptr)
+          if (copy != nullptr) {
             out->plugin = reader.Plugin(root, section, LADDER_KIND_SOLVER, registry);
+          }
           break;
         case 3:
           out->instance = reader.Instance(root, &out->params);
