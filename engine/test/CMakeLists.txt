@@ -67,6 +67,7 @@ add_executable(engine_test
   instance_test.cc
   plugin_registry_test.cc
   record_filter_test.cc
+  scene_geometry_test.cc
   sha256_test.cc
   sweep_runner_test.cc
   simulation_test.cc

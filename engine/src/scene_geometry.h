@@ -1,0 +1,66 @@
+// Plane geometry for scenes beyond the paper's (docs/model.md, section 9): poses of a rigid
+// payload, the least-squares rigid fit of its attachment points to robot positions, simple
+// polygons, distances, and the contact test between a robot disc and a polygonal obstacle. Pure
+// functions of their arguments. The payload's own contact tests come with obstacles.
+#ifndef LADDER_ENGINE_SCENE_GEOMETRY_H_
+#define LADDER_ENGINE_SCENE_GEOMETRY_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ladder/plugin.h"
+
+namespace ladder {
+
+/// A rigid body's pose in the plane: its frame's origin and the angle of its x axis (radians).
+struct Pose {
+  Vec2 position = Vec2::Zero();
+  double theta = 0.0;
+};
+
+/// Point `q` of the body's frame, placed by `pose`: rotation by theta, then translation.
+Vec2 Place(const Pose& pose, const Vec2& q);
+
+/// The pose minimising sum_i |Place(pose, body[i]) - points[i]|^2: the centroids matched and the
+/// optimal rotation, theta = atan2(sum cross(b_i, p_i), sum dot(b_i, p_i)) of the centred points
+/// (the 2-D case of Kabsch's method, in closed form). With n = 2 and body = (-l/2, 0), (l/2, 0)
+/// it is the paper's ladder centred between the robots along the line through them. When every
+/// cross and dot product sums to 0 (the points coincide) any rotation fits; theta is then 0.
+/// @throws std::invalid_argument if the sizes differ or there are fewer than 2 points.
+Pose RigidFit(const std::vector<Vec2>& body, const std::vector<Vec2>& points);
+
+/// The largest |Place(RigidFit(body, points), body[i]) - points[i]|: how far `points` are from a
+/// rigid image of `body` (0 for an exact one, to rounding).
+double RigidityError(const std::vector<Vec2>& body, const std::vector<Vec2>& points);
+
+/// Twice the signed area (positive: counter-clockwise), the shoelace sum.
+double TwiceSignedArea(const std::vector<Vec2>& polygon);
+
+/// Why `polygon` is not a simple polygon, or nothing if it is one: fewer than 3 vertices, a
+/// non-finite coordinate, two equal consecutive vertices, zero area, or two edges that meet
+/// other than at the vertex two neighbouring edges share. The sentence names the vertices or
+/// edges by their index from 0.
+std::optional<std::string> WhyNotSimple(const std::vector<Vec2>& polygon);
+
+/// The distance from p to the closed segment [a, b].
+double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);
+
+/// The distance between the closed segments [a, b] and [c, d]: 0 when they meet.
+double DistanceBetweenSegments(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
+
+/// Whether p lies strictly inside the simple polygon (even-odd rule; a point on the boundary may
+/// count either way, so callers test the boundary with a distance).
+bool Inside(const Vec2& p, const std::vector<Vec2>& polygon);
+
+/// The distance from p to the polygon's boundary, negative inside: the signed clearance of a point.
+double SignedDistance(const Vec2& p, const std::vector<Vec2>& polygon);
+
+/// Whether a disc of `radius` about `centre` overlaps the polygon's interior by more than
+/// `tolerance` (contact within the tolerance is not overlap).
+bool DiscOverlaps(const Vec2& centre, double radius, const std::vector<Vec2>& polygon,
+                  double tolerance);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_SCENE_GEOMETRY_H_
