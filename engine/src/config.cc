@@ -1003,10 +1003,6 @@ PointResolver::PointResolver(ConfigDocument document, const PluginRegistry& regi
 
 PointResolver::~PointResolver() = default;
 
-const ConfigDocument& PointResolver::document() const {
-  return impl_->document;
-}
-
 PointResolver::Counts PointResolver::counts() const {
   return {impl_->resolved.load(), impl_->reused.load(), impl_->whole.load()};
 }

@@ -167,7 +167,6 @@ class PointResolver {
   ExperimentConfig Resolve(const std::vector<std::string>& sweep_point = {},
                            std::string* params_json = nullptr) const;
 
-  const ConfigDocument& document() const;
   /// How many sections have been resolved and how many points were served from them (tests).
   struct Counts {
     uint64_t sections_resolved = 0, sections_reused = 0, whole_points = 0;
