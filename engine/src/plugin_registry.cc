@@ -99,6 +99,33 @@ std::vector<std::string> PluginInfo::DefaultTexts() const {
   return texts;
 }
 
+bool PluginInfo::HasPaperFunctions() const {
+  switch (table->kind) {
+    case LADDER_KIND_CONTROLLER:
+      return table->controller_compute != nullptr;
+    case LADDER_KIND_WORLD:
+      return table->world_reset != nullptr;
+    default:
+      return table->solver_solve != nullptr;
+  }
+}
+
+bool PluginInfo::HasSceneFunctions() const {
+  if (table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4) return false;
+  switch (table->kind) {
+    case LADDER_KIND_CONTROLLER:
+      return table->controller_compute_scene != nullptr;
+    case LADDER_KIND_WORLD:
+      return table->world_reset_scene != nullptr;
+    default:
+      return table->solver_solve_scene != nullptr;
+  }
+}
+
+uint32_t PluginInfo::SceneSupport() const {
+  return HasSceneFunctions() ? table->scene_support : 0u;
+}
+
 bool PluginInfo::HasExclusiveResources() const {
   return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 && table->exclusive_resources != nullptr;
 }
@@ -331,18 +358,29 @@ std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
   if (table->create == nullptr || table->destroy == nullptr) {
     return who + " has no create or destroy function";
   }
+  // ABI 1.4: a kind's scene functions may stand in for its paper functions.
+  const bool scenes = table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_4;
+  const bool scene_controller = scenes && table->controller_compute_scene != nullptr;
+  const bool scene_world =
+      scenes && table->world_reset_scene != nullptr && table->world_step_scene != nullptr;
+  const bool any_scene_world =
+      scenes && (table->world_reset_scene != nullptr || table->world_step_scene != nullptr);
+  const bool scene_solver = scenes && table->solver_solve_scene != nullptr;
   const bool controller = table->controller_compute != nullptr;
   const bool world = table->world_reset != nullptr && table->world_step != nullptr;
+  const bool any_world = table->world_reset != nullptr || table->world_step != nullptr;
   const bool solver = table->solver_solve != nullptr;
-  if ((table->kind == LADDER_KIND_CONTROLLER && !controller) ||
-      (table->kind == LADDER_KIND_WORLD && !world) ||
-      (table->kind == LADDER_KIND_SOLVER && !solver)) {
+  if ((table->kind == LADDER_KIND_CONTROLLER && !controller && !scene_controller) ||
+      (table->kind == LADDER_KIND_WORLD && !world && !scene_world) ||
+      (table->kind == LADDER_KIND_SOLVER && !solver && !scene_solver)) {
     return who + " lacks the functions its kind requires";
   }
-  const bool any_world = table->world_reset != nullptr || table->world_step != nullptr;
-  if ((table->kind != LADDER_KIND_CONTROLLER && controller) ||
-      (table->kind != LADDER_KIND_WORLD && any_world) ||
-      (table->kind != LADDER_KIND_SOLVER && solver)) {
+  if ((any_world && !world) || (any_scene_world && !scene_world)) {
+    return who + " sets only one of a world's reset and step functions; set both";
+  }
+  if ((table->kind != LADDER_KIND_CONTROLLER && (controller || scene_controller)) ||
+      (table->kind != LADDER_KIND_WORLD && (any_world || any_scene_world)) ||
+      (table->kind != LADDER_KIND_SOLVER && (solver || scene_solver))) {
     return who + " sets functions of another kind; a table serves exactly one kind";
   }
   if (table->param_count > 0 && table->params == nullptr) {

@@ -68,6 +68,13 @@ struct PluginInfo {
   bool HasTextTable() const;
   /// The table's build_flags, read only when the table is large enough to hold them.
   PluginBuild Build() const;
+  /// Whether it has its kind's functions for the paper's scene (ABI 1.0; a plugin of ABI 1.4 may
+  /// have only the scene functions).
+  bool HasPaperFunctions() const;
+  /// Whether it has its kind's scene functions (ABI 1.4: controller_compute_scene, ...).
+  bool HasSceneFunctions() const;
+  /// The LADDER_SCENE_* bits it declares, 0 without scene functions (docs/scenes.md).
+  uint32_t SceneSupport() const;
   /// Whether its instances may name exclusive resources (ABI 1.3: exclusive_resources is set).
   bool HasExclusiveResources() const;
 };

@@ -40,38 +40,6 @@ std::string Index(size_t i) {
 
 }  // namespace
 
-Vec2 Place(const Pose& pose, const Vec2& q) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  return pose.position + Vec2(c * q.x() - s * q.y(), s * q.x() + c * q.y());
-}
-
-Pose RigidFit(const std::vector<Vec2>& body, const std::vector<Vec2>& points) {
-  if (body.size() != points.size()) {
-    throw std::invalid_argument(
-        "a rigid fit needs one point per body point: " + std::to_string(body.size()) +
-        " body points, " + std::to_string(points.size()) + " points");
-  }
-  if (body.size() < 2) throw std::invalid_argument("a rigid fit needs at least 2 points");
-  const double n = static_cast<double>(body.size());
-  Vec2 body_centre = Vec2::Zero(), centre = Vec2::Zero();
-  for (size_t i = 0; i < body.size(); ++i) {
-    body_centre += body[i];
-    centre += points[i];
-  }
-  body_centre /= n;
-  centre /= n;
-  double cross = 0.0, dot = 0.0;
-  for (size_t i = 0; i < body.size(); ++i) {
-    const Vec2 b = body[i] - body_centre, p = points[i] - centre;
-    cross += Cross(b, p);
-    dot += b.dot(p);
-  }
-  Pose pose;
-  pose.theta = cross == 0.0 && dot == 0.0 ? 0.0 : std::atan2(cross, dot);
-  pose.position = centre - Place(Pose{Vec2::Zero(), pose.theta}, body_centre);
-  return pose;
-}
-
 double RigidityError(const std::vector<Vec2>& body, const std::vector<Vec2>& points) {
   const Pose pose = RigidFit(body, points);
   double worst = 0.0;

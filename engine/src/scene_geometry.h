@@ -9,26 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "ladder/plugin.h"
+#include "ladder/scene.h"
 
 namespace ladder {
 
-/// A rigid body's pose in the plane: its frame's origin and the angle of its x axis (radians).
-struct Pose {
-  Vec2 position = Vec2::Zero();
-  double theta = 0.0;
-};
-
-/// Point `q` of the body's frame, placed by `pose`: rotation by theta, then translation.
-Vec2 Place(const Pose& pose, const Vec2& q);
-
-/// The pose minimising sum_i |Place(pose, body[i]) - points[i]|^2: the centroids matched and the
-/// optimal rotation, theta = atan2(sum cross(b_i, p_i), sum dot(b_i, p_i)) of the centred points
-/// (the 2-D case of Kabsch's method, in closed form). With n = 2 and body = (-l/2, 0), (l/2, 0)
-/// it is the paper's ladder centred between the robots along the line through them. When every
-/// cross and dot product sums to 0 (the points coincide) any rotation fits; theta is then 0.
-/// @throws std::invalid_argument if the sizes differ or there are fewer than 2 points.
-Pose RigidFit(const std::vector<Vec2>& body, const std::vector<Vec2>& points);
+// Pose, Place and RigidFit are in the plugin SDK (ladder/scene.h), for worlds to use.
 
 /// The largest |Place(RigidFit(body, points), body[i]) - points[i]|: how far `points` are from a
 /// rigid image of `body` (0 for an exact one, to rounding).

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iterator>
+#include <memory>
 #include <optional>
 
 #include "error.h"
@@ -21,6 +22,8 @@ const char* RunStatusName(RunStatus status) {
       return "timeout";
     case RunStatus::kInterrupted:
       return "interrupted";
+    case RunStatus::kCollision:
+      return "collision";
     default:
       return "error";
   }
@@ -87,6 +90,77 @@ std::vector<std::string> PluginObject::ExclusiveResources() const {
   return out;
 }
 
+namespace {
+
+// The limits of a run besides its steps: the stop flag, read at every step (a relaxed load:
+// nothing else is shared), and the wall clock, read only when there is a limit, and then at a
+// stride that adapts to the steps: fast steps are checked every few thousand, slow ones (a plugin
+// that waits) at every step.
+class LoopLimits {
+ public:
+  LoopLimits(const SimulationOptions& options, std::chrono::steady_clock::time_point started)
+      : stop_(options.stop), max_wall_s_(options.max_wall_s), started_(started) {}
+
+  // Whether the run ends before step t, with its status and (for a timeout) the message.
+  bool Reached(int64_t t, RunStatus* status, std::string* message) {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) {
+      *status = RunStatus::kInterrupted;
+      return true;
+    }
+    if (max_wall_s_ <= 0.0 || t < next_check_) return false;
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    if (elapsed_s >= max_wall_s_) {
+      *status = RunStatus::kTimeout;
+      *message = "the run took longer than run.max_wall_s = " + FormatNumber(max_wall_s_) +
+                 " s and was stopped after " + std::to_string(t) +
+                 " steps; raise run.max_wall_s, or set it to 0 for no limit";
+      return true;
+    }
+    stride_ = elapsed_s - last_check_s_ < 1e-4 ? std::min<int64_t>(stride_ * 2, 4096)
+                                               : std::max<int64_t>(stride_ / 2, 1);
+    last_check_s_ = elapsed_s;
+    next_check_ = t + stride_;
+    return false;
+  }
+
+ private:
+  const std::atomic<bool>* stop_;
+  double max_wall_s_;
+  std::chrono::steady_clock::time_point started_;
+  int64_t next_check_ = 0;
+  int64_t stride_ = 1;
+  double last_check_s_ = 0.0;
+};
+
+// A plugin can drive a sum or a square past double range with every position finite; an
+// infinite or NaN metric is no result, so the run ends with an error saying which (unless it
+// failed already), and the metric is NaN (stored as NULL, printed as null).
+void CheckMetricsFinite(RunMetrics& m, int64_t t, std::string* failure) {
+  double* const metrics[] = {&m.max_sigma,     &m.mean_sigma,    &m.path_length_a,
+                             &m.path_length_b, &m.final_error_a, &m.final_error_b};
+  const char* const names[] = {"max_sigma",     "mean_sigma",    "path_length_a",
+                               "path_length_b", "final_error_a", "final_error_b"};
+  auto check = [&](double* metric, const std::string& name) {
+    if (std::isfinite(*metric)) return;
+    if (failure->empty()) {
+      *failure = "the run's " + name + " came out as " + FormatNumber(*metric) + " after " +
+                 std::to_string(t) +
+                 " steps: the numbers overflowed double precision; rescale the instance "
+                 "(ladder_length, max_speed, run.dt) or check the world plugin";
+    }
+    *metric = std::nan("");
+  };
+  for (size_t i = 0; i < std::size(metrics); ++i) check(metrics[i], names[i]);
+  for (size_t i = 0; i < m.path_length.size(); ++i) {
+    check(&m.path_length[i], "path length of robot " + std::to_string(i));
+    check(&m.final_error[i], "final error of robot " + std::to_string(i));
+    check(&m.robot_max_sigma[i], "max sigma of robot " + std::to_string(i));
+  }
+}
+
+}  // namespace
+
 RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_values,
                     const PluginInfo& controller_info, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
@@ -147,14 +221,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   // metrics of the states it visited.
   std::string failure;
   auto robot = [](int r) { return r == 0 ? " (robot A)" : " (robot B)"; };
-  // The stop flag is read at every step (a relaxed load: nothing else is shared). The clock is read
-  // only when there is a wall-clock limit, and then at a stride that adapts to the steps: fast
-  // steps are checked every few thousand, slow ones (a plugin that waits) at every step.
-  const std::atomic<bool>* const stop = options.stop;
-  const bool wall_limited = options.max_wall_s > 0.0;
-  int64_t next_clock_check = 0;
-  int64_t clock_stride = 1;
-  double last_clock_check_s = 0.0;
+  LoopLimits limits(options, started);
   std::string timeout_message;
   int64_t t = 0;
   for (;; ++t) {
@@ -176,27 +243,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
       m.status = RunStatus::kTimeout;
       break;
     }
-    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
-      m.status = RunStatus::kInterrupted;
-      break;
-    }
-    if (wall_limited && t >= next_clock_check) {
-      const double elapsed_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      if (elapsed_s >= options.max_wall_s) {
-        m.status = RunStatus::kTimeout;
-        timeout_message =
-            "the run took longer than run.max_wall_s = " + FormatNumber(options.max_wall_s) +
-            " s and was stopped after " + std::to_string(t) +
-            " steps; raise run.max_wall_s, or set it to 0 for no limit";
-        break;
-      }
-      clock_stride = elapsed_s - last_clock_check_s < 1e-4
-                         ? std::min<int64_t>(clock_stride * 2, 4096)
-                         : std::max<int64_t>(clock_stride / 2, 1);
-      last_clock_check_s = elapsed_s;
-      next_clock_check = t + clock_stride;
-    }
+    if (limits.Reached(t, &m.status, &timeout_message)) break;
     for (int r = 0; r < 2 && failure.empty(); ++r) {
       obs[r].self_position = state.position[r];
       obs[r].other_position = state.position[1 - r];
@@ -228,25 +275,236 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   m.mean_sigma = sigma_sum / (2.0 * static_cast<double>(t + 1));
   m.final_error_a = (ToVec2(state.position[0]) - goal[0]).norm();
   m.final_error_b = (ToVec2(state.position[1]) - goal[1]).norm();
-  // A plugin can drive a sum or a square past double range with every position finite; an
-  // infinite or NaN metric is no result, so the run ends with an error saying which, and the
-  // metric is NaN (stored as NULL, printed as null).
-  double* const metrics[] = {&m.max_sigma,     &m.mean_sigma,    &m.path_length_a,
-                             &m.path_length_b, &m.final_error_a, &m.final_error_b};
-  const char* const names[] = {"max_sigma",     "mean_sigma",    "path_length_a",
-                               "path_length_b", "final_error_a", "final_error_b"};
-  for (size_t i = 0; i < std::size(metrics); ++i) {
-    if (std::isfinite(*metrics[i])) continue;
-    if (failure.empty()) {
-      failure = std::string("the run's ") + names[i] + " came out as " + FormatNumber(*metrics[i]) +
-                " after " + std::to_string(t) +
-                " steps: the numbers overflowed double precision; rescale the instance "
-                "(ladder_length, max_speed, run.dt) or check the world plugin";
-    }
-    *metrics[i] = std::nan("");
-  }
+  CheckMetricsFinite(m, t, &failure);
   if (!failure.empty()) return finish(RunStatus::kError, std::move(failure));
   return finish(m.status, std::move(timeout_message));
+}
+
+namespace {
+
+// The host's answers to a controller's scene queries (ladder_scene_query).
+double QueryDistance(void* context, ladder_vec2 point) {
+  return SceneDistance(*static_cast<const Scene*>(context), ToVec2(point));
+}
+double QueryRay(void* context, ladder_vec2 origin, ladder_vec2 direction, double max_distance) {
+  return SceneRay(*static_cast<const Scene*>(context), ToVec2(origin), ToVec2(direction),
+                  max_distance);
+}
+
+}  // namespace
+
+RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& world_values,
+                         const PluginInfo& controller_info, const ParamArguments& controller_values,
+                         const Scene& scene, const SimulationOptions& options,
+                         std::vector<TrajectorySample>* trajectory) {
+  RunMetrics m;
+  const auto started = std::chrono::steady_clock::now();
+  auto finish = [&](RunStatus status, std::string error) {
+    m.status = status;
+    m.reached = status == RunStatus::kReached;
+    m.error = std::move(error);
+    m.wall_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                    std::chrono::steady_clock::now() - started)
+                    .count();
+    return m;
+  };
+  const size_t n = scene.robot_count();
+  const uint32_t needs = scene.Needs();
+  for (const PluginInfo* plugin : {&world_info, &controller_info}) {
+    const std::string role =
+        std::string(KindName(plugin->kind())) + " '" + std::string(plugin->name()) + "'";
+    if (auto why = WhyPluginCannotRun(*plugin, needs, role)) return finish(RunStatus::kError, *why);
+  }
+  std::optional<PluginObject> world;
+  std::vector<std::unique_ptr<PluginObject>> controllers;
+  try {
+    world.emplace(world_info, world_values);
+    for (size_t i = 0; i < n; ++i) {
+      controllers.push_back(std::make_unique<PluginObject>(controller_info, controller_values));
+    }
+  } catch (const Error& e) {
+    return finish(RunStatus::kError, e.what());
+  }
+  const ladder_plugin& wt = world->table();
+  const ladder_plugin& ct = *controller_info.table;
+  const std::string world_name = std::string("world '") + wt.name + "'";
+  const std::string ctrl_name = std::string("controller '") + ct.name + "'";
+  const bool scene_world = world_info.HasSceneFunctions();
+  const bool scene_controller = controller_info.HasSceneFunctions();
+
+  const SceneC c_scene(scene);
+  const ladder_scene_query query{const_cast<Scene*>(&scene), &QueryDistance, &QueryRay};
+  std::vector<ladder_vec2> position(n), attachment(n), spring(n), force(n), commands(n);
+  ladder_scene_state state{};
+  state.struct_size = sizeof state;
+  state.robot_count = static_cast<uint32_t>(n);
+  state.position = position.data();
+  state.attachment = attachment.data();
+  state.spring = spring.data();
+  state.force = force.data();
+  state.contact = -1;
+  // A world with only the paper's functions (a paper-shaped scene: n = 2) is run through them.
+  ladder_world_state paper_state{};
+  auto from_paper = [&] {
+    for (size_t r = 0; r < 2; ++r) {
+      position[r] = paper_state.position[r];
+      attachment[r] = paper_state.ladder_end[r];
+      spring[r] = paper_state.spring[r];
+      force[r] = paper_state.force[r];
+    }
+    state.payload = ToC(RigidFit(
+        2, [&](size_t i) { return scene.attachment[i]; },
+        [&](size_t i) { return ToVec2(attachment[i]); }));
+    state.contact = -1;
+  };
+  char error[512] = "";
+  if (scene_world) {
+    if (wt.world_reset_scene(world->get(), &c_scene.c(), &state, error, sizeof error) !=
+        LADDER_OK) {
+      return finish(RunStatus::kError, world_name + " failed to reset: " + error);
+    }
+  } else {
+    const ladder_instance instance{c_scene.c().start[0],      c_scene.c().start[1],
+                                   c_scene.c().goal[0],       c_scene.c().goal[1],
+                                   scene.reference_length,    scene.robots[0].radius,
+                                   scene.robots[0].max_speed, scene.dt};
+    if (wt.world_reset(world->get(), &instance, &paper_state, error, sizeof error) != LADDER_OK) {
+      return finish(RunStatus::kError, world_name + " failed to reset: " + error);
+    }
+    from_paper();
+  }
+
+  ladder_scene_observation obs{};
+  obs.struct_size = sizeof obs;
+  obs.robot_count = static_cast<uint32_t>(n);
+  obs.position = position.data();
+  obs.attachment = attachment.data();
+  obs.goal = c_scene.c().goal;
+  obs.robots = c_scene.c().robots;
+  obs.scene = &c_scene.c();
+  obs.query = &query;
+  const double tolerance2 = options.tolerance * options.tolerance;
+  const double sigma_scale = 100.0 / scene.reference_length;
+  double sigma_sum = 0.0;
+  m.path_length.assign(n, 0.0);
+  m.final_error.assign(n, 0.0);
+  m.robot_max_sigma.assign(n, 0.0);
+  std::vector<Vec2> placed(n), at(n), before(n);
+  std::string failure;
+  LoopLimits limits(options, started);
+  std::string message;
+  int64_t t = 0;
+  for (;; ++t) {
+    bool arrived = true;
+    for (size_t i = 0; i < n; ++i) {
+      placed[i] = ToVec2(position[i]);
+      at[i] = ToVec2(attachment[i]);
+      const double sigma = sigma_scale * ToVec2(spring[i]).norm();
+      sigma_sum += sigma;
+      m.robot_max_sigma[i] = std::max(m.robot_max_sigma[i], sigma);
+      arrived = arrived && (placed[i] - ToVec2(obs.goal[i])).squaredNorm() <= tolerance2;
+    }
+    if (trajectory != nullptr && n == 2) {
+      trajectory->push_back({static_cast<double>(t) * scene.dt, placed[0], placed[1], at[0], at[1],
+                             sigma_scale * ToVec2(spring[0]).norm(),
+                             sigma_scale * ToVec2(spring[1]).norm()});
+    }
+    if (!scene.obstacles.empty() || scene.has_bounds || state.contact >= 0) {
+      std::optional<Collision> hit;
+      if (state.contact >= 0) {
+        hit = Collision{std::min(static_cast<size_t>(state.contact), n),
+                        "something (a contact the world reported)"};
+      } else {
+        hit = FindCollision(scene, placed, at);
+        m.clearance = std::min(m.clearance, hit ? 0.0 : Clearance(scene, placed, at));
+      }
+      if (hit) {
+        m.status = RunStatus::kCollision;
+        m.collision_step = t;
+        m.collision_part = PartName(scene, hit->part);
+        message = m.collision_part + " met " + hit->with + " at step " + std::to_string(t);
+        break;
+      }
+    }
+    if (arrived) {
+      m.status = RunStatus::kReached;
+      break;
+    }
+    if (t >= options.max_steps) {
+      m.status = RunStatus::kTimeout;
+      break;
+    }
+    if (limits.Reached(t, &m.status, &message)) break;
+    obs.step = t;
+    obs.payload = state.payload;
+    for (size_t r = 0; r < n && failure.empty(); ++r) {
+      obs.self = static_cast<uint32_t>(r);
+      obs.spring = spring[r];
+      obs.force = force[r];
+      int32_t rc = LADDER_OK;
+      if (scene_controller) {
+        rc = ct.controller_compute_scene(controllers[r]->get(), &obs, &commands[r], error,
+                                         sizeof error);
+      } else {
+        // The paper's observation of a paper-shaped scene (n = 2): "other" is the partner.
+        const size_t o = 1 - r;
+        const ladder_observation paper{position[r],
+                                       position[o],
+                                       obs.goal[r],
+                                       obs.goal[o],
+                                       spring[r],
+                                       force[r],
+                                       scene.reference_length,
+                                       scene.robots[r].radius,
+                                       scene.robots[r].max_speed,
+                                       scene.dt};
+        rc =
+            ct.controller_compute(controllers[r]->get(), &paper, &commands[r], error, sizeof error);
+      }
+      if (rc != LADDER_OK) {
+        failure = ctrl_name + " (robot " + std::to_string(r) + ") failed at step " +
+                  std::to_string(t) + ": " + error;
+      } else if (!ToVec2(commands[r]).allFinite()) {
+        failure = ctrl_name + " (robot " + std::to_string(r) +
+                  ") returned the non-finite velocity " + PointText(ToVec2(commands[r])) +
+                  " at step " + std::to_string(t);
+      }
+    }
+    if (!failure.empty()) break;
+    before = placed;
+    const int32_t rc =
+        scene_world
+            ? wt.world_step_scene(world->get(), commands.data(), &state, error, sizeof error)
+            : wt.world_step(world->get(), commands.data(), &paper_state, error, sizeof error);
+    if (rc != LADDER_OK) {
+      failure = world_name + " failed at step " + std::to_string(t) + ": " + error;
+      break;
+    }
+    if (!scene_world) from_paper();
+    bool finite = true;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 after = ToVec2(position[i]);
+      finite = finite && after.allFinite() && ToVec2(attachment[i]).allFinite();
+      m.path_length[i] += (after - before[i]).norm();
+    }
+    if (!finite) {
+      failure = world_name + " reported a non-finite position after step " + std::to_string(t);
+      break;
+    }
+  }
+  m.steps = t;
+  for (size_t i = 0; i < n; ++i) {
+    m.final_error[i] = (ToVec2(position[i]) - ToVec2(obs.goal[i])).norm();
+    m.max_sigma = std::max(m.max_sigma, m.robot_max_sigma[i]);
+  }
+  m.mean_sigma = sigma_sum / (static_cast<double>(n) * static_cast<double>(t + 1));
+  m.path_length_a = m.path_length[0];
+  m.path_length_b = m.path_length[1];
+  m.final_error_a = m.final_error[0];
+  m.final_error_b = m.final_error[1];
+  CheckMetricsFinite(m, t, &failure);
+  if (!failure.empty()) return finish(RunStatus::kError, std::move(failure));
+  return finish(m.status, std::move(message));
 }
 
 }  // namespace ladder

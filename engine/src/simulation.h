@@ -5,6 +5,7 @@
 #define LADDER_ENGINE_SIMULATION_H_
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -12,12 +13,14 @@
 
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
+#include "scene.h"
 
 namespace ladder {
 
 /// kInterrupted: stopped from outside (SimulationOptions::stop) before it ended; such a run is not
 /// a result and is never stored.
-enum class RunStatus { kReached, kTimeout, kError, kInterrupted };
+/// kCollision: a state of a scene's run met an obstacle or left the bounds (docs/scenes.md).
+enum class RunStatus { kReached, kTimeout, kError, kInterrupted, kCollision };
 const char* RunStatusName(RunStatus status);
 
 /// Summary of one run. Sigma is sampled at every visited state t = 0..steps, for both robots.
@@ -31,8 +34,15 @@ struct RunMetrics {
   double path_length_b = 0.0;
   double final_error_a = 0.0;  ///< |g_A - p_A| at the end
   double final_error_b = 0.0;
-  std::string error;    ///< set when status is kError, and for a timeout by max_wall_s
+  std::string error;  ///< set when status is kError or kCollision, and for a timeout by max_wall_s
   int64_t wall_us = 0;  ///< wall-clock time of the loop
+  /// Scene runs (SimulateScene) only; empty or unset for the paper's loop.
+  std::vector<double> path_length;      ///< per robot
+  std::vector<double> final_error;      ///< per robot
+  std::vector<double> robot_max_sigma;  ///< per robot
+  int64_t collision_step = -1;          ///< the state t that collided (kCollision)
+  std::string collision_part;           ///< "robot 2" or "the payload" (kCollision)
+  double clearance = HUGE_VAL;  ///< the smallest clearance over the states (scene.h Clearance)
 };
 
 /// One state of a recorded run.
@@ -82,6 +92,16 @@ RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
                     const PluginInfo& controller, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory = nullptr);
+
+/// Runs one scene (docs/scenes.md): n controller instances, one per robot, and the world, through
+/// the scene functions of ABI 1.4 (a plugin with only the paper's functions is adapted, which only
+/// a paper-shaped scene allows: WhyPluginCannotRun). Every visited state is checked for collisions
+/// (FindCollision); the first ends the run as kCollision. Sigma is 100 |x_i| / l_ref. `trajectory`
+/// receives robots 0 and 1 and their attachment points (for two-robot scenes). Never throws.
+RunMetrics SimulateScene(const PluginInfo& world, const ParamArguments& world_values,
+                         const PluginInfo& controller, const ParamArguments& controller_values,
+                         const Scene& scene, const SimulationOptions& options,
+                         std::vector<TrajectorySample>* trajectory = nullptr);
 
 }  // namespace ladder
 

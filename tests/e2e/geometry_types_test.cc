@@ -168,25 +168,28 @@ TEST(GeometryTypes, OpenCvPointsOnlyAtTheCanvasDrawingCalls) {
                {"reports/src/canvas.cc"});
 }
 
-// The C ABI's vector is named only by the ABI, the SDK's conversions and where the engine calls a
-// plugin's C table (and the test harness that calls it the same way).
+// The C ABI's vector is named only by the ABI, the SDK's conversions and views (ladder/plugin.h,
+// ladder/scene.h), where the engine calls a plugin's C table, the C view of a scene the engine
+// hands to plugins (SceneC), and the test harness that calls a table the same way.
 TEST(GeometryTypes, TheCAbiVectorOnlyAtTheAbiBoundary) {
   ExpectOnlyIn(
       std::regex(R"(\bladder_vec2\b)"),
       "the C ABI's ladder_vec2 outside the ABI boundary; use ladder::Vec2 "
       "(ToVec2/ToC convert)",
       {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
-       "engine/src/simulation.cc", "engine/src/reference.cc", "engine/testing/plugin_harness.h"});
+       "engine/include/ladder/scene.h", "engine/src/simulation.cc", "engine/src/reference.cc",
+       "engine/src/scene.h", "engine/src/scene.cc", "engine/testing/plugin_harness.h"});
 }
 
 // No arithmetic of its own on the C struct: a function taking a ladder_vec2 is a helper doing what
 // Vec2 does; only the ABI's own signatures, the SDK's conversions and adapters may, and the
-// engine's solver sink, whose C signature takes two.
+// engine's callbacks whose C signatures take them: the solver sink and the scene queries.
 TEST(GeometryTypes, NoHelpersOnTheCAbiVector) {
-  ExpectOnlyIn(std::regex(R"([(,]\s*(const\s+)?ladder_vec2\b)"),
-               "a function of ladder_vec2; convert with ToVec2 and use Vec2's own operations",
-               {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
-                "engine/src/reference.cc"});
+  ExpectOnlyIn(
+      std::regex(R"([(,]\s*(const\s+)?ladder_vec2\b)"),
+      "a function of ladder_vec2; convert with ToVec2 and use Vec2's own operations",
+      {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
+       "engine/include/ladder/scene.h", "engine/src/reference.cc", "engine/src/simulation.cc"});
 }
 
 // The robot link's numbers on the wire are two doubles a vector; only its codec sees them so.

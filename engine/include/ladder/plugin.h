@@ -36,6 +36,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <concepts>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -49,11 +50,9 @@
 #include <vector>
 
 #include "ladder/plugin_abi.h"
+#include "ladder/scene.h"
 
 namespace ladder {
-
-/// The one geometry type of the project: a 2-D vector in world units.
-using Vec2 = Eigen::Vector2d;
 /// One declared parameter: the C schema entry plus, for a string parameter, its default text.
 /// Build them with DoubleParam, IntParam, BoolParam and StringParam.
 struct ParamSpec {
@@ -117,15 +116,6 @@ class ParamValues {
   const char* const* texts_;
 };
 
-/// The one conversion between the C ABI's ladder_vec2 and Vec2, both ways: C++ code converts at
-/// the table's boundary and computes on Vec2 only (docs/design.md, "Geometry: one type").
-inline Vec2 ToVec2(const ladder_vec2& v) {
-  return Vec2(v.x, v.y);
-}
-inline ladder_vec2 ToC(const Vec2& v) {
-  return ladder_vec2{v.x(), v.y()};
-}
-
 /// What one robot's controller sees (see ladder_observation): "self" is the driven robot.
 struct Observation {
   Vec2 self_position;
@@ -187,6 +177,27 @@ class TrajectorySink {
 
  private:
   ladder_trajectory_sink fn_;
+  void* context_;
+  double sample_dt_;
+};
+
+/// Receives a sampled reference motion of n robots (ABI 1.4): (t, every robot's position).
+class SceneTrajectorySink {
+ public:
+  SceneTrajectorySink(ladder_scene_trajectory_sink fn, void* context, double sample_dt)
+      : fn_(fn), context_(context), sample_dt_(sample_dt) {}
+  bool wanted() const { return fn_ != nullptr; }
+  double sample_dt() const { return sample_dt_; }
+  void operator()(double t, const std::vector<Vec2>& positions) const {
+    if (fn_ == nullptr) return;
+    std::vector<ladder_vec2> c;
+    c.reserve(positions.size());
+    for (const Vec2& p : positions) c.push_back(ToC(p));
+    fn_(context_, t, c.data(), static_cast<uint32_t>(c.size()));
+  }
+
+ private:
+  ladder_scene_trajectory_sink fn_;
   void* context_;
   double sample_dt_;
 };
@@ -274,6 +285,42 @@ struct NamesExclusiveResources<T,
                                std::void_t<decltype(std::declval<const T&>().ExclusiveResources())>>
     : std::true_type {};
 
+// What a class provides (ABI 1.4): the paper's entry points, the scene's, the scenes it handles.
+template <class T>
+concept PaperController = requires(T& t, const Observation& o) {
+  { t.Compute(o) } -> std::convertible_to<Vec2>;
+};
+template <class T>
+concept SceneController = requires(T& t, const SceneObservation& o) {
+  { t.Compute(o) } -> std::convertible_to<Vec2>;
+};
+template <class T>
+concept PaperWorld = requires(T& t, const Instance& i, const Vec2& c, WorldState* s) {
+  t.Reset(i, s);
+  t.Step(c, c, s);
+};
+template <class T>
+concept SceneWorld = requires(T& t, const SceneView& v, const SceneCommands& c, SceneState& s) {
+  t.Reset(v, s);
+  t.Step(c, s);
+};
+template <class T>
+concept PaperSolver = requires(T& t, const Instance& i, const TrajectorySink& k) {
+  { t.Solve(i, k) } -> std::convertible_to<Solution>;
+};
+template <class T>
+concept SceneSolver = requires(T& t, const SceneView& v, const SceneTrajectorySink& k) {
+  { t.Solve(v, k) } -> std::convertible_to<Solution>;
+};
+template <class T>
+constexpr uint32_t SceneSupport() {
+  if constexpr (requires { T::kSceneSupport; }) {
+    return static_cast<uint32_t>(T::kSceneSupport);
+  } else {
+    return 0u;
+  }
+}
+
 template <class T>
 struct Common {
   // ABI 1.3: the names, each ended by a newline, NUL-terminated.
@@ -332,21 +379,50 @@ struct Common {
     if constexpr (NamesExclusiveResources<T>::value) {
       table.exclusive_resources = &ExclusiveResources;
     }
+    table.scene_support = SceneSupport<T>();
     return table;
   }
 };
 
+inline void WriteSolution(const Solution& s, ladder_solution* out) {
+  out->status = s.status;
+  out->optimal_time = s.optimal_time;
+  out->c = s.c;
+  out->delta = s.delta;
+  out->b_is_robot_b = s.b_is_robot_b ? 1 : 0;
+  out->counterclockwise = s.counterclockwise ? 1 : 0;
+  WriteError(out->message, sizeof(out->message), s.message.c_str());
+}
+
 template <class T>
 struct ControllerAdapter {
+  static_assert(PaperController<T> || SceneController<T>,
+                "a controller implements Vec2 Compute(const Observation&), "
+                "Vec2 Compute(const SceneObservation&), or both");
   static int32_t Compute(void* self, const ladder_observation* observation, ladder_vec2* velocity,
                          char* error, size_t error_size) noexcept {
-    return Guard(error, error_size,
-                 [&] { *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation))); });
+    if constexpr (PaperController<T>) {
+      return Guard(error, error_size,
+                   [&] { *velocity = ToC(static_cast<T*>(self)->Compute(FromC(*observation))); });
+    } else {
+      return LADDER_ERROR;
+    }
+  }
+  static int32_t ComputeScene(void* self, const ladder_scene_observation* observation,
+                              ladder_vec2* velocity, char* error, size_t error_size) noexcept {
+    if constexpr (SceneController<T>) {
+      return Guard(error, error_size, [&] {
+        *velocity = ToC(static_cast<T*>(self)->Compute(SceneObservation(*observation)));
+      });
+    } else {
+      return LADDER_ERROR;
+    }
   }
   static const ladder_plugin* Table(uint32_t build_flags) {
     static const ladder_plugin table = [build_flags] {
       ladder_plugin t = Common<T>::Header(LADDER_KIND_CONTROLLER, build_flags);
-      t.controller_compute = &Compute;
+      if constexpr (PaperController<T>) t.controller_compute = &Compute;
+      if constexpr (SceneController<T>) t.controller_compute_scene = &ComputeScene;
       return t;
     }();
     return &table;
@@ -355,27 +431,68 @@ struct ControllerAdapter {
 
 template <class T>
 struct WorldAdapter {
+  static_assert(PaperWorld<T> || SceneWorld<T>,
+                "a world implements Reset(const Instance&, WorldState*) and "
+                "Step(const Vec2&, const Vec2&, WorldState*), or Reset(const SceneView&, "
+                "SceneState&) and Step(const SceneCommands&, SceneState&), or both");
   static int32_t Reset(void* self, const ladder_instance* instance, ladder_world_state* state,
                        char* error, size_t error_size) noexcept {
-    return Guard(error, error_size, [&] {
-      WorldState s;
-      static_cast<T*>(self)->Reset(FromC(*instance), &s);
-      WriteState(s, state);
-    });
+    if constexpr (PaperWorld<T>) {
+      return Guard(error, error_size, [&] {
+        WorldState s;
+        static_cast<T*>(self)->Reset(FromC(*instance), &s);
+        WriteState(s, state);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
   }
   static int32_t Step(void* self, const ladder_vec2* commands, ladder_world_state* state,
                       char* error, size_t error_size) noexcept {
-    return Guard(error, error_size, [&] {
-      WorldState s;
-      static_cast<T*>(self)->Step(ToVec2(commands[0]), ToVec2(commands[1]), &s);
-      WriteState(s, state);
-    });
+    if constexpr (PaperWorld<T>) {
+      return Guard(error, error_size, [&] {
+        WorldState s;
+        static_cast<T*>(self)->Step(ToVec2(commands[0]), ToVec2(commands[1]), &s);
+        WriteState(s, state);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
+  }
+  static int32_t ResetScene(void* self, const ladder_scene* scene, ladder_scene_state* state,
+                            char* error, size_t error_size) noexcept {
+    if constexpr (SceneWorld<T>) {
+      return Guard(error, error_size, [&] {
+        state->contact = -1;
+        SceneState s(*state);
+        static_cast<T*>(self)->Reset(SceneView(*scene), s);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
+  }
+  static int32_t StepScene(void* self, const ladder_vec2* commands, ladder_scene_state* state,
+                           char* error, size_t error_size) noexcept {
+    if constexpr (SceneWorld<T>) {
+      return Guard(error, error_size, [&] {
+        SceneState s(*state);
+        static_cast<T*>(self)->Step(SceneCommands(commands, state->robot_count), s);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
   }
   static const ladder_plugin* Table(uint32_t build_flags) {
     static const ladder_plugin table = [build_flags] {
       ladder_plugin t = Common<T>::Header(LADDER_KIND_WORLD, build_flags);
-      t.world_reset = &Reset;
-      t.world_step = &Step;
+      if constexpr (PaperWorld<T>) {
+        t.world_reset = &Reset;
+        t.world_step = &Step;
+      }
+      if constexpr (SceneWorld<T>) {
+        t.world_reset_scene = &ResetScene;
+        t.world_step_scene = &StepScene;
+      }
       return t;
     }();
     return &table;
@@ -384,27 +501,42 @@ struct WorldAdapter {
 
 template <class T>
 struct SolverAdapter {
+  static_assert(PaperSolver<T> || SceneSolver<T>,
+                "a solver implements Solution Solve(const Instance&, const TrajectorySink&), "
+                "Solution Solve(const SceneView&, const SceneTrajectorySink&), or both");
   static int32_t Solve(void* self, const ladder_instance* instance, ladder_solution* out,
                        char* error, size_t error_size) noexcept {
-    return Guard(error, error_size, [&] {
-      if (out->struct_size < sizeof(ladder_solution)) {
-        throw std::invalid_argument("host's ladder_solution is smaller than this SDK's");
-      }
-      const TrajectorySink sink(out->sink, out->sink_context, out->sample_dt);
-      const Solution s = static_cast<T*>(self)->Solve(FromC(*instance), sink);
-      out->status = s.status;
-      out->optimal_time = s.optimal_time;
-      out->c = s.c;
-      out->delta = s.delta;
-      out->b_is_robot_b = s.b_is_robot_b ? 1 : 0;
-      out->counterclockwise = s.counterclockwise ? 1 : 0;
-      WriteError(out->message, sizeof(out->message), s.message.c_str());
-    });
+    if constexpr (PaperSolver<T>) {
+      return Guard(error, error_size, [&] {
+        if (out->struct_size < LADDER_SOLUTION_SIZE_V1_0) {
+          throw std::invalid_argument("host's ladder_solution is smaller than ABI 1.0's");
+        }
+        const TrajectorySink sink(out->sink, out->sink_context, out->sample_dt);
+        WriteSolution(static_cast<T*>(self)->Solve(FromC(*instance), sink), out);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
+  }
+  static int32_t SolveScene(void* self, const ladder_scene* scene, ladder_solution* out,
+                            char* error, size_t error_size) noexcept {
+    if constexpr (SceneSolver<T>) {
+      return Guard(error, error_size, [&] {
+        if (out->struct_size < sizeof(ladder_solution)) {
+          throw std::invalid_argument("host's ladder_solution is smaller than ABI 1.4's");
+        }
+        const SceneTrajectorySink sink(out->scene_sink, out->scene_sink_context, out->sample_dt);
+        WriteSolution(static_cast<T*>(self)->Solve(SceneView(*scene), sink), out);
+      });
+    } else {
+      return LADDER_ERROR;
+    }
   }
   static const ladder_plugin* Table(uint32_t build_flags) {
     static const ladder_plugin table = [build_flags] {
       ladder_plugin t = Common<T>::Header(LADDER_KIND_SOLVER, build_flags);
-      t.solver_solve = &Solve;
+      if constexpr (PaperSolver<T>) t.solver_solve = &Solve;
+      if constexpr (SceneSolver<T>) t.solver_solve_scene = &SolveScene;
       return t;
     }();
     return &table;

@@ -32,7 +32,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 3u
+#define LADDER_ABI_MINOR 4u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
@@ -41,6 +41,17 @@ extern "C" {
 #define LADDER_BUILD_KNOWN 1u     /* the other bits are filled; without it the build is unknown */
 #define LADDER_BUILD_OPTIMISED 2u /* __OPTIMIZE__ was defined (-O1 or higher) */
 #define LADDER_BUILD_NDEBUG 4u    /* NDEBUG was defined: assert() compiled out */
+
+/* Bits of ladder_plugin.scene_support (ABI 1.4): the scenes beyond the paper's that a plugin can
+ * handle (docs/scenes.md). The paper's scene (two robots of equal capabilities carrying a segment
+ * in the empty plane) needs none. A host refuses to run a plugin in a scene that needs a bit the
+ * plugin does not declare, saying which, before anything runs. A bit counts only when the table
+ * also has its kind's scene function (controller_compute_scene, world_reset_scene and
+ * world_step_scene, solver_solve_scene): a plugin that sees only two robots cannot serve more. */
+#define LADDER_SCENE_MANY_ROBOTS 1u /* more than two robots (n > 2 attachment points) */
+#define LADDER_SCENE_UNEQUAL_ROBOTS \
+  2u                              /* robots that differ in max speed, max acceleration or radius */
+#define LADDER_SCENE_OBSTACLES 4u /* static obstacles or workspace bounds */
 
 /* Result codes of every fallible function of the table. */
 #define LADDER_OK 0
@@ -114,6 +125,101 @@ typedef struct ladder_world_state {
   ladder_vec2 force[2];      /* h_R: force on R from the ladder (world's own units) */
 } ladder_world_state;
 
+/* ---- ABI 1.4: scenes of n robots ---------------------------------------------------------- */
+
+/* A pose of the payload: its frame's origin and rotation (radians, counterclockwise). */
+typedef struct ladder_pose {
+  double x;
+  double y;
+  double theta;
+} ladder_pose;
+
+/* One robot's capabilities. */
+typedef struct ladder_robot_spec {
+  double max_speed; /* v_i > 0 */
+  double max_accel; /* a_i > 0, for worlds that use it; +infinity when the scene gives none */
+  double radius;    /* r_i >= 0: the robot is a disc of this radius */
+} ladder_robot_spec;
+
+/* A simple polygon (no two edges cross), vertices in order, either sense, not repeated at the end.
+ */
+typedef struct ladder_polygon {
+  const ladder_vec2* vertices;
+  uint32_t vertex_count; /* >= 3 */
+} ladder_polygon;
+
+/* One problem instance in general (docs/scenes.md): a rigid payload with n >= 2 attachment points,
+ * robot i carrying point i from start[i] to goal[i], and static obstacles. All arrays have
+ * robot_count entries and live as long as the run (the solve). The paper's instance is n = 2,
+ * attachment (-l/2, 0) and (l/2, 0), robot 0 = A, robot 1 = B, equal robots, no obstacles. */
+typedef struct ladder_scene {
+  uint32_t struct_size;            /* sizeof(ladder_scene) as the host compiled it */
+  uint32_t robot_count;            /* n >= 2 */
+  const ladder_vec2* attachment;   /* q_i: attachment point i in the payload's frame */
+  const ladder_robot_spec* robots; /* robot i's capabilities */
+  const ladder_vec2* start;        /* robot i's start, P_i(start_pose) (as the config gives it) */
+  const ladder_vec2* goal;         /* robot i's goal, P_i(goal_pose) */
+  ladder_pose start_pose;          /* the payload's start pose (a rigid fit of start to q) */
+  ladder_pose goal_pose;
+  double reference_length; /* l_ref: the largest distance between two attachment points (l) */
+  const ladder_polygon* obstacles; /* may be NULL when obstacle_count == 0 */
+  uint32_t obstacle_count;
+  int32_t has_bounds; /* 1: the workspace is the box [bounds_min, bounds_max]; 0: the plane */
+  ladder_vec2 bounds_min;
+  ladder_vec2 bounds_max;
+  double dt; /* control period */
+} ladder_scene;
+
+/* Geometric queries about the scene's static obstacles, answered by the host. */
+typedef struct ladder_scene_query {
+  void* context; /* pass back unchanged */
+  /* Signed distance from `point` to the nearest obstacle or bound: positive in free space,
+   * negative inside an obstacle or outside the bounds; +infinity when the scene has none. */
+  double (*distance)(void* context, ladder_vec2 point);
+  /* How far from `origin` along `direction` (any non-zero vector; the distance is in world units)
+   * the ray first meets an obstacle's edge or a bound, or `max_distance` if it meets none before.
+   */
+  double (*ray)(void* context, ladder_vec2 origin, ladder_vec2 direction, double max_distance);
+} ladder_scene_query;
+
+/* What robot `self`'s controller sees at one step of a scene. Every array has robot_count entries
+ * and lives only for the call. */
+typedef struct ladder_scene_observation {
+  uint32_t struct_size; /* sizeof(ladder_scene_observation) as the host compiled it */
+  uint32_t self;        /* the index of the robot this controller drives */
+  uint32_t robot_count;
+  int64_t step;                    /* t = 0, 1, ... */
+  const ladder_vec2* position;     /* every robot's centre p_i */
+  const ladder_vec2* attachment;   /* every attachment point's position P_i(current pose) */
+  const ladder_vec2* goal;         /* every attachment point's goal P_i(goal pose) */
+  const ladder_robot_spec* robots; /* every robot's capabilities */
+  ladder_vec2 spring;              /* x_self = P_self - p_self */
+  ladder_vec2 force;               /* h_self as the world reports it */
+  ladder_pose payload;             /* the payload's current pose */
+  const ladder_scene* scene;       /* the whole scene: attachment points, obstacles, bounds */
+  const ladder_scene_query* query; /* distance and ray queries to the obstacles */
+} ladder_scene_observation;
+
+/* What a world reports after reset and every step of a scene. The host owns the arrays (robot_count
+ * entries each) and sets struct_size and robot_count; the world fills the rest. */
+typedef struct ladder_scene_state {
+  uint32_t struct_size;
+  uint32_t robot_count;
+  ladder_vec2* position;   /* robot centres p_i */
+  ladder_vec2* attachment; /* P_i: where the payload's point i is */
+  ladder_vec2* spring;     /* x_i = P_i - p_i */
+  ladder_vec2* force;      /* h_i: force on robot i from the payload */
+  ladder_pose payload;     /* the payload's pose */
+  /* A contact the world itself detected (a bumper, a physical collision): -1 for none, i in
+   * [0, robot_count) for robot i, robot_count for the payload. The host ends the run with status
+   * "collision" on it, as it does when its own geometric check finds one. Reset sets it to -1. */
+  int32_t contact;
+} ladder_scene_state;
+
+/* Receives the samples of a reference motion of n robots, in time order (ABI 1.4). */
+typedef void (*ladder_scene_trajectory_sink)(void* context, double t, const ladder_vec2* positions,
+                                             uint32_t robot_count);
+
 /* Status of a reference solution. */
 typedef enum ladder_solution_status {
   LADDER_SOLUTION_UNSOLVED = 0,
@@ -140,7 +246,15 @@ typedef struct ladder_solution {
   ladder_trajectory_sink sink;
   void* sink_context;
   double sample_dt; /* requested sampling period of the trajectory */
+  /* ABI 1.4, for solver_solve_scene: where to send a sampled motion of n robots (NULL: do not
+   * sample). Read only when struct_size covers it. */
+  ladder_scene_trajectory_sink scene_sink;
+  void* scene_sink_context;
 } ladder_solution;
+
+/* The size of a ladder_solution before ABI 1.4 added scene_sink: what a host of 1.0 to 1.3 gives.
+ */
+#define LADDER_SOLUTION_SIZE_V1_0 ((uint32_t)offsetof(ladder_solution, scene_sink))
 
 /* The table every plugin returns. Fields marked (required) must be non-NULL; the kind-specific
  * block of the plugin's own kind is required, the others must be NULL. */
@@ -202,7 +316,26 @@ typedef struct ladder_plugin {
    * sweep runner schedules them, so a plugin needs no lock of its own. */
   int32_t (*exclusive_resources)(void* self, char* names, size_t names_size, char* error,
                                  size_t error_size);
-  /* ABI 1.4+ fields go here, and only here. */
+
+  /* --- ABI 1.4: scenes (n robots, capabilities, obstacles) --- */
+  /* LADDER_SCENE_* bits: the scenes beyond the paper's this plugin can handle. */
+  uint32_t scene_support;
+  /* A controller's step in a scene; optional. A controller with it runs in any scene its
+   * scene_support allows; one without it runs only in the paper's scene, through
+   * controller_compute (which may then be NULL only if this is set). */
+  int32_t (*controller_compute_scene)(void* self, const ladder_scene_observation* observation,
+                                      ladder_vec2* velocity, char* error, size_t error_size);
+  /* A world's reset and step in a scene; optional, both or neither. commands[i] is robot i's
+   * target velocity. A world without them runs only the paper's scene. */
+  int32_t (*world_reset_scene)(void* self, const ladder_scene* scene, ladder_scene_state* state,
+                               char* error, size_t error_size);
+  int32_t (*world_step_scene)(void* self, const ladder_vec2* commands, ladder_scene_state* state,
+                              char* error, size_t error_size);
+  /* A solver's solve of a scene; optional. The motion, if sampled, goes to solution's scene_sink.
+   */
+  int32_t (*solver_solve_scene)(void* self, const ladder_scene* scene, ladder_solution* solution,
+                                char* error, size_t error_size);
+  /* ABI 1.5+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */
@@ -220,6 +353,10 @@ typedef struct ladder_plugin {
 /* The smallest table that may name exclusive resources: everything up to exclusive_resources. */
 #define LADDER_PLUGIN_MIN_SIZE_V1_3 \
   ((uint32_t)(offsetof(ladder_plugin, exclusive_resources) + sizeof(void*)))
+
+/* The smallest table that may handle scenes: everything up to solver_solve_scene. */
+#define LADDER_PLUGIN_MIN_SIZE_V1_4 \
+  ((uint32_t)(offsetof(ladder_plugin, solver_solve_scene) + sizeof(void*)))
 
 /* The entry point. `host_abi_major` lets a plugin that supports several majors pick a table;
  * returning NULL means "I cannot serve this host". */

@@ -1,0 +1,258 @@
+#include "scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plugin_registry.h"
+#include "scene_geometry.h"
+
+namespace ladder {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+double Cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// The signed distance of p from the line through a and b (positive on its left).
+double LineDistance(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const double length = (b - a).norm();
+  return length == 0.0 ? (p - a).norm() : Cross(b - a, p - a) / length;
+}
+
+// Whether [a, b] and [c, d] cross by more than `tolerance`: each segment's ends lie on opposite
+// sides of the other's line, each farther than the tolerance from it.
+bool CrossDeeply(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, double tolerance) {
+  auto opposite = [tolerance](double u, double v) {
+    return (u < -tolerance && v > tolerance) || (u > tolerance && v < -tolerance);
+  };
+  return opposite(LineDistance(c, d, a), LineDistance(c, d, b)) &&
+         opposite(LineDistance(a, b, c), LineDistance(a, b, d));
+}
+
+// The payload's outline: its edges, as pairs of attachment indices (one edge for a segment).
+template <class Visit>
+void ForEachPayloadEdge(const std::vector<Vec2>& attachment, Visit visit) {
+  const size_t n = attachment.size();
+  if (n == 2) {
+    visit(attachment[0], attachment[1]);
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) visit(attachment[i], attachment[(i + 1) % n]);
+}
+
+template <class Visit>
+void ForEachEdge(const std::vector<Vec2>& polygon, Visit visit) {
+  for (size_t i = 0; i < polygon.size(); ++i) visit(polygon[i], polygon[(i + 1) % polygon.size()]);
+}
+
+// Signed distance of p to the inside of the bounds' box: positive inside, negative outside.
+double BoundsDistance(const Scene& scene, const Vec2& p) {
+  return std::min({p.x() - scene.bounds_min.x(), scene.bounds_max.x() - p.x(),
+                   p.y() - scene.bounds_min.y(), scene.bounds_max.y() - p.y()});
+}
+
+bool PayloadMeets(const std::vector<Vec2>& attachment, const std::vector<Vec2>& obstacle,
+                  double tolerance) {
+  bool meets = false;
+  ForEachPayloadEdge(attachment, [&](const Vec2& a, const Vec2& b) {
+    ForEachEdge(obstacle, [&](const Vec2& c, const Vec2& d) {
+      meets = meets || CrossDeeply(a, b, c, d, tolerance);
+    });
+  });
+  if (meets) return true;
+  for (const Vec2& q : attachment) {
+    if (SignedDistance(q, obstacle) < -tolerance) return true;
+  }
+  if (attachment.size() >= 3) {
+    for (const Vec2& v : obstacle) {
+      if (SignedDistance(v, attachment) < -tolerance) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+uint32_t Scene::Needs() const {
+  uint32_t needs = 0;
+  if (robot_count() > 2) needs |= LADDER_SCENE_MANY_ROBOTS;
+  for (const RobotSpec& r : robots) {
+    const RobotSpec& first = robots.front();
+    if (r.max_speed != first.max_speed || r.max_accel != first.max_accel ||
+        r.radius != first.radius) {
+      needs |= LADDER_SCENE_UNEQUAL_ROBOTS;
+    }
+  }
+  if (!obstacles.empty() || has_bounds) needs |= LADDER_SCENE_OBSTACLES;
+  return needs;
+}
+
+Scene SceneOfInstance(const Instance& instance) {
+  Scene scene;
+  const double half = 0.5 * instance.ladder_length;
+  scene.attachment = {Vec2(-half, 0.0), Vec2(half, 0.0)};
+  const RobotSpec robot{instance.max_speed, kInfinity, instance.robot_radius};
+  scene.robots = {robot, robot};
+  scene.start = {instance.a_start, instance.b_start};
+  scene.goal = {instance.a_goal, instance.b_goal};
+  scene.start_pose = RigidFit(scene.attachment, scene.start);
+  scene.goal_pose = RigidFit(scene.attachment, scene.goal);
+  scene.reference_length = instance.ladder_length;
+  scene.dt = instance.dt;
+  return scene;
+}
+
+std::string SceneNeedsText(uint32_t bits) {
+  std::vector<std::string> names;
+  if ((bits & LADDER_SCENE_MANY_ROBOTS) != 0) names.emplace_back("more than two robots");
+  if ((bits & LADDER_SCENE_UNEQUAL_ROBOTS) != 0) {
+    names.emplace_back("robots of different capabilities");
+  }
+  if ((bits & LADDER_SCENE_OBSTACLES) != 0) names.emplace_back("obstacles or workspace bounds");
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  }
+  return out;
+}
+
+std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t needs,
+                                              const std::string& role) {
+  if (!plugin.HasSceneFunctions()) {
+    if (needs == 0) return std::nullopt;
+    return role + " handles only the paper's scene (two equal robots, a segment, the empty " +
+           "plane: it has no scene functions of plugin ABI 1.4), but this scene has " +
+           SceneNeedsText(needs) + "; choose a " + KindName(plugin.kind()) +
+           " that handles such scenes ('ladder plugins' lists what each handles)";
+  }
+  const uint32_t missing = needs & ~plugin.SceneSupport();
+  if (missing == 0) return std::nullopt;
+  return role + " does not declare that it handles " + SceneNeedsText(missing) +
+         ", which this scene has; choose a " + KindName(plugin.kind()) +
+         " that does ('ladder plugins' lists what each handles)";
+}
+
+SceneC::SceneC(const Scene& scene) {
+  const size_t n = scene.robot_count();
+  for (size_t i = 0; i < n; ++i) {
+    attachment_.push_back(ToC(scene.attachment[i]));
+    start_.push_back(ToC(scene.start[i]));
+    goal_.push_back(ToC(scene.goal[i]));
+    const RobotSpec& r = scene.robots[i];
+    robots_.push_back(ladder_robot_spec{r.max_speed, r.max_accel, r.radius});
+  }
+  size_t total = 0;
+  for (const auto& o : scene.obstacles) total += o.size();
+  vertices_.reserve(total);
+  for (const auto& o : scene.obstacles) {
+    const size_t first = vertices_.size();
+    for (const Vec2& v : o) vertices_.push_back(ToC(v));
+    polygons_.push_back(ladder_polygon{vertices_.data() + first, static_cast<uint32_t>(o.size())});
+  }
+  c_.struct_size = sizeof(ladder_scene);
+  c_.robot_count = static_cast<uint32_t>(n);
+  c_.attachment = attachment_.data();
+  c_.robots = robots_.data();
+  c_.start = start_.data();
+  c_.goal = goal_.data();
+  c_.start_pose = ToC(scene.start_pose);
+  c_.goal_pose = ToC(scene.goal_pose);
+  c_.reference_length = scene.reference_length;
+  c_.obstacles = polygons_.empty() ? nullptr : polygons_.data();
+  c_.obstacle_count = static_cast<uint32_t>(polygons_.size());
+  c_.has_bounds = scene.has_bounds ? 1 : 0;
+  c_.bounds_min = ToC(scene.bounds_min);
+  c_.bounds_max = ToC(scene.bounds_max);
+  c_.dt = scene.dt;
+}
+
+double SceneDistance(const Scene& scene, const Vec2& p) {
+  double d = scene.has_bounds ? BoundsDistance(scene, p) : kInfinity;
+  for (const auto& o : scene.obstacles) d = std::min(d, SignedDistance(p, o));
+  return d;
+}
+
+double SceneRay(const Scene& scene, const Vec2& origin, const Vec2& direction,
+                double max_distance) {
+  const double length = direction.norm();
+  double best = max_distance;
+  auto edge = [&](const Vec2& u, const Vec2& v) {
+    if (length == 0.0) {
+      if (DistanceToSegment(origin, u, v) == 0.0) best = std::min(best, 0.0);
+      return;
+    }
+    const Vec2 d = direction / length, e = v - u;
+    const double denominator = Cross(d, e);
+    if (denominator == 0.0) return;  // parallel: a collinear edge is met at its other edges' ends
+    const Vec2 w = u - origin;
+    const double s = Cross(w, e) / denominator;  // along the ray
+    const double t = Cross(w, d) / denominator;  // along the edge
+    if (s >= 0.0 && t >= 0.0 && t <= 1.0) best = std::min(best, s);
+  };
+  for (const auto& o : scene.obstacles) ForEachEdge(o, edge);
+  if (scene.has_bounds) {
+    const Vec2 lo = scene.bounds_min, hi = scene.bounds_max;
+    ForEachEdge({lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())}, edge);
+  }
+  return best;
+}
+
+std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec2>& positions,
+                                       const std::vector<Vec2>& attachment) {
+  const double tolerance = scene.contact_tolerance;
+  const size_t n = scene.robot_count();
+  for (size_t i = 0; i < n; ++i) {
+    const double r = scene.robots[i].radius;
+    if (scene.has_bounds && BoundsDistance(scene, positions[i]) < r - tolerance) {
+      return Collision{i, "the workspace bounds"};
+    }
+    for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+      if (DiscOverlaps(positions[i], r, scene.obstacles[k], tolerance)) {
+        return Collision{i, "obstacle " + std::to_string(k)};
+      }
+    }
+  }
+  if (scene.has_bounds) {
+    for (const Vec2& q : attachment) {
+      if (BoundsDistance(scene, q) < -tolerance) return Collision{n, "the workspace bounds"};
+    }
+  }
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+    if (PayloadMeets(attachment, scene.obstacles[k], tolerance)) {
+      return Collision{n, "obstacle " + std::to_string(k)};
+    }
+  }
+  return std::nullopt;
+}
+
+double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
+                 const std::vector<Vec2>& attachment) {
+  if (FindCollision(scene, positions, attachment)) return 0.0;
+  double best = kInfinity;
+  for (size_t i = 0; i < scene.robot_count(); ++i) {
+    const double r = scene.robots[i].radius;
+    if (scene.has_bounds) best = std::min(best, BoundsDistance(scene, positions[i]) - r);
+    for (const auto& o : scene.obstacles)
+      best = std::min(best, SignedDistance(positions[i], o) - r);
+  }
+  if (scene.has_bounds) {
+    for (const Vec2& q : attachment) best = std::min(best, BoundsDistance(scene, q));
+  }
+  for (const auto& o : scene.obstacles) {
+    ForEachPayloadEdge(attachment, [&](const Vec2& a, const Vec2& b) {
+      ForEachEdge(o, [&](const Vec2& c, const Vec2& d) {
+        best = std::min(best, DistanceBetweenSegments(a, b, c, d));
+      });
+    });
+  }
+  return std::max(best, 0.0);
+}
+
+std::string PartName(const Scene& scene, size_t part) {
+  return part < scene.robot_count() ? "robot " + std::to_string(part) : "the payload";
+}
+
+}  // namespace ladder

@@ -1,0 +1,100 @@
+// The scene model (docs/scenes.md): a rigid payload with n >= 2 attachment points, one robot per
+// point with its own capabilities, start and goal, and static obstacles with optional workspace
+// bounds. The paper's instance is the scene of two equal robots carrying a segment in the empty
+// plane; SceneOfInstance makes it, and such a scene runs through the paper's ABI exactly as before.
+#ifndef LADDER_ENGINE_SCENE_H_
+#define LADDER_ENGINE_SCENE_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ladder/plugin.h"
+#include "plugin_registry.h"
+
+namespace ladder {
+
+/// A scene as the engine holds it.
+struct Scene {
+  std::vector<Vec2> attachment;  ///< q_i in the payload's frame
+  std::vector<RobotSpec> robots;
+  std::vector<Vec2> start;  ///< robot i's start
+  std::vector<Vec2> goal;   ///< robot i's goal
+  Pose start_pose, goal_pose;
+  double reference_length = 0.0;  ///< l_ref: the payload's diameter (l for a segment)
+  std::vector<std::vector<Vec2>> obstacles;
+  bool has_bounds = false;
+  Vec2 bounds_min = Vec2::Zero(), bounds_max = Vec2::Zero();
+  double dt = 1.0;
+  /// Overlap up to this depth (world units) is contact, not collision.
+  double contact_tolerance = 1e-9;
+
+  size_t robot_count() const { return attachment.size(); }
+  /// The LADDER_SCENE_* bits a plugin must declare to run in this scene (0: the paper's scene).
+  uint32_t Needs() const;
+};
+
+/// The scene of one of the paper's instances: robot 0 is A, robot 1 is B, the segment's ends at
+/// (-l/2, 0) and (l/2, 0), both robots with the instance's speed and radius, no obstacles.
+Scene SceneOfInstance(const Instance& instance);
+
+/// The names of LADDER_SCENE_* bits, joined by ", ": "more than two robots, ...".
+std::string SceneNeedsText(uint32_t bits);
+
+/// Why `plugin` cannot run in a scene that needs `needs`, or nothing when it can: a plugin without
+/// scene functions runs only the paper's scene; one with them, any scene whose needs it declares.
+/// `role` names it in the sentence ("controller 'alg1'").
+std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t needs,
+                                              const std::string& role);
+
+/// The C view of a scene (ladder_scene) and the arrays it points into. Non-copyable: the view
+/// points into itself.
+class SceneC {
+ public:
+  explicit SceneC(const Scene& scene);
+  SceneC(const SceneC&) = delete;
+  SceneC& operator=(const SceneC&) = delete;
+  const ladder_scene& c() const { return c_; }
+
+ private:
+  std::vector<ladder_vec2> attachment_, start_, goal_, vertices_;
+  std::vector<ladder_robot_spec> robots_;
+  std::vector<ladder_polygon> polygons_;
+  ladder_scene c_{};
+};
+
+/// Signed distance from `p` to the nearest obstacle or bound (negative inside an obstacle or out of
+/// the bounds); +infinity when the scene has neither.
+double SceneDistance(const Scene& scene, const Vec2& p);
+
+/// How far from `origin` along `direction` (normalised here) the ray first meets an obstacle's edge
+/// or a bound, or `max_distance` when nothing is nearer. A zero direction gives 0 when `origin` is
+/// on an edge and `max_distance` otherwise.
+double SceneRay(const Scene& scene, const Vec2& origin, const Vec2& direction, double max_distance);
+
+/// The part of a state that collides: robot i's disc (i < n) or the payload (n), with what it
+/// meets ("obstacle 2", "the workspace bounds").
+struct Collision {
+  size_t part = 0;
+  std::string with;
+};
+
+/// The first part of the state (robots in order, then the payload) that overlaps an obstacle's
+/// interior or leaves the bounds by more than the scene's contact tolerance: a robot disc of radius
+/// r_i about positions[i]; the payload, the segment (n = 2) or the polygon (n >= 3) through
+/// `attachment` (docs/scenes.md, "Collisions"). Nothing for a free state.
+std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec2>& positions,
+                                       const std::vector<Vec2>& attachment);
+
+/// The smallest distance between any robot disc or the payload and any obstacle or bound; 0 in
+/// contact or collision, +infinity in the empty plane.
+double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
+                 const std::vector<Vec2>& attachment);
+
+/// "robot 3" or "the payload".
+std::string PartName(const Scene& scene, size_t part);
+
+}  // namespace ladder
+
+#endif  // LADDER_ENGINE_SCENE_H_
