@@ -3,6 +3,7 @@
 add_subdirectory(controllers/alg1)
 add_subdirectory(controllers/alg2)
 add_subdirectory(controllers/alg3)
+add_subdirectory(controllers/goal_seeker)
 add_subdirectory(worlds/ideal_spring)
 add_subdirectory(worlds/spring_damper)
 add_subdirectory(worlds/hardware)

@@ -22,6 +22,7 @@
 #include "reports_loader.h"
 #include "results_merge.h"
 #include "results_query.h"
+#include "scene.h"
 #include "simulation.h"
 #include "sweep.h"
 #include "sweep_runner.h"
@@ -99,13 +100,28 @@ Json PluginJson(const PluginInfo& info) {
                       {"max", SchemaValue(p, p.max_value)},
                       {"doc", PluginText(p.doc)}});
   }
+  const uint32_t support = info.SceneSupport();
   return Json{{"kind", KindName(info.kind())},
               {"name", info.name()},
               {"version", PluginText(info.version())},
               {"description", PluginText(info.description())},
               {"path", info.path},
               {"build", BuildJson(info)},
+              {"scenes",
+               {{"paper", info.HasPaperFunctions() || info.HasSceneFunctions()},
+                {"scene_functions", info.HasSceneFunctions()},
+                {"many_robots", (support & LADDER_SCENE_MANY_ROBOTS) != 0},
+                {"unequal_robots", (support & LADDER_SCENE_UNEQUAL_ROBOTS) != 0},
+                {"obstacles", (support & LADDER_SCENE_OBSTACLES) != 0}}},
               {"params", params}};
+}
+
+// The scenes beyond the paper's a plugin handles (docs/scenes.md), or "" for the paper's only.
+std::string ScenesText(const PluginInfo& info) {
+  if (!info.HasSceneFunctions()) return "";
+  const uint32_t support = info.SceneSupport();
+  return support == 0 ? "other scenes of two equal robots in the empty plane"
+                      : "scenes with " + SceneNeedsText(support);
 }
 
 // Paths come from the file system, which does not promise UTF-8 either; the output is still one
@@ -172,6 +188,10 @@ static int CheckPluginLibrary(const PluginsOptions& options) {
             << "  name         " << t.name << "\n"
             << "  version      " << PluginText(t.version) << "\n"
             << "  description  " << PluginText(t.description) << "\n"
+            << "  scenes       "
+            << (ScenesText(info).empty() ? "the paper's only (no scene functions of ABI 1.4)"
+                                         : "the paper's, and " + ScenesText(info))
+            << "\n"
             << "  parameters" << (t.param_count == 0 ? "   none" : "") << "\n";
   for (uint32_t i = 0; i < t.param_count; ++i) {
     const ladder_param_spec& s = t.params[i];
@@ -221,6 +241,9 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
     std::cout << std::left << std::setw(12) << KindName(p->kind()) << std::setw(22) << p->name()
               << std::setw(10) << PluginText(p->version()) << std::setw(15) << p->Build().Summary()
               << PluginText(p->description()) << "\n";
+    if (const std::string scenes = ScenesText(*p); !scenes.empty()) {
+      std::cout << "    scenes: the paper's, and " << scenes << "\n";
+    }
     const std::vector<const PluginInfo*> copies = registry.ShadowedBy(*p);
     if (!copies.empty()) {
       std::cout << "    " << copies.size() + 1 << " copies on the search path; the first wins:\n"
@@ -331,15 +354,11 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   const std::string& status = experiment.status();
   const uint32_t shard_index = settings.shard_index, shard_count = settings.shard_count;
   if (options.json) {
-    Json out{{"db", experiment.db()},
-             {"experiment_id", experiment.id()},
-             {"status", status},
-             {"points", s.points},
-             {"reached", s.reached},
-             {"timeout", s.timeout},
-             {"error", s.error},
-             {"steps", s.steps},
-             {"threads", experiment.threads()},
+    Json out{{"db", experiment.db()},   {"experiment_id", experiment.id()},
+             {"status", status},        {"points", s.points},
+             {"reached", s.reached},    {"timeout", s.timeout},
+             {"error", s.error},        {"collision", s.collision},
+             {"steps", s.steps},        {"threads", experiment.threads()},
              {"wall_s", s.wall_seconds}};
     if (options.resume) out["already_stored"] = experiment.already_stored();
     if (shard_count > 1)
@@ -347,8 +366,9 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "wrote " << s.points << " runs (" << s.reached << " reached, " << s.timeout
-              << " timeout, " << s.error << " error) to " << experiment.db() << " as experiment "
-              << experiment.id();
+              << " timeout, " << s.error << " error"
+              << (s.collision > 0 ? ", " + std::to_string(s.collision) + " collision" : "")
+              << ") to " << experiment.db() << " as experiment " << experiment.id();
     if (options.resume) {
       std::cout << " (resumed; " << experiment.already_stored() << " already stored)";
     }
@@ -410,6 +430,19 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
     out["ratio"] = r.ratio ? Json(*r.ratio) : Json(nullptr);
     out["solver_message"] = reference->message;
   }
+  if (result.scene) {
+    const SceneRunMetrics& sm = *result.scene;
+    Json robots = Json::array();
+    for (size_t i = 0; i < sm.robot_count; ++i) {
+      robots.push_back({{"path_length", sm.path_length[i]},
+                        {"final_error", sm.final_error[i]},
+                        {"max_sigma", sm.max_sigma[i]}});
+    }
+    out["robots"] = robots;
+    out["clearance"] = Number(sm.clearance);
+    out["collision_step"] = sm.collision_step >= 0 ? Json(sm.collision_step) : Json(nullptr);
+    out["collision_part"] = sm.collision_part.empty() ? Json(nullptr) : Json(sm.collision_part);
+  }
   out["params"] = config.ResolvedJson();
 
   if (options.json) {
@@ -423,8 +456,14 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
       row("controller",
           std::string(config.controller.plugin->name()) + ParamSummary(config.controller.params));
       row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
-      row("instance", "L=" + FormatNumber(r.L) + " alpha_deg=" + FormatNumber(r.alpha_deg) +
-                          " beta_deg=" + FormatNumber(r.beta_deg));
+      if (result.scene && !config.has_instance) {
+        row("scene", std::to_string(result.scene->robot_count) + " robots, " +
+                         std::to_string(result.scene->obstacle_count) + " obstacle" +
+                         (result.scene->obstacle_count == 1 ? "" : "s"));
+      } else {
+        row("instance", "L=" + FormatNumber(r.L) + " alpha_deg=" + FormatNumber(r.alpha_deg) +
+                            " beta_deg=" + FormatNumber(r.beta_deg));
+      }
     }
     row("status", r.status);
     row("steps", std::to_string(r.steps));
@@ -439,6 +478,21 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
     row("path_length_b", FormatNumber(r.path_length_b));
     row("final_error_a", FormatNumber(result.final_error_a));
     row("final_error_b", FormatNumber(result.final_error_b));
+    if (result.scene) {
+      const SceneRunMetrics& sm = *result.scene;
+      auto list = [](const std::vector<double>& values) {
+        std::string text;
+        for (double v : values) text += (text.empty() ? "" : " ") + FormatNumber(v);
+        return text;
+      };
+      row("path_lengths", list(sm.path_length));
+      row("final_errors", list(sm.final_error));
+      row("max_sigmas", list(sm.max_sigma) + " %");
+      row("clearance", FormatNumber(sm.clearance));
+      if (sm.collision_step >= 0) {
+        row("collision", sm.collision_part + " at step " + std::to_string(sm.collision_step));
+      }
+    }
     row("wall_us", std::to_string(r.wall_us));
     if (!r.error.empty()) row("error", r.error);
   }

@@ -78,7 +78,20 @@ std::string DefaultText(const EngineKey& key) {
 }
 
 std::string AllowedText(const EngineKey& key) {
-  if (key.shape == EngineKeyShape::kPoint) return "[x, y], finite";
+  switch (key.shape) {
+    case EngineKeyShape::kPoint:
+      return "[x, y], finite";
+    case EngineKeyShape::kPoints:
+      return "[[x, y], ...], finite";
+    case EngineKeyShape::kPolygons:
+      return "[[[x, y], ...], ...], simple polygons";
+    case EngineKeyShape::kNumbers:
+      return "[v, ...], each in " + RangeText(key.param.spec);
+    case EngineKeyShape::kPose:
+      return "[x, y, theta_deg], finite";
+    case EngineKeyShape::kValue:
+      break;
+  }
   if (IsNumber(key)) return RangeText(key.param.spec);
   if (key.param.spec.type == LADDER_PARAM_BOOL) return "true, false";
   return "text";

@@ -23,6 +23,8 @@
 #include <unordered_map>
 
 #include "error.h"
+#include "scene_geometry.h"
+#include "sha256.h"
 #include "text.h"
 #include "toml_document.h"
 
@@ -30,8 +32,8 @@ namespace ladder {
 namespace {
 
 // The top level's tables; its other keys are the engine keys of table "".
-const std::vector<std::string> kTopLevelTables = {"world",    "controller", "solver",
-                                                  "instance", "run",        "sweep"};
+const std::vector<std::string> kTopLevelTables = {"world", "controller", "solver", "instance",
+                                                  "scene", "run",        "sweep"};
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // 2^63, the first double beyond int64: an int parameter given as a float this large has no int64.
@@ -76,8 +78,19 @@ struct Declared {
 // "s (double, default 3, range [0, 100])": a declaration as messages quote it.
 std::string DescribeDeclared(const Declared& d) {
   const ladder_param_spec& p = d.spec;
-  if (d.shape == EngineKeyShape::kPoint) {
-    return std::string(p.name) + " (point [x, y] of two finite numbers, no default)";
+  switch (d.shape) {
+    case EngineKeyShape::kPoint:
+      return std::string(p.name) + " (point [x, y] of two finite numbers, no default)";
+    case EngineKeyShape::kPoints:
+      return std::string(p.name) + " (list of points [[x, y], ...], no default)";
+    case EngineKeyShape::kPolygons:
+      return std::string(p.name) + " (list of polygons [[[x, y], ...], ...], no default)";
+    case EngineKeyShape::kNumbers:
+      return std::string(p.name) + " (list of numbers in " + RangeText(p) + ", no default)";
+    case EngineKeyShape::kPose:
+      return std::string(p.name) + " (pose [x, y, theta_deg] of three finite numbers, no default)";
+    case EngineKeyShape::kValue:
+      break;
   }
   std::string out = std::string(p.name) + " (" + ParamTypeName(p.type);
   if (!d.has_default) {
@@ -218,7 +231,10 @@ class ConfigReader {
 
   bool Swept(const std::string& key) const {
     for (const auto& entry : swept_) {
-      if (key == entry.first || key.rfind(entry.first + ".", 0) == 0) return true;
+      if (key == entry.first || key.rfind(entry.first + ".", 0) == 0 ||
+          key.rfind(entry.first + "[", 0) == 0) {
+        return true;
+      }
     }
     return false;
   }
@@ -227,9 +243,16 @@ class ConfigReader {
     // A value set by a sweep point is where its axis is in the file; the key may lie inside a
     // swept table (controller.s of a swept controller).
     for (const auto& [axis, where] : swept_) {
-      if (key == axis || key.rfind(axis + ".", 0) == 0) return where;
+      if (key == axis || key.rfind(axis + ".", 0) == 0 || key.rfind(axis + "[", 0) == 0) {
+        return where;
+      }
     }
     if (overridden_.count(key) > 0) return override_flag_ + " " + key;
+    // An element of a list set by --set: the list's argument.
+    const size_t bracket = key.find('[');
+    if (bracket != std::string::npos && overridden_.count(key.substr(0, bracket)) > 0) {
+      return override_flag_ + " " + key.substr(0, bracket);
+    }
     if (const toml::source_position* begin = Begin(node)) return TomlLocation(source_, *begin);
     return TomlLocation(source_);
   }
@@ -266,6 +289,30 @@ class ConfigReader {
       }
     }
     return Vec2(Number(key, *array->get(0)), Number(key, *array->get(1)));
+  }
+
+  const toml::array& List(const std::string& key, const toml::node& node,
+                          const std::string& what) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) Fail(key, &node, key + " must be " + what + ", not " + Describe(node));
+    return *array;
+  }
+
+  // A list of points [[x, y], ...]; messages name the element: scene.payload[2].
+  std::vector<Vec2> Points(const std::string& key, const toml::node& node) const {
+    const toml::array& list = List(key, node, "a list of points [[x, y], ...]");
+    std::vector<Vec2> out;
+    out.reserve(list.size());
+    for (size_t i = 0; i < list.size(); ++i) {
+      out.push_back(Point(key + "[" + std::to_string(i) + "]", *list.get(i)));
+    }
+    return out;
+  }
+
+  static nlohmann::ordered_json PointsJson(const std::vector<Vec2>& points) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const Vec2& p : points) out.push_back(nlohmann::ordered_json::array({p.x(), p.y()}));
+    return out;
   }
 
   std::string String(const std::string& key, const toml::node& node) const {
@@ -320,6 +367,10 @@ class ConfigReader {
     int64_t integer = 0;               ///< int: exactly as given (a double holds 2^53 at most)
     std::string text;                  ///< string
     Vec2 point = Vec2::Zero();         ///< point
+    std::vector<Vec2> points;          ///< points; pose: [x, y] (theta_deg is number)
+    std::vector<std::vector<Vec2>> polygons;  ///< polygons
+    std::vector<double> numbers;              ///< numbers
+    nlohmann::ordered_json json;              ///< the list shapes' value as params hold it
   };
 
   struct ResolvedTable {
@@ -344,6 +395,36 @@ class ConfigReader {
     value.set = true;
     if (d.shape == EngineKeyShape::kPoint) {
       value.point = Point(key, node);
+    } else if (d.shape == EngineKeyShape::kPoints) {
+      value.points = Points(key, node);
+      value.json = PointsJson(value.points);
+    } else if (d.shape == EngineKeyShape::kPolygons) {
+      const toml::array& list = List(key, node, "a list of polygons [[[x, y], ...], ...]");
+      value.json = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < list.size(); ++i) {
+        value.polygons.push_back(Points(key + "[" + std::to_string(i) + "]", *list.get(i)));
+        value.json.push_back(PointsJson(value.polygons.back()));
+      }
+    } else if (d.shape == EngineKeyShape::kNumbers) {
+      const toml::array& list = List(key, node, "a list of numbers");
+      value.json = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < list.size(); ++i) {
+        int64_t unused = 0;
+        value.numbers.push_back(ParamValue(key + "[" + std::to_string(i) + "]", *list.get(i),
+                                           d.spec, allowed, &unused));
+        value.json.push_back(value.numbers.back());
+      }
+    } else if (d.shape == EngineKeyShape::kPose) {
+      const toml::array& list = List(key, node, "a pose [x, y, theta_deg]");
+      if (list.size() != 3) {
+        Fail(key, &node,
+             key + " must be a pose [x, y, theta_deg] of three numbers, not an array of " +
+                 std::to_string(list.size()) + (list.size() == 1 ? " value" : " values"));
+      }
+      value.points = {Vec2(Number(key, *list.get(0)), Number(key, *list.get(1)))};
+      value.number = Number(key, *list.get(2));
+      value.json =
+          nlohmann::ordered_json::array({value.points[0].x(), value.points[0].y(), value.number});
     } else if (d.spec.type == LADDER_PARAM_STRING) {
       value.text = TextValue(key, node, allowed);
     } else {
@@ -400,6 +481,8 @@ class ConfigReader {
       }
       if (d.shape == EngineKeyShape::kPoint) {
         out.json[spec.name] = nlohmann::ordered_json::array({value.point.x(), value.point.y()});
+      } else if (d.shape != EngineKeyShape::kValue) {
+        out.json[spec.name] = value.json;
       } else if (spec.type == LADDER_PARAM_STRING) {
         out.json[spec.name] = value.text;
       } else if (spec.type == LADDER_PARAM_BOOL) {
@@ -538,14 +621,12 @@ class ConfigReader {
     return choice;
   }
 
-  // [instance], and its values as params into `json`.
-  InstanceSpec Instance(const toml::table& root, nlohmann::ordered_json* json) const {
+  // [instance], and its values as params into `json`; `*given` false (and nothing read) when the
+  // config has no [instance] (CheckInstanceOrScene says whether it needs one).
+  InstanceSpec Instance(const toml::table& root, nlohmann::ordered_json* json, bool* given) const {
     const toml::node* node = root.get("instance");
-    if (node == nullptr) {
-      Fail("instance", nullptr,
-           "missing [instance]: give L and alpha_deg (the paper's family) or the explicit points "
-           "a_start, b_start, a_goal, b_goal");
-    }
+    *given = node != nullptr;
+    if (node == nullptr) return {};
     const toml::table& table = Table("instance", *node);
     // Types and ranges first; then what one key says about another: the paper's family or the
     // explicit points, complete, never mixed.
@@ -591,6 +672,187 @@ class ConfigReader {
       Fail("instance", node,
            "[instance] describes no instance: give L and alpha_deg (the paper's family) or "
            "a_start, b_start, a_goal, b_goal");
+    }
+    return spec;
+  }
+
+  // Refuses a config without [instance] whose [scene] gives no payload (the old message: the
+  // paper's instance is what most configs give), and one with both.
+  void CheckInstanceOrScene(const toml::table& root, bool has_instance,
+                            const SceneSpec& scene) const {
+    if (!has_instance && !scene.has_payload()) {
+      Fail("instance", nullptr,
+           "missing [instance]: give L and alpha_deg (the paper's family) or the explicit points "
+           "a_start, b_start, a_goal, b_goal");
+    }
+    if (has_instance && scene.has_payload()) {
+      Fail("scene", root.get("scene"),
+           "[scene] gives a payload and the config also has [instance]; a scene with a payload "
+           "poses the whole instance (robots, start, goal): remove [instance], or remove the "
+           "payload from [scene] to add obstacles to the paper's instance");
+    }
+  }
+
+  // [scene], and its values as params into `json`: the keys of the config's [scene] over those of
+  // its scene file. Checks what one key can say alone: a payload of at least two distinct points
+  // (a simple polygon for three or more), simple obstacles, bounds with min below max.
+  SceneSpec Scene(const toml::table& root, nlohmann::ordered_json* json) const {
+    SceneSpec spec;
+    const toml::node* node = root.get("scene");
+    if (node == nullptr) return spec;
+    spec.given = true;
+    spec.location = Where("scene", node);
+    const toml::table& table = Table("scene", *node);
+    const ResolvedTable resolved = ResolveEngineTable("scene", table);
+    *json = resolved.json;
+    auto value = [&](const char* key) -> const Value& { return resolved.At(key); };
+    auto given = [&](const char* key) { return value(key).node != nullptr; };
+
+    // The scene file: its obstacles and bounds, unless the config's [scene] gives them.
+    std::optional<ResolvedTable> from_file;
+    std::optional<ConfigReader> file_reader;
+    std::optional<toml::table> file_table;
+    if (given("file")) {
+      spec.file = value("file").text;
+      std::filesystem::path path(spec.file);
+      if (path.is_relative()) path = std::filesystem::path(source_).parent_path() / path;
+      std::string text;
+      try {
+        text = ReadConfigText(path.string());
+      } catch (const InputError& e) {
+        Fail("scene.file", value("file").node,
+             "scene.file = \"" + spec.file + "\" cannot be used: " + e.what() +
+                 " (a relative path is read from the config's folder)");
+      }
+      spec.file_sha256 = Sha256Hex(text);
+      (*json)["file_sha256"] = spec.file_sha256;
+      file_table.emplace(ParseTomlDocument(text, path.string()));
+      file_reader.emplace(path.string(), std::set<std::string>{});
+      for (auto&& [k, v] : *file_table) {
+        const std::string key(k.str());
+        if (key != "obstacles" && key != "bounds") {
+          throw InputError(TomlLocation(path.string(), k.source().begin) + ": unknown key '" + key +
+                           "' in a scene file; a scene file gives obstacles and bounds " +
+                           "(the rest of the scene is the config's [scene])");
+        }
+      }
+      from_file = file_reader->Resolve(Declarer{"scene", "a scene file", false}, *file_table,
+                                       EngineTable("scene"));
+    }
+    // A key from the config's [scene], or else from the file; with the reader of its file.
+    auto pick = [&](const char* key) -> std::pair<const Value*, const ConfigReader*> {
+      if (given(key)) return {&value(key), this};
+      if (from_file && from_file->At(key).node != nullptr) {
+        return {&from_file->At(key), &*file_reader};
+      }
+      return {nullptr, nullptr};
+    };
+
+    // The payload: its points, or a regular polygon.
+    const bool polygon = given("polygon_sides") || given("polygon_radius");
+    if (given("payload") && polygon) {
+      Fail("scene.payload", value("payload").node,
+           "[scene] gives both payload and a regular polygon (polygon_sides, polygon_radius); "
+           "give one or the other");
+    }
+    if (polygon) {
+      for (const char* k : {"polygon_sides", "polygon_radius"}) {
+        if (!given(k)) {
+          Fail("scene", node,
+               std::string("[scene] gives a regular polygon but no ") + k +
+                   "; give both polygon_sides and polygon_radius");
+        }
+      }
+      const int64_t sides = value("polygon_sides").integer;
+      const double radius = value("polygon_radius").number;
+      constexpr double kPi = 3.141592653589793238462643383279502884;
+      for (int64_t i = 0; i < sides; ++i) {
+        const double angle = 2.0 * kPi * static_cast<double>(i) / static_cast<double>(sides);
+        spec.payload.emplace_back(radius * std::cos(angle), radius * std::sin(angle));
+      }
+    } else if (given("payload")) {
+      spec.payload = value("payload").points;
+      const toml::node* at = value("payload").node;
+      if (spec.payload.size() < 2) {
+        Fail("scene.payload", at,
+             "scene.payload has " + std::to_string(spec.payload.size()) + " attachment point" +
+                 (spec.payload.size() == 1 ? "" : "s") +
+                 "; a payload is carried by at least 2 robots: give at least 2 points");
+      }
+      for (size_t i = 0; i < spec.payload.size(); ++i) {
+        for (size_t j = i + 1; j < spec.payload.size(); ++j) {
+          if (spec.payload[i] == spec.payload[j]) {
+            Fail("scene.payload", at,
+                 "scene.payload's points " + std::to_string(i) + " and " + std::to_string(j) +
+                     " coincide at " + PointText(spec.payload[i]) +
+                     "; each robot carries its own attachment point: give distinct points");
+          }
+        }
+      }
+      if (spec.payload.size() >= 3) {
+        if (auto why = WhyNotSimple(spec.payload)) {
+          Fail("scene.payload", at,
+               "scene.payload is not a simple polygon: " + *why +
+                   "; give the attachment points in order around the payload");
+        }
+      }
+    }
+    for (const char* k : {"start", "goal"}) {
+      if (!given(k)) continue;
+      Pose pose{value(k).points[0],
+                value(k).number * 3.141592653589793238462643383279502884 / 180.0};
+      (k[0] == 's' ? spec.start_pose : spec.goal_pose) = pose;
+      (k[0] == 's' ? spec.has_start_pose : spec.has_goal_pose) = true;
+    }
+    spec.start_points = value("start_points").points;
+    spec.goal_points = value("goal_points").points;
+    const bool robots_keys = given("start") || given("goal") || given("start_points") ||
+                             given("goal_points") || given("max_speeds") || given("robot_radii") ||
+                             given("max_accels") || given("max_speed") || given("robot_radius") ||
+                             given("max_accel");
+    if (!spec.has_payload() && robots_keys) {
+      Fail("scene", node,
+           "[scene] gives robots' starts, goals or capabilities but no payload; give payload = "
+           "[[x, y], ...] (or polygon_sides and polygon_radius), or set the paper's instance "
+           "in [instance] and only obstacles and bounds in [scene]");
+    }
+    spec.max_speed = value("max_speed").number;
+    spec.robot_radius = value("robot_radius").number;
+    if (given("max_accel")) spec.max_accel = value("max_accel").number;
+    spec.max_speeds = value("max_speeds").numbers;
+    spec.robot_radii = value("robot_radii").numbers;
+    spec.max_accels = value("max_accels").numbers;
+    spec.contact_tolerance = value("contact_tolerance").number;
+
+    if (auto [obstacles, reader] = pick("obstacles"); obstacles != nullptr) {
+      spec.obstacles = obstacles->polygons;
+      const toml::array* list = obstacles->node->as_array();
+      for (size_t i = 0; i < spec.obstacles.size(); ++i) {
+        if (auto why = WhyNotSimple(spec.obstacles[i])) {
+          const std::string key = "scene.obstacles[" + std::to_string(i) + "]";
+          reader->Fail(key, list->get(i),
+                       key + " is not a simple polygon: " + *why +
+                           "; give its vertices in order around it, without crossings");
+        }
+      }
+    }
+    if (auto [bounds, reader] = pick("bounds"); bounds != nullptr) {
+      if (bounds->points.size() != 2) {
+        reader->Fail("scene.bounds", bounds->node,
+                     "scene.bounds must be two points [[x_min, y_min], [x_max, y_max]], not " +
+                         std::to_string(bounds->points.size()));
+      }
+      spec.has_bounds = true;
+      spec.bounds_min = bounds->points[0];
+      spec.bounds_max = bounds->points[1];
+      if (!(spec.bounds_min.x() < spec.bounds_max.x() &&
+            spec.bounds_min.y() < spec.bounds_max.y())) {
+        reader->Fail("scene.bounds", bounds->node,
+                     "scene.bounds = [" + PointText(spec.bounds_min) + ", " +
+                         PointText(spec.bounds_max) +
+                         "] encloses nothing; give [[x_min, y_min], [x_max, y_max]] with each "
+                         "min below its max");
+      }
     }
     return spec;
   }
@@ -824,8 +1086,10 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   if (root.contains("solver")) {
     config.solver = reader.Plugin(root, "solver", LADDER_KIND_SOLVER, registry);
   }
-  config.instance = reader.Instance(root, &config.instance_params);
+  config.instance = reader.Instance(root, &config.instance_params, &config.has_instance);
   config.instance_location = reader.Where("instance", root.get("instance"));
+  config.scene = reader.Scene(root, &config.scene_params);
+  reader.CheckInstanceOrScene(root, config.has_instance, config.scene);
   config.run = reader.Run(root, &config.run_params);
   if (const toml::node* n = doc.sweep.get("sweep")) {
     reader.Table("sweep", *n);
@@ -839,11 +1103,12 @@ namespace {
 // ParamsJson() from each table's JSON dumped (run's without record): the compact dump of the
 // object ResolvedJson() makes, written out.
 std::string JoinParamsJson(const std::string& world, const std::string& controller,
-                           const std::string* solver, const std::string& instance,
-                           const std::string& run) {
+                           const std::string* solver, const std::string* instance,
+                           const std::string* scene, const std::string& run) {
   std::string out;
   out.reserve(world.size() + controller.size() + (solver != nullptr ? solver->size() : 0) +
-              instance.size() + run.size() + 64);
+              (instance != nullptr ? instance->size() : 0) +
+              (scene != nullptr ? scene->size() : 0) + run.size() + 64);
   out += "{\"world\":";
   out += world;
   out += ",\"controller\":";
@@ -852,8 +1117,14 @@ std::string JoinParamsJson(const std::string& world, const std::string& controll
     out += ",\"solver\":";
     out += *solver;
   }
-  out += ",\"instance\":";
-  out += instance;
+  if (instance != nullptr) {
+    out += ",\"instance\":";
+    out += *instance;
+  }
+  if (scene != nullptr) {
+    out += ",\"scene\":";
+    out += *scene;
+  }
   out += ",\"run\":";
   out += run;
   out += '}';
@@ -867,7 +1138,8 @@ std::string RunJsonWithoutRecord(nlohmann::ordered_json run) {
 
 // The sections a point resolves apart (PointResolver), in the order ConfigDocument::Resolve reads
 // them.
-constexpr const char* kPointSections[] = {"world", "controller", "solver", "instance", "run"};
+constexpr const char* kPointSections[] = {"world",    "controller", "solver",
+                                          "instance", "scene",      "run"};
 constexpr size_t kPointSectionCount = std::size(kPointSections);
 
 // The section a sweep override sets (its key's first dotted name), or kPointSectionCount for
@@ -886,8 +1158,10 @@ size_t PointSectionOf(const std::string& argument) {
 // One section of a point, resolved alone.
 struct ResolvedSection {
   std::optional<PluginChoice> plugin;  ///< world, controller, solver (none: no [solver])
+  bool has_instance = false;
   InstanceSpec instance;
-  nlohmann::ordered_json params;  ///< [instance] or [run] as resolved
+  SceneSpec scene;
+  nlohmann::ordered_json params;  ///< [instance], [scene] or [run] as resolved
   std::string location;           ///< where [instance] is
   RunSettings run;
   std::string json;  ///< the section's JSON dumped, as ParamsJson() has it (no run.record)
@@ -943,15 +1217,18 @@ struct PointResolver::Impl {
           }
           break;
         case 3:
-          out->instance = reader.Instance(root, &out->params);
+          out->instance = reader.Instance(root, &out->params, &out->has_instance);
           out->location = reader.Where("instance", copy);
+          break;
+        case 4:
+          out->scene = reader.Scene(root, &out->params);
           break;
         default:
           out->run = reader.Run(root, &out->params);
       }
       if (out->plugin) out->json = out->plugin->params.dump();
-      if (index == 3) out->json = out->params.dump();
-      if (index == 4) out->json = RunJsonWithoutRecord(out->params);
+      if (index == 3 || index == 4) out->json = out->params.dump();
+      if (index == 5) out->json = RunJsonWithoutRecord(out->params);
       return out;
     } catch (const InputError&) {
       return nullptr;
@@ -1036,16 +1313,24 @@ ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_po
   config.world = *sections[0]->plugin;
   config.controller = *sections[1]->plugin;
   config.solver = sections[2]->plugin;
-  config.instance = sections[3]->instance;
-  config.instance_params = sections[3]->params;
-  config.instance_location = sections[3]->location;
-  config.run = sections[4]->run;
-  config.run_params = sections[4]->params;
+  const ResolvedSection& instance = *sections[3];
+  const ResolvedSection& scene = *sections[4];
+  // [instance] or a [scene] payload, not both: else the whole document says which is wrong.
+  if (instance.has_instance == scene.scene.has_payload()) return whole();
+  config.has_instance = instance.has_instance;
+  config.instance = instance.instance;
+  config.instance_params = instance.params;
+  config.instance_location = instance.location;
+  config.scene = scene.scene;
+  config.scene_params = scene.params;
+  config.run = sections[5]->run;
+  config.run_params = sections[5]->params;
   config.has_sweep = impl.has_sweep;
   if (params_json != nullptr) {
     *params_json = JoinParamsJson(sections[0]->json, sections[1]->json,
                                   sections[2]->plugin ? &sections[2]->json : nullptr,
-                                  sections[3]->json, sections[4]->json);
+                                  instance.has_instance ? &instance.json : nullptr,
+                                  scene.scene.given ? &scene.json : nullptr, sections[5]->json);
   }
   return config;
 }
@@ -1181,6 +1466,77 @@ const std::vector<EngineKey>& EngineKeys() {
        "give L and alpha_deg instead", Shape::kPoint},
       {"instance", DoubleParam("b_goal", 0.0, -kInfinity, kInfinity, "robot B's goal [x, y]"),
        "give L and alpha_deg instead", Shape::kPoint},
+      // [scene] (docs/scenes.md): the general instance, or obstacles for the paper's.
+      {"scene",
+       StringParam("file", "",
+                   "a scene file (TOML) whose obstacles and bounds the scene uses unless [scene] "
+                   "gives its own; relative to the config's folder; its SHA-256 is stored"),
+       "no scene file"},
+      {"scene",
+       DoubleParam("payload", 0.0, -kInfinity, kInfinity,
+                   "the payload's attachment points in its own frame, one per robot, in order "
+                   "around it: [[x, y], ...] (2: a segment; 3 or more: a simple polygon)"),
+       "the paper's instance of [instance], or polygon_sides", Shape::kPoints},
+      {"scene",
+       IntParam("polygon_sides", 3, 2, 1024,
+                "a regular polygon payload of this many attachment points (2: a segment)"),
+       "payload gives the points"},
+      {"scene",
+       DoubleParam("polygon_radius", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "the regular polygon's circumradius; point i at angle 360 i / sides degrees"),
+       "payload gives the points"},
+      {"scene",
+       DoubleParam("start", 0.0, -kInfinity, kInfinity,
+                   "the payload's start pose [x, y, theta_deg]: robot i starts at its point placed "
+                   "by it"),
+       "start_points", Shape::kPose},
+      {"scene",
+       DoubleParam("goal", 0.0, -kInfinity, kInfinity, "the payload's goal pose [x, y, theta_deg]"),
+       "goal_points", Shape::kPose},
+      {"scene",
+       DoubleParam("start_points", 0.0, -kInfinity, kInfinity,
+                   "each robot's start [[x, y], ...], a rigid image of the payload (to 1e-6 of "
+                   "its diameter)"),
+       "start", Shape::kPoints},
+      {"scene",
+       DoubleParam("goal_points", 0.0, -kInfinity, kInfinity,
+                   "each robot's goal [[x, y], ...], a rigid image of the payload"),
+       "goal", Shape::kPoints},
+      // In params only when set: [instance] gives the paper's robots when [scene] has no payload.
+      {"scene",
+       DoubleParam("max_speed", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "v_i of every robot that max_speeds does not set"),
+       nullptr, Shape::kValue, InParams::kUnlessDefault},
+      {"scene",
+       DoubleParam("robot_radius", 10.0, 0.0, kMaxMagnitude,
+                   "r_i of every robot that robot_radii does not set"),
+       nullptr, Shape::kValue, InParams::kUnlessDefault},
+      {"scene",
+       DoubleParam("max_accel", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "a_i of every robot that max_accels does not set, for worlds that use it"),
+       "unbounded"},
+      {"scene",
+       DoubleParam("max_speeds", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "each robot's max speed [v_0, v_1, ...]"),
+       "max_speed for every robot", Shape::kNumbers},
+      {"scene",
+       DoubleParam("robot_radii", 10.0, 0.0, kMaxMagnitude, "each robot's radius [r_0, ...]"),
+       "robot_radius for every robot", Shape::kNumbers},
+      {"scene",
+       DoubleParam("max_accels", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "each robot's max acceleration [a_0, ...]"),
+       "max_accel for every robot", Shape::kNumbers},
+      {"scene",
+       DoubleParam("obstacles", 0.0, -kInfinity, kInfinity,
+                   "static obstacles, each a simple polygon [[x, y], ...]: [[[x, y], ...], ...]"),
+       "none (or the scene file's)", Shape::kPolygons},
+      {"scene",
+       DoubleParam(
+           "bounds", 0.0, -kInfinity, kInfinity,
+           "the workspace [[x_min, y_min], [x_max, y_max]]: robots and payload stay inside"),
+       "the whole plane (or the scene file's)", Shape::kPoints},
+      {"scene", DoubleParam("contact_tolerance", 1e-9, 0.0, kMaxMagnitude,
+                            "overlap up to this depth (world units) is contact, not collision")},
       {"run",
        DoubleParam("tolerance", 0.5, kTiny, kMaxMagnitude,
                    "epsilon of the arrival test |g_R - p_R| <= epsilon for both robots (> 0, and "
@@ -1220,7 +1576,21 @@ std::string EngineKey::DottedName() const {
 }
 
 std::string EngineKey::TypeName() const {
-  return shape == EngineKeyShape::kPoint ? "point" : ParamTypeName(param.spec.type);
+  switch (shape) {
+    case EngineKeyShape::kPoint:
+      return "point";
+    case EngineKeyShape::kPoints:
+      return "points";
+    case EngineKeyShape::kPolygons:
+      return "polygons";
+    case EngineKeyShape::kNumbers:
+      return "numbers";
+    case EngineKeyShape::kPose:
+      return "pose";
+    case EngineKeyShape::kValue:
+      break;
+  }
+  return ParamTypeName(param.spec.type);
 }
 
 std::string RangeText(const ladder_param_spec& spec) {
@@ -1263,16 +1633,19 @@ uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name
 
 std::string ExperimentConfig::ParamsJson() const {
   const std::string solver_json = solver ? solver->params.dump() : std::string();
+  const std::string instance_json = instance_params.dump();
+  const std::string scene_json = scene_params.dump();
   return JoinParamsJson(world.params.dump(), controller.params.dump(),
-                        solver ? &solver_json : nullptr, instance_params.dump(),
-                        RunJsonWithoutRecord(run_params));
+                        solver ? &solver_json : nullptr, has_instance ? &instance_json : nullptr,
+                        scene.given ? &scene_json : nullptr, RunJsonWithoutRecord(run_params));
 }
 
 const nlohmann::ordered_json* ExperimentConfig::Table(std::string_view name) const {
   if (name == "world") return &world.params;
   if (name == "controller") return &controller.params;
   if (name == "solver") return solver ? &solver->params : nullptr;
-  if (name == "instance") return &instance_params;
+  if (name == "instance") return has_instance ? &instance_params : nullptr;
+  if (name == "scene") return scene.given ? &scene_params : nullptr;
   if (name == "run") return &run_params;
   return nullptr;
 }
@@ -1282,7 +1655,8 @@ nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {
   j["world"] = world.params;
   j["controller"] = controller.params;
   if (solver) j["solver"] = solver->params;
-  j["instance"] = instance_params;
+  if (has_instance) j["instance"] = instance_params;
+  if (scene.given) j["scene"] = scene_params;
   j["run"] = run_params;
   return j;
 }

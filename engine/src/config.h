@@ -13,6 +13,7 @@
 
 #include "instance.h"
 #include "plugin_registry.h"
+#include "scene.h"
 
 namespace ladder {
 
@@ -39,9 +40,11 @@ struct RunSettings {
   int64_t max_recorded_steps = 1'000'000;
 };
 
-/// The shape of an engine key's value: one value of its ParamSpec's type, or a point [x, y] of two
-/// such numbers (an explicit instance's a_start, b_start, a_goal, b_goal).
-enum class EngineKeyShape { kValue, kPoint };
+/// The shape of an engine key's value: one value of its ParamSpec's type, a point [x, y] of two
+/// such numbers (an explicit instance's a_start, b_start, a_goal, b_goal), a list of points, a list
+/// of polygons (each a list of points), a list of numbers in the ParamSpec's range, or a pose
+/// [x, y, theta_deg] ([scene], docs/scenes.md).
+enum class EngineKeyShape { kValue, kPoint, kPoints, kPolygons, kNumbers, kPose };
 
 /// Whether a resolved config's params (ExperimentConfig::ResolvedJson, a row's params_json) hold an
 /// engine key: always (when it has a value), only when it is not its default (so that the rows of
@@ -66,7 +69,7 @@ struct EngineKey {
   bool has_default() const { return absent == nullptr; }
   /// "name" at the top level, else "table.name": the key as --set and [sweep] write it.
   std::string DottedName() const;
-  /// "double", "int", "bool", "string", or "point" for a point of doubles.
+  /// "double", "int", "bool", "string", or "point", "points", "polygons", "numbers", "pose".
   std::string TypeName() const;
 };
 
@@ -88,19 +91,24 @@ struct ExperimentConfig {
   PluginChoice world;
   PluginChoice controller;
   std::optional<PluginChoice> solver;
+  bool has_instance = true;  ///< the config has [instance] (a [scene] with a payload needs none)
   InstanceSpec instance;
   std::string instance_location;  ///< "file:line:column" of [instance], for messages
+  SceneSpec scene;                ///< [scene] (scene.given: the config has one)
   RunSettings run;
   /// [instance] and [run] as resolved: name -> typed value, in EngineKeys() order, each key as its
   /// InParams says (the JSON of a plugin's values is PluginChoice::params).
   nlohmann::ordered_json instance_params;
+  nlohmann::ordered_json scene_params;  ///< [scene] as resolved (only when scene.given)
   nlohmann::ordered_json run_params;
   bool has_sweep = false;
 
-  /// Every resolved setting: plugins with all parameters, instance, run.
+  /// Every resolved setting: plugins with all parameters, instance (when given), scene (when
+  /// given), run.
   nlohmann::ordered_json ResolvedJson() const;
-  /// One table of ResolvedJson(): "world", "controller", "solver", "instance" or "run"; null for
-  /// any other name and for "solver" without a solver.
+  /// One table of ResolvedJson(): "world", "controller", "solver", "instance", "scene" or "run";
+  /// null for any other name, for "solver" without a solver, "instance" without [instance] and
+  /// "scene" without [scene].
   const nlohmann::ordered_json* Table(std::string_view name) const;
   /// ResolvedJson() without run.record, dumped: what a results row stores as params_json (what
   /// to store is not a parameter of the run, and would repeat the filter in every row).

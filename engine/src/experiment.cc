@@ -206,14 +206,9 @@ SweepSummary Experiment::Run() {
 }
 
 PointResult RunSingle(const ExperimentConfig& config) {
-  Instance instance;
-  try {
-    instance = BuildInstance(config.instance, config.run.dt);
-  } catch (const InputError& e) {
-    throw InputError(config.instance_location + ": " + e.what());
-  }
+  const PointProblem problem = BuildProblem(config);
   PointResult result;
-  RunResolvedPoint(config, instance, /*record=*/false, /*cache=*/nullptr, /*stop=*/nullptr, result);
+  RunResolvedPoint(config, problem, /*record=*/false, /*cache=*/nullptr, /*stop=*/nullptr, result);
   return result;
 }
 

@@ -1,7 +1,9 @@
 #include "reference.h"
 
 #include <cmath>
+#include <utility>
 
+#include "scene.h"
 #include "simulation.h"
 
 namespace ladder {
@@ -18,6 +20,28 @@ const char* SolutionStatusName(int32_t status) {
       return "unsolved";
   }
 }
+
+namespace {
+
+// The rest of a solve, once the solver returned: its answer read and checked.
+ReferenceResult Finish(ladder_solution& solution, ReferenceResult result) {
+  solution.message[sizeof solution.message - 1] = '\0';
+  result.status = static_cast<ladder_solution_status>(solution.status);
+  result.optimal_time = solution.optimal_time;
+  result.c = solution.c;
+  result.delta = solution.delta;
+  result.b_is_robot_b = solution.b_is_robot_b != 0;
+  result.counterclockwise = solution.counterclockwise != 0;
+  result.message = solution.message;
+  result.ok = result.status != LADDER_SOLUTION_UNSOLVED && std::isfinite(result.optimal_time) &&
+              result.optimal_time >= 0.0;
+  if (result.status != LADDER_SOLUTION_UNSOLVED && !result.ok) {
+    result.message = "solver returned the unusable time " + std::to_string(result.optimal_time);
+  }
+  return result;
+}
+
+}  // namespace
 
 ReferenceResult SolveReference(const PluginInfo& solver, const ParamArguments& values,
                                const Instance& instance, double sample_dt) {
@@ -40,20 +64,24 @@ ReferenceResult SolveReference(const PluginInfo& solver, const ParamArguments& v
     result.message = std::string("solver '") + solver.table->name + "' failed: " + error;
     return result;
   }
-  solution.message[sizeof solution.message - 1] = '\0';
-  result.status = static_cast<ladder_solution_status>(solution.status);
-  result.optimal_time = solution.optimal_time;
-  result.c = solution.c;
-  result.delta = solution.delta;
-  result.b_is_robot_b = solution.b_is_robot_b != 0;
-  result.counterclockwise = solution.counterclockwise != 0;
-  result.message = solution.message;
-  result.ok = result.status != LADDER_SOLUTION_UNSOLVED && std::isfinite(result.optimal_time) &&
-              result.optimal_time >= 0.0;
-  if (result.status != LADDER_SOLUTION_UNSOLVED && !result.ok) {
-    result.message = "solver returned the unusable time " + std::to_string(result.optimal_time);
+  return Finish(solution, std::move(result));
+}
+
+ReferenceResult SolveSceneReference(const PluginInfo& solver, const ParamArguments& values,
+                                    const Scene& scene) {
+  PluginObject object(solver, values);
+  const SceneC c_scene(scene);
+  ladder_solution solution{};
+  solution.struct_size = sizeof solution;
+  solution.optimal_time = std::nan("");
+  char error[512] = "";
+  ReferenceResult result;
+  if (object.table().solver_solve_scene(object.get(), &c_scene.c(), &solution, error,
+                                        sizeof error) != LADDER_OK) {
+    result.message = std::string("solver '") + solver.table->name + "' failed: " + error;
+    return result;
   }
-  return result;
+  return Finish(solution, std::move(result));
 }
 
 }  // namespace ladder

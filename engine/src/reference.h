@@ -8,6 +8,7 @@
 
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
+#include "scene.h"
 
 namespace ladder {
 
@@ -41,6 +42,11 @@ const char* SolutionStatusName(int32_t status);
 /// for its motion sampled every sample_dt (world time units).
 ReferenceResult SolveReference(const PluginInfo& solver, const ParamArguments& values,
                                const Instance& instance, double sample_dt = 0.0);
+
+/// The solver's answer for a scene (ABI 1.4 solver_solve_scene; the plugin must have it). No
+/// motion is sampled. Failures as SolveReference.
+ReferenceResult SolveSceneReference(const PluginInfo& solver, const ParamArguments& values,
+                                    const Scene& scene);
 
 }  // namespace ladder
 

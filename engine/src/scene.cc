@@ -4,8 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "error.h"
+#include "instance.h"
 #include "plugin_registry.h"
 #include "scene_geometry.h"
+#include "text.h"
 
 namespace ladder {
 namespace {
@@ -90,6 +93,131 @@ uint32_t Scene::Needs() const {
   return needs;
 }
 
+namespace {
+
+// Robot i's start or goal points: placed by the pose, or as given and checked to be a rigid image
+// of the payload. `which` is "start" or "goal".
+void PlaceRobots(const SceneSpec& spec, const Scene& scene, bool start, std::vector<Vec2>* points,
+                 Pose* pose) {
+  const char* which = start ? "start" : "goal";
+  const bool has_pose = start ? spec.has_start_pose : spec.has_goal_pose;
+  const std::vector<Vec2>& given = start ? spec.start_points : spec.goal_points;
+  const size_t n = scene.robot_count();
+  if (has_pose && !given.empty()) {
+    throw InputError(std::string("[scene] gives both ") + which + " and " + which +
+                     "_points; give the payload's " + which + " pose [x, y, theta_deg] or each " +
+                     "robot's " + which + " point, not both");
+  }
+  if (has_pose) {
+    *pose = start ? spec.start_pose : spec.goal_pose;
+    points->clear();
+    for (const Vec2& q : scene.attachment) points->push_back(Place(*pose, q));
+    return;
+  }
+  if (given.empty()) {
+    throw InputError(std::string("[scene] gives no ") + which + ": give " + which +
+                     " = [x, y, theta_deg] (the payload's pose) or " + which +
+                     "_points = [[x, y], ...] (one point per attachment point)");
+  }
+  if (given.size() != n) {
+    throw InputError(std::string("[scene] ") + which + "_points has " +
+                     std::to_string(given.size()) + " points but the payload has " +
+                     std::to_string(n) + " attachment points; give one point per robot");
+  }
+  *pose = RigidFit(scene.attachment, given);
+  const double allowed = kRigidityRelTolerance * scene.reference_length;
+  for (size_t i = 0; i < n; ++i) {
+    const double off = (Place(*pose, scene.attachment[i]) - given[i]).norm();
+    if (!(off <= allowed)) {
+      throw InputError(
+          std::string("[scene] ") + which + "_points are not congruent with the payload: point " +
+          std::to_string(i) + " " + PointText(given[i]) + " is " + FormatNumber(off) +
+          " from the best rigid placement of the payload " +
+          PointText(Place(*pose, scene.attachment[i])) + " (allowed: " + FormatNumber(allowed) +
+          ", 1e-6 of the payload's diameter); give points of a rigid image of the "
+          "payload, or a pose");
+    }
+  }
+  *points = given;
+}
+
+// The per-robot values of one capability: the list (n entries) or the scalar for every robot.
+std::vector<double> PerRobot(const std::vector<double>& list, double scalar, size_t n,
+                             const char* key) {
+  if (list.empty()) return std::vector<double>(n, scalar);
+  if (list.size() != n) {
+    throw InputError(std::string("[scene] ") + key + " has " + std::to_string(list.size()) +
+                     " values but the payload has " + std::to_string(n) +
+                     " attachment points; give one value per robot");
+  }
+  return list;
+}
+
+// Refuses a state of the scene in collision: robots at `points`, the payload through them.
+void CheckFree(const Scene& scene, const std::vector<Vec2>& points, const char* which) {
+  if (auto hit = FindCollision(scene, points, points)) {
+    throw InputError(std::string("the scene's ") + which +
+                     " is in collision: " + PartName(scene, hit->part) + " meets " + hit->with +
+                     "; move the payload's " + which + " or the obstacle");
+  }
+}
+
+}  // namespace
+
+Scene BuildScene(const SceneSpec& spec, const Instance* instance, double dt) {
+  Scene scene;
+  if (spec.has_payload()) {
+    scene.attachment = spec.payload;
+    const size_t n = scene.robot_count();
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        scene.reference_length =
+            std::max(scene.reference_length, (scene.attachment[i] - scene.attachment[j]).norm());
+      }
+    }
+    PlaceRobots(spec, scene, true, &scene.start, &scene.start_pose);
+    PlaceRobots(spec, scene, false, &scene.goal, &scene.goal_pose);
+    const std::vector<double> speeds = PerRobot(spec.max_speeds, spec.max_speed, n, "max_speeds");
+    const std::vector<double> radii =
+        PerRobot(spec.robot_radii, spec.robot_radius, n, "robot_radii");
+    const std::vector<double> accels = PerRobot(spec.max_accels, spec.max_accel, n, "max_accels");
+    for (size_t i = 0; i < n; ++i)
+      scene.robots.push_back(RobotSpec{speeds[i], accels[i], radii[i]});
+  } else {
+    if (instance == nullptr) throw std::logic_error("BuildScene without a payload or an instance");
+    scene = SceneOfInstance(*instance);
+  }
+  scene.dt = dt;
+  scene.obstacles = spec.obstacles;
+  scene.has_bounds = spec.has_bounds;
+  scene.bounds_min = spec.bounds_min;
+  scene.bounds_max = spec.bounds_max;
+  scene.contact_tolerance = spec.contact_tolerance;
+  // The arithmetic of a run stays far from overflow (as ValidateInstance keeps the paper's).
+  const double extent = kMaxExtentInLadderLengths * scene.reference_length;
+  for (const std::vector<Vec2>* list : {&scene.start, &scene.goal}) {
+    for (const Vec2& p : *list) {
+      if (!(p.cwiseAbs().maxCoeff() <= extent)) {
+        throw InputError("the scene's point " + PointText(p) + " lies beyond " +
+                         FormatNumber(kMaxExtentInLadderLengths) +
+                         " payload diameters from the origin; move the scene nearer the origin "
+                         "or rescale it");
+      }
+    }
+  }
+  for (size_t i = 0; i < scene.robot_count(); ++i) {
+    if (!(scene.robots[i].max_speed * dt <= extent)) {
+      throw InputError("robot " + std::to_string(i) +
+                       "'s step max_speed * dt = " + FormatNumber(scene.robots[i].max_speed * dt) +
+                       " crosses more than " + FormatNumber(kMaxExtentInLadderLengths) +
+                       " payload diameters; lower the speed or run.dt");
+    }
+  }
+  CheckFree(scene, scene.start, "start");
+  CheckFree(scene, scene.goal, "goal");
+  return scene;
+}
+
 Scene SceneOfInstance(const Instance& instance) {
   Scene scene;
   const double half = 0.5 * instance.ladder_length;
@@ -126,13 +254,14 @@ std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t
     return role + " handles only the paper's scene (two equal robots, a segment, the empty " +
            "plane: it has no scene functions of plugin ABI 1.4), but this scene has " +
            SceneNeedsText(needs) + "; choose a " + KindName(plugin.kind()) +
-           " that handles such scenes ('ladder plugins' lists what each handles)";
+           " that handles such scenes ('ladder plugins' lists the scenes each handles beyond the "
+           "paper's)";
   }
   const uint32_t missing = needs & ~plugin.SceneSupport();
   if (missing == 0) return std::nullopt;
   return role + " does not declare that it handles " + SceneNeedsText(missing) +
          ", which this scene has; choose a " + KindName(plugin.kind()) +
-         " that does ('ladder plugins' lists what each handles)";
+         " that does ('ladder plugins' lists the scenes each handles beyond the paper's)";
 }
 
 SceneC::SceneC(const Scene& scene) {

@@ -35,6 +35,38 @@ struct Scene {
   uint32_t Needs() const;
 };
 
+/// How a config's [scene] describes a scene (docs/scenes.md); BuildScene makes the Scene. Every
+/// list is as the config gives it; the checks that need several keys are BuildScene's.
+struct SceneSpec {
+  bool given = false;         ///< the config has [scene]
+  std::vector<Vec2> payload;  ///< attachment points (payload, or the regular polygon's)
+  bool has_start_pose = false, has_goal_pose = false;
+  Pose start_pose, goal_pose;  ///< theta in radians
+  std::vector<Vec2> start_points, goal_points;
+  double max_speed = 1.0, robot_radius = 10.0, max_accel = HUGE_VAL;
+  std::vector<double> max_speeds, robot_radii, max_accels;  ///< per robot, when given
+  std::vector<std::vector<Vec2>> obstacles;
+  bool has_bounds = false;
+  Vec2 bounds_min = Vec2::Zero(), bounds_max = Vec2::Zero();
+  double contact_tolerance = 1e-9;
+  std::string file;         ///< the scene file, as the config names it ("" for none)
+  std::string file_sha256;  ///< its SHA-256 (hex) as read
+  std::string location;     ///< "file:line:column" of [scene], for messages
+
+  bool has_payload() const { return !payload.empty(); }
+};
+
+/// The relative tolerance of the rigidity check of start and goal points: each point may be this
+/// far, in units of l_ref, from the best rigid fit of the payload.
+inline constexpr double kRigidityRelTolerance = 1e-6;
+
+/// The scene a config poses: from [scene] alone when it gives a payload, else the paper's
+/// `instance` (built from [instance]) with [scene]'s obstacles and bounds. Checks what no single
+/// key can: start and goal points congruent with the payload (kRigidityRelTolerance), per-robot
+/// lists of n entries, the start and goal free of collisions, bounds that enclose something.
+/// @throws InputError saying what is wrong (the caller adds where).
+Scene BuildScene(const SceneSpec& spec, const Instance* instance, double dt);
+
 /// The scene of one of the paper's instances: robot 0 is A, robot 1 is B, the segment's ends at
 /// (-l/2, 0) and (l/2, 0), both robots with the instance's speed and radius, no obstacles.
 Scene SceneOfInstance(const Instance& instance);

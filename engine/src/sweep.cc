@@ -15,6 +15,7 @@
 
 #include "error.h"
 #include "record_filter.h"
+#include "sweep_runner.h"
 #include "text.h"
 #include "toml_document.h"
 
@@ -237,7 +238,16 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
   auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
     try {
       ExperimentConfig c = resolver.Resolve(point);
-      BuildInstance(c.instance, c.run.dt);
+      if (c.has_instance) BuildInstance(c.instance, c.run.dt);  // its message as it always was
+      const PointProblem problem = BuildProblem(c);
+      if (problem.scene.robot_count() > 2 && c.run.record != "none") {
+        bool recorded = true;  // a malformed filter is reported below
+        try {
+          recorded = RecordFilter::Parse(c.run.record).Matches(c.ResolvedJson());
+        } catch (const InputError&) {
+        }
+        if (recorded) BuildProblem(c, /*record=*/true);
+      }
       // Only a run that may exceed the cap needs its filter evaluated; a malformed filter is
       // reported below, once, for the whole file.
       if (c.run.record != "none" && c.run.max_steps > c.run.max_recorded_steps) {

@@ -77,8 +77,136 @@ ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArgum
   return r;
 }
 
-void RunResolvedPoint(const ExperimentConfig& config, const Instance& instance, bool record,
+PointProblem BuildProblem(const ExperimentConfig& config, bool record) {
+  PointProblem problem;
+  if (config.has_instance) {
+    try {
+      problem.instance = BuildInstance(config.instance, config.run.dt);
+    } catch (const InputError& e) {
+      throw InputError(config.instance_location + ": " + e.what());
+    }
+  }
+  const std::string& where = config.scene.location;
+  try {
+    problem.scene =
+        BuildScene(config.scene, problem.instance ? &*problem.instance : nullptr, config.run.dt);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  const uint32_t needs = problem.scene.Needs();
+  problem.paper = problem.instance && needs == 0 && config.world.plugin->HasPaperFunctions() &&
+                  config.controller.plugin->HasPaperFunctions();
+  if (problem.paper) return problem;
+  std::vector<std::pair<const PluginInfo*, std::string>> plugins = {
+      {config.world.plugin, "world"}, {config.controller.plugin, "controller"}};
+  if (config.solver) plugins.emplace_back(config.solver->plugin, "solver");
+  for (const auto& [plugin, kind] : plugins) {
+    // A solver of the paper's instance still serves a paper-shaped scene.
+    if (kind == "solver" && needs == 0 && plugin->HasPaperFunctions()) continue;
+    const std::string role = kind + " '" + std::string(plugin->name()) + "'";
+    if (auto why = WhyPluginCannotRun(*plugin, needs, role)) {
+      throw InputError((config.scene.given ? where : config.instance_location) + ": " + *why);
+    }
+  }
+  if (record && problem.scene.robot_count() > 2) {
+    throw InputError(where +
+                     ": run.record selects this run, but the results DB's trajectories "
+                     "hold two robots and this scene has " +
+                     std::to_string(problem.scene.robot_count()) +
+                     "; leave runs of more than two robots out of run.record");
+  }
+  return problem;
+}
+
+namespace {
+
+// The paper's instance of a two-robot scene: robot 0 is A, robot 1 is B.
+Instance InstanceOfTwo(const Scene& scene) {
+  return Instance{scene.start[0],
+                  scene.start[1],
+                  scene.goal[0],
+                  scene.goal[1],
+                  scene.reference_length,
+                  scene.robots[0].radius,
+                  scene.robots[0].max_speed,
+                  scene.dt};
+}
+
+// A run of a scene (SimulateScene) into the row: the paper's columns hold robots 0 and 1, L,
+// alpha_deg and beta_deg the paper's frame of a two-robot scene (NULL for more robots).
+void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, bool record,
+                   ReferenceCache* cache, const std::atomic<bool>* stop, PointResult& result) {
+  RunRecord& row = result.row;
+  const Scene& scene = problem.scene;
+  const uint32_t needs = scene.Needs();
+  if (problem.instance) {
+    const PaperFrame frame = DescribeForRecord(config.instance, *problem.instance);
+    row.L = frame.L;
+    row.alpha_deg = frame.alpha_deg;
+    row.beta_deg = frame.beta_deg;
+  } else if (scene.robot_count() == 2) {
+    const PaperFrame frame = DescribeInstance(InstanceOfTwo(scene));
+    row.L = frame.L;
+    row.alpha_deg = frame.alpha_deg;
+    row.beta_deg = frame.beta_deg;
+  } else {
+    row.L = row.alpha_deg = row.beta_deg = std::nan("");
+  }
+  std::optional<ReferenceResult>& reference = result.reference;
+  if (config.solver) {
+    const PluginInfo& solver = *config.solver->plugin;
+    const ParamArguments& values = config.solver->values;
+    if (needs == 0 && solver.HasPaperFunctions()) {
+      const Instance two = problem.instance ? *problem.instance : InstanceOfTwo(scene);
+      reference = cache != nullptr ? cache->Solve(solver, values, two)
+                                   : SolveReference(solver, values, two);
+    } else {
+      reference = SolveSceneReference(solver, values, scene);
+    }
+  }
+  const RunMetrics m = SimulateScene(
+      *config.world.plugin, config.world.values, *config.controller.plugin,
+      config.controller.values, scene,
+      SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
+      record ? &row.trajectory : nullptr);
+  row.status = RunStatusName(m.status);
+  row.steps = m.steps;
+  row.reached = m.reached;
+  row.max_sigma = m.max_sigma;
+  row.mean_sigma = m.mean_sigma;
+  row.path_length_a = m.path_length_a;
+  row.path_length_b = m.path_length_b;
+  row.error = m.error;
+  row.wall_us = m.wall_us;
+  result.final_error_a = m.final_error_a;
+  result.final_error_b = m.final_error_b;
+  SceneRunMetrics& sm = result.scene.emplace();
+  sm.robot_count = scene.robot_count();
+  sm.obstacle_count = scene.obstacles.size();
+  sm.path_length = m.path_length;
+  sm.final_error = m.final_error;
+  sm.max_sigma = m.robot_max_sigma;
+  sm.clearance = m.clearance;
+  sm.collision_step = m.collision_step;
+  sm.collision_part = m.collision_part;
+  if (reference && reference->ok) {
+    row.optimal_time = reference->optimal_time;
+    if (reference->optimal_time > 0.0 && m.status == RunStatus::kReached) {
+      const double ratio = static_cast<double>(m.steps) * scene.dt / reference->optimal_time;
+      if (std::isfinite(ratio)) row.ratio = ratio;
+    }
+  }
+}
+
+}  // namespace
+
+void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& problem, bool record,
                       ReferenceCache* cache, const std::atomic<bool>* stop, PointResult& result) {
+  if (!problem.paper) {
+    RunScenePoint(config, problem, record, cache, stop, result);
+    return;
+  }
+  const Instance& instance = *problem.instance;
   RunRecord& row = result.row;
   const PaperFrame frame = DescribeForRecord(config.instance, instance);
   row.L = frame.L;
@@ -208,8 +336,7 @@ RunRecord FinishPoint(ResolvedPoint&& p, ReferenceCache* cache, const std::atomi
     try {
       const ExperimentConfig& config = *p.config;
       if (p.record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
-      const Instance instance = BuildInstance(config.instance, config.run.dt);
-      RunResolvedPoint(config, instance, p.record, cache, stop, p.result);
+      RunResolvedPoint(config, BuildProblem(config, p.record), p.record, cache, stop, p.result);
     } catch (const std::exception& e) {
       MakeErrorRow(p.result.row, e);
     }
@@ -367,6 +494,8 @@ class SweepWriter {
       ++summary_.reached;
     } else if (row.status == "timeout") {
       ++summary_.timeout;
+    } else if (row.status == "collision") {
+      ++summary_.collision;
     } else {
       ++summary_.error;
     }

@@ -14,6 +14,7 @@
 #define LADDER_ENGINE_SWEEP_RUNNER_H_
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -25,6 +26,7 @@
 #include "plugin_registry.h"
 #include "reference.h"
 #include "results_store.h"
+#include "scene.h"
 #include "sweep.h"
 
 namespace ladder {
@@ -42,6 +44,7 @@ struct SweepSummary {
   bool interrupted = false;  ///< SIGINT/SIGTERM arrived; the rows stored so far are complete
   uint64_t planned = 0;      ///< points this call had to run (shard and resume applied)
   uint64_t points = 0, reached = 0, timeout = 0, error = 0;
+  uint64_t collision = 0;  ///< runs of scenes that met an obstacle or left the bounds
   int64_t steps = 0;
   double wall_seconds = 0.0;
 };
@@ -82,11 +85,38 @@ class ReferenceCache {
 };
 
 /// A point's results: its DB row, and what a row leaves out but a single run reports.
+/// What a run of a scene (not the paper's path) measures beyond the row's columns.
+struct SceneRunMetrics {
+  size_t robot_count = 0;
+  size_t obstacle_count = 0;
+  std::vector<double> path_length, final_error, max_sigma;  ///< per robot
+  double clearance = HUGE_VAL;  ///< the smallest over the states (+infinity: nothing to meet)
+  int64_t collision_step = -1;  ///< the state that collided, or -1
+  std::string collision_part;   ///< "robot 2", "the payload" ("" without a collision)
+};
+
 struct PointResult {
   RunRecord row;
   double final_error_a = 0.0, final_error_b = 0.0;  ///< |g - p| of each robot at the end
   std::optional<ReferenceResult> reference;         ///< the solver's answer, without motion
+  std::optional<SceneRunMetrics> scene;             ///< runs of a scene only
 };
+
+/// What a point poses: the paper's instance when the config gives [instance], and the scene
+/// (SceneOfInstance of it with [scene]'s obstacles, or [scene]'s own).
+struct PointProblem {
+  std::optional<Instance> instance;
+  Scene scene;
+  /// Whether the run goes through the paper's functions exactly as before scenes existed: an
+  /// [instance] whose scene needs nothing beyond the paper's, and plugins that have them.
+  bool paper = false;
+};
+
+/// The problem of a resolved config, checked: the instance (BuildInstance), the scene
+/// (BuildScene), the plugins able to run it (WhyPluginCannotRun), and a [run] record that the
+/// results DB can hold (two robots). @throws InputError starting with where ([instance] or
+/// [scene] in the file).
+PointProblem BuildProblem(const ExperimentConfig& config, bool record = false);
 
 /// The part of a point after its config is resolved and its instance built: paper frame,
 /// reference solve (if [solver]; sampled into row.optimal when `record`), simulation (recorded
@@ -96,7 +126,7 @@ struct PointResult {
 /// computed in one place. A ratio that overflows makes the row an error. `cache` and `stop` may
 /// be null (see RunPoint).
 /// @throws what the solver or the plugins throw (RunPoint turns it into an error row).
-void RunResolvedPoint(const ExperimentConfig& config, const Instance& instance, bool record,
+void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& problem, bool record,
                       ReferenceCache* cache, const std::atomic<bool>* stop, PointResult& result);
 
 /// One point: config, instance, reference solve (if [solver]) and simulation, as a DB row, with

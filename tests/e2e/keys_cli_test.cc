@@ -30,6 +30,16 @@ std::string Config() {
                                 "alpha_deg = 30\n");
 }
 
+// A scene config (docs/scenes.md): a triangle carried by three robots, with an obstacle.
+std::string SceneConfig() {
+  return testing::WriteTextFile(testing::ScratchDir(::testing::TempDir(), "ladder-keys"), "s.toml",
+                                "name = \"s\"\n[world]\nplugin = \"ideal_spring\"\n"
+                                "[controller]\nplugin = \"goal_seeker\"\n[scene]\n"
+                                "payload = [[0, 0], [100, 0], [50, 80]]\n"
+                                "start = [0, 0, 0]\ngoal = [400, 0, 30]\n"
+                                "obstacles = [[[150, 200], [250, 200], [200, 300]]]\n");
+}
+
 Json Keys() {
   const CliResult r = Ladder({"keys", "--json"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -58,15 +68,47 @@ TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
     EXPECT_EQ(k["default"].is_null(), !k["absent"].is_null()) << k.dump();
     names.push_back(k["key"]);
   }
-  for (const char* expected :
-       {"name", "description", "instance.ladder_length", "instance.robot_radius",
-        "instance.max_speed", "instance.L", "instance.alpha_deg", "instance.a_start",
-        "instance.b_start", "instance.a_goal", "instance.b_goal", "run.tolerance", "run.max_steps",
-        "run.dt", "run.record", "run.max_points", "run.max_wall_s", "run.max_recorded_steps"}) {
+  for (const char* expected : {"name",
+                               "description",
+                               "instance.ladder_length",
+                               "instance.robot_radius",
+                               "instance.max_speed",
+                               "instance.L",
+                               "instance.alpha_deg",
+                               "instance.a_start",
+                               "instance.b_start",
+                               "instance.a_goal",
+                               "instance.b_goal",
+                               "run.tolerance",
+                               "run.max_steps",
+                               "run.dt",
+                               "run.record",
+                               "run.max_points",
+                               "run.max_wall_s",
+                               "run.max_recorded_steps",
+                               "scene.file",
+                               "scene.payload",
+                               "scene.polygon_sides",
+                               "scene.polygon_radius",
+                               "scene.start",
+                               "scene.goal",
+                               "scene.start_points",
+                               "scene.goal_points",
+                               "scene.max_speed",
+                               "scene.robot_radius",
+                               "scene.max_accel",
+                               "scene.max_speeds",
+                               "scene.robot_radii",
+                               "scene.max_accels",
+                               "scene.obstacles",
+                               "scene.bounds",
+                               "scene.contact_tolerance"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
-  EXPECT_EQ(names.size(), 18u);
-  const Json& steps = keys[12];
+  EXPECT_EQ(names.size(), 35u);
+  const auto at = std::find(names.begin(), names.end(), "run.max_steps");
+  ASSERT_NE(at, names.end());
+  const Json& steps = keys[static_cast<size_t>(at - names.begin())];
   EXPECT_EQ(steps["key"], "run.max_steps");
   EXPECT_EQ(steps["type"], "int");
   EXPECT_EQ(steps["default"].dump(), "100000");
@@ -115,23 +157,27 @@ TEST(KeysCli, TheUserGuideTablesAreTheList) {
     EXPECT_NE(guide.find(row), std::string::npos) << "docs/user-guide.md has no row " << row;
     ++rows;
   }
-  EXPECT_EQ(rows, 12);
+  EXPECT_EQ(rows, 29);
 }
 
+// [scene]'s keys of the robots (max_speed, ...) are set on a scene config: on the paper's
+// instance they would say nothing, and are refused.
 TEST(KeysCli, EveryKeyAtItsListedDefaultIsAccepted) {
-  const std::string config = Config();
-  std::vector<std::string> all = {"run", config, "--dry-run"};
-  for (const Json& key : Keys()) {
-    if (key["default"].is_null()) continue;
-    const std::string set = SetArgument(key, key["default"]);
-    const CliResult one = Ladder({"run", config, "--dry-run", "--set", set});
-    EXPECT_EQ(one.exit_code, 0) << set << ": " << one.err;
-    all.emplace_back("--set");
-    all.push_back(set);
+  for (const bool scene : {false, true}) {
+    const std::string config = scene ? SceneConfig() : Config();
+    std::vector<std::string> all = {"run", config, "--dry-run"};
+    for (const Json& key : Keys()) {
+      if (key["default"].is_null() || (key["table"] == "scene") != scene) continue;
+      const std::string set = SetArgument(key, key["default"]);
+      const CliResult one = Ladder({"run", config, "--dry-run", "--set", set});
+      EXPECT_EQ(one.exit_code, 0) << set << ": " << one.err;
+      all.emplace_back("--set");
+      all.push_back(set);
+    }
+    EXPECT_GT(all.size(), 3u);
+    const CliResult together = Ladder(all);
+    EXPECT_EQ(together.exit_code, 0) << together.err;
   }
-  EXPECT_GT(all.size(), 3u);
-  const CliResult together = Ladder(all);
-  EXPECT_EQ(together.exit_code, 0) << together.err;
 }
 
 // Just below a finite minimum and just above a finite maximum (an int's bound beyond int64 cannot

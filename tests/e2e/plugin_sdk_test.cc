@@ -227,7 +227,7 @@ TEST(PluginProvenance, AnUnoptimisedPluginIsShownAndWarnedAboutOnce) {
   const CliResult json = testing::RunProgram(LADDER_CLI, {"plugins", "--check", slow, "--json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  EXPECT_EQ(j["abi"], "1.3");
+  EXPECT_EQ(j["abi"], "1.4");
   EXPECT_EQ(j["build"]["summary"], "not optimised");
   EXPECT_EQ(j["build"]["optimised"], false);
   EXPECT_EQ(j["build"]["ndebug"], false);
@@ -480,7 +480,7 @@ TEST(PluginSdk, PluginsCheckSaysWhatALibraryIsOrWhyItIsNotAPlugin) {
   const nlohmann::json j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["name"], "text_param");
   EXPECT_EQ(j["kind"], "controller");
-  EXPECT_EQ(j["abi"], "1.3");
+  EXPECT_EQ(j["abi"], "1.4");
   EXPECT_EQ(j["entry_point"], "ladder_plugin_entry");
   EXPECT_EQ(j["params"][1]["type"], "string");
   EXPECT_EQ(j["params"][1]["default"], "direct");

@@ -1,10 +1,15 @@
 // The paper's simulation model (section 5.1; docs/model.md section 2): the ladder is placed
 // quasi-statically between the robots, each end pulls its robot through an ideal spring, and the
 // robots' velocities w_R = v_R + h_R are scaled down together when either exceeds v.
+// In a scene of n robots (docs/scenes.md) the payload's pose is the least-squares rigid fit of its
+// attachment points to the robots (equal springs' least energy), h_i = k x_i / l_ref, and every
+// w_i is divided by max_i |w_i| / v_i when that exceeds 1. The paper's instance keeps its own code
+// below (the segment centred between the robots), which the fit equals only to rounding.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "ladder/plugin.h"
 
@@ -15,12 +20,16 @@ class IdealSpringWorld {
   static constexpr const char* kName = "ideal_spring";
   static constexpr const char* kVersion = "1.0.0";
   static constexpr const char* kDescription =
-      "Paper section 5.1: quasi-static ladder, ideal springs, w = v + h scaled to max speed";
+      "Paper section 5.1: quasi-static ladder, ideal springs, w = v + h scaled to max speed; any "
+      "scene: the payload placed by a least-squares rigid fit";
   static constexpr ParamSpec kParams[] = {
       DoubleParam("k", 10.0, 0.0, 1e6, "spring constant (paper: 10)"),
       BoolParam("normalize_by_length", true,
                 "true: h = k x / l (spring strain, default); false: h = k x (paper's text, "
                 "unstable for k > 2 with dt = 1)")};
+  // Obstacles are the engine's to check; this world only moves the robots and places the payload.
+  static constexpr uint32_t kSceneSupport =
+      LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit IdealSpringWorld(const ParamValues& params)
       : k_(params.Double("k")), normalize_(params.Bool("normalize_by_length")) {}
@@ -33,6 +42,32 @@ class IdealSpringWorld {
     p_[0] = instance.a_start;
     p_[1] = instance.b_start;
     Place(state);
+  }
+
+  void Reset(const SceneView& scene, SceneState& state) {
+    const size_t n = scene.robot_count();
+    attachment_.resize(n);
+    max_speeds_.resize(n);
+    positions_.resize(n);
+    forces_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      attachment_[i] = scene.attachment(i);
+      max_speeds_[i] = scene.robot(i).max_speed;
+      positions_[i] = scene.start(i);
+    }
+    dt_ = scene.dt();
+    gain_ = normalize_ ? k_ / scene.reference_length() : k_;
+    PlaceScene(state);
+  }
+
+  void Step(const SceneCommands& commands, SceneState& state) {
+    const size_t n = positions_.size();
+    double factor = 1.0;
+    for (size_t i = 0; i < n; ++i) {
+      factor = std::max(factor, (commands[i] + forces_[i]).norm() / max_speeds_[i]);
+    }
+    for (size_t i = 0; i < n; ++i) positions_[i] += (commands[i] + forces_[i]) / factor * dt_;
+    PlaceScene(state);
   }
 
   void Step(const Vec2& command_a, const Vec2& command_b, WorldState* state) {
@@ -74,8 +109,23 @@ class IdealSpringWorld {
     }
   }
 
+  // The scene's payload placed by the rigid fit, and its springs and forces.
+  void PlaceScene(SceneState& state) {
+    const Pose pose = RigidFit(
+        positions_.size(), [&](size_t i) { return attachment_[i]; },
+        [&](size_t i) { return positions_[i]; });
+    for (size_t i = 0; i < positions_.size(); ++i) {
+      const Vec2 end = ladder::Place(pose, attachment_[i]);
+      forces_[i] = gain_ * (end - positions_[i]);
+      state.SetRobot(i, positions_[i], end, forces_[i]);
+    }
+    state.SetPayload(pose);
+  }
+
   double k_;
   bool normalize_;
+  std::vector<Vec2> attachment_, positions_, forces_;
+  std::vector<double> max_speeds_;
   double ladder_length_ = 1.0;
   double max_speed_ = 1.0;
   double dt_ = 1.0;

@@ -1,0 +1,1 @@
+ladder_add_plugin(goal_seeker KIND controller SOURCES goal_seeker_controller.cc)
