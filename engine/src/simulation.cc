@@ -296,7 +296,8 @@ double QueryRay(void* context, ladder_vec2 origin, ladder_vec2 direction, double
 RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& world_values,
                          const PluginInfo& controller_info, const ParamArguments& controller_values,
                          const Scene& scene, const SimulationOptions& options,
-                         std::vector<TrajectorySample>* trajectory) {
+                         std::vector<TrajectorySample>* trajectory,
+                         std::vector<SceneSample>* scene_trajectory) {
   RunMetrics m;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](RunStatus status, std::string error) {
@@ -403,6 +404,9 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
       sigma_sum += sigma;
       m.robot_max_sigma[i] = std::max(m.robot_max_sigma[i], sigma);
       arrived = arrived && (placed[i] - ToVec2(obs.goal[i])).squaredNorm() <= tolerance2;
+    }
+    if (scene_trajectory != nullptr) {
+      scene_trajectory->push_back({static_cast<double>(t) * scene.dt, placed, at});
     }
     if (trajectory != nullptr && n == 2) {
       trajectory->push_back({static_cast<double>(t) * scene.dt, placed[0], placed[1], at[0], at[1],

@@ -93,15 +93,23 @@ RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory = nullptr);
 
+/// One state of a recorded run of a scene: every robot and every attachment point.
+struct SceneSample {
+  double t = 0.0;
+  std::vector<Vec2> position, attachment;
+};
+
 /// Runs one scene (docs/scenes.md): n controller instances, one per robot, and the world, through
 /// the scene functions of ABI 1.4 (a plugin with only the paper's functions is adapted, which only
 /// a paper-shaped scene allows: WhyPluginCannotRun). Every visited state is checked for collisions
 /// (FindCollision); the first ends the run as kCollision. Sigma is 100 |x_i| / l_ref. `trajectory`
-/// receives robots 0 and 1 and their attachment points (for two-robot scenes). Never throws.
+/// receives robots 0 and 1 and their attachment points (for two-robot scenes), `scene_trajectory`
+/// every robot's. Never throws.
 RunMetrics SimulateScene(const PluginInfo& world, const ParamArguments& world_values,
                          const PluginInfo& controller, const ParamArguments& controller_values,
                          const Scene& scene, const SimulationOptions& options,
-                         std::vector<TrajectorySample>* trajectory = nullptr);
+                         std::vector<TrajectorySample>* trajectory = nullptr,
+                         std::vector<SceneSample>* scene_trajectory = nullptr);
 
 }  // namespace ladder
 

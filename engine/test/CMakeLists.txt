@@ -26,6 +26,12 @@ ladder_fixture(throws_in_compute plugins faulty_controller.cc
 ladder_fixture(nan_velocity plugins faulty_controller.cc
                DEFINES FIXTURE_NAME="nan_velocity" FAULT_MODE=3)
 ladder_fixture(text_param plugins text_param_controller.cc)
+# Scenes (ABI 1.4): a world and a controller with scene functions only, and a controller that
+# handles only more robots (not obstacles or unequal robots).
+ladder_fixture(scene_world plugins scene_world.cc)
+ladder_fixture(scene_controller plugins scene_controller.cc)
+ladder_fixture(many_only plugins scene_controller.cc
+               DEFINES FIXTURE_NAME="many_only" FIXTURE_SCENE_SUPPORT=LADDER_SCENE_MANY_ROBOTS)
 # Slow, hanging or exit()ing on purpose: the sweep's stop, wall-clock limit and exit() handling.
 ladder_fixture(stubborn plugins stubborn_controller.cc)
 # A world that names an exclusive resource (ABI 1.3) and fails a run that meets another holding it.
@@ -67,7 +73,9 @@ add_executable(engine_test
   instance_test.cc
   plugin_registry_test.cc
   record_filter_test.cc
+  scene_config_test.cc
   scene_geometry_test.cc
+  scene_test.cc
   sha256_test.cc
   sweep_runner_test.cc
   simulation_test.cc

@@ -370,7 +370,7 @@ TEST_F(ConfigTest, EngineKeysDeclareTheDefaultsOfTheSettings) {
   for (const EngineKey& key : EngineKeys()) {
     EXPECT_TRUE(by_key.emplace(key.DottedName(), &key).second) << key.DottedName() << " twice";
     EXPECT_TRUE(std::string(key.table).empty() || std::string(key.table) == "instance" ||
-                std::string(key.table) == "run")
+                std::string(key.table) == "scene" || std::string(key.table) == "run")
         << key.table;
     EXPECT_TRUE(key.has_default() || std::string(key.absent).size() > 0) << key.DottedName();
     EXPECT_GT(std::string(key.param.spec.doc).size(), 0u) << key.DottedName();
@@ -386,6 +386,12 @@ TEST_F(ConfigTest, EngineKeysDeclareTheDefaultsOfTheSettings) {
   EXPECT_EQ(number("instance.ladder_length"), instance.ladder_length);
   EXPECT_EQ(number("instance.robot_radius"), instance.robot_radius);
   EXPECT_EQ(number("instance.max_speed"), instance.max_speed);
+  const SceneSpec scene;
+  EXPECT_EQ(number("scene.max_speed"), scene.max_speed);
+  EXPECT_EQ(number("scene.robot_radius"), scene.robot_radius);
+  EXPECT_EQ(number("scene.contact_tolerance"), scene.contact_tolerance);
+  EXPECT_FALSE(by_key.at("scene.max_accel")->has_default());  // unbounded: HUGE_VAL
+  EXPECT_EQ(scene.max_accel, HUGE_VAL);
   for (const char* key : {"name", "description", "instance.L", "instance.alpha_deg",
                           "instance.a_start", "instance.b_goal"}) {
     EXPECT_FALSE(by_key.at(key)->has_default()) << key;
@@ -518,10 +524,11 @@ TEST_F(ConfigTest, UnknownKeysAndParametersSayWhichOneWasPerhapsMeant) {
       << e;
   EXPECT_NE(e.find("; did you mean 'gain'?"), std::string::npos) << e;
   e = ErrorOf(std::string("instances = 1\n") + kGood);
-  EXPECT_NE(e.find("unknown key 'instances'; the keys allowed at the top level are: name, "
-                   "description, world, controller, solver, instance, run, sweep; did you mean "
-                   "'instance'?"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("unknown key 'instances'; the keys allowed at the top level are: name, "
+             "description, world, controller, solver, instance, scene, run, sweep; did you mean "
+             "'instance'?"),
+      std::string::npos)
       << e;
   // Nothing near: no guess.
   e = ErrorOf(kGood, {"controller.q=1"});
@@ -587,6 +594,25 @@ std::string Everything(const std::function<ExperimentConfig(std::string*)>& reso
       out += "|" + FormatNumber(v);
     }
     out += i.paper_family ? "|family" : "|points";
+    out += c.has_instance ? "|instance" : "|no instance";
+    const SceneSpec& s = c.scene;
+    out += "|" + s.location + "|" + s.file + "|" + s.file_sha256 + (s.given ? "|scene" : "|-");
+    for (const Vec2& q : s.payload) out += "|" + FormatNumber(q.x()) + "," + FormatNumber(q.y());
+    for (const std::vector<Vec2>* list : {&s.start_points, &s.goal_points}) {
+      for (const Vec2& q : *list) out += ";" + FormatNumber(q.x()) + "," + FormatNumber(q.y());
+    }
+    for (const Pose& p : {s.start_pose, s.goal_pose}) {
+      out += "|" + FormatNumber(p.position.x()) + "," + FormatNumber(p.position.y()) + "," +
+             FormatNumber(p.theta);
+    }
+    for (double v : {s.max_speed, s.robot_radius, s.max_accel, s.contact_tolerance,
+                     s.bounds_min.x(), s.bounds_max.y()}) {
+      out += "|" + FormatNumber(v);
+    }
+    for (const std::vector<double>* list : {&s.max_speeds, &s.robot_radii, &s.max_accels}) {
+      for (double v : *list) out += ";" + FormatNumber(v);
+    }
+    out += "|" + std::to_string(s.obstacles.size()) + (s.has_bounds ? "|bounds" : "|-");
     const RunSettings& r = c.run;
     out += "|" + FormatNumber(r.tolerance) + "|" + std::to_string(r.max_steps) + "|" +
            FormatNumber(r.dt) + "|" + r.record + "|" + std::to_string(r.max_points) + "|" +
@@ -621,6 +647,19 @@ TEST_F(ConfigTest, PointResolverGivesEveryPointExactlyAsTheWholeDocumentDoes) {
       // A bad top level: every point says so.
       base + "colour = 3\n[sweep]\n\"instance.L\" = [1, 2]\n",
       "name = \"..\"\n" + std::string(kGood).substr(11) + "[sweep]\n\"instance.L\" = [1, 2]\n",
+      // [scene]: a payload swept (one of them bad), obstacles swept beside [instance], a scene
+      // made by an axis, and [instance] beside a swept payload (refused).
+      std::string("[world]\nplugin = \"kinematic\"\n[controller]\nplugin = \"go_to_goal\"\n") +
+          "[scene]\npolygon_sides = 3\npolygon_radius = 20\nstart = [0, 0, 0]\n"
+          "goal = [100, 0, 90]\n[sweep]\n\"scene.polygon_sides\" = [2, 3, 1]\n"
+          "\"scene.max_speed\" = [1, 2]\n",
+      base +
+          "[scene]\nobstacles = []\n[sweep]\n\"scene.obstacles\" = [[], "
+          "[[[0, 0], [1, 0], [0, 1]]], [[[0, 0], [1, 1], [0, 1], [1, 0]]]]\n"
+          "\"scene.bounds\" = [[[0, 0], [1, 1]], [[0, 0]]]\n",
+      base +
+          "[sweep]\nscene = [{obstacles = []}, {payload = [[0, 0], [1, 0]], start = [0, 0, "
+          "0], goal = [5, 0, 0]}, {max_speeds = [1, 2]}]\n",
   };
   for (const std::string& text : documents) {
     SCOPED_TRACE(text);
@@ -692,9 +731,9 @@ TEST_F(ConfigTest, PointResolverResolvesEachSectionOnceForThePointsThatShareIt) 
   const PointResolver resolver(ConfigDocument(text, "cfg.toml", {}), registry());
   for (uint64_t i = 0; i < plan.size(); ++i) resolver.Resolve(plan.Overrides(i));
   const PointResolver::Counts counts = resolver.counts();
-  // world, solver (none) and run once; 3 controllers; 4 x 2 instances.
-  EXPECT_EQ(counts.sections_resolved, 1u + 1u + 1u + 3u + 8u);
-  EXPECT_EQ(counts.sections_resolved + counts.sections_reused, 5 * plan.size());
+  // world, solver (none), scene (none) and run once; 3 controllers; 4 x 2 instances.
+  EXPECT_EQ(counts.sections_resolved, 1u + 1u + 1u + 1u + 3u + 8u);
+  EXPECT_EQ(counts.sections_resolved + counts.sections_reused, 6 * plan.size());
   EXPECT_EQ(counts.whole_points, 0u);
 }
 
