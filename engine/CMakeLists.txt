@@ -42,7 +42,7 @@ add_library(ladder_engine STATIC
   src/results_merge.cc
   src/results_query.cc
   src/results_store.cc
-  src/scene.cc
+  src/scene_model.cc
   src/scene_geometry.cc
   src/sha256.cc
   src/simulation.cc

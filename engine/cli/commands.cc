@@ -22,7 +22,8 @@
 #include "reports_loader.h"
 #include "results_merge.h"
 #include "results_query.h"
-#include "scene.h"
+#include "results_store.h"
+#include "scene_model.h"
 #include "simulation.h"
 #include "sweep.h"
 #include "sweep_runner.h"
@@ -701,6 +702,33 @@ int RunMergeCommand(const MergeOptions& options) {
               << ")\n";
   }
   for (const std::string& note : s.notes) std::cerr << "ladder: warning: " << note << "\n";
+  return 0;
+}
+
+int RunMigrateCommand(const MigrateOptions& options) {
+  RefuseNonRegularFile(options.db, "");
+  std::error_code ec;
+  if (!std::filesystem::exists(options.db, ec)) {
+    throw InputError("the results DB '" + options.db +
+                     "' does not exist; give the path of a results DB written by ladder");
+  }
+  const ResultsStore store(options.db, "another DB");
+  const int from = store.opened_version();
+  if (options.json) {
+    std::cout << Json{{"db", options.db},
+                      {"from", from},
+                      {"to", kResultsSchemaVersion},
+                      {"migrated", !store.backup().empty()},
+                      {"backup", store.backup().empty() ? Json(nullptr) : Json(store.backup())}}
+                     .dump()
+              << "\n";
+  } else if (store.backup().empty()) {
+    std::cout << options.db << " has schema version " << kResultsSchemaVersion
+              << " already; nothing to do\n";
+  } else {
+    std::cout << "migrated " << options.db << " from schema version " << from << " to "
+              << kResultsSchemaVersion << "; its copy as it was is " << store.backup() << "\n";
+  }
   return 0;
 }
 

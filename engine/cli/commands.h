@@ -81,6 +81,15 @@ struct MergeOptions {
 /// `ladder merge OUT.db IN.db... [--json]`. Returns the exit code.
 int RunMergeCommand(const MergeOptions& options);
 
+struct MigrateOptions {
+  std::string db;
+  bool json = false;
+};
+
+/// `ladder migrate DB [--json]`: brings an existing results DB to this ladder's schema, keeping a
+/// copy of it as it was (docs/results-db.md). Returns the exit code.
+int RunMigrateCommand(const MigrateOptions& options);
+
 /// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`, through the reports module
 /// (reports_loader.h). Returns the exit code.
 int RunReportCommand(const ReportOptions& options);

@@ -163,6 +163,13 @@ int main(int argc, char** argv) {
       ->type_name("IN.db...");
   merge->add_flag("--json", merge_options.json, "Print exactly one JSON object");
 
+  ladder::MigrateOptions migrate_options;
+  CLI::App* migrate = app.add_subcommand(
+      "migrate",
+      "Bring a results DB of an older schema to this ladder's, keeping a copy of it as it was");
+  migrate->add_option("db", migrate_options.db, "Results DB")->required()->type_name("DB");
+  migrate->add_flag("--json", migrate_options.json, "Print exactly one JSON object");
+
   ladder::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report", "Render a results DB as the paper's figures and claims table (PNGs + index.html)");
@@ -221,6 +228,7 @@ int main(int argc, char** argv) {
     if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
     if (query->parsed()) return ladder::RunQueryCommand(query_options);
     if (merge->parsed()) return ladder::RunMergeCommand(merge_options);
+    if (migrate->parsed()) return ladder::RunMigrateCommand(migrate_options);
     if (report->parsed()) return ladder::RunReportCommand(report_options);
     if (render->parsed()) return ladder::RunRenderCommand(render_options);
     std::cout << app.help();

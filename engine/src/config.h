@@ -13,7 +13,7 @@
 
 #include "instance.h"
 #include "plugin_registry.h"
-#include "scene.h"
+#include "scene_model.h"
 
 namespace ladder {
 

@@ -137,6 +137,7 @@ struct Experiment::Impl {
     record.shard_count = options.shard_count;
 
     store.emplace(db);
+    if (options.warn && !store->backup().empty()) options.warn(MigrationNote(*store));
     // Which plugins the sweep's points use, for the experiment's provenance and the warnings.
     const std::vector<PluginRecord> plugins = SweepPlugins(input, registry);
     std::vector<const PluginInfo*> used;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <utility>
 
-#include "scene.h"
+#include "scene_model.h"
 #include "simulation.h"
 
 namespace ladder {

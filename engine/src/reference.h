@@ -8,7 +8,7 @@
 
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
-#include "scene.h"
+#include "scene_model.h"
 
 namespace ladder {
 

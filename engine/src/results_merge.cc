@@ -20,9 +20,18 @@ namespace {
 constexpr const char* kRunColumns =
     "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
     "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
-    "path_length_b, error, wall_us";
-constexpr int kRunColumnCount = 20;
+    "path_length_b, error, wall_us, robot_count, scene_sha256, clearance, collision_step, "
+    "collision_part";
+constexpr int kRunColumnCount = 25;
+// What an input of schema 1 or 2 gives for the columns of schema 3 (Migrate's values): every run
+// of those was one of the paper's two robots.
+constexpr const char* kRunColumnsBefore3 =
+    "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
+    "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
+    "path_length_b, error, wall_us, 2, NULL, NULL, NULL, NULL";
 constexpr const char* kSampleColumns = "t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b";
+constexpr const char* kRobotColumns = "robot, path_length, max_sigma, final_error";
+constexpr const char* kSceneSampleColumns = "t, robot, x, y, ex, ey, sigma";
 constexpr const char* kOptimalColumns = "t, ax, ay, bx, by";
 
 struct Statement {
@@ -43,6 +52,7 @@ struct Shard {
   std::vector<PluginRecord> plugins;
   Statement runs;  // its runs in point order: run id, then kRunColumns
   bool has_row = false;
+  int version = 0;  // its schema version
   ~Shard() {
     sqlite3_finalize(runs.s);
     runs.s = nullptr;
@@ -115,8 +125,9 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
           {Text(p.s, 0), Text(p.s, 1), Text(p.s, 2), Text(p.s, 3), Text(p.s, 4), flag(5), flag(6)});
     }
   }
+  shard->version = version;
   Prepare(shard->db,
-          std::string("SELECT id, ") + kRunColumns +
+          std::string("SELECT id, ") + (version >= 3 ? kRunColumns : kRunColumnsBefore3) +
               " FROM runs WHERE experiment_id = ?1 ORDER BY point_index",
           shard->runs, path);
   sqlite3_bind_int64(shard->runs.s, 1, shard->experiment.id);
@@ -222,7 +233,7 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
     try {
       const int64_t id = store.InsertExperiment(record, plugin_list);
       summary.experiment_id = id;
-      Statement insert_run, insert_sample, insert_optimal;
+      Statement insert_run, insert_sample, insert_optimal, insert_robot, insert_scene_sample;
       std::string params;
       for (int i = 0; i < kRunColumnCount; ++i) params += ", ?" + std::to_string(i + 2);
       auto prepare = [&](const std::string& sql, Statement& st) {
@@ -239,6 +250,12 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
       prepare(std::string("INSERT INTO optimal_trajectories (run_id, ") + kOptimalColumns +
                   ") VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
               insert_optimal);
+      prepare(std::string("INSERT INTO robot_metrics (run_id, ") + kRobotColumns +
+                  ") VALUES (?1, ?2, ?3, ?4, ?5)",
+              insert_robot);
+      prepare(std::string("INSERT INTO scene_trajectories (run_id, ") + kSceneSampleColumns +
+                  ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+              insert_scene_sample);
       auto step = [&](sqlite3_stmt* s, const std::string& what) {
         const int rc = sqlite3_step(s);
         if (rc != SQLITE_DONE) {
@@ -305,6 +322,22 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
         copy_samples(shard, old_id, new_id, "trajectories", kSampleColumns, 11, insert_sample);
         copy_samples(shard, old_id, new_id, "optimal_trajectories", kOptimalColumns, 5,
                      insert_optimal);
+        if (shard.version >= 3) {
+          copy_samples(shard, old_id, new_id, "robot_metrics", kRobotColumns, 4, insert_robot);
+          copy_samples(shard, old_id, new_id, "scene_trajectories", kSceneSampleColumns, 7,
+                       insert_scene_sample);
+        } else {
+          // As Migrate fills them: the two robots' path lengths, the rest not recorded.
+          for (int robot = 0; robot < 2; ++robot) {
+            sqlite3_reset(insert_robot.s);
+            sqlite3_bind_int64(insert_robot.s, 1, new_id);
+            sqlite3_bind_int(insert_robot.s, 2, robot);
+            sqlite3_bind_value(insert_robot.s, 3, sqlite3_column_value(row, 17 + robot));
+            sqlite3_bind_null(insert_robot.s, 4);
+            sqlite3_bind_null(insert_robot.s, 5);
+            step(insert_robot.s, "copying the robots' metrics");
+          }
+        }
         ++summary.runs;
         Advance(shard);
         if (shard.has_row) heads.push({sqlite3_column_int64(shard.runs.s, 1), i});

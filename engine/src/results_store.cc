@@ -58,6 +58,8 @@ CREATE TABLE IF NOT EXISTS runs (
   max_sigma REAL, mean_sigma REAL, path_length_a REAL, path_length_b REAL,
   error TEXT,
   wall_us INTEGER NOT NULL,
+  robot_count INTEGER, scene_sha256 TEXT, clearance REAL, collision_step INTEGER,
+  collision_part TEXT,
   UNIQUE (experiment_id, point_index));
 CREATE TABLE IF NOT EXISTS trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
@@ -66,6 +68,14 @@ CREATE TABLE IF NOT EXISTS trajectories (
 CREATE TABLE IF NOT EXISTS optimal_trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, ax REAL, ay REAL, bx REAL, by REAL);
+CREATE TABLE IF NOT EXISTS robot_metrics (
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  robot INTEGER NOT NULL, path_length REAL, max_sigma REAL, final_error REAL);
+CREATE TABLE IF NOT EXISTS scene_trajectories (
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  t REAL NOT NULL, robot INTEGER NOT NULL, x REAL, y REAL, ex REAL, ey REAL, sigma REAL);
+CREATE INDEX IF NOT EXISTS robot_metrics_by_run ON robot_metrics (run_id, robot);
+CREATE INDEX IF NOT EXISTS scene_trajectories_by_run ON scene_trajectories (run_id, t, robot);
 CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
 CREATE INDEX IF NOT EXISTS optimal_trajectories_by_run ON optimal_trajectories (run_id, t);
 CREATE VIEW IF NOT EXISTS run_summary AS
@@ -508,7 +518,50 @@ ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
   }
 }
 
+void ResultsStore::Backup(const std::string& to) {
+  sqlite3* copy = nullptr;
+  int rc = sqlite3_open_v2(to.c_str(), &copy, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  sqlite3_backup* backup =
+      rc == SQLITE_OK ? sqlite3_backup_init(copy, "main", db_, "main") : nullptr;
+  if (backup != nullptr) {
+    rc = sqlite3_backup_step(backup, -1);
+    sqlite3_backup_finish(backup);
+  }
+  const bool ok = backup != nullptr && rc == SQLITE_DONE && sqlite3_errcode(copy) == SQLITE_OK;
+  const std::string why = copy != nullptr ? sqlite3_errmsg(copy) : "out of memory";
+  sqlite3_close(copy);
+  if (!ok) {
+    std::error_code ec;
+    std::filesystem::remove(to, ec);
+    throw RuntimeFailure(
+        "results DB '" + path_ + "' has schema version " + std::to_string(opened_version_) +
+        " and is migrated to " + std::to_string(kResultsSchemaVersion) +
+        " only after a copy is kept, but the copy '" + to + "' could not be written (" + why +
+        "); nothing was changed; free space or make the folder writable");
+  }
+  backup_ = to;
+}
+
+std::string MigrationNote(const ResultsStore& store) {
+  return "the results DB '" + store.path() + "' had schema version " +
+         std::to_string(store.opened_version()) + " and was migrated to " +
+         std::to_string(kResultsSchemaVersion) + " (docs/results-db.md); its copy as it was is '" +
+         store.backup() + "', which older versions of ladder can still write to";
+}
+
+std::string MigrationBackupPath(const std::string& path, int from) {
+  const std::string stem = path + ".schema-" + std::to_string(from);
+  std::error_code ec;
+  if (!std::filesystem::exists(stem + ".bak", ec)) return stem + ".bak";
+  for (int k = 1;; ++k) {
+    const std::string candidate = stem + "." + std::to_string(k) + ".bak";
+    if (!std::filesystem::exists(candidate, ec)) return candidate;
+  }
+}
+
 void ResultsStore::Close() {
+  Finalize(insert_robot_);
+  Finalize(insert_scene_sample_);
   Finalize(insert_run_);
   Finalize(insert_sample_);
   Finalize(insert_optimal_);
@@ -526,6 +579,12 @@ void ResultsStore::Initialize() {
   Exec("PRAGMA cache_size=-65536");
   Exec("PRAGMA wal_autocheckpoint=4096");
   Exec("PRAGMA foreign_keys=ON");
+  // An older DB is copied whole before anything of it changes: the migration is one transaction,
+  // and the copy keeps what an older ladder can still read.
+  opened_version_ = StoredSchemaVersion(db_);
+  if (opened_version_ > 0 && opened_version_ < kResultsSchemaVersion) {
+    Backup(MigrationBackupPath(path_, opened_version_));
+  }
   Exec("BEGIN IMMEDIATE");
   try {
     Exec(kSchema);
@@ -547,10 +606,19 @@ void ResultsStore::Initialize() {
           db_,
           "INSERT INTO runs (experiment_id, point_key, controller, world, solver, L, alpha_deg, "
           "beta_deg, params_json, status, steps, reached, optimal_time, ratio, max_sigma, "
-          "mean_sigma, path_length_a, path_length_b, error, wall_us, point_index) VALUES "
+          "mean_sigma, path_length_a, path_length_b, error, wall_us, point_index, robot_count, "
+          "scene_sha256, clearance, collision_step, collision_part) VALUES "
           "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
-          "?20, ?21)",
+          "?20, ?21, ?22, ?23, ?24, ?25, ?26)",
           -1, &insert_run_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_,
+                         "INSERT INTO robot_metrics (run_id, robot, path_length, max_sigma, "
+                         "final_error) VALUES (?1, ?2, ?3, ?4, ?5)",
+                         -1, &insert_robot_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_,
+                         "INSERT INTO scene_trajectories (run_id, t, robot, x, y, ex, ey, sigma) "
+                         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                         -1, &insert_scene_sample_, nullptr) != SQLITE_OK ||
       sqlite3_prepare_v2(db_,
                          "INSERT INTO trajectories (run_id, t, ax, ay, bx, by, eax, eay, ebx, eby, "
                          "sigma_a, sigma_b) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
@@ -567,9 +635,42 @@ void ResultsStore::Initialize() {
 void ResultsStore::Migrate(int from) {
   // Inside Initialize's transaction: an older DB is brought up to date whole or not at all.
   // Rows already stored keep every value; a new column is NULL for them ("not recorded").
+  // A column is added only where it is missing, so a DB whose version says less than it holds
+  // (edited by hand, or by a tool) is brought up to date too.
+  auto add = [&](const char* table, const std::string& column, const char* type) {
+    sqlite3_stmt* s = nullptr;
+    bool present = false;
+    if (sqlite3_prepare_v2(db_, ("PRAGMA table_info(" + std::string(table) + ")").c_str(), -1, &s,
+                           nullptr) == SQLITE_OK) {
+      while (sqlite3_step(s) == SQLITE_ROW) {
+        const unsigned char* name = sqlite3_column_text(s, 1);
+        present = present || (name != nullptr && column == reinterpret_cast<const char*>(name));
+      }
+    }
+    sqlite3_finalize(s);
+    if (!present) {
+      Exec(("ALTER TABLE " + std::string(table) + " ADD COLUMN " + column + " " + type).c_str());
+    }
+  };
   if (from < 2) {
-    Exec("ALTER TABLE plugins ADD COLUMN optimised INTEGER");
-    Exec("ALTER TABLE plugins ADD COLUMN ndebug INTEGER");
+    add("plugins", "optimised", "INTEGER");
+    add("plugins", "ndebug", "INTEGER");
+  }
+  if (from < 3) {
+    // Every run before scenes was a run of the paper's two robots: its robot count is known, and
+    // so are the robots' path lengths; their largest sigma and final error were not recorded.
+    add("runs", "robot_count", "INTEGER");
+    add("runs", "scene_sha256", "TEXT");
+    add("runs", "clearance", "REAL");
+    add("runs", "collision_step", "INTEGER");
+    add("runs", "collision_part", "TEXT");
+    Exec("UPDATE runs SET robot_count = 2 WHERE robot_count IS NULL");
+    Exec(
+        "INSERT INTO robot_metrics (run_id, robot, path_length) "
+        "SELECT id, 0, path_length_a FROM runs WHERE id NOT IN (SELECT run_id FROM robot_metrics) "
+        "UNION ALL "
+        "SELECT id, 1, path_length_b FROM runs WHERE id NOT IN (SELECT run_id FROM robot_metrics) "
+        "ORDER BY 1, 2");
   }
   Exec(("UPDATE meta SET value = '" + std::to_string(kResultsSchemaVersion) +
         "' WHERE key = 'schema_version'")
@@ -699,9 +800,49 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
     }
     sqlite3_bind_int64(s, 20, r.wall_us);
     sqlite3_bind_int64(s, 21, static_cast<int64_t>(r.point_index));
+    sqlite3_bind_int64(s, 22, r.robot_count);
+    if (r.scene_sha256.empty()) {
+      sqlite3_bind_null(s, 23);
+    } else {
+      BindStaticText(s, 23, r.scene_sha256);
+    }
+    BindOptional(s, 24, r.clearance);
+    if (r.collision_step) {
+      sqlite3_bind_int64(s, 25, *r.collision_step);
+    } else {
+      sqlite3_bind_null(s, 25);
+    }
+    if (r.collision_part.empty()) {
+      sqlite3_bind_null(s, 26);
+    } else {
+      BindStaticText(s, 26, r.collision_part);
+    }
     if (sqlite3_step(s) != SQLITE_DONE) fail(r);
-    if (r.trajectory.empty() && r.optimal.empty()) continue;
     const int64_t run_id = sqlite3_last_insert_rowid(db_);
+    for (size_t i = 0; i < r.robots.size(); ++i) {
+      sqlite3_stmt* t = insert_robot_;
+      sqlite3_reset(t);
+      sqlite3_bind_int64(t, 1, run_id);
+      sqlite3_bind_int64(t, 2, static_cast<int64_t>(i));
+      sqlite3_bind_double(t, 3, r.robots[i].path_length);
+      BindOptional(t, 4, r.robots[i].max_sigma);
+      BindOptional(t, 5, r.robots[i].final_error);
+      if (sqlite3_step(t) != SQLITE_DONE) fail(r);
+    }
+    for (const SceneSample& p : r.scene_trajectory) {
+      for (size_t i = 0; i < p.position.size(); ++i) {
+        sqlite3_stmt* t = insert_scene_sample_;
+        sqlite3_reset(t);
+        sqlite3_bind_int64(t, 1, run_id);
+        sqlite3_bind_double(t, 2, p.t);
+        sqlite3_bind_int64(t, 3, static_cast<int64_t>(i));
+        const double v[] = {p.position[i].x(), p.position[i].y(), p.attachment[i].x(),
+                            p.attachment[i].y(), i < p.sigma.size() ? p.sigma[i] : 0.0};
+        for (int k = 0; k < 5; ++k) sqlite3_bind_double(t, k + 4, v[k]);
+        if (sqlite3_step(t) != SQLITE_DONE) fail(r);
+      }
+    }
+    if (r.trajectory.empty() && r.optimal.empty()) continue;
     for (const TrajectorySample& p : r.trajectory) {
       sqlite3_stmt* t = insert_sample_;
       sqlite3_reset(t);

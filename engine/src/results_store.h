@@ -17,9 +17,21 @@ struct sqlite3_stmt;
 namespace ladder {
 
 /// Schema version written into new DBs; a DB from a newer version is refused, one from an older
-/// version is brought up to date when it is opened for writing (version 2 added the plugins'
-/// build columns `optimised` and `ndebug`, NULL for the rows stored before).
-inline constexpr int kResultsSchemaVersion = 2;
+/// version is brought up to date when it is opened for writing, after a copy of it is kept beside
+/// it (MigrationBackupPath). Version 2 added the plugins' build columns `optimised` and `ndebug`
+/// (NULL for the rows stored before); version 3 the scenes (docs/scenes.md): the runs' columns
+/// robot_count, scene_sha256, clearance, collision_step, collision_part, the tables robot_metrics
+/// and scene_trajectories.
+inline constexpr int kResultsSchemaVersion = 3;
+
+/// Where the copy of a DB of schema `from` is kept before it is migrated: PATH.schema-FROM.bak,
+/// or PATH.schema-FROM.K.bak with the first K = 1, 2, ... not taken.
+std::string MigrationBackupPath(const std::string& path, int from);
+
+class ResultsStore;
+/// "the results DB 'PATH' had schema version 2 and was migrated to 3; its copy as it was is
+/// 'PATH.schema-2.bak'" for a store whose opening migrated it.
+std::string MigrationNote(const ResultsStore& store);
 
 /// How long a writer waits for a DB locked by another process before failing: 5 s, or the
 /// environment variable LADDER_DB_TIMEOUT_MS.
@@ -110,6 +122,12 @@ struct PluginRecord {
   std::optional<bool> optimised = std::nullopt, ndebug = std::nullopt;
 };
 
+/// One row of `robot_metrics`: robot `robot` of a run.
+struct RobotRecord {
+  double path_length = 0.0;
+  std::optional<double> max_sigma, final_error;
+};
+
 /// One row of `runs`.
 struct RunRecord {
   uint64_t point_index = 0;  ///< position of the point in the sweep's order
@@ -126,6 +144,14 @@ struct RunRecord {
   int64_t wall_us = 0;
   std::vector<TrajectorySample> trajectory;  ///< recorded runs only
   std::vector<ReferenceSample> optimal;      ///< recorded runs with a solved reference only
+  // Schema 3 (docs/scenes.md).
+  int64_t robot_count = 2;
+  std::string scene_sha256;         ///< SceneSha256 of the run's scene ("" stores NULL)
+  std::optional<double> clearance;  ///< nullopt: nothing to meet (the empty plane)
+  std::optional<int64_t> collision_step;
+  std::string collision_part;                 ///< "" stores NULL
+  std::vector<RobotRecord> robots;            ///< robot_metrics, one per robot
+  std::vector<SceneSample> scene_trajectory;  ///< recorded runs of more than two robots
 };
 
 /// An open results DB. Non-copyable; closes the file on destruction.
@@ -161,6 +187,11 @@ class ResultsStore {
   int64_t InsertExperiment(const ExperimentRecord& experiment,
                            const std::vector<PluginRecord>& plugins);
 
+  /// The schema version the DB had when it was opened (0: new), and where its copy was kept when
+  /// opening it migrated it ("" when it did not).
+  int opened_version() const { return opened_version_; }
+  const std::string& backup() const { return backup_; }
+
   /// The underlying connection (for merge, which copies between DBs).
   sqlite3* handle() const { return db_; }
   /// Runs one SQL script. @throws RuntimeFailure naming the DB (a clear sentence when the DB
@@ -170,8 +201,9 @@ class ResultsStore {
   const std::string& path() const { return path_; }
 
  private:
-  void Initialize();       // pragmas, schema, version check, prepared statements
-  void Migrate(int from);  // an older schema brought up to kResultsSchemaVersion
+  void Initialize();                   // pragmas, schema, version check, prepared statements
+  void Migrate(int from);              // an older schema brought up to kResultsSchemaVersion
+  void Backup(const std::string& to);  // the whole DB copied to `to` (SQLite's backup API)
   void Close();
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
@@ -181,6 +213,10 @@ class ResultsStore {
   sqlite3_stmt* insert_run_ = nullptr;
   sqlite3_stmt* insert_sample_ = nullptr;
   sqlite3_stmt* insert_optimal_ = nullptr;
+  sqlite3_stmt* insert_robot_ = nullptr;
+  sqlite3_stmt* insert_scene_sample_ = nullptr;
+  int opened_version_ = 0;
+  std::string backup_;
 };
 
 }  // namespace ladder

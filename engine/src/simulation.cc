@@ -229,6 +229,8 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
     const double sigma_b = sigma_scale * ToVec2(state.spring[1]).norm();
     sigma_sum += sigma_a + sigma_b;
     sigma_max = std::max(sigma_max, std::max(sigma_a, sigma_b));
+    m.max_sigma_a = std::max(m.max_sigma_a, sigma_a);
+    m.max_sigma_b = std::max(m.max_sigma_b, sigma_b);
     if (trajectory != nullptr) {
       trajectory->push_back({static_cast<double>(t) * instance.dt, ToVec2(state.position[0]),
                              ToVec2(state.position[1]), ToVec2(state.ladder_end[0]),
@@ -406,7 +408,9 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
       arrived = arrived && (placed[i] - ToVec2(obs.goal[i])).squaredNorm() <= tolerance2;
     }
     if (scene_trajectory != nullptr) {
-      scene_trajectory->push_back({static_cast<double>(t) * scene.dt, placed, at});
+      std::vector<double> sigmas(n);
+      for (size_t i = 0; i < n; ++i) sigmas[i] = sigma_scale * ToVec2(spring[i]).norm();
+      scene_trajectory->push_back({static_cast<double>(t) * scene.dt, placed, at, sigmas});
     }
     if (trajectory != nullptr && n == 2) {
       trajectory->push_back({static_cast<double>(t) * scene.dt, placed[0], placed[1], at[0], at[1],
@@ -504,6 +508,8 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
   m.mean_sigma = sigma_sum / (static_cast<double>(n) * static_cast<double>(t + 1));
   m.path_length_a = m.path_length[0];
   m.path_length_b = m.path_length[1];
+  m.max_sigma_a = m.robot_max_sigma[0];
+  m.max_sigma_b = m.robot_max_sigma[1];
   m.final_error_a = m.final_error[0];
   m.final_error_b = m.final_error[1];
   CheckMetricsFinite(m, t, &failure);

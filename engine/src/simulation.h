@@ -13,7 +13,7 @@
 
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
-#include "scene.h"
+#include "scene_model.h"
 
 namespace ladder {
 
@@ -34,6 +34,8 @@ struct RunMetrics {
   double path_length_b = 0.0;
   double final_error_a = 0.0;  ///< |g_A - p_A| at the end
   double final_error_b = 0.0;
+  double max_sigma_a = 0.0;  ///< max over t of sigma_A(t)
+  double max_sigma_b = 0.0;
   std::string error;  ///< set when status is kError or kCollision, and for a timeout by max_wall_s
   int64_t wall_us = 0;  ///< wall-clock time of the loop
   /// Scene runs (SimulateScene) only; empty or unset for the paper's loop.
@@ -97,6 +99,7 @@ RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
 struct SceneSample {
   double t = 0.0;
   std::vector<Vec2> position, attachment;
+  std::vector<double> sigma;  ///< 100 |x_i| / l_ref per robot
 };
 
 /// Runs one scene (docs/scenes.md): n controller instances, one per robot, and the world, through

@@ -239,15 +239,7 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
     try {
       ExperimentConfig c = resolver.Resolve(point);
       if (c.has_instance) BuildInstance(c.instance, c.run.dt);  // its message as it always was
-      const PointProblem problem = BuildProblem(c);
-      if (problem.scene.robot_count() > 2 && c.run.record != "none") {
-        bool recorded = true;  // a malformed filter is reported below
-        try {
-          recorded = RecordFilter::Parse(c.run.record).Matches(c.ResolvedJson());
-        } catch (const InputError&) {
-        }
-        if (recorded) BuildProblem(c, /*record=*/true);
-      }
+      BuildProblem(c);
       // Only a run that may exceed the cap needs its filter evaluated; a malformed filter is
       // reported below, once, for the whole file.
       if (c.run.record != "none" && c.run.max_steps > c.run.max_recorded_steps) {

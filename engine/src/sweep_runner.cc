@@ -77,7 +77,7 @@ ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArgum
   return r;
 }
 
-PointProblem BuildProblem(const ExperimentConfig& config, bool record) {
+PointProblem BuildProblem(const ExperimentConfig& config) {
   PointProblem problem;
   if (config.has_instance) {
     try {
@@ -107,13 +107,6 @@ PointProblem BuildProblem(const ExperimentConfig& config, bool record) {
     if (auto why = WhyPluginCannotRun(*plugin, needs, role)) {
       throw InputError((config.scene.given ? where : config.instance_location) + ": " + *why);
     }
-  }
-  if (record && problem.scene.robot_count() > 2) {
-    throw InputError(where +
-                     ": run.record selects this run, but the results DB's trajectories "
-                     "hold two robots and this scene has " +
-                     std::to_string(problem.scene.robot_count()) +
-                     "; leave runs of more than two robots out of run.record");
   }
   return problem;
 }
@@ -168,7 +161,16 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       *config.world.plugin, config.world.values, *config.controller.plugin,
       config.controller.values, scene,
       SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
-      record ? &row.trajectory : nullptr);
+      record && scene.robot_count() == 2 ? &row.trajectory : nullptr,
+      record ? &row.scene_trajectory : nullptr);
+  row.robot_count = static_cast<int64_t>(scene.robot_count());
+  row.scene_sha256 = SceneSha256(scene);
+  if (std::isfinite(m.clearance)) row.clearance = m.clearance;
+  if (m.collision_step >= 0) row.collision_step = m.collision_step;
+  row.collision_part = m.collision_part;
+  for (size_t i = 0; i < scene.robot_count(); ++i) {
+    row.robots.push_back({m.path_length[i], m.robot_max_sigma[i], m.final_error[i]});
+  }
   row.status = RunStatusName(m.status);
   row.steps = m.steps;
   row.reached = m.reached;
@@ -208,6 +210,8 @@ void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& proble
   }
   const Instance& instance = *problem.instance;
   RunRecord& row = result.row;
+  row.robot_count = 2;
+  row.scene_sha256 = SceneSha256(problem.scene);
   const PaperFrame frame = DescribeForRecord(config.instance, instance);
   row.L = frame.L;
   row.alpha_deg = frame.alpha_deg;
@@ -247,6 +251,8 @@ void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& proble
   row.wall_us = m.wall_us;
   result.final_error_a = m.final_error_a;
   result.final_error_b = m.final_error_b;
+  row.robots = {{m.path_length_a, m.max_sigma_a, m.final_error_a},
+                {m.path_length_b, m.max_sigma_b, m.final_error_b}};
   if (reference && reference->ok) {
     row.optimal_time = reference->optimal_time;
     if (reference->optimal_time > 0.0 && m.status != RunStatus::kError) {
@@ -336,7 +342,7 @@ RunRecord FinishPoint(ResolvedPoint&& p, ReferenceCache* cache, const std::atomi
     try {
       const ExperimentConfig& config = *p.config;
       if (p.record) CheckRecordable(config.run);  // ValidateSweep refuses this before a sweep
-      RunResolvedPoint(config, BuildProblem(config, p.record), p.record, cache, stop, p.result);
+      RunResolvedPoint(config, BuildProblem(config), p.record, cache, stop, p.result);
     } catch (const std::exception& e) {
       MakeErrorRow(p.result.row, e);
     }

@@ -26,7 +26,7 @@
 #include "plugin_registry.h"
 #include "reference.h"
 #include "results_store.h"
-#include "scene.h"
+#include "scene_model.h"
 #include "sweep.h"
 
 namespace ladder {
@@ -113,10 +113,9 @@ struct PointProblem {
 };
 
 /// The problem of a resolved config, checked: the instance (BuildInstance), the scene
-/// (BuildScene), the plugins able to run it (WhyPluginCannotRun), and a [run] record that the
-/// results DB can hold (two robots). @throws InputError starting with where ([instance] or
-/// [scene] in the file).
-PointProblem BuildProblem(const ExperimentConfig& config, bool record = false);
+/// (BuildScene) and the plugins able to run it (WhyPluginCannotRun). @throws InputError starting
+/// with where ([instance] or [scene] in the file).
+PointProblem BuildProblem(const ExperimentConfig& config);
 
 /// The part of a point after its config is resolved and its instance built: paper frame,
 /// reference solve (if [solver]; sampled into row.optimal when `record`), simulation (recorded

@@ -1,7 +1,7 @@
 // The scene model (docs/scenes.md): what a scene needs of its plugins, the paper's instance as a
 // scene, BuildScene's checks, the host's queries, and the collision test against a brute-force
 // check of its own (sampled points of the payload and the robot discs, inside tests written here).
-#include "scene.h"
+#include "scene_model.h"
 
 #include <gtest/gtest.h>
 

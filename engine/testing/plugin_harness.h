@@ -3,14 +3,19 @@
 #ifndef LADDER_TESTING_PLUGIN_HARNESS_H_
 #define LADDER_TESTING_PLUGIN_HARNESS_H_
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
+#include "scene_model.h"
 #include "simulation.h"
 
 namespace ladder::testing {
@@ -138,6 +143,148 @@ class WorldUnderTest {
   PluginInfo info_;
   ParamArguments values_;
   PluginObject object_;
+  char error_[512] = "";
+};
+
+/// `scene` with its reference_length (l_ref) set to the payload's diameter: the largest distance
+/// between two of its attachment points, as BuildScene sets it (l for a segment, 0 when they all
+/// coincide).
+inline Scene WithDiameter(Scene scene) {
+  double diameter = 0.0;
+  for (const Vec2& a : scene.attachment) {
+    for (const Vec2& b : scene.attachment) diameter = std::max(diameter, (a - b).norm());
+  }
+  scene.reference_length = diameter;
+  return scene;
+}
+
+/// Robots' commands held as the C array a world's world_step_scene receives, for calling a
+/// physics model's Step(SceneCommands) directly. The view points into this holder: keep it alive
+/// while the view is used.
+class CommandArray {
+ public:
+  /// commands[i] is robot i's target velocity.
+  explicit CommandArray(const std::vector<Vec2>& commands) {
+    c_.reserve(commands.size());
+    for (const Vec2& v : commands) c_.push_back(ToC(v));
+  }
+  /// The view a model's Step(SceneCommands) takes.
+  SceneCommands view() const { return SceneCommands(c_.data(), c_.size()); }
+  /// The C array, as a table's world_step_scene takes it.
+  const ladder_vec2* data() const { return c_.data(); }
+  size_t size() const { return c_.size(); }
+
+ private:
+  std::vector<ladder_vec2> c_;
+};
+
+/// What a world reported after a scene's reset or step (ladder_scene_state), in C++ terms: one
+/// entry per robot in each list.
+struct SceneWorldResult {
+  std::vector<Vec2> position;    ///< robot centres p_i
+  std::vector<Vec2> attachment;  ///< P_i: where the payload's point i is
+  std::vector<Vec2> spring;      ///< x_i = P_i - p_i, as the world reported it
+  std::vector<Vec2> force;       ///< h_i: force on robot i from the payload
+  Pose payload;                  ///< the payload's pose
+  int32_t contact = -1;          ///< -1, a robot's index, or robot_count for the payload
+};
+
+/// One instance of a world plugin driven through its scene functions (world_reset_scene,
+/// world_step_scene), as the engine drives it (engine/src/simulation.cc, SimulateScene): the
+/// scene's C view (SceneC) and the state's arrays live here, from one Reset to the next. Before
+/// Reset every array of the state is NaN and the contact kUnwrittenContact, so what a world leaves
+/// unwritten shows in the result.
+class SceneWorldUnderTest {
+ public:
+  /// The contact the state holds before Reset (the world must set -1 or a part's index).
+  static constexpr int32_t kUnwrittenContact = std::numeric_limits<int32_t>::min();
+
+  /// An instance of world `info` with the plugin's defaults, some replaced by name (ParamArgs).
+  /// @throws std::invalid_argument if `info` is not a world with scene functions or names a
+  /// parameter it does not declare; std::runtime_error (RuntimeFailure) if creation fails.
+  explicit SceneWorldUnderTest(const PluginInfo& info,
+                               const std::map<std::string, double>& params = {},
+                               const std::map<std::string, std::string>& texts = {})
+      : info_(RequireSceneWorld(info)),
+        arguments_(ParamArgs(info_, params, texts)),
+        object_(info_, arguments_) {}
+  /// The world called `name` in `registry`. @throws as the other constructor, and as
+  /// PluginRegistry::Require for a name it does not have.
+  SceneWorldUnderTest(const PluginRegistry& registry, std::string_view name,
+                      const std::map<std::string, double>& params = {},
+                      const std::map<std::string, std::string>& texts = {})
+      : SceneWorldUnderTest(registry.Require(LADDER_KIND_WORLD, name), params, texts) {}
+  SceneWorldUnderTest(const SceneWorldUnderTest&) = delete;
+  SceneWorldUnderTest& operator=(const SceneWorldUnderTest&) = delete;
+
+  /// world_reset_scene with `scene` as given (its reference_length too; see WithDiameter).
+  /// @throws std::runtime_error with the plugin's message if it reports an error.
+  SceneWorldResult Reset(const Scene& scene) {
+    scene_ = std::make_unique<SceneC>(scene);
+    const size_t n = scene.robot_count();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    position_.assign(n, ToC(Vec2(nan, nan)));
+    attachment_ = spring_ = force_ = position_;
+    state_ = ladder_scene_state{};
+    state_.struct_size = sizeof state_;
+    state_.robot_count = static_cast<uint32_t>(n);
+    state_.position = position_.data();
+    state_.attachment = attachment_.data();
+    state_.spring = spring_.data();
+    state_.force = force_.data();
+    state_.payload = ToC(Pose{Vec2(nan, nan), nan});
+    state_.contact = kUnwrittenContact;
+    Check(info_.table->world_reset_scene(object_.get(), &scene_->c(), &state_, error_,
+                                         sizeof error_));
+    return Result();
+  }
+  /// world_step_scene with robot i's target velocity commands[i].
+  /// @throws std::logic_error before Reset; std::invalid_argument unless there is one command per
+  /// robot; std::runtime_error with the plugin's message if it reports an error.
+  SceneWorldResult Step(const std::vector<Vec2>& commands) {
+    if (scene_ == nullptr) throw std::logic_error("SceneWorldUnderTest: Step before Reset");
+    if (commands.size() != state_.robot_count) {
+      throw std::invalid_argument("SceneWorldUnderTest: " + std::to_string(commands.size()) +
+                                  " commands for " + std::to_string(state_.robot_count) +
+                                  " robots");
+    }
+    const CommandArray c(commands);
+    Check(info_.table->world_step_scene(object_.get(), c.data(), &state_, error_, sizeof error_));
+    return Result();
+  }
+  const PluginInfo& info() const { return info_; }
+  const std::vector<double>& values() const { return arguments_.numbers; }
+  const ParamArguments& arguments() const { return arguments_; }
+
+ private:
+  static const PluginInfo& RequireSceneWorld(const PluginInfo& info) {
+    if (info.table == nullptr || info.kind() != LADDER_KIND_WORLD || !info.HasSceneFunctions()) {
+      throw std::invalid_argument("SceneWorldUnderTest: " + info.path +
+                                  " is not a world with scene functions");
+    }
+    return info;
+  }
+  SceneWorldResult Result() const {
+    SceneWorldResult r;
+    for (size_t i = 0; i < state_.robot_count; ++i) {
+      r.position.push_back(ToVec2(position_[i]));
+      r.attachment.push_back(ToVec2(attachment_[i]));
+      r.spring.push_back(ToVec2(spring_[i]));
+      r.force.push_back(ToVec2(force_[i]));
+    }
+    r.payload = FromC(state_.payload);
+    r.contact = state_.contact;
+    return r;
+  }
+  void Check(int32_t rc) const {
+    if (rc != LADDER_OK) throw std::runtime_error(error_);
+  }
+  PluginInfo info_;
+  ParamArguments arguments_;
+  PluginObject object_;
+  std::unique_ptr<SceneC> scene_;
+  std::vector<ladder_vec2> position_, attachment_, spring_, force_;
+  ladder_scene_state state_{};
   char error_[512] = "";
 };
 

@@ -177,3 +177,64 @@ target_compile_definitions(keys_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladde
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(keys_cli_test ladder ladder_plugin_alg2 ladder_plugin_ideal_spring)
 gtest_discover_tests(keys_cli_test)
+
+# Plugins as users built them against the ABI 1.3 SDK (tests/e2e/fixtures/abi_1_3/README.md): the
+# frozen 1.3 headers and Eigen are their whole include path (not ladder_add_plugin, whose
+# Ladder::sdk would put today's engine/include on it), and they land in a folder of their own.
+set(LADDER_ABI_1_3_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/abi_1_3)
+set(LADDER_ABI_1_3_OUTPUT_DIR ${PROJECT_BINARY_DIR}/test-fixtures/abi_1_3)
+set(LADDER_ABI_1_3_TARGETS "")
+# ladder_abi_1_3_fixture(<name> <folder> <source>): <LADDER_ABI_1_3_OUTPUT_DIR>/<name>.so from
+# fixtures/abi_1_3/<folder>/<source>.
+function(ladder_abi_1_3_fixture name folder source)
+  set(target ladder_abi_1_3_${name})
+  add_library(${target} MODULE ${LADDER_ABI_1_3_SOURCE_DIR}/${folder}/${source})
+  target_include_directories(${target} PRIVATE ${LADDER_ABI_1_3_SOURCE_DIR}
+                             ${LADDER_ABI_1_3_SOURCE_DIR}/${folder})
+  target_link_libraries(${target} PRIVATE Eigen3::Eigen)
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME ${name}
+    LIBRARY_OUTPUT_DIRECTORY ${LADDER_ABI_1_3_OUTPUT_DIR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  set(LADDER_ABI_1_3_TARGETS ${LADDER_ABI_1_3_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+ladder_abi_1_3_fixture(alg1_v13 alg1_v13 alg1_controller.cc)
+ladder_abi_1_3_fixture(ideal_spring_v13 ideal_spring_v13 ideal_spring_world.cc)
+ladder_abi_1_3_fixture(scaffold_v13 scaffold_v13 scaffold_v13.cc)
+
+# Those plugins load in today's ladder, give today's alg1 and ideal_spring results bit for bit, and
+# are refused with the reason in the scenes they cannot handle.
+add_executable(abi_compat_test abi_compat_test.cc)
+target_link_libraries(abi_compat_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(abi_compat_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_ABI_1_3_DIR="${LADDER_ABI_1_3_OUTPUT_DIR}"
+                           LADDER_ABI_1_3_SOURCE_DIR="${LADDER_ABI_1_3_SOURCE_DIR}"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LADDER_COMPILE_COMMANDS="${PROJECT_BINARY_DIR}/compile_commands.json")
+add_dependencies(abi_compat_test ladder ${LADDER_ABI_1_3_TARGETS} ladder_plugin_alg1
+                 ladder_plugin_ideal_spring ladder_plugin_goal_seeker ladder_plugin_chen_optimal)
+gtest_discover_tests(abi_compat_test PROPERTIES TIMEOUT 300)
+
+# Runs of scenes with the real plugins (docs/scenes.md): rigidity, rigid motions, relabelling, and
+# collisions against an exact check of the test's own.
+add_executable(scene_properties_test scene_properties_test.cc)
+target_link_libraries(scene_properties_test PRIVATE ladder_testing)
+target_compile_definitions(scene_properties_test PRIVATE
+  LADDER_PLUGIN_DIR="${LADDER_PLUGIN_OUTPUT_DIR}")
+add_dependencies(scene_properties_test ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_goal_seeker)
+gtest_discover_tests(scene_properties_test)
+
+# Scenes through the CLI and the results DB of schema 3: the example scenes, the rows of scenes,
+# and a DB of schema 2 read, migrated after a copy, and merged.
+add_executable(scene_db_test scene_db_test.cc)
+target_link_libraries(scene_db_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(scene_db_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(scene_db_test ladder ladder_reports_module ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_plugin_goal_seeker)
+gtest_discover_tests(scene_db_test PROPERTIES TIMEOUT 300)

@@ -159,6 +159,9 @@ TEST(GeometryTypes, TheSourcesAreFound) {
   // vacuous.
   EXPECT_FALSE(Find(std::regex(R"(\bcv::Point\b)"), "reports/src/canvas.cc").empty());
   EXPECT_FALSE(Find(std::regex(R"(\bladder_vec2\b)"), "engine/include/ladder/plugin.h").empty());
+  // The frozen 1.3 SDK the rules below allow is where it was put.
+  EXPECT_FALSE(
+      Find(std::regex(R"(\bladder_vec2\b)"), "tests/e2e/fixtures/abi_1_3/ladder/plugin.h").empty());
 }
 
 // OpenCV's points (and its small vectors) are made in one place: Canvas, at the drawing calls.
@@ -168,28 +171,43 @@ TEST(GeometryTypes, OpenCvPointsOnlyAtTheCanvasDrawingCalls) {
                {"reports/src/canvas.cc"});
 }
 
+// The frozen copies of the ABI 1.3 SDK as released (tests/e2e/fixtures/abi_1_3/README.md): the ABI
+// and the SDK of that version, so they name ladder_vec2 where today's ABI and SDK do; they are
+// never edited, so they cannot follow a rule made after them.
+const std::vector<std::string> kFrozenSdk = {"tests/e2e/fixtures/abi_1_3/ladder/plugin_abi.h",
+                                             "tests/e2e/fixtures/abi_1_3/ladder/plugin.h"};
+
+// `list` and the frozen SDK.
+std::vector<std::string> WithFrozenSdk(std::vector<std::string> list) {
+  list.insert(list.end(), kFrozenSdk.begin(), kFrozenSdk.end());
+  return list;
+}
+
 // The C ABI's vector is named only by the ABI, the SDK's conversions and views (ladder/plugin.h,
 // ladder/scene.h), where the engine calls a plugin's C table, the C view of a scene the engine
-// hands to plugins (SceneC), and the test harness that calls a table the same way.
+// hands to plugins (SceneC), and the test harness that calls a table the same way; and by the
+// frozen copies of the released 1.3 SDK.
 TEST(GeometryTypes, TheCAbiVectorOnlyAtTheAbiBoundary) {
   ExpectOnlyIn(
       std::regex(R"(\bladder_vec2\b)"),
       "the C ABI's ladder_vec2 outside the ABI boundary; use ladder::Vec2 "
       "(ToVec2/ToC convert)",
-      {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
-       "engine/include/ladder/scene.h", "engine/src/simulation.cc", "engine/src/reference.cc",
-       "engine/src/scene.h", "engine/src/scene.cc", "engine/testing/plugin_harness.h"});
+      WithFrozenSdk({"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
+                     "engine/include/ladder/scene.h", "engine/src/simulation.cc",
+                     "engine/src/reference.cc", "engine/src/scene_model.h",
+                     "engine/src/scene_model.cc", "engine/testing/plugin_harness.h"}));
 }
 
 // No arithmetic of its own on the C struct: a function taking a ladder_vec2 is a helper doing what
 // Vec2 does; only the ABI's own signatures, the SDK's conversions and adapters may, and the
-// engine's callbacks whose C signatures take them: the solver sink and the scene queries.
+// engine's callbacks whose C signatures take them: the solver sink and the scene queries. The
+// frozen 1.3 SDK is the ABI and the SDK of its version, so it may too.
 TEST(GeometryTypes, NoHelpersOnTheCAbiVector) {
-  ExpectOnlyIn(
-      std::regex(R"([(,]\s*(const\s+)?ladder_vec2\b)"),
-      "a function of ladder_vec2; convert with ToVec2 and use Vec2's own operations",
-      {"engine/include/ladder/plugin_abi.h", "engine/include/ladder/plugin.h",
-       "engine/include/ladder/scene.h", "engine/src/reference.cc", "engine/src/simulation.cc"});
+  ExpectOnlyIn(std::regex(R"([(,]\s*(const\s+)?ladder_vec2\b)"),
+               "a function of ladder_vec2; convert with ToVec2 and use Vec2's own operations",
+               WithFrozenSdk({"engine/include/ladder/plugin_abi.h",
+                              "engine/include/ladder/plugin.h", "engine/include/ladder/scene.h",
+                              "engine/src/reference.cc", "engine/src/simulation.cc"}));
 }
 
 // The robot link's numbers on the wire are two doubles a vector; only its codec sees them so.

@@ -130,11 +130,18 @@ TEST(Layering, EachModuleIncludesOnlyFromTheModulesItMayUse) {
   namespace fs = std::filesystem;
   const fs::path root = LADDER_SOURCE_DIR;
   std::vector<std::string> files;  // repository paths of the C and C++ sources and headers
+  // Left out: the frozen ABI 1.3 SDK and the plugins built against it alone
+  // (tests/e2e/fixtures/abi_1_3/README.md). Its ladder/plugin.h and the alg1_law.h copied beside
+  // its ALG1 are no header the modules include, only namesakes that would make every include of
+  // them ambiguous.
+  const std::string frozen = "tests/e2e/fixtures/abi_1_3/";
   for (const char* top : {"engine", "plugins", "reports", "hw_drivers", "tests"}) {
     for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
       const std::string ext = entry.path().extension().string();
-      if (entry.is_regular_file() && (ext == ".h" || ext == ".cc" || ext == ".in")) {
-        files.push_back(fs::relative(entry.path(), root).generic_string());
+      const std::string path = fs::relative(entry.path(), root).generic_string();
+      if (entry.is_regular_file() && (ext == ".h" || ext == ".cc" || ext == ".in") &&
+          path.rfind(frozen, 0) != 0) {
+        files.push_back(path);
       }
     }
   }

@@ -85,7 +85,7 @@ TEST(PluginSdk, EveryCommandOfThePluginGuideWorksAsWritten) {
   }
   EXPECT_NE(r.out.find("100% tests passed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("my_controller.so: a usable ladder plugin"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("ABI          1.3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ABI          1.4"), std::string::npos) << r.out;
   // The scaffold builds Release when no build type is given.
   EXPECT_NE(r.out.find("  build        optimised, assertions off (NDEBUG)\n"), std::string::npos)
       << r.out;
@@ -417,7 +417,7 @@ TEST(PluginProvenance, ASchema1DbIsMigratedKeepingEveryStoredRow) {
   const CliResult again = testing::RunProgram(LADDER_CLI, {"run", config, "--db", db, "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(testing::QueryRows(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
-            std::vector<std::string>{"2"});
+            std::vector<std::string>{"3"});
   std::vector<std::string> after = testing::QueryRows(db, stored);
   ASSERT_EQ(after.size(), 2 * before.size());
   after.resize(before.size());

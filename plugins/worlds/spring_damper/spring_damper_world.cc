@@ -2,7 +2,9 @@
 // mass and inertia, joined to each robot by a spring and a damper; velocity-controlled robots with
 // a maximum speed and acceleration that yield to the force they sense. The physics is in
 // engine/physics/spring_damper_model.h; docs/spring-damper.md gives the model, its parameters and
-// units.
+// units. In a scene of n robots (docs/spring-damper.md, "Scenes of n robots") the ladder is a
+// rigid payload with n attachment points and every robot has its own limits; that physics is in
+// engine/physics/spring_damper_scene_model.h, and the paper's instance keeps its own model.
 #include <gsl/gsl_errno.h>
 
 #include <memory>
@@ -10,6 +12,7 @@
 
 #include "ladder/plugin.h"
 #include "spring_damper_model.h"
+#include "spring_damper_scene_model.h"
 
 namespace ladder::spring_damper {
 
@@ -19,7 +22,8 @@ class SpringDamperWorld {
   static constexpr const char* kVersion = "1.0.0";
   static constexpr const char* kDescription =
       "rigid ladder with mass, spring and damper at each end, robots with speed and acceleration "
-      "limits yielding to the sensed force (w = v + k_a f)";
+      "limits yielding to the sensed force (w = v + k_a f); any scene: a rigid payload with a "
+      "spring and damper at each attachment point, each robot with its own limits";
   static constexpr ParamSpec kParams[] = {
       DoubleParam("mass", 1.0, 1e-9, 1e9, "ladder mass (mass units)"),
       DoubleParam("stiffness", 1.0, 0.0, 1e9, "each spring, force per length unit"),
@@ -34,6 +38,9 @@ class SpringDamperWorld {
                 "false: each robot limits its own"),
       DoubleParam("substep", 0.05, 1e-6, 1.0, "largest integrator step, in control steps"),
       DoubleParam("tolerance", 1e-9, 1e-14, 1e-3, "integrator error per step (abs and rel)")};
+  // Obstacles are the engine's to check; this world only moves the robots and the payload.
+  static constexpr uint32_t kSceneSupport =
+      LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit SpringDamperWorld(const ParamValues& params) {
     static std::once_flag once;  // GSL's failures are reported as errors of the run
@@ -48,6 +55,7 @@ class SpringDamperWorld {
     p.substep = params.Double("substep");
     p.tolerance = params.Double("tolerance");
     model_ = std::make_unique<Model>(p);
+    scene_model_ = std::make_unique<SceneModel>(p);
   }
 
   void Reset(const Instance& instance, WorldState* state) {
@@ -60,8 +68,19 @@ class SpringDamperWorld {
     model_->Report(state);
   }
 
+  void Reset(const SceneView& scene, SceneState& state) {
+    scene_model_->Reset(scene);
+    scene_model_->Report(state);
+  }
+
+  void Step(const SceneCommands& commands, SceneState& state) {
+    scene_model_->Step(commands);
+    scene_model_->Report(state);
+  }
+
  private:
-  std::unique_ptr<Model> model_;
+  std::unique_ptr<Model> model_;             // the paper's instance: two robots, a rod
+  std::unique_ptr<SceneModel> scene_model_;  // a scene: n robots, a rigid payload
 };
 
 }  // namespace ladder::spring_damper

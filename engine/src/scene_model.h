@@ -2,8 +2,8 @@
 // point with its own capabilities, start and goal, and static obstacles with optional workspace
 // bounds. The paper's instance is the scene of two equal robots carrying a segment in the empty
 // plane; SceneOfInstance makes it, and such a scene runs through the paper's ABI exactly as before.
-#ifndef LADDER_ENGINE_SCENE_H_
-#define LADDER_ENGINE_SCENE_H_
+#ifndef LADDER_ENGINE_SCENE_MODEL_H_
+#define LADDER_ENGINE_SCENE_MODEL_H_
 
 #include <cstdint>
 #include <optional>
@@ -124,9 +124,14 @@ std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec
 double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
                  const std::vector<Vec2>& attachment);
 
+/// The SHA-256 (hex) of a canonical text of the scene: every number of it as its exact bits
+/// (attachment points, robots, starts, goals, obstacles, bounds, contact tolerance, dt). Two runs
+/// with the same hash posed the same problem, whatever config gave it.
+std::string SceneSha256(const Scene& scene);
+
 /// "robot 3" or "the payload".
 std::string PartName(const Scene& scene, size_t part);
 
 }  // namespace ladder
 
-#endif  // LADDER_ENGINE_SCENE_H_
+#endif  // LADDER_ENGINE_SCENE_MODEL_H_

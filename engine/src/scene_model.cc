@@ -1,13 +1,15 @@
-#include "scene.h"
+#include "scene_model.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "error.h"
 #include "instance.h"
 #include "plugin_registry.h"
 #include "scene_geometry.h"
+#include "sha256.h"
 #include "text.h"
 
 namespace ladder {
@@ -378,6 +380,42 @@ double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
     });
   }
   return std::max(best, 0.0);
+}
+
+std::string SceneSha256(const Scene& scene) {
+  std::string text = "ladder scene 1\n";
+  auto number = [&](double v) {
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%a ", v);
+    text += buffer;
+  };
+  auto point = [&](const Vec2& p) {
+    number(p.x());
+    number(p.y());
+  };
+  for (size_t i = 0; i < scene.robot_count(); ++i) {
+    point(scene.attachment[i]);
+    number(scene.robots[i].max_speed);
+    number(scene.robots[i].max_accel);
+    number(scene.robots[i].radius);
+    point(scene.start[i]);
+    point(scene.goal[i]);
+    text += "\n";
+  }
+  for (const auto& o : scene.obstacles) {
+    text += "obstacle ";
+    for (const Vec2& v : o) point(v);
+    text += "\n";
+  }
+  if (scene.has_bounds) {
+    text += "bounds ";
+    point(scene.bounds_min);
+    point(scene.bounds_max);
+    text += "\n";
+  }
+  number(scene.contact_tolerance);
+  number(scene.dt);
+  return Sha256Hex(text);
 }
 
 std::string PartName(const Scene& scene, size_t part) {

@@ -1,0 +1,227 @@
+// Scenes through the real CLI and the results DB of schema 3 (docs/scenes.md, docs/results-db.md):
+// every shipped example scene runs; a scene's rows hold its robots, collision, clearance and scene
+// hash, and a recorded run of three robots its every state; and a DB written by ladder before
+// schema 3 (tests/e2e/fixtures/results_v2.sql, from the results_v2.toml beside it) stays readable
+// by query and report, and is migrated, after a copy is kept, by the next run into it or by
+// `ladder migrate`, every stored row unchanged.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+#include "sqlite_rows.h"
+
+namespace ladder {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliResult;
+
+const std::string kSource = LADDER_SOURCE_DIR;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args, "");
+}
+
+std::string Dir(const std::string& name) {
+  return testing::ScratchDir(::testing::TempDir(), "ladder-scene-db-" + name);
+}
+
+TEST(SceneCli, EveryShippedExampleSceneRuns) {
+  const std::string dir = Dir("examples");
+  int configs = 0;
+  for (const auto& entry : fs::directory_iterator(kSource + "/configs/scenes")) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string db = (fs::path(dir) / (entry.path().stem().string() + ".db")).string();
+    const CliResult r = Ladder({"run", entry.path().string(), "--db", db, "--quiet", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["error"], 0) << entry.path();
+    EXPECT_GT(j["reached"].get<int>(), 0) << entry.path();
+    ++configs;
+  }
+  EXPECT_EQ(configs, 4);
+}
+
+TEST(SceneCli, OneSceneRunPrintsEveryRobot) {
+  const CliResult r = Ladder({"run", kSource + "/configs/scenes/triangle.toml", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "reached");
+  ASSERT_EQ(j["robots"].size(), 3u);
+  for (const auto& robot : j["robots"]) EXPECT_LE(robot["final_error"].get<double>(), 0.5);
+  EXPECT_TRUE(j["clearance"].is_null());  // the empty plane: nothing to meet
+  EXPECT_TRUE(j["L"].is_null());          // no paper frame for three robots
+  const CliResult text = Ladder({"run", kSource + "/configs/scenes/triangle.toml"});
+  EXPECT_NE(text.out.find("scene          3 robots, 0 obstacles\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("path_lengths   "), std::string::npos) << text.out;
+}
+
+TEST(SceneDb, ARunOfASceneStoresItsRobotsCollisionClearanceAndHash) {
+  const std::string dir = Dir("rows");
+  const std::string db = (fs::path(dir) / "o.db").string();
+  const CliResult r =
+      Ladder({"run", kSource + "/configs/scenes/paper-with-obstacle.toml", "--db", db, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(1 reached, 0 timeout, 0 error, 1 collision)"), std::string::npos) << r.out;
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT point_index, status, robot_count, collision_part, "
+                               "collision_step = steps, clearance > 0, length(scene_sha256), "
+                               "error FROM runs ORDER BY point_index"),
+            (std::vector<std::string>{"0|reached|2|NULL|NULL|1|64|NULL",
+                                      "1|collision|2|the payload|1|0|64|the payload met obstacle "
+                                      "0 at step 148"}));
+  // One row per robot, its path length the run's own column.
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT count(*), sum(m.path_length = CASE m.robot WHEN 0 THEN "
+                               "r.path_length_a ELSE r.path_length_b END), count(m.max_sigma), "
+                               "count(m.final_error) FROM robot_metrics m JOIN runs r ON r.id = "
+                               "m.run_id"),
+            std::vector<std::string>{"4|4|4|4"});
+  // The two points pose different scenes (the obstacle moved) of one instance.
+  EXPECT_EQ(testing::QueryRows(db, "SELECT count(DISTINCT scene_sha256) FROM runs"),
+            std::vector<std::string>{"2"});
+}
+
+TEST(SceneDb, ARecordedRunOfThreeRobotsKeepsEveryState) {
+  const std::string dir = Dir("record");
+  const std::string db = (fs::path(dir) / "t.db").string();
+  const CliResult r = Ladder({"run", kSource + "/configs/scenes/triangle.toml", "--db", db, "-q",
+                              "--set", "run.record=\"all\""});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> steps = testing::QueryRows(db, "SELECT steps FROM runs");
+  ASSERT_EQ(steps.size(), 1u);
+  const int states = std::stoi(steps[0]) + 1;
+  EXPECT_EQ(
+      testing::QueryRows(db,
+                         "SELECT count(*), count(DISTINCT t), min(robot), max(robot) FROM "
+                         "scene_trajectories"),
+      std::vector<std::string>{std::to_string(3 * states) + "|" + std::to_string(states) + "|0|2"});
+  // Sigma as stored is the largest the row says, robot by robot.
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT count(*) FROM robot_metrics m WHERE m.max_sigma = (SELECT "
+                               "max(sigma) FROM scene_trajectories s WHERE s.robot = m.robot)"),
+            std::vector<std::string>{"3"});
+  // The paper's two-robot table holds no three-robot run.
+  EXPECT_EQ(testing::QueryRows(db, "SELECT count(*) FROM trajectories"),
+            std::vector<std::string>{"0"});
+}
+
+// The fixture, loaded into a DB file as ladder wrote it before schema 3.
+std::string VersionTwoDb(const std::string& dir, const std::string& name) {
+  const std::string db = (fs::path(dir) / name).string();
+  fs::remove(db);
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  const std::string sql = testing::ReadWholeFile(kSource + "/tests/e2e/fixtures/results_v2.sql");
+  EXPECT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(h);
+  sqlite3_close(h);
+  return db;
+}
+
+const char* kStored =
+    "SELECT r.id, r.point_index, r.point_key, r.status, r.steps, r.optimal_time, r.ratio, "
+    "r.max_sigma, r.path_length_a, r.path_length_b, r.params_json FROM runs r ORDER BY r.id";
+const char* kSamples =
+    "SELECT run_id, t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b FROM trajectories "
+    "ORDER BY rowid";
+
+TEST(SceneDb, ADbOfSchemaTwoIsReadAsItIs) {
+  const std::string dir = Dir("read");
+  const std::string db = VersionTwoDb(dir, "old.db");
+  const CliResult q = Ladder({"query", db, "SELECT count(*) FROM runs", "--format", "csv"});
+  EXPECT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(q.out, "count(*)\n3\n");
+  const CliResult report = Ladder({"report", db, "-o", (fs::path(dir) / "report").string()});
+  EXPECT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "index.html"));
+  EXPECT_EQ(testing::QueryRows(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::vector<std::string>{"2"});
+  EXPECT_FALSE(fs::exists(db + ".schema-2.bak"));
+}
+
+TEST(SceneDb, WritingToADbOfSchemaTwoMigratesItAfterACopy) {
+  const std::string dir = Dir("write");
+  const std::string db = VersionTwoDb(dir, "old.db");
+  const std::vector<std::string> before = testing::QueryRows(db, kStored);
+  const std::vector<std::string> samples = testing::QueryRows(db, kSamples);
+  ASSERT_EQ(before.size(), 3u);
+  const CliResult r =
+      Ladder({"run", kSource + "/tests/e2e/fixtures/results_v2.toml", "--db", db, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "ladder: warning: the results DB '" + db +
+                       "' had schema version 2 and was migrated to 3 (docs/results-db.md); its "
+                       "copy as it was is '" +
+                       db + ".schema-2.bak', which older versions of ladder can still write to\n");
+  EXPECT_EQ(testing::QueryRows(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::vector<std::string>{"3"});
+  std::vector<std::string> after = testing::QueryRows(db, kStored);
+  ASSERT_EQ(after.size(), 6u);
+  after.resize(3);
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(testing::QueryRows(db, kSamples).size(), 2 * samples.size());
+  // The old runs: two robots, their path lengths; sigma and errors per robot were not recorded.
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT r.experiment_id, count(*), sum(r.robot_count = 2), "
+                               "count(m.max_sigma), count(r.scene_sha256) FROM runs r JOIN "
+                               "robot_metrics m ON m.run_id = r.id GROUP BY 1 ORDER BY 1"),
+            (std::vector<std::string>{"1|6|6|0|0", "2|6|6|6|6"}));
+  // The copy is the DB as it was: schema 2, its rows.
+  const std::string copy = db + ".schema-2.bak";
+  EXPECT_EQ(testing::QueryRows(copy, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::vector<std::string>{"2"});
+  EXPECT_EQ(testing::QueryRows(copy, kStored), before);
+  EXPECT_EQ(testing::QueryRows(db, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+}
+
+TEST(SceneDb, LadderMigrateMigratesOnceAndKeepsEachCopy) {
+  const std::string dir = Dir("migrate");
+  const std::string db = VersionTwoDb(dir, "old.db");
+  const std::vector<std::string> before = testing::QueryRows(db, kStored);
+  const CliResult first = Ladder({"migrate", db, "--json"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json j = nlohmann::json::parse(first.out);
+  EXPECT_EQ(j["from"], 2);
+  EXPECT_EQ(j["to"], 3);
+  EXPECT_EQ(j["migrated"], true);
+  EXPECT_EQ(j["backup"], db + ".schema-2.bak");
+  EXPECT_EQ(testing::QueryRows(db, kStored), before);
+  const CliResult again = Ladder({"migrate", db});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, db + " has schema version 3 already; nothing to do\n");
+  // A second old DB at the same path keeps the first copy and makes its own.
+  VersionTwoDb(dir, "old.db");
+  const CliResult third = Ladder({"migrate", db});
+  EXPECT_EQ(third.exit_code, 0) << third.err;
+  EXPECT_EQ(third.out, "migrated " + db + " from schema version 2 to 3; its copy as it was is " +
+                           db + ".schema-2.1.bak\n");
+  EXPECT_TRUE(fs::exists(db + ".schema-2.bak"));
+  // What is not a results DB is refused, and nothing is created.
+  const CliResult missing = Ladder({"migrate", (fs::path(dir) / "none.db").string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "none.db"));
+}
+
+TEST(SceneDb, MergeCarriesARunOfSchemaTwoAsMigrationWould) {
+  const std::string dir = Dir("merge");
+  const std::string db = VersionTwoDb(dir, "old.db");
+  const std::string out = (fs::path(dir) / "merged.db").string();
+  const CliResult r = Ladder({"merge", out, db});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::QueryRows(out,
+                               "SELECT count(*), sum(r.robot_count = 2), sum(m.path_length = CASE "
+                               "m.robot WHEN 0 THEN r.path_length_a ELSE r.path_length_b END) FROM "
+                               "runs r JOIN robot_metrics m ON m.run_id = r.id"),
+            std::vector<std::string>{"6|6|6"});
+  EXPECT_EQ(testing::QueryRows(out, "SELECT count(*) FROM trajectories"),
+            testing::QueryRows(db, "SELECT count(*) FROM trajectories"));
+}
+
+}  // namespace
+}  // namespace ladder
