@@ -133,6 +133,18 @@ class LoopLimits {
   double last_check_s_ = 0.0;
 };
 
+// The run's end: its status, message and wall time.
+RunMetrics Finish(RunMetrics& m, RunStatus status, std::string error,
+                  std::chrono::steady_clock::time_point started) {
+  m.status = status;
+  m.reached = status == RunStatus::kReached;
+  m.error = std::move(error);
+  m.wall_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                  std::chrono::steady_clock::now() - started)
+                  .count();
+  return m;
+}
+
 // A plugin can drive a sum or a square past double range with every position finite; an
 // infinite or NaN metric is no result, so the run ends with an error saying which (unless it
 // failed already), and the metric is NaN (stored as NULL, printed as null).
@@ -168,13 +180,7 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   RunMetrics m;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](RunStatus status, std::string error) {
-    m.status = status;
-    m.reached = status == RunStatus::kReached;
-    m.error = std::move(error);
-    m.wall_us = std::chrono::duration_cast<std::chrono::microseconds>(
-                    std::chrono::steady_clock::now() - started)
-                    .count();
-    return m;
+    return Finish(m, status, std::move(error), started);
   };
 
   std::optional<PluginObject> world, ctrl_a, ctrl_b;
@@ -303,13 +309,7 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
   RunMetrics m;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](RunStatus status, std::string error) {
-    m.status = status;
-    m.reached = status == RunStatus::kReached;
-    m.error = std::move(error);
-    m.wall_us = std::chrono::duration_cast<std::chrono::microseconds>(
-                    std::chrono::steady_clock::now() - started)
-                    .count();
-    return m;
+    return Finish(m, status, std::move(error), started);
   };
   const size_t n = scene.robot_count();
   const uint32_t needs = scene.Needs();

@@ -113,6 +113,22 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
 
 namespace {
 
+// The row's columns of a run's metrics, both paths alike.
+void FillRow(const RunMetrics& m, PointResult& result) {
+  RunRecord& row = result.row;
+  row.status = RunStatusName(m.status);
+  row.steps = m.steps;
+  row.reached = m.reached;
+  row.max_sigma = m.max_sigma;
+  row.mean_sigma = m.mean_sigma;
+  row.path_length_a = m.path_length_a;
+  row.path_length_b = m.path_length_b;
+  row.error = m.error;
+  row.wall_us = m.wall_us;
+  result.final_error_a = m.final_error_a;
+  result.final_error_b = m.final_error_b;
+}
+
 // The paper's instance of a two-robot scene: robot 0 is A, robot 1 is B.
 Instance InstanceOfTwo(const Scene& scene) {
   return Instance{scene.start[0],
@@ -171,17 +187,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
   for (size_t i = 0; i < scene.robot_count(); ++i) {
     row.robots.push_back({m.path_length[i], m.robot_max_sigma[i], m.final_error[i]});
   }
-  row.status = RunStatusName(m.status);
-  row.steps = m.steps;
-  row.reached = m.reached;
-  row.max_sigma = m.max_sigma;
-  row.mean_sigma = m.mean_sigma;
-  row.path_length_a = m.path_length_a;
-  row.path_length_b = m.path_length_b;
-  row.error = m.error;
-  row.wall_us = m.wall_us;
-  result.final_error_a = m.final_error_a;
-  result.final_error_b = m.final_error_b;
+  FillRow(m, result);
   SceneRunMetrics& sm = result.scene.emplace();
   sm.robot_count = scene.robot_count();
   sm.obstacle_count = scene.obstacles.size();
@@ -240,17 +246,7 @@ void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& proble
       config.controller.values, instance,
       SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
       record ? &row.trajectory : nullptr);
-  row.status = RunStatusName(m.status);
-  row.steps = m.steps;
-  row.reached = m.reached;
-  row.max_sigma = m.max_sigma;
-  row.mean_sigma = m.mean_sigma;
-  row.path_length_a = m.path_length_a;
-  row.path_length_b = m.path_length_b;
-  row.error = m.error;
-  row.wall_us = m.wall_us;
-  result.final_error_a = m.final_error_a;
-  result.final_error_b = m.final_error_b;
+  FillRow(m, result);
   row.robots = {{m.path_length_a, m.max_sigma_a, m.final_error_a},
                 {m.path_length_b, m.max_sigma_b, m.final_error_b}};
   if (reference && reference->ok) {
