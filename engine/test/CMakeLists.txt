@@ -30,6 +30,7 @@ ladder_fixture(text_param plugins text_param_controller.cc)
 # handles only more robots (not obstacles or unequal robots).
 ladder_fixture(scene_world plugins scene_world.cc)
 ladder_fixture(scene_controller plugins scene_controller.cc)
+ladder_fixture(scene_lower_bound plugins scene_lower_bound_solver.cc)
 ladder_fixture(many_only plugins scene_controller.cc
                DEFINES FIXTURE_NAME="many_only" FIXTURE_SCENE_SUPPORT=LADDER_SCENE_MANY_ROBOTS)
 # Slow, hanging or exit()ing on purpose: the sweep's stop, wall-clock limit and exit() handling.

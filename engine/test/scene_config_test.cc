@@ -10,6 +10,7 @@
 #include "cli_runner.h"
 #include "config.h"
 #include "error.h"
+#include "experiment.h"
 #include "plugin_harness.h"
 #include "sha256.h"
 #include "sweep.h"
@@ -237,6 +238,32 @@ TEST_F(SceneConfigTest, ASceneFileGivesObstaclesAndBoundsAndItsHashIsStored) {
                 .find("--set scene.file: scene.file = \"missing.toml\" cannot be used: "),
             std::string::npos)
       << ErrorOf(config, {"scene.file=missing.toml"}, source);
+}
+
+// A solver with scene functions gives a scene's reference, through the engine's scene path.
+TEST_F(SceneConfigTest, ASolverOfScenesGivesTheReferenceOfAScene) {
+  std::string text = kScene;
+  text += "max_speeds = [1, 0.5, 1]\n[solver]\nplugin = \"scene_lower_bound\"\n";
+  const ExperimentConfig c = Parse(text);
+  const PointResult r = RunSingle(c);
+  ASSERT_TRUE(r.reference);
+  EXPECT_TRUE(r.reference->ok) << r.reference->message;
+  EXPECT_EQ(r.reference->message, "lower bound of 3 robots");
+  // Robot 1, the slow one, travels the farthest in time: its distance over 0.5.
+  const PointProblem p = BuildProblem(c);
+  double bound = 0.0;
+  for (size_t i = 0; i < 3; ++i) {
+    bound = std::max(bound, (p.scene.goal[i] - p.scene.start[i]).norm() /
+                                p.scene.robots[i].max_speed);
+  }
+  ASSERT_TRUE(r.row.optimal_time);
+  EXPECT_EQ(*r.row.optimal_time, bound);
+  EXPECT_EQ(r.row.status, "reached");
+  ASSERT_TRUE(r.row.ratio);
+  // No run beats the bound but by the arrival test's slack: the slow robot stops within the
+  // tolerance 0.5 of its goal, 0.5 / 0.5 = 1 time unit early at most.
+  EXPECT_GE(static_cast<double>(r.row.steps), bound - 1.0);
+  EXPECT_EQ(*r.row.ratio, static_cast<double>(r.row.steps) / bound);
 }
 
 // The resolver reads [scene] apart, as it reads the other sections (config_test.cc holds the
