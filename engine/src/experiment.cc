@@ -88,6 +88,16 @@ struct Experiment::Impl {
                        "; resume it with --shard " + std::to_string(last.shard_index) + "/" +
                        std::to_string(last.shard_count));
     }
+    // Rows of two versions of a scene file must not mix in one experiment either.
+    for (const SceneFileRecord& stored : store->StoredSceneFiles(last.id)) {
+      for (const SceneFileRecord& f : record.scene_files) {
+        if (f.path != stored.path || f.sha256 == stored.sha256) continue;
+        throw InputError("--resume: the scene file '" + f.path + "' has changed (SHA-256 " +
+                         ShortSha(f.sha256) + "...) since experiment " + std::to_string(last.id) +
+                         " was started with it (" + ShortSha(stored.sha256) +
+                         "...); restore it, or run without --resume to start a new experiment");
+      }
+    }
     // Rows of two builds of a plugin must not mix in one experiment (merge refuses them too).
     for (const PluginRecord& stored : store->StoredPlugins(last.id)) {
       for (const PluginRecord& p : plugins) {
@@ -133,6 +143,7 @@ struct Experiment::Impl {
     record.host = host;
     record.threads = threads;
     record.points = input.plan.size();
+    record.scene_files = SweepSceneFiles(input, registry);
     record.shard_index = options.shard_index;
     record.shard_count = options.shard_count;
 

@@ -50,6 +50,7 @@ struct Shard {
   StoredExperiment experiment;
   std::string engine_version, git_describe;
   std::vector<PluginRecord> plugins;
+  std::vector<SceneFileRecord> scene_files;  // schema 3; none before
   Statement runs;  // its runs in point order: run id, then kRunColumns
   bool has_row = false;
   int version = 0;  // its schema version
@@ -126,6 +127,16 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
     }
   }
   shard->version = version;
+  if (version >= 3) {
+    Statement f;
+    Prepare(shard->db,
+            "SELECT path, sha256 FROM scene_files WHERE experiment_id = ?1 ORDER BY path, sha256",
+            f, path);
+    sqlite3_bind_int64(f.s, 1, shard->experiment.id);
+    while (sqlite3_step(f.s) == SQLITE_ROW) {
+      shard->scene_files.push_back({Text(f.s, 0), Text(f.s, 1)});
+    }
+  }
   Prepare(shard->db,
           std::string("SELECT id, ") + (version >= 3 ? kRunColumns : kRunColumnsBefore3) +
               " FROM runs WHERE experiment_id = ?1 ORDER BY point_index",
@@ -177,6 +188,16 @@ void CheckCompatible(const std::vector<std::unique_ptr<Shard>>& shards) {
                "...); run every shard with the same build");
       }
     }
+    std::map<std::string, std::string> files;
+    for (const SceneFileRecord& f : first.scene_files) files[f.path] = f.sha256;
+    for (const SceneFileRecord& f : s->scene_files) {
+      const auto it = files.find(f.path);
+      if (it != files.end() && it->second != f.sha256) {
+        Refuse("the scene file '" + f.path + "' of '" + s->path + "' had another text (SHA-256 " +
+               f.sha256.substr(0, 12) + "...) than that of '" + first.path + "' (" +
+               it->second.substr(0, 12) + "...); run every shard with the same scene files");
+      }
+    }
   }
 }
 
@@ -223,6 +244,9 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
   std::vector<PluginRecord> plugin_list;
   plugin_list.reserve(plugins.size());
   for (const auto& [key, p] : plugins) plugin_list.push_back(p);
+  std::set<SceneFileRecord> files;
+  for (const auto& s : shards) files.insert(s->scene_files.begin(), s->scene_files.end());
+  record.scene_files.assign(files.begin(), files.end());
 
   MergeSummary summary;
   summary.points = first.points;

@@ -74,6 +74,9 @@ CREATE TABLE IF NOT EXISTS robot_metrics (
 CREATE TABLE IF NOT EXISTS scene_trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, robot INTEGER NOT NULL, x REAL, y REAL, ex REAL, ey REAL, sigma REAL);
+CREATE TABLE IF NOT EXISTS scene_files (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  path TEXT NOT NULL, sha256 TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS robot_metrics_by_run ON robot_metrics (run_id, robot);
 CREATE INDEX IF NOT EXISTS scene_trajectories_by_run ON scene_trajectories (run_id, t, robot);
 CREATE INDEX IF NOT EXISTS trajectories_by_run ON trajectories (run_id, t);
@@ -758,7 +761,40 @@ int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
     }
   }
   sqlite3_finalize(s);
+  sqlite3_prepare_v2(db_,
+                     "INSERT INTO scene_files (experiment_id, path, sha256) VALUES (?1, ?2, ?3)",
+                     -1, &s, nullptr);
+  for (const SceneFileRecord& f : e.scene_files) {
+    sqlite3_reset(s);
+    sqlite3_bind_int64(s, 1, id);
+    BindText(s, 2, f.path);
+    BindText(s, 3, f.sha256);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      sqlite3_finalize(s);
+      Fail("adding the scene files");
+    }
+  }
+  sqlite3_finalize(s);
   return id;
+}
+
+std::vector<SceneFileRecord> ResultsStore::StoredSceneFiles(int64_t experiment_id) {
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db_,
+                     "SELECT path, sha256 FROM scene_files WHERE experiment_id = ?1 "
+                     "ORDER BY path, sha256",
+                     -1, &s, nullptr);
+  sqlite3_bind_int64(s, 1, experiment_id);
+  std::vector<SceneFileRecord> out;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    auto text = [&](int c) {
+      const unsigned char* v = sqlite3_column_text(s, c);
+      return v != nullptr ? std::string(reinterpret_cast<const char*>(v)) : std::string();
+    };
+    out.push_back({text(0), text(1)});
+  }
+  sqlite3_finalize(s);
+  return out;
 }
 
 void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord>& runs) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "reference.h"
@@ -92,6 +93,16 @@ class ResultsDbReader {
   int schema_version_ = 0;
 };
 
+/// A scene file an experiment's points read (docs/scenes.md): as the config names it, and the
+/// SHA-256 of its text when the experiment began.
+struct SceneFileRecord {
+  std::string path, sha256;
+  bool operator==(const SceneFileRecord&) const = default;
+  bool operator<(const SceneFileRecord& o) const {
+    return std::tie(path, sha256) < std::tie(o.path, o.sha256);
+  }
+};
+
 /// Provenance of one experiment.
 struct ExperimentRecord {
   std::string name;
@@ -105,6 +116,7 @@ struct ExperimentRecord {
   uint64_t points = 0;                ///< points of the whole sweep (all shards)
   uint32_t shard_index = 0;           ///< this experiment runs points i with i % count == index
   uint32_t shard_count = 1;
+  std::vector<SceneFileRecord> scene_files;  ///< the table scene_files (schema 3)
 };
 
 /// An experiment as stored, for --resume and merge.
@@ -182,6 +194,8 @@ class ResultsStore {
   std::vector<uint64_t> StoredPoints(int64_t experiment_id);
   /// The plugins recorded for the experiment when it began (kind, name, version, path, sha256).
   std::vector<PluginRecord> StoredPlugins(int64_t experiment_id);
+  /// The scene files recorded for the experiment when it began, sorted.
+  std::vector<SceneFileRecord> StoredSceneFiles(int64_t experiment_id);
 
   /// BeginExperiment's inserts without its transaction, for a caller that opened one.
   int64_t InsertExperiment(const ExperimentRecord& experiment,

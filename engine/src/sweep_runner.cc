@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -376,24 +377,42 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
   return FinishPoint(PointReader(input, registry).Resolve(index), cache, stop);
 }
 
-std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
-  std::set<const PluginInfo*> used;
+namespace {
+
+// Calls `visit` with the config of the sweep's first point and of each value of each axis (the
+// other axes at their first value): every plugin and scene file the sweep names.
+void ForEachAxisValue(const SweepInput& input, const PluginRegistry& registry,
+                      const std::function<void(const ExperimentConfig&)>& visit) {
   const PointResolver resolver(input.document, registry);
-  auto collect = [&](const std::vector<std::string>& point) {
-    const ExperimentConfig c = resolver.Resolve(point);
-    used.insert(c.world.plugin);
-    used.insert(c.controller.plugin);
-    if (c.solver) used.insert(c.solver->plugin);
-  };
   const std::vector<std::string> first = input.plan.Overrides(0);
-  collect(first);
+  visit(resolver.Resolve(first));
   for (size_t a = 0; a < input.plan.axes().size(); ++a) {
     for (const std::string& value : input.plan.axes()[a].values) {
       std::vector<std::string> point = first;
       point[a] = input.plan.axes()[a].key + "=" + value;
-      collect(point);
+      visit(resolver.Resolve(point));
     }
   }
+}
+
+}  // namespace
+
+std::vector<SceneFileRecord> SweepSceneFiles(const SweepInput& input,
+                                             const PluginRegistry& registry) {
+  std::set<SceneFileRecord> files;
+  ForEachAxisValue(input, registry, [&](const ExperimentConfig& c) {
+    if (!c.scene.file.empty()) files.insert({c.scene.file, c.scene.file_sha256});
+  });
+  return {files.begin(), files.end()};
+}
+
+std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry) {
+  std::set<const PluginInfo*> used;
+  ForEachAxisValue(input, registry, [&](const ExperimentConfig& c) {
+    used.insert(c.world.plugin);
+    used.insert(c.controller.plugin);
+    if (c.solver) used.insert(c.solver->plugin);
+  });
   std::vector<PluginRecord> out;
   out.reserve(used.size());
   for (const PluginInfo* p : used) {

@@ -138,6 +138,11 @@ RunRecord RunPoint(const SweepInput& input, uint64_t index, const PluginRegistry
 /// The plugins the sweep can use (from its first point and every value of every axis).
 std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegistry& registry);
 
+/// The scene files the sweep reads (from its first point and every value of every axis), each with
+/// the SHA-256 it has now, sorted, each once.
+std::vector<SceneFileRecord> SweepSceneFiles(const SweepInput& input,
+                                             const PluginRegistry& registry);
+
 /// Runs the selected points into `experiment_id`, stopping early when InterruptRequested() (the
 /// runs in flight then stop at their next step and are not stored). While it runs, a second
 /// signal, or a plugin calling exit(), stores the finished rows, marks the experiment

@@ -111,6 +111,40 @@ TEST(SceneDb, ARecordedRunOfThreeRobotsKeepsEveryState) {
             std::vector<std::string>{"0"});
 }
 
+// An experiment keeps the scene files it read; --resume refuses one whose file has changed, and
+// merge refuses shards that read different versions of one.
+TEST(SceneDb, AChangedSceneFileIsNotMixedIntoAnExperiment) {
+  const fs::path dir = Dir("scene-file");
+  fs::create_directories(dir / "rooms");
+  const std::string room = testing::ReadWholeFile(kSource + "/configs/scenes/rooms/room.toml");
+  testing::WriteTextFile((dir / "rooms").string(), "room.toml", room);
+  std::string config = testing::ReadWholeFile(kSource + "/configs/scenes/room.toml");
+  config += "[sweep]\n\"scene.robot_radius\" = [4, 6, 8]\n";
+  const std::string cfg = testing::WriteTextFile(dir.string(), "room.toml", config);
+  const std::string db = (dir / "r.db").string();
+  const CliResult first = Ladder({"run", cfg, "--db", db, "-q", "--shard", "0/2"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(testing::QueryRows(db, "SELECT experiment_id, path, length(sha256) FROM scene_files"),
+            std::vector<std::string>{"1|rooms/room.toml|64"});
+  // The same file: --resume goes on.
+  EXPECT_EQ(Ladder({"run", cfg, "--db", db, "-q", "--shard", "0/2", "--resume"}).exit_code, 0);
+  // Another text of it: refused, nothing stored.
+  testing::WriteTextFile((dir / "rooms").string(), "room.toml", room + "# moved nothing\n");
+  const CliResult resumed = Ladder({"run", cfg, "--db", db, "-q", "--shard", "0/2", "--resume"});
+  EXPECT_EQ(resumed.exit_code, 2);
+  EXPECT_NE(resumed.err.find("--resume: the scene file 'rooms/room.toml' has changed"),
+            std::string::npos)
+      << resumed.err;
+  // A shard run with the changed file does not merge with one run with the first.
+  const std::string other = (dir / "r1.db").string();
+  ASSERT_EQ(Ladder({"run", cfg, "--db", other, "-q", "--shard", "1/2"}).exit_code, 0);
+  const CliResult merged = Ladder({"merge", (dir / "m.db").string(), db, other});
+  EXPECT_EQ(merged.exit_code, 2);
+  EXPECT_NE(merged.err.find("the scene file 'rooms/room.toml' of '"), std::string::npos)
+      << merged.err;
+  EXPECT_FALSE(fs::exists(dir / "m.db"));
+}
+
 // The fixture, loaded into a DB file as ladder wrote it before schema 3.
 std::string VersionTwoDb(const std::string& dir, const std::string& name) {
   const std::string db = (fs::path(dir) / name).string();
