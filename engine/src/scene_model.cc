@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <limits>
 
 #include "error.h"
@@ -383,16 +383,19 @@ double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
 }
 
 std::string SceneSha256(const Scene& scene) {
-  std::string text = "ladder scene 1\n";
-  auto number = [&](double v) {
-    char buffer[40];
-    std::snprintf(buffer, sizeof buffer, "%a ", v);
-    text += buffer;
+  // The numbers' IEEE-754 bytes as they are in memory (little-endian on every machine ladder is
+  // built for), each list preceded by its length: exact, and cheap enough for every run.
+  std::string bytes = "ladder scene 1";
+  auto number = [&](double v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  auto count = [&](size_t n) {
+    const auto v = static_cast<uint64_t>(n);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
   };
   auto point = [&](const Vec2& p) {
     number(p.x());
     number(p.y());
   };
+  count(scene.robot_count());
   for (size_t i = 0; i < scene.robot_count(); ++i) {
     point(scene.attachment[i]);
     number(scene.robots[i].max_speed);
@@ -400,22 +403,20 @@ std::string SceneSha256(const Scene& scene) {
     number(scene.robots[i].radius);
     point(scene.start[i]);
     point(scene.goal[i]);
-    text += "\n";
   }
+  count(scene.obstacles.size());
   for (const auto& o : scene.obstacles) {
-    text += "obstacle ";
+    count(o.size());
     for (const Vec2& v : o) point(v);
-    text += "\n";
   }
+  count(scene.has_bounds ? 1 : 0);
   if (scene.has_bounds) {
-    text += "bounds ";
     point(scene.bounds_min);
     point(scene.bounds_max);
-    text += "\n";
   }
   number(scene.contact_tolerance);
   number(scene.dt);
-  return Sha256Hex(text);
+  return Sha256Hex(bytes);
 }
 
 std::string PartName(const Scene& scene, size_t part) {

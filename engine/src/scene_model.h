@@ -124,7 +124,7 @@ std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec
 double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
                  const std::vector<Vec2>& attachment);
 
-/// The SHA-256 (hex) of a canonical text of the scene: every number of it as its exact bits
+/// The SHA-256 (hex) of a canonical form of the scene: every number of it as its exact bits
 /// (attachment points, robots, starts, goals, obstacles, bounds, contact tolerance, dt). Two runs
 /// with the same hash posed the same problem, whatever config gave it.
 std::string SceneSha256(const Scene& scene);

@@ -101,13 +101,19 @@ class LoopLimits {
   LoopLimits(const SimulationOptions& options, std::chrono::steady_clock::time_point started)
       : stop_(options.stop), max_wall_s_(options.max_wall_s), started_(started) {}
 
-  // Whether the run ends before step t, with its status and (for a timeout) the message.
-  bool Reached(int64_t t, RunStatus* status, std::string* message) {
+  // Whether the run ends before step t, with its status and (for a timeout) the message. The
+  // test of every step is this inline one; the clock is read out of line.
+  [[gnu::always_inline]] bool Reached(int64_t t, RunStatus* status, std::string* message) {
     if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) {
       *status = RunStatus::kInterrupted;
       return true;
     }
     if (max_wall_s_ <= 0.0 || t < next_check_) return false;
+    return ClockReached(t, status, message);
+  }
+
+ private:
+  [[gnu::noinline]] bool ClockReached(int64_t t, RunStatus* status, std::string* message) {
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     if (elapsed_s >= max_wall_s_) {
@@ -124,7 +130,6 @@ class LoopLimits {
     return false;
   }
 
- private:
   const std::atomic<bool>* stop_;
   double max_wall_s_;
   std::chrono::steady_clock::time_point started_;
