@@ -51,7 +51,7 @@ struct Shard {
   std::string engine_version, git_describe;
   std::vector<PluginRecord> plugins;
   std::vector<SceneFileRecord> scene_files;  // schema 3; none before
-  Statement runs;  // its runs in point order: run id, then kRunColumns
+  Statement runs;                            // its runs in point order: run id, then kRunColumns
   bool has_row = false;
   int version = 0;  // its schema version
   ~Shard() {
@@ -305,6 +305,21 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
           step(insert.s, std::string("copying ") + table);
         }
       };
+      // The stored scene of a run's hash, once (INSERT OR IGNORE); none for the paper's instance.
+      Statement insert_scene;
+      prepare("INSERT OR IGNORE INTO scenes (sha256, scene_json) VALUES (?1, ?2)", insert_scene);
+      auto copy_scene = [&](Shard& shard, const unsigned char* sha) {
+        if (sha == nullptr) return;
+        Statement select;
+        Prepare(shard.db, "SELECT sha256, scene_json FROM scenes WHERE sha256 = ?1", select,
+                shard.path);
+        sqlite3_bind_text(select.s, 1, reinterpret_cast<const char*>(sha), -1, SQLITE_TRANSIENT);
+        if (sqlite3_step(select.s) != SQLITE_ROW) return;
+        sqlite3_reset(insert_scene.s);
+        sqlite3_bind_value(insert_scene.s, 1, sqlite3_column_value(select.s, 0));
+        sqlite3_bind_value(insert_scene.s, 2, sqlite3_column_value(select.s, 1));
+        step(insert_scene.s, "copying a scene");
+      };
       // A k-way merge of the inputs' runs by point_index gives the single-run order.
       using Head = std::pair<int64_t, size_t>;  // (point_index, shard)
       std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
@@ -347,6 +362,7 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
         copy_samples(shard, old_id, new_id, "optimal_trajectories", kOptimalColumns, 5,
                      insert_optimal);
         if (shard.version >= 3) {
+          copy_scene(shard, sqlite3_column_text(row, 22));
           copy_samples(shard, old_id, new_id, "robot_metrics", kRobotColumns, 4, insert_robot);
           copy_samples(shard, old_id, new_id, "scene_trajectories", kSceneSampleColumns, 7,
                        insert_scene_sample);

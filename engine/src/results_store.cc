@@ -74,6 +74,7 @@ CREATE TABLE IF NOT EXISTS robot_metrics (
 CREATE TABLE IF NOT EXISTS scene_trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
   t REAL NOT NULL, robot INTEGER NOT NULL, x REAL, y REAL, ex REAL, ey REAL, sigma REAL);
+CREATE TABLE IF NOT EXISTS scenes (sha256 TEXT PRIMARY KEY, scene_json TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS scene_files (
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
   path TEXT NOT NULL, sha256 TEXT NOT NULL);
@@ -564,6 +565,7 @@ std::string MigrationBackupPath(const std::string& path, int from) {
 
 void ResultsStore::Close() {
   Finalize(insert_robot_);
+  Finalize(insert_scene_);
   Finalize(insert_scene_sample_);
   Finalize(insert_run_);
   Finalize(insert_sample_);
@@ -622,6 +624,8 @@ void ResultsStore::Initialize() {
                          "INSERT INTO scene_trajectories (run_id, t, robot, x, y, ex, ey, sigma) "
                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
                          -1, &insert_scene_sample_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_, "INSERT OR IGNORE INTO scenes (sha256, scene_json) VALUES (?1, ?2)",
+                         -1, &insert_scene_, nullptr) != SQLITE_OK ||
       sqlite3_prepare_v2(db_,
                          "INSERT INTO trajectories (run_id, t, ax, ay, bx, by, eax, eay, ebx, eby, "
                          "sigma_a, sigma_b) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
@@ -855,6 +859,12 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
     }
     if (sqlite3_step(s) != SQLITE_DONE) fail(r);
     const int64_t run_id = sqlite3_last_insert_rowid(db_);
+    if (!r.scene_json.empty() && !r.scene_sha256.empty()) {
+      sqlite3_reset(insert_scene_);
+      BindStaticText(insert_scene_, 1, r.scene_sha256);
+      BindStaticText(insert_scene_, 2, r.scene_json);
+      if (sqlite3_step(insert_scene_) != SQLITE_DONE) fail(r);
+    }
     for (size_t i = 0; i < r.robots.size(); ++i) {
       sqlite3_stmt* t = insert_robot_;
       sqlite3_reset(t);

@@ -158,7 +158,8 @@ struct RunRecord {
   std::vector<ReferenceSample> optimal;      ///< recorded runs with a solved reference only
   // Schema 3 (docs/scenes.md).
   int64_t robot_count = 2;
-  std::string scene_sha256;         ///< SceneSha256 of the run's scene ("" stores NULL)
+  std::string scene_sha256;  ///< SceneSha256 of the run's scene ("" stores NULL)
+  std::string scene_json;    ///< SceneJson, for the table scenes (runs of scenes only; "": none)
   std::optional<double> clearance;  ///< nullopt: nothing to meet (the empty plane)
   std::optional<int64_t> collision_step;
   std::string collision_part;                 ///< "" stores NULL
@@ -229,6 +230,7 @@ class ResultsStore {
   sqlite3_stmt* insert_optimal_ = nullptr;
   sqlite3_stmt* insert_robot_ = nullptr;
   sqlite3_stmt* insert_scene_sample_ = nullptr;
+  sqlite3_stmt* insert_scene_ = nullptr;
   int opened_version_ = 0;
   std::string backup_;
 };

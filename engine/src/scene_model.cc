@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include "error.h"
 #include "instance.h"
 #include "plugin_registry.h"
@@ -417,6 +419,36 @@ std::string SceneSha256(const Scene& scene) {
   number(scene.contact_tolerance);
   number(scene.dt);
   return Sha256Hex(bytes);
+}
+
+std::string SceneJson(const Scene& scene) {
+  using Json = nlohmann::ordered_json;
+  auto point = [](const Vec2& p) { return Json::array({p.x(), p.y()}); };
+  auto points = [&](const std::vector<Vec2>& list) {
+    Json out = Json::array();
+    for (const Vec2& p : list) out.push_back(point(p));
+    return out;
+  };
+  Json robots = Json::array();
+  for (const RobotSpec& r : scene.robots) {
+    robots.push_back({{"max_speed", r.max_speed},
+                      {"max_accel", std::isfinite(r.max_accel) ? Json(r.max_accel) : Json()},
+                      {"radius", r.radius}});
+  }
+  Json obstacles = Json::array();
+  for (const auto& o : scene.obstacles) obstacles.push_back(points(o));
+  Json j;
+  j["attachment"] = points(scene.attachment);
+  j["robots"] = robots;
+  j["start"] = points(scene.start);
+  j["goal"] = points(scene.goal);
+  j["obstacles"] = obstacles;
+  j["bounds"] =
+      scene.has_bounds ? Json::array({point(scene.bounds_min), point(scene.bounds_max)}) : Json();
+  j["reference_length"] = scene.reference_length;
+  j["contact_tolerance"] = scene.contact_tolerance;
+  j["dt"] = scene.dt;
+  return j.dump();
 }
 
 std::string PartName(const Scene& scene, size_t part) {

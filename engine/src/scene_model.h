@@ -129,6 +129,11 @@ double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
 /// with the same hash posed the same problem, whatever config gave it.
 std::string SceneSha256(const Scene& scene);
 
+/// The scene as JSON, for the results DB's table `scenes` (docs/results-db.md): attachment, robots
+/// (max_speed, max_accel or null when unbounded, radius), start, goal, obstacles, bounds (null
+/// without), reference_length, contact_tolerance, dt.
+std::string SceneJson(const Scene& scene);
+
 /// "robot 3" or "the payload".
 std::string PartName(const Scene& scene, size_t part);
 

@@ -182,6 +182,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       record ? &row.scene_trajectory : nullptr);
   row.robot_count = static_cast<int64_t>(scene.robot_count());
   row.scene_sha256 = SceneSha256(scene);
+  row.scene_json = SceneJson(scene);
   if (std::isfinite(m.clearance)) row.clearance = m.clearance;
   if (m.collision_step >= 0) row.collision_step = m.collision_step;
   row.collision_part = m.collision_part;

@@ -253,8 +253,8 @@ TEST_F(SceneConfigTest, ASolverOfScenesGivesTheReferenceOfAScene) {
   const PointProblem p = BuildProblem(c);
   double bound = 0.0;
   for (size_t i = 0; i < 3; ++i) {
-    bound = std::max(bound, (p.scene.goal[i] - p.scene.start[i]).norm() /
-                                p.scene.robots[i].max_speed);
+    bound =
+        std::max(bound, (p.scene.goal[i] - p.scene.start[i]).norm() / p.scene.robots[i].max_speed);
   }
   ASSERT_TRUE(r.row.optimal_time);
   EXPECT_EQ(*r.row.optimal_time, bound);

@@ -82,9 +82,17 @@ TEST(SceneDb, ARunOfASceneStoresItsRobotsCollisionClearanceAndHash) {
                                "count(m.final_error) FROM robot_metrics m JOIN runs r ON r.id = "
                                "m.run_id"),
             std::vector<std::string>{"4|4|4|4"});
-  // The two points pose different scenes (the obstacle moved) of one instance.
+  // The two points pose different scenes (the obstacle moved) of one instance, each stored once
+  // with its geometry.
   EXPECT_EQ(testing::QueryRows(db, "SELECT count(DISTINCT scene_sha256) FROM runs"),
             std::vector<std::string>{"2"});
+  EXPECT_EQ(
+      testing::QueryRows(db,
+                         "SELECT r.point_index, json_extract(s.scene_json, '$.obstacles[0][0]'), "
+                         "json_array_length(s.scene_json, '$.robots'), "
+                         "json_extract(s.scene_json, '$.bounds') FROM runs r JOIN scenes s ON "
+                         "s.sha256 = r.scene_sha256 ORDER BY 1"),
+      (std::vector<std::string>{"0|[150.0,200.0]|2|NULL", "1|[150.0,20.0]|2|NULL"}));
 }
 
 TEST(SceneDb, ARecordedRunOfThreeRobotsKeepsEveryState) {
@@ -126,6 +134,11 @@ TEST(SceneDb, AChangedSceneFileIsNotMixedIntoAnExperiment) {
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(testing::QueryRows(db, "SELECT experiment_id, path, length(sha256) FROM scene_files"),
             std::vector<std::string>{"1|rooms/room.toml|64"});
+  // The DB holds the file's geometry with the runs: the walls are the bounds, the pillar.
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT DISTINCT json_extract(scene_json, '$.bounds'), "
+                               "json_array_length(scene_json, '$.obstacles') FROM scenes"),
+            std::vector<std::string>{"[[0.0,0.0],[800.0,600.0]]|1"});
   // The same file: --resume goes on.
   EXPECT_EQ(Ladder({"run", cfg, "--db", db, "-q", "--shard", "0/2", "--resume"}).exit_code, 0);
   // Another text of it: refused, nothing stored.
