@@ -179,6 +179,15 @@ Scene BuildScene(const SceneSpec& spec, const Instance* instance, double dt) {
             std::max(scene.reference_length, (scene.attachment[i] - scene.attachment[j]).norm());
       }
     }
+    // Within the range a ladder's length has (kMinMagnitude to kMaxMagnitude), so that sigma, the
+    // spring law and the extent checks below have a finite, nonzero scale.
+    if (!(scene.reference_length >= kMinMagnitude && scene.reference_length <= kMaxMagnitude)) {
+      throw InputError(
+          "the payload's diameter (the largest distance between two of its points) "
+          "is " +
+          FormatNumber(scene.reference_length) + ", outside [" + FormatNumber(kMinMagnitude) +
+          ", " + FormatNumber(kMaxMagnitude) + "]; rescale the payload's points");
+    }
     PlaceRobots(spec, scene, true, &scene.start, &scene.start_pose);
     PlaceRobots(spec, scene, false, &scene.goal, &scene.goal_pose);
     const std::vector<double> speeds = PerRobot(spec.max_speeds, spec.max_speed, n, "max_speeds");

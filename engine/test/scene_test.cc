@@ -107,6 +107,23 @@ TEST(Scene, StartAndGoalAreThePosesOrCongruentPoints) {
             std::string::npos);
 }
 
+TEST(Scene, APayloadTooSmallOrTooLargeForDoublesIsRefused) {
+  // The triangle's diameter is 100: scaled by these it is 1e-198, 1e-101, 1e101 and 1e202.
+  for (const double size : {1e-200, 1e-103, 1e99, 1e200}) {
+    SceneSpec spec = Triangle();
+    for (Vec2& q : spec.payload) q *= size;
+    EXPECT_NE(ErrorOf(spec).find("the payload's diameter (the largest distance between two of its "
+                                 "points) is "),
+              std::string::npos)
+        << size << ": " << ErrorOf(spec);
+  }
+  SceneSpec fine = Triangle();  // scaled whole, speeds included, it is as good as ever
+  for (Vec2& q : fine.payload) q *= 1e-90;
+  fine.goal_pose.position *= 1e-90;
+  fine.max_speed = 1e-90;
+  EXPECT_EQ(ErrorOf(fine), "(no error)");
+}
+
 TEST(Scene, AStartOrGoalInCollisionIsRefusedNamingThePart) {
   SceneSpec spec = Triangle();
   spec.obstacles = {{Vec2(40, 20), Vec2(60, 20), Vec2(50, 40)}};  // inside the triangle

@@ -10,6 +10,7 @@
 #include "fuzz_support.h"
 #include "instance.h"
 #include "record_filter.h"
+#include "sweep_runner.h"
 
 namespace ladder::fuzz {
 
@@ -27,8 +28,8 @@ inline void CheckChoice(const PluginChoice& p, ladder_kind kind) {
 
 /// What the engine relies on in a config it accepted, and what it does next with it: the plugins
 /// are of the right kinds, [run] holds valid settings, the resolved settings serialise (a sweep
-/// stores them as params_json), and BuildInstance and RecordFilter::Parse of [run] record either
-/// succeed or throw InputError.
+/// stores them as params_json), and BuildInstance, BuildProblem and RecordFilter::Parse of [run]
+/// record either succeed or throw InputError.
 inline void CheckConfig(const ExperimentConfig& c) {
   CheckChoice(c.world, LADDER_KIND_WORLD);
   CheckChoice(c.controller, LADDER_KIND_CONTROLLER);
@@ -37,7 +38,11 @@ inline void CheckConfig(const ExperimentConfig& c) {
   FUZZ_CHECK(c.run.tolerance > 0 && c.run.dt > 0 && c.run.max_points >= 1);
   FUZZ_CHECK(c.run.max_steps >= 0);
   FUZZ_NO_THROW("ResolvedJson().dump()", (void)c.ResolvedJson().dump());
-  FUZZ_ONLY_INPUT_ERROR("BuildInstance", (void)BuildInstance(c.instance, c.run.dt));
+  if (c.has_instance) {
+    FUZZ_ONLY_INPUT_ERROR("BuildInstance", (void)BuildInstance(c.instance, c.run.dt));
+  }
+  // The scene (docs/scenes.md), its checks and the plugins' refusals: InputError or a problem.
+  FUZZ_ONLY_INPUT_ERROR("BuildProblem", (void)BuildProblem(c));
   FUZZ_ONLY_INPUT_ERROR("RecordFilter::Parse of [run] record",
                         (void)RecordFilter::Parse(c.run.record));
 }
