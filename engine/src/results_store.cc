@@ -558,7 +558,7 @@ std::string MigrationBackupPath(const std::string& path, int from) {
   std::error_code ec;
   if (!std::filesystem::exists(stem + ".bak", ec)) return stem + ".bak";
   for (int k = 1;; ++k) {
-    const std::string candidate = stem + "." + std::to_string(k) + ".bak";
+    std::string candidate = stem + "." + std::to_string(k) + ".bak";
     if (!std::filesystem::exists(candidate, ec)) return candidate;
   }
 }

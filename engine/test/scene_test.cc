@@ -150,7 +150,7 @@ TEST(Scene, AStartOrGoalInCollisionIsRefusedNamingThePart) {
 double EdgeDistance(const Vec2& p, const std::vector<Vec2>& poly) {
   double best = 1e300;
   for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const Vec2 &a = poly[i], &b = poly[(i + 1) % poly.size()];
     const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
     best = std::min(best, (p - (a + t * (b - a))).norm());
   }
@@ -159,7 +159,7 @@ double EdgeDistance(const Vec2& p, const std::vector<Vec2>& poly) {
 bool EvenOdd(const Vec2& p, const std::vector<Vec2>& poly) {
   int crossings = 0;
   for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const Vec2 &a = poly[i], &b = poly[(i + 1) % poly.size()];
     if ((a.y() > p.y()) == (b.y() > p.y())) continue;
     const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
     if (x > p.x()) ++crossings;
@@ -176,22 +176,22 @@ double SampledDepth(const Scene& scene, const std::vector<Vec2>& robots,
     for (int k = 0; k < 64; ++k) {
       for (double f : {0.25, 0.5, 0.75, 1.0}) {
         const double a = 2 * kPi * k / 64;
-        samples.push_back(robots[i] + f * r * Vec2(std::cos(a), std::sin(a)));
+        samples.emplace_back(robots[i] + f * r * Vec2(std::cos(a), std::sin(a)));
       }
     }
     samples.push_back(robots[i]);
   }
   const size_t edges = n == 2 ? 1 : n;
   for (size_t i = 0; i < edges; ++i) {
-    const Vec2 a = payload[i], b = payload[(i + 1) % n];
-    for (int k = 0; k <= 400; ++k) samples.push_back(a + (b - a) * (k / 400.0));
+    const Vec2 &a = payload[i], &b = payload[(i + 1) % n];
+    for (int k = 0; k <= 400; ++k) samples.emplace_back(a + (b - a) * (k / 400.0));
   }
   if (n >= 3) {  // the inside: points between the centroid and the edges
     Vec2 c = Vec2::Zero();
     for (const Vec2& q : payload) c += q / static_cast<double>(n);
     for (const Vec2& e :
          std::vector<Vec2>(samples.end() - 401 * static_cast<long>(edges), samples.end())) {
-      for (double f : {0.2, 0.4, 0.6, 0.8}) samples.push_back(c + f * (e - c));
+      for (double f : {0.2, 0.4, 0.6, 0.8}) samples.emplace_back(c + f * (e - c));
     }
   }
   double depth = 0.0;

@@ -160,7 +160,7 @@ TEST(SceneDb, AChangedSceneFileIsNotMixedIntoAnExperiment) {
 
 // The fixture, loaded into a DB file as ladder wrote it before schema 3.
 std::string VersionTwoDb(const std::string& dir, const std::string& name) {
-  const std::string db = (fs::path(dir) / name).string();
+  std::string db = (fs::path(dir) / name).string();
   fs::remove(db);
   sqlite3* h = nullptr;
   EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);

@@ -175,14 +175,14 @@ std::vector<Vec2> CounterClockwise(std::vector<Vec2> poly) {
 // Sutherland-Hodgman: `subject` clipped by the convex, counterclockwise `clip`.
 std::vector<Vec2> Clip(std::vector<Vec2> subject, const std::vector<Vec2>& clip) {
   for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
-    const Vec2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    const Vec2 &a = clip[e], &b = clip[(e + 1) % clip.size()];
     auto inside = [&](const Vec2& p) { return Cross2(b - a, p - a) >= 0; };
     std::vector<Vec2> out;
     for (size_t i = 0; i < subject.size(); ++i) {
       const Vec2 p = subject[i], q = subject[(i + 1) % subject.size()];
       const double dp = Cross2(b - a, p - a), dq = Cross2(b - a, q - a);
       if (inside(p)) out.push_back(p);
-      if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
+      if ((dp >= 0) != (dq >= 0)) out.emplace_back(p + (q - p) * (dp / (dp - dq)));
     }
     subject = std::move(out);
   }
@@ -197,7 +197,7 @@ double Area(const std::vector<Vec2>& poly) {
 double LengthInside(const Vec2& p, const Vec2& q, const std::vector<Vec2>& clip) {
   double lo = 0, hi = 1;
   for (size_t e = 0; e < clip.size(); ++e) {
-    const Vec2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    const Vec2 &a = clip[e], &b = clip[(e + 1) % clip.size()];
     const double dp = Cross2(b - a, p - a), dq = Cross2(b - a, q - a);
     if (dp < 0 && dq < 0) return 0;
     if (dp < 0) lo = std::max(lo, dp / (dp - dq));
@@ -209,7 +209,7 @@ bool DiscMeets(const Vec2& c, double r, const std::vector<Vec2>& clip) {
   bool inside = true;
   double nearest = 1e300;
   for (size_t e = 0; e < clip.size(); ++e) {
-    const Vec2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    const Vec2 &a = clip[e], &b = clip[(e + 1) % clip.size()];
     inside = inside && Cross2(b - a, c - a) > 0;
     const double t = std::clamp((c - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
     nearest = std::min(nearest, (c - (a + t * (b - a))).norm());
@@ -246,7 +246,7 @@ TEST(SceneProperties, CollisionIsReportedExactlyWhenAnExactCheckFindsAnOverlap) 
     std::vector<Vec2> obstacle;
     for (int k = 0; k < 5; ++k) {
       const double a = 2 * kPi * (k + 0.3 * u(rng)) / 5;
-      obstacle.push_back(centre + size * Vec2(std::cos(a), std::sin(a)));
+      obstacle.emplace_back(centre + size * Vec2(std::cos(a), std::sin(a)));
     }
     scene.obstacles = {obstacle};
     if (FindCollision(scene, scene.start, scene.start) ||

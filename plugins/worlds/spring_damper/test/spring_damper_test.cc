@@ -202,7 +202,7 @@ Scene Quadrilateral() {
   s.goal_pose = Pose{Vec2(300, 150), 1.2};
   const Vec2 off[4] = {Vec2(2, -1), Vec2(0, 0), Vec2(-1.5, 0.5), Vec2(1, 3)};
   for (size_t i = 0; i < 4; ++i) {
-    s.start.push_back(ladder::Place(s.start_pose, s.attachment[i]) + off[i]);
+    s.start.emplace_back(ladder::Place(s.start_pose, s.attachment[i]) + off[i]);
     s.goal.push_back(ladder::Place(s.goal_pose, s.attachment[i]));
   }
   return WithDiameter(s);
@@ -349,6 +349,7 @@ TEST(SpringDamperScene, ARigidMotionOfTheSceneMovesTheResultsAlike) {
         if (step == 300) break;
         const std::vector<Vec2> c0 = TowardsGoals(s, r0, 1.5);
         std::vector<Vec2> c1;
+        c1.reserve(c0.size());
         for (const Vec2& v : c0) c1.push_back(motion.Rotate(v));
         r0 = w0.Step(c0);
         r1 = w1.Step(c1);
@@ -400,7 +401,7 @@ TEST(SpringDamperScene, AtRestWithZeroCommandsNothingMoves) {
   const int n = 5;
   for (int i = 0; i < n; ++i) {
     const double a = 2.0 * std::numbers::pi * i / n;
-    s.attachment.push_back(60.0 * Vec2(std::cos(a), std::sin(a)) + Vec2(7, -3));
+    s.attachment.emplace_back(60.0 * Vec2(std::cos(a), std::sin(a)) + Vec2(7, -3));
     s.robots.push_back(Robot(0.5 + 0.2 * i, i % 2 == 0 ? kInf : 0.1 * (i + 1)));
   }
   s.start_pose = Pose{Vec2(-20, 35), -2.5};
