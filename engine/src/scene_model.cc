@@ -373,6 +373,11 @@ std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec
 double Clearance(const Scene& scene, const std::vector<Vec2>& positions,
                  const std::vector<Vec2>& attachment) {
   if (FindCollision(scene, positions, attachment)) return 0.0;
+  return ClearanceOfFreeState(scene, positions, attachment);
+}
+
+double ClearanceOfFreeState(const Scene& scene, const std::vector<Vec2>& positions,
+                            const std::vector<Vec2>& attachment) {
   double best = kInfinity;
   for (size_t i = 0; i < scene.robot_count(); ++i) {
     const double r = scene.robots[i].radius;

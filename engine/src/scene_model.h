@@ -134,6 +134,10 @@ std::string SceneSha256(const Scene& scene);
 /// without), reference_length, contact_tolerance, dt.
 std::string SceneJson(const Scene& scene);
 
+/// Clearance of a state FindCollision found free (it skips that check; the run loop has made it).
+double ClearanceOfFreeState(const Scene& scene, const std::vector<Vec2>& positions,
+                            const std::vector<Vec2>& attachment);
+
 /// "robot 3" or "the payload".
 std::string PartName(const Scene& scene, size_t part);
 

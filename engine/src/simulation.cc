@@ -429,7 +429,7 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
                         "something (a contact the world reported)"};
       } else {
         hit = FindCollision(scene, placed, at);
-        m.clearance = std::min(m.clearance, hit ? 0.0 : Clearance(scene, placed, at));
+        m.clearance = std::min(m.clearance, hit ? 0.0 : ClearanceOfFreeState(scene, placed, at));
       }
       if (hit) {
         m.status = RunStatus::kCollision;
