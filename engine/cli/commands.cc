@@ -102,27 +102,40 @@ Json PluginJson(const PluginInfo& info) {
                       {"doc", PluginText(p.doc)}});
   }
   const uint32_t support = info.SceneSupport();
-  return Json{{"kind", KindName(info.kind())},
-              {"name", info.name()},
-              {"version", PluginText(info.version())},
-              {"description", PluginText(info.description())},
-              {"path", info.path},
-              {"build", BuildJson(info)},
-              {"scenes",
-               {{"paper", info.HasPaperFunctions() || info.HasSceneFunctions()},
-                {"scene_functions", info.HasSceneFunctions()},
-                {"many_robots", (support & LADDER_SCENE_MANY_ROBOTS) != 0},
-                {"unequal_robots", (support & LADDER_SCENE_UNEQUAL_ROBOTS) != 0},
-                {"obstacles", (support & LADDER_SCENE_OBSTACLES) != 0}}},
-              {"params", params}};
+  const uint32_t requires_bits = info.SceneRequires();
+  Json requirements = Json::array();
+  if ((requires_bits & LADDER_REQUIRES_MAX_ACCEL) != 0) requirements.push_back("max_accel");
+  return Json{
+      {"kind", KindName(info.kind())},
+      {"name", info.name()},
+      {"version", PluginText(info.version())},
+      {"description", PluginText(info.description())},
+      {"path", info.path},
+      {"build", BuildJson(info)},
+      {"scenes",
+       {{"paper", (info.HasPaperFunctions() || info.HasSceneFunctions()) && requires_bits == 0},
+        {"scene_functions", info.HasSceneFunctions()},
+        {"many_robots", (support & LADDER_SCENE_MANY_ROBOTS) != 0},
+        {"unequal_robots", (support & LADDER_SCENE_UNEQUAL_ROBOTS) != 0},
+        {"obstacles", (support & LADDER_SCENE_OBSTACLES) != 0},
+        {"requires", requirements}}},
+      {"params", params}};
 }
 
-// The scenes beyond the paper's a plugin handles (docs/scenes.md), or "" for the paper's only.
+// The scenes a plugin handles (docs/scenes.md), or "" for the paper's only: "the paper's, and
+// scenes with ...", or, for a plugin that requires what the paper's instance lacks, "only scenes
+// that give every robot's max acceleration (not the paper's), including those with ...".
 std::string ScenesText(const PluginInfo& info) {
   if (!info.HasSceneFunctions()) return "";
   const uint32_t support = info.SceneSupport();
-  return support == 0 ? "other scenes of two equal robots in the empty plane"
-                      : "scenes with " + SceneNeedsText(support);
+  const uint32_t requires_bits = info.SceneRequires();
+  if (requires_bits != 0) {
+    return "only scenes that give " + SceneRequiresText(requires_bits) + " (not the paper's)" +
+           (support == 0 ? ", of two equal robots in the empty plane"
+                         : ", including those with " + SceneNeedsText(support));
+  }
+  return support == 0 ? "the paper's, and other scenes of two equal robots in the empty plane"
+                      : "the paper's, and scenes with " + SceneNeedsText(support);
 }
 
 // Paths come from the file system, which does not promise UTF-8 either; the output is still one
@@ -191,7 +204,7 @@ static int CheckPluginLibrary(const PluginsOptions& options) {
             << "  description  " << PluginText(t.description) << "\n"
             << "  scenes       "
             << (ScenesText(info).empty() ? "the paper's only (no scene functions of ABI 1.4)"
-                                         : "the paper's, and " + ScenesText(info))
+                                         : ScenesText(info))
             << "\n"
             << "  parameters" << (t.param_count == 0 ? "   none" : "") << "\n";
   for (uint32_t i = 0; i < t.param_count; ++i) {
@@ -243,7 +256,7 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
               << std::setw(10) << PluginText(p->version()) << std::setw(15) << p->Build().Summary()
               << PluginText(p->description()) << "\n";
     if (const std::string scenes = ScenesText(*p); !scenes.empty()) {
-      std::cout << "    scenes: the paper's, and " << scenes << "\n";
+      std::cout << "    scenes: " << scenes << "\n";
     }
     const std::vector<const PluginInfo*> copies = registry.ShadowedBy(*p);
     if (!copies.empty()) {

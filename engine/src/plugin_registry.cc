@@ -126,6 +126,12 @@ uint32_t PluginInfo::SceneSupport() const {
   return HasSceneFunctions() ? table->scene_support : 0u;
 }
 
+uint32_t PluginInfo::SceneRequires() const {
+  return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_5 && HasSceneFunctions()
+             ? table->scene_requires
+             : 0u;
+}
+
 bool PluginInfo::HasExclusiveResources() const {
   return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 && table->exclusive_resources != nullptr;
 }
@@ -382,6 +388,25 @@ std::optional<std::string> ValidatePluginTable(const ladder_plugin* table) {
       (table->kind != LADDER_KIND_WORLD && (any_world || any_scene_world)) ||
       (table->kind != LADDER_KIND_SOLVER && (solver || scene_solver))) {
     return who + " sets functions of another kind; a table serves exactly one kind";
+  }
+  // ABI 1.5: what it requires of a scene, which only a plugin with scene functions can state.
+  const uint32_t requires_bits =
+      table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_5 ? table->scene_requires : 0u;
+  if (requires_bits != 0) {
+    const bool has_scene = table->kind == LADDER_KIND_CONTROLLER ? scene_controller
+                           : table->kind == LADDER_KIND_WORLD    ? scene_world
+                                                                 : scene_solver;
+    if (!has_scene) {
+      return who +
+             " states what it requires of a scene (scene_requires) but has no scene functions; "
+             "give it its kind's scene functions or set scene_requires to 0";
+    }
+    if ((requires_bits & ~kKnownSceneRequirements) != 0) {
+      return who + " requires something of a scene this ladder does not know (scene_requires " +
+             std::to_string(requires_bits) +
+             "; known bits: " + std::to_string(kKnownSceneRequirements) +
+             "); run it with the ladder it was built for";
+    }
   }
   if (table->param_count > 0 && table->params == nullptr) {
     return who + " declares " + std::to_string(table->param_count) + " parameters but no schema";

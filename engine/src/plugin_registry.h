@@ -75,9 +75,14 @@ struct PluginInfo {
   bool HasSceneFunctions() const;
   /// The LADDER_SCENE_* bits it declares, 0 without scene functions (docs/scenes.md).
   uint32_t SceneSupport() const;
+  /// The LADDER_REQUIRES_* bits it declares (ABI 1.5), 0 without scene functions.
+  uint32_t SceneRequires() const;
   /// Whether its instances may name exclusive resources (ABI 1.3: exclusive_resources is set).
   bool HasExclusiveResources() const;
 };
+
+/// Every LADDER_REQUIRES_* bit this ladder knows; a table with another is refused.
+inline constexpr uint32_t kKnownSceneRequirements = LADDER_REQUIRES_MAX_ACCEL;
 
 /// The environment variable that lets the loader use libraries it refuses as unsafe (below).
 inline constexpr const char* kAllowInsecurePluginsEnv = "LADDER_ALLOW_INSECURE_PLUGINS";

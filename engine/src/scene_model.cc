@@ -260,8 +260,19 @@ std::string SceneNeedsText(uint32_t bits) {
   return out;
 }
 
-std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t needs,
+std::string SceneRequiresText(uint32_t bits) {
+  std::vector<std::string> names;
+  if ((bits & LADDER_REQUIRES_MAX_ACCEL) != 0) names.emplace_back("every robot's max acceleration");
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  }
+  return out;
+}
+
+std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, const Scene& scene,
                                               const std::string& role) {
+  const uint32_t needs = scene.Needs();
   if (!plugin.HasSceneFunctions()) {
     if (needs == 0) return std::nullopt;
     return role + " handles only the paper's scene (two equal robots, a segment, the empty " +
@@ -271,10 +282,38 @@ std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t
            "paper's)";
   }
   const uint32_t missing = needs & ~plugin.SceneSupport();
-  if (missing == 0) return std::nullopt;
-  return role + " does not declare that it handles " + SceneNeedsText(missing) +
-         ", which this scene has; choose a " + KindName(plugin.kind()) +
-         " that does ('ladder plugins' lists the scenes each handles beyond the paper's)";
+  if (missing != 0) {
+    return role + " does not declare that it handles " + SceneNeedsText(missing) +
+           ", which this scene has; choose a " + KindName(plugin.kind()) +
+           " that does ('ladder plugins' lists the scenes each handles beyond the paper's)";
+  }
+  const uint32_t requires_bits = plugin.SceneRequires();
+  if ((requires_bits & LADDER_REQUIRES_MAX_ACCEL) != 0) {
+    std::vector<size_t> lacking;
+    for (size_t i = 0; i < scene.robot_count(); ++i) {
+      if (!std::isfinite(scene.robots[i].max_accel)) lacking.push_back(i);
+    }
+    if (!lacking.empty()) {
+      std::string who;
+      if (lacking.size() == scene.robot_count()) {
+        who = "no robot has one";
+      } else {
+        who = lacking.size() == 1 ? "robot " : "robots ";
+        for (size_t k = 0; k < lacking.size(); ++k) {
+          who += (k == 0                    ? ""
+                  : k + 1 == lacking.size() ? " and "
+                                            : ", ") +
+                 std::to_string(lacking[k]);
+        }
+        who += lacking.size() == 1 ? " has none" : " have none";
+      }
+      return role + " requires " + SceneRequiresText(LADDER_REQUIRES_MAX_ACCEL) + ", but " + who +
+             "; give scene.max_accel (one for every robot) or scene.max_accels (one per robot) in "
+             "a "
+             "[scene] with a payload (docs/scenes.md)";
+    }
+  }
+  return std::nullopt;
 }
 
 SceneC::SceneC(const Scene& scene) {

@@ -74,10 +74,15 @@ Scene SceneOfInstance(const Instance& instance);
 /// The names of LADDER_SCENE_* bits, joined by ", ": "more than two robots, ...".
 std::string SceneNeedsText(uint32_t bits);
 
-/// Why `plugin` cannot run in a scene that needs `needs`, or nothing when it can: a plugin without
-/// scene functions runs only the paper's scene; one with them, any scene whose needs it declares.
-/// `role` names it in the sentence ("controller 'alg1'").
-std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, uint32_t needs,
+/// The names of LADDER_REQUIRES_* bits, joined as SceneNeedsText does: "every robot's max
+/// acceleration".
+std::string SceneRequiresText(uint32_t bits);
+
+/// Why `plugin` cannot run in `scene`, or nothing when it can: a plugin without scene functions
+/// runs only the paper's scene; one with them, any scene whose needs (Scene::Needs) it declares
+/// and which gives everything it requires (LADDER_REQUIRES_*: e.g. every robot's finite max
+/// acceleration). `role` names it in the sentence ("controller 'alg1'").
+std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, const Scene& scene,
                                               const std::string& role);
 
 /// The C view of a scene (ladder_scene) and the arrays it points into. Non-copyable: the view

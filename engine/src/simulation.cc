@@ -317,11 +317,10 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
     return Finish(m, status, std::move(error), started);
   };
   const size_t n = scene.robot_count();
-  const uint32_t needs = scene.Needs();
   for (const PluginInfo* plugin : {&world_info, &controller_info}) {
     const std::string role =
         std::string(KindName(plugin->kind())) + " '" + std::string(plugin->name()) + "'";
-    if (auto why = WhyPluginCannotRun(*plugin, needs, role)) return finish(RunStatus::kError, *why);
+    if (auto why = WhyPluginCannotRun(*plugin, scene, role)) return finish(RunStatus::kError, *why);
   }
   std::optional<PluginObject> world;
   std::vector<std::unique_ptr<PluginObject>> controllers;

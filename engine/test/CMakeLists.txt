@@ -33,6 +33,9 @@ ladder_fixture(scene_controller plugins scene_controller.cc)
 ladder_fixture(scene_lower_bound plugins scene_lower_bound_solver.cc)
 ladder_fixture(many_only plugins scene_controller.cc
                DEFINES FIXTURE_NAME="many_only" FIXTURE_SCENE_SUPPORT=LADDER_SCENE_MANY_ROBOTS)
+# A world that requires every robot's max acceleration (ABI 1.5).
+ladder_fixture(accel_world plugins scene_world.cc
+               DEFINES FIXTURE_NAME="accel_world" FIXTURE_REQUIRES_ACCEL=1)
 # Slow, hanging or exit()ing on purpose: the sweep's stop, wall-clock limit and exit() handling.
 ladder_fixture(stubborn plugins stubborn_controller.cc)
 # A world that names an exclusive resource (ABI 1.3) and fails a run that meets another holding it.
@@ -48,6 +51,10 @@ ladder_fixture(other_abi abi_mismatch raw_table_plugin.c DEFINES RAW_ABI_MAJOR=2
 ladder_fixture(small_table small_table raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
                RAW_STRUCT_SIZE=24)
 ladder_fixture(no_entry no_entry no_entry.c)
+ladder_fixture(requires_no_scene requires_no_scene raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=0 RAW_SCENE_REQUIRES=LADDER_REQUIRES_MAX_ACCEL)
+ladder_fixture(requires_unknown requires_unknown raw_table_plugin.c DEFINES RAW_ABI_MAJOR=1
+               RAW_STRUCT_SIZE=0 RAW_SCENE_REQUIRES=0x80u RAW_SCENE_CONTROLLER=1)
 ladder_fixture(clash_one clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
 ladder_fixture(clash_two clash go_to_goal_controller.cc DEFINES FIXTURE_NAME="same_name")
 ladder_fixture(shadow shadow go_to_goal_controller.cc)

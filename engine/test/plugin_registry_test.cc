@@ -65,6 +65,30 @@ TEST(PluginRegistry, RefusesATooSmallTable) {
   EXPECT_NE(e.find("24 bytes"), std::string::npos) << e;
 }
 
+TEST(PluginRegistry, RefusesRequirementsWithoutSceneFunctionsOrUnknownToThisLadder) {
+  const std::string no_scene = LoadError(kRoot + "/requires_no_scene/requires_no_scene.so");
+  EXPECT_NE(no_scene.find("controller 'raw_table' states what it requires of a scene "
+                          "(scene_requires) but has no scene functions"),
+            std::string::npos)
+      << no_scene;
+  const std::string unknown = LoadError(kRoot + "/requires_unknown/requires_unknown.so");
+  EXPECT_NE(unknown.find("controller 'raw_table' requires something of a scene this ladder does "
+                         "not know (scene_requires 128; known bits: 1)"),
+            std::string::npos)
+      << unknown;
+}
+
+TEST(PluginRegistry, AWorldStatesWhatItRequiresOfAScene) {
+  PluginRegistry r;
+  r.Scan({kRoot + "/plugins"});
+  const PluginInfo* accel = r.Find(LADDER_KIND_WORLD, "accel_world");
+  ASSERT_NE(accel, nullptr);
+  EXPECT_EQ(accel->SceneRequires(), LADDER_REQUIRES_MAX_ACCEL);
+  const PluginInfo* plain = r.Find(LADDER_KIND_WORLD, "scene_world");
+  ASSERT_NE(plain, nullptr);
+  EXPECT_EQ(plain->SceneRequires(), 0u);
+}
+
 TEST(PluginRegistry, StringParametersCarryTheirDefaultTexts) {
   PluginRegistry r;
   r.Scan({kRoot + "/plugins"});

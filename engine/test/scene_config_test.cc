@@ -203,6 +203,22 @@ TEST_F(SceneConfigTest, PluginsThatCannotHandleTheSceneAreRefusedBeforeAnythingR
             "(no error)");
 }
 
+TEST_F(SceneConfigTest, AWorldThatRequiresMaxAccelerationIsRefusedForASceneWithoutIt) {
+  EXPECT_EQ(ErrorOf(kScene, {"world.plugin=accel_world"}),
+            "cfg.toml:6:1: world 'accel_world' requires every robot's max acceleration, but no "
+            "robot has one; give scene.max_accel (one for every robot) or scene.max_accels (one "
+            "per robot) in a [scene] with a payload (docs/scenes.md)");
+  EXPECT_EQ(ErrorOf(kScene, {"world.plugin=accel_world", "scene.max_accel=0.5"}), "(no error)");
+  EXPECT_EQ(ErrorOf(kScene, {"world.plugin=accel_world", "scene.max_accels=[0.5, 1, 2]"}),
+            "(no error)");
+  // The paper's instance has no accelerations: refused where [instance] is.
+  EXPECT_EQ(ErrorOf("[world]\nplugin = \"accel_world\"\n[controller]\nplugin = "
+                    "\"scene_controller\"\n[instance]\nL = 200\nalpha_deg = 10\n"),
+            "cfg.toml:5:1: world 'accel_world' requires every robot's max acceleration, but no "
+            "robot has one; give scene.max_accel (one for every robot) or scene.max_accels (one "
+            "per robot) in a [scene] with a payload (docs/scenes.md)");
+}
+
 TEST_F(SceneConfigTest, ASceneFileGivesObstaclesAndBoundsAndItsHashIsStored) {
   const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-scene-file");
   const std::string scene_text =

@@ -372,6 +372,42 @@ TEST_F(SceneRunTest, APluginThatCannotHandleTheSceneIsRefusedSayingWhatItLacks) 
       << paper.error;
 }
 
+TEST_F(SceneRunTest, AWorldThatRequiresAccelerationsGetsEachRobotsOwn) {
+  SceneSpec spec = Triangle();
+  spec.goal_pose = Pose{Vec2(400, 0), 0.0};
+  const Scene without = BuildScene(spec, nullptr, 1.0);
+  const RunMetrics refused = Run(without, "accel_world");
+  EXPECT_EQ(refused.status, RunStatus::kError);
+  EXPECT_NE(refused.error.find("world 'accel_world' requires every robot's max acceleration, but "
+                               "no robot has one"),
+            std::string::npos)
+      << refused.error;
+
+  spec.max_accels = {0.05, 0.1, 0.2};
+  const Scene scene = BuildScene(spec, nullptr, 1.0);
+  const PluginInfo& w = registry().Require(LADDER_KIND_WORLD, "accel_world");
+  const PluginInfo& c = registry().Require(LADDER_KIND_CONTROLLER, "scene_controller");
+  ParamArguments wv{w.DefaultValues(), {}}, cv{c.DefaultValues(), {}};
+  wv.texts.resize(wv.numbers.size());
+  cv.texts.resize(cv.numbers.size());
+  std::vector<SceneSample> samples;
+  SimulateScene(w, wv, c, cv, scene, SimulationOptions{0.5, 2000}, nullptr, &samples);
+  ASSERT_GT(samples.size(), 3u);
+  // Each robot's velocity changes by at most its own a_i dt per step, and by exactly that on the
+  // first step from rest (the limit is the robot's, not a shared one).
+  for (size_t i = 0; i < 3; ++i) {
+    Vec2 before = Vec2::Zero();
+    for (size_t k = 0; k + 1 < samples.size(); ++k) {
+      const Vec2 v = samples[k + 1].position[i] - samples[k].position[i];
+      EXPECT_LE((v - before).norm(), spec.max_accels[i] * (1 + 1e-12)) << i << " " << k;
+      if (k == 0) {
+        EXPECT_NEAR(v.norm(), spec.max_accels[i], 1e-12) << i;
+      }
+      before = v;
+    }
+  }
+}
+
 TEST_F(SceneRunTest, PaperPluginsRunAPaperShapedSceneThroughTheirOwnFunctions) {
   // The kinematic world and go_to_goal controller have only the paper's functions; a scene of
   // two equal robots in the empty plane is the paper's instance, so they run it.

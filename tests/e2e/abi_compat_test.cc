@@ -169,7 +169,8 @@ TEST(AbiCompat, CheckShowsAbi13AndThePapersScenesOnly) {
                                  {"scene_functions", false},
                                  {"many_robots", false},
                                  {"unequal_robots", false},
-                                 {"obstacles", false}}))
+                                 {"obstacles", false},
+                                 {"requires", Json::array()}}))
         << j["scenes"].dump();
     const CliResult text = Ladder({"plugins", "--check", Library(f.name)});
     ASSERT_EQ(text.exit_code, 0) << text.err;

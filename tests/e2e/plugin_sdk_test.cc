@@ -85,7 +85,7 @@ TEST(PluginSdk, EveryCommandOfThePluginGuideWorksAsWritten) {
   }
   EXPECT_NE(r.out.find("100% tests passed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("my_controller.so: a usable ladder plugin"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("ABI          1.4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ABI          1.5"), std::string::npos) << r.out;
   // The scaffold builds Release when no build type is given.
   EXPECT_NE(r.out.find("  build        optimised, assertions off (NDEBUG)\n"), std::string::npos)
       << r.out;
@@ -227,7 +227,7 @@ TEST(PluginProvenance, AnUnoptimisedPluginIsShownAndWarnedAboutOnce) {
   const CliResult json = testing::RunProgram(LADDER_CLI, {"plugins", "--check", slow, "--json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  EXPECT_EQ(j["abi"], "1.4");
+  EXPECT_EQ(j["abi"], "1.5");
   EXPECT_EQ(j["build"]["summary"], "not optimised");
   EXPECT_EQ(j["build"]["optimised"], false);
   EXPECT_EQ(j["build"]["ndebug"], false);
@@ -467,6 +467,10 @@ TEST(PluginSdk, PluginsCheckSaysWhatALibraryIsOrWhyItIsNotAPlugin) {
       {root + "/no_entry/no_entry.so", "does not export the entry symbol ladder_plugin_entry"},
       {root + "/not_elf/garbage.so", "not a shared library"},
       {root + "/string_on_1_0/string_on_1_0.so", "needs plugin ABI 1.1"},
+      {root + "/requires_no_scene/requires_no_scene.so",
+       "states what it requires of a scene (scene_requires) but has no scene functions"},
+      {root + "/requires_unknown/requires_unknown.so",
+       "requires something of a scene this ladder does not know"},
       {root + "/missing.so", "does not exist or is not a regular file"}};
   for (const Case& c : bad) {
     const CliResult r = testing::RunProgram(LADDER_CLI, {"plugins", "--check", c.file});
@@ -480,10 +484,27 @@ TEST(PluginSdk, PluginsCheckSaysWhatALibraryIsOrWhyItIsNotAPlugin) {
   const nlohmann::json j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["name"], "text_param");
   EXPECT_EQ(j["kind"], "controller");
-  EXPECT_EQ(j["abi"], "1.4");
+  EXPECT_EQ(j["abi"], "1.5");
   EXPECT_EQ(j["entry_point"], "ladder_plugin_entry");
   EXPECT_EQ(j["params"][1]["type"], "string");
   EXPECT_EQ(j["params"][1]["default"], "direct");
+  EXPECT_EQ(j["scenes"]["requires"], nlohmann::json::array());
+
+  // A world that requires every robot's max acceleration (ABI 1.5) says so, and that it cannot
+  // run the paper's instance.
+  const std::string accel = root + "/plugins/accel_world.so";
+  const CliResult text = testing::RunProgram(LADDER_CLI, {"plugins", "--check", accel});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("  scenes       only scenes that give every robot's max acceleration "
+                          "(not the paper's), including those with more than two robots"),
+            std::string::npos)
+      << text.out;
+  const CliResult accel_json =
+      testing::RunProgram(LADDER_CLI, {"plugins", "--check", accel, "--json"});
+  ASSERT_EQ(accel_json.exit_code, 0) << accel_json.err;
+  const nlohmann::json a = nlohmann::json::parse(accel_json.out);
+  EXPECT_EQ(a["scenes"]["requires"], nlohmann::json::array({"max_accel"}));
+  EXPECT_EQ(a["scenes"]["paper"], false);
 }
 
 }  // namespace

@@ -322,6 +322,15 @@ constexpr uint32_t SceneSupport() {
 }
 
 template <class T>
+constexpr uint32_t SceneRequires() {
+  if constexpr (requires { T::kSceneRequires; }) {
+    return static_cast<uint32_t>(T::kSceneRequires);
+  } else {
+    return 0u;
+  }
+}
+
+template <class T>
 struct Common {
   // ABI 1.3: the names, each ended by a newline, NUL-terminated.
   static int32_t ExclusiveResources(void* self, char* names, size_t names_size, char* error,
@@ -380,6 +389,7 @@ struct Common {
       table.exclusive_resources = &ExclusiveResources;
     }
     table.scene_support = SceneSupport<T>();
+    table.scene_requires = SceneRequires<T>();
     return table;
   }
 };

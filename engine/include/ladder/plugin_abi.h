@@ -32,7 +32,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 4u
+#define LADDER_ABI_MINOR 5u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
@@ -52,6 +52,13 @@ extern "C" {
 #define LADDER_SCENE_UNEQUAL_ROBOTS \
   2u                              /* robots that differ in max speed, max acceleration or radius */
 #define LADDER_SCENE_OBSTACLES 4u /* static obstacles or workspace bounds */
+
+/* Bits of ladder_plugin.scene_requires (ABI 1.5): what a plugin cannot run without, which a scene
+ * may leave out. A host refuses to run a plugin in a scene that lacks one, saying which robots lack
+ * what, before anything runs; such a plugin never runs the paper's scene through its paper
+ * functions (the paper's instance has none of these). A bit counts only when the table also has
+ * its kind's scene functions. */
+#define LADDER_REQUIRES_MAX_ACCEL 1u /* every robot's max acceleration (finite) */
 
 /* Result codes of every fallible function of the table. */
 #define LADDER_OK 0
@@ -335,7 +342,11 @@ typedef struct ladder_plugin {
    */
   int32_t (*solver_solve_scene)(void* self, const ladder_scene* scene, ladder_solution* solution,
                                 char* error, size_t error_size);
-  /* ABI 1.5+ fields go here, and only here. */
+
+  /* --- ABI 1.5: what a plugin needs of a scene --- */
+  /* LADDER_REQUIRES_* bits (0: nothing beyond what every scene has). */
+  uint32_t scene_requires;
+  /* ABI 1.6+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */
@@ -357,6 +368,11 @@ typedef struct ladder_plugin {
 /* The smallest table that may handle scenes: everything up to solver_solve_scene. */
 #define LADDER_PLUGIN_MIN_SIZE_V1_4 \
   ((uint32_t)(offsetof(ladder_plugin, solver_solve_scene) + sizeof(void*)))
+
+/* The smallest table that may state what it requires of a scene: everything up to scene_requires.
+ */
+#define LADDER_PLUGIN_MIN_SIZE_V1_5 \
+  ((uint32_t)(offsetof(ladder_plugin, scene_requires) + sizeof(uint32_t)))
 
 /* The entry point. `host_abi_major` lets a plugin that supports several majors pick a table;
  * returning NULL means "I cannot serve this host". */
