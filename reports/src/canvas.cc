@@ -175,6 +175,15 @@ void Canvas::Rect(const cv::Rect2d& r, Color color, double width_pt, bool filled
                 color.Bgr(), filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
 }
 
+void Canvas::FillPolygon(const std::vector<Vec2>& points, Color color) {
+  if (points.size() < 3) return;
+  std::vector<cv::Point> fixed;
+  fixed.reserve(points.size());
+  for (const Vec2& p : points) fixed.push_back(Fixed(p));
+  const std::vector<std::vector<cv::Point>> polygons = {fixed};
+  cv::fillPoly(image_, polygons, color.Bgr(), cv::LINE_AA, kShift);
+}
+
 void Canvas::Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px) {
   cv::Mat roi = image_(cell);
   roi.setTo(fill.Bgr());

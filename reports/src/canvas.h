@@ -70,6 +70,8 @@ class Canvas {
   void Polyline(const std::vector<Vec2>& points, Color color, double width_pt, bool dashed = false);
   void Circle(const Vec2& center, double radius_px, Color color, double width_pt, bool filled);
   void Rect(const cv::Rect2d& r, Color color, double width_pt, bool filled);
+  /// Fills the polygon through `points` (pixels, in order; fewer than 3 draw nothing).
+  void FillPolygon(const std::vector<Vec2>& points, Color color);
   void DrawMarker(const Vec2& at, Marker marker, Color color, double size_pt);
   /// Fills the whole pixels `cell` with `fill` and draws thin `hatch` diagonals x + y = k *
   /// spacing across it (image coordinates, so that neighbouring cells' hatching joins up).

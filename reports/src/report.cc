@@ -9,6 +9,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -373,13 +374,42 @@ struct RunInfo {
   int64_t steps = 0;
   std::optional<double> optimal_time;
   double L = 0, alpha_deg = 0, max_sigma = 0;
+  size_t robot_count = 2;
+  std::string collision_part;  ///< "robot 3", "the payload", or "" (no collision)
+  std::string error;           ///< the run's error column: what a collision met, and when
+  Json scene;                  ///< the run's scene (the scenes table), null when not stored
 };
 
+// Whether the DB's table `table` has a column `column` (older schemas lack the newer ones).
+bool HasColumn(const std::string& db, const std::string& table, const std::string& column,
+               const std::string& where) {
+  return !RunQuery(db,
+                   "SELECT 1 FROM pragma_table_info('" + table + "') WHERE name = '" + column + "'",
+                   where)
+              .rows.empty();
+}
+
+bool HasTable(const std::string& db, const std::string& table, const std::string& where) {
+  return !RunQuery(db,
+                   "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = '" + table + "'",
+                   where)
+              .rows.empty();
+}
+
+bool IsHex(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
 RunInfo ReadRun(const std::string& db, int64_t run_id, const std::string& where) {
+  // Schema 3 added the scene's columns; a DB of an older schema is read without them.
+  const bool scenes = HasColumn(db, "runs", "robot_count", where);
   const QueryResult r = RunQuery(db,
                                  "SELECT id, controller, status, params_json, steps, "
-                                 "optimal_time, L, alpha_deg, max_sigma FROM runs WHERE id = " +
-                                     std::to_string(run_id),
+                                 "optimal_time, L, alpha_deg, max_sigma, error" +
+                                     std::string(scenes ? ", robot_count, scene_sha256, "
+                                                          "collision_part"
+                                                        : "") +
+                                     " FROM runs WHERE id = " + std::to_string(run_id),
                                  where);
   if (r.rows.empty()) {
     throw InputError(where + ": there is no run " + std::to_string(run_id) + " in '" + db +
@@ -401,6 +431,24 @@ RunInfo ReadRun(const std::string& db, int64_t run_id, const std::string& where)
   info.L = Number(row[6]);
   info.alpha_deg = Number(row[7]);
   info.max_sigma = Number(row[8]);
+  info.error = Text(row[9]);
+  if (!scenes) return info;
+  if (row[10].is_number_integer() && row[10].get<int64_t>() >= 2) {
+    info.robot_count = static_cast<size_t>(row[10].get<int64_t>());
+  }
+  info.collision_part = Text(row[12]);
+  const std::string sha = Text(row[11]);
+  if (IsHex(sha) && HasTable(db, "scenes", where)) {
+    const QueryResult scene =
+        RunQuery(db, "SELECT scene_json FROM scenes WHERE sha256 = '" + sha + "'", where);
+    if (!scene.rows.empty()) {
+      try {
+        info.scene = Json::parse(Text(scene.rows[0][0]));
+      } catch (const std::exception&) {
+        info.scene = Json();
+      }
+    }
+  }
   return info;
 }
 
@@ -427,27 +475,180 @@ double RobotRadius(const RunInfo& run) {
              : 10.0;
 }
 
-Motion ReadMotion(const std::string& db, int64_t run_id, bool optimal, const std::string& where) {
-  const std::string sql =
-      optimal ? "SELECT t, ax, ay, bx, by FROM optimal_trajectories WHERE run_id = " +
-                    std::to_string(run_id) + " ORDER BY t"
-              : "SELECT t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b FROM trajectories "
-                "WHERE run_id = " +
-                    std::to_string(run_id) + " ORDER BY t";
-  const QueryResult r = RunQuery(db, sql, where);
-  Motion m;
-  for (const auto& row : r.rows) {
-    m.t.push_back(Number(row[0]));
-    m.a.emplace_back(Number(row[1]), Number(row[2]));
-    m.b.emplace_back(Number(row[3]), Number(row[4]));
-    if (!optimal) {
-      m.end_a.emplace_back(Number(row[5]), Number(row[6]));
-      m.end_b.emplace_back(Number(row[7]), Number(row[8]));
-      m.sigma_a.push_back(Number(row[9]));
-      m.sigma_b.push_back(Number(row[10]));
+// A point [x, y] of the stored scene; throws when it is not one.
+Vec2 ScenePoint(const Json& p) {
+  if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+    throw std::invalid_argument("not a point [x, y]");
+  }
+  return {p[0].get<double>(), p[1].get<double>()};
+}
+
+// The run's goals, radii, obstacles and bounds: from its stored scene when there is one (a DB of
+// schema 3), else the paper's instance of its parameters. A stored scene that does not describe
+// the run's robots is not used.
+void SetScene(const RunInfo& run, TrajectoryView& v, const std::string& where) {
+  const size_t n = v.motion.robot_count();
+  const Json& scene = run.scene;
+  if (scene.is_object()) {
+    try {
+      TrajectoryView out;
+      const Json &goal = scene.at("goal"), &robots = scene.at("robots");
+      if (goal.size() != n || robots.size() != n) throw std::invalid_argument("robot count");
+      for (size_t i = 0; i < n; ++i) {
+        out.goals.push_back(ScenePoint(goal[i]));
+        out.robot_radii.push_back(robots[i].at("radius").get<double>());
+      }
+      for (const Json& obstacle : scene.at("obstacles")) {
+        std::vector<Vec2>& polygon = out.obstacles.emplace_back();
+        for (const Json& p : obstacle) polygon.push_back(ScenePoint(p));
+      }
+      const Json& bounds = scene.at("bounds");
+      if (bounds.is_array() && bounds.size() == 2) {
+        out.bounds = std::make_pair(ScenePoint(bounds[0]), ScenePoint(bounds[1]));
+      }
+      v.goals = std::move(out.goals);
+      v.robot_radii = std::move(out.robot_radii);
+      v.obstacles = std::move(out.obstacles);
+      v.bounds = out.bounds;
+      return;
+    } catch (const std::exception&) {
+      // Fall through to the parameters (a DB written by hand or by another tool).
     }
   }
+  if (n != 2) {
+    throw InputError(where + ": run " + std::to_string(run.id) + " has " + std::to_string(n) +
+                     " robots but its scene is not stored in the DB's scenes table; it cannot be "
+                     "drawn");
+  }
+  const auto [goal_a, goal_b] = Goals(run);
+  v.goals = {goal_a, goal_b};
+  v.robot_radii.assign(2, RobotRadius(run));
+}
+
+// A drawn motion keeps at most this many samples: a longer recorded run (up to
+// run.max_recorded_steps states, of n robots each) is read every k-th state, and its last, so
+// that drawing it needs bounded memory. No figure of the paper's family comes near it.
+constexpr int64_t kMaxDrawnSamples = 100'000;
+
+// Hands `sql`'s rows to `row` one at a time, as SQLite steps to them.
+void StreamRows(const std::string& db, const std::string& sql, const std::string& where,
+                const std::function<void(const std::vector<Json>&)>& row) {
+  try {
+    StreamResultsQuery(
+        db, sql, QueryBindings{}, [](const std::vector<std::string>&) {},
+        [&](const std::vector<Json>& r) {
+          row(r);
+          return true;
+        });
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+// Every how many samples of `samples` a drawing keeps (1: all).
+int64_t Stride(int64_t samples) {
+  return samples > kMaxDrawnSamples ? (samples + kMaxDrawnSamples - 1) / kMaxDrawnSamples : 1;
+}
+
+int64_t Count(const std::string& db, const std::string& sql, const std::string& where) {
+  const QueryResult r = RunQuery(db, sql, where);
+  return r.rows.empty() || !r.rows[0][0].is_number_integer() ? 0 : r.rows[0][0].get<int64_t>();
+}
+
+// The paper's two-robot motion of the trajectories (or optimal_trajectories) table.
+Motion ReadPaperMotion(const std::string& db, int64_t run_id, bool optimal,
+                       const std::string& where) {
+  const std::string table = optimal ? "optimal_trajectories" : "trajectories";
+  const std::string of_run = " FROM " + table + " WHERE run_id = " + std::to_string(run_id);
+  const int64_t samples = Count(db, "SELECT count(*)" + of_run, where);
+  const int64_t stride = Stride(samples);
+  const std::string sql = optimal
+                              ? "SELECT t, ax, ay, bx, by" + of_run + " ORDER BY t"
+                              : "SELECT t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b" +
+                                    of_run + " ORDER BY t";
+  Motion m;
+  m.robots.resize(2);
+  if (!optimal) {
+    m.attachments.resize(2);
+    m.sigma.resize(2);
+  }
+  int64_t index = 0;
+  StreamRows(db, sql, where, [&](const std::vector<Json>& row) {
+    const int64_t k = index++;
+    if (k % stride != 0 && k + 1 != samples) return;
+    m.t.push_back(Number(row[0]));
+    m.robots[0].emplace_back(Number(row[1]), Number(row[2]));
+    m.robots[1].emplace_back(Number(row[3]), Number(row[4]));
+    if (!optimal) {
+      m.attachments[0].emplace_back(Number(row[5]), Number(row[6]));
+      m.attachments[1].emplace_back(Number(row[7]), Number(row[8]));
+      m.sigma[0].push_back(Number(row[9]));
+      m.sigma[1].push_back(Number(row[10]));
+    }
+  });
   return m;
+}
+
+// The motion of n robots of the scene_trajectories table: one row per robot per state, each
+// state checked to hold every robot once.
+Motion ReadSceneMotion(const std::string& db, int64_t run_id, size_t n, const std::string& where) {
+  Motion m;
+  if (!HasTable(db, "scene_trajectories", where)) return m;
+  const std::string of_run = " FROM scene_trajectories WHERE run_id = " + std::to_string(run_id);
+  const int64_t rows = Count(db, "SELECT count(*)" + of_run, where);
+  const int64_t samples = (rows + static_cast<int64_t>(n) - 1) / static_cast<int64_t>(n);
+  const int64_t stride = Stride(samples);
+  m.robots.resize(n);
+  m.attachments.resize(n);
+  m.sigma.resize(n);
+  struct Row {
+    double t;
+    Json robot;
+    Vec2 p, e;
+    double sigma;
+  };
+  std::vector<Row> state;  // the rows of the state being read
+  int64_t index = 0;
+  const auto finish_state = [&] {
+    const double t = state.front().t;
+    for (size_t i = 0; i < n; ++i) {
+      const bool complete = i < state.size() && state.size() == n && state[i].t == t &&
+                            state[i].robot.is_number_integer() &&
+                            state[i].robot.get<int64_t>() == static_cast<int64_t>(i);
+      if (!complete) {
+        throw InputError(where + ": run " + std::to_string(run_id) +
+                         "'s scene_trajectories do not hold each of its " + std::to_string(n) +
+                         " robots once at t = " + FormatNumber(t) +
+                         "; the DB was changed by hand or is damaged");
+      }
+    }
+    const int64_t k = index++;
+    if (k % stride == 0 || k + 1 == samples) {
+      m.t.push_back(t);
+      for (size_t i = 0; i < n; ++i) {
+        m.robots[i].push_back(state[i].p);
+        m.attachments[i].push_back(state[i].e);
+        m.sigma[i].push_back(state[i].sigma);
+      }
+    }
+    state.clear();
+  };
+  StreamRows(db, "SELECT t, robot, x, y, ex, ey, sigma" + of_run + " ORDER BY t, robot", where,
+             [&](const std::vector<Json>& row) {
+               const double t = Number(row[0]);
+               if (!state.empty() && t != state.front().t) finish_state();
+               if (state.size() > n) finish_state();  // refused there: a robot twice
+               state.push_back({t, row[1], Vec2(Number(row[2]), Number(row[3])),
+                                Vec2(Number(row[4]), Number(row[5])), Number(row[6])});
+             });
+  if (!state.empty()) finish_state();
+  return m;
+}
+
+Motion ReadMotion(const std::string& db, const RunInfo& run, bool optimal,
+                  const std::string& where) {
+  if (run.robot_count == 2 || optimal) return ReadPaperMotion(db, run.id, optimal, where);
+  return ReadSceneMotion(db, run.id, run.robot_count, where);
 }
 
 std::string ControllerLabel(const RunInfo& run) {
@@ -464,14 +665,29 @@ std::string ControllerLabel(const RunInfo& run) {
 
 // Whether `optimal`, the solver's motion for `run`, is one optimal motion of many (Theorem 1).
 bool RunHasManyOptima(const RunInfo& run, const Motion& optimal) {
-  if (!run.optimal_time || optimal.size() == 0) return false;
+  if (!run.optimal_time || optimal.size() == 0 || optimal.robot_count() != 2) return false;
   const Json& inst = run.params.contains("instance") ? run.params["instance"] : Json::object();
   const double v = inst.contains("max_speed") && inst["max_speed"].is_number()
                        ? inst["max_speed"].get<double>()
                        : 1.0;
   const auto [goal_a, goal_b] = Goals(run);
-  return OneOfManyOptima(*run.optimal_time, optimal.a.front(), optimal.b.front(), goal_a, goal_b,
-                         v);
+  return OneOfManyOptima(*run.optimal_time, optimal.robots[0].front(), optimal.robots[1].front(),
+                         goal_a, goal_b, v);
+}
+
+// The part a collision names ("robot 3", "the payload") as TrajectoryView counts it: robot i,
+// or n for the payload; nothing for another text.
+std::optional<size_t> CollisionPart(const std::string& part, size_t n) {
+  if (part == "the payload") return n;
+  const std::string prefix = "robot ";
+  if (part.rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string digits = part.substr(prefix.size());
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+      digits.size() > 6) {
+    return std::nullopt;
+  }
+  const size_t i = std::stoul(digits);
+  return i < n ? std::optional<size_t>(i) : std::nullopt;
 }
 
 // A run's motion (or its optimal motion) as a view; nullopt with the reason when not recorded.
@@ -479,16 +695,22 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
                                       bool overlay_optimal, const std::string& where,
                                       std::string* missing) {
   TrajectoryView v;
-  v.motion = ReadMotion(db, run.id, optimal, where);
+  v.motion = ReadMotion(db, run, optimal, where);
   if (v.motion.size() == 0) {
     *missing = optimal ? "run " + std::to_string(run.id) + " has no optimal motion stored"
                        : "run " + std::to_string(run.id) + " has no recorded trajectory";
     return std::nullopt;
   }
-  std::tie(v.goal_a, v.goal_b) = Goals(run);
-  v.robot_radius = RobotRadius(run);
-  const std::string instance =
-      "L = " + FormatNumber(run.L) + ", alpha = " + FormatNumber(run.alpha_deg) + " deg";
+  SetScene(run, v, where);
+  const size_t n = v.motion.robot_count();
+  std::string instance =
+      n == 2 && std::isfinite(run.L)
+          ? "L = " + FormatNumber(run.L) + ", alpha = " + FormatNumber(run.alpha_deg) + " deg"
+          : std::to_string(n) + " robots";
+  if (!v.obstacles.empty()) {
+    instance += ", " + std::to_string(v.obstacles.size()) + " obstacle" +
+                (v.obstacles.size() == 1 ? "" : "s");
+  }
   if (optimal) {
     const bool many = RunHasManyOptima(run, v.motion);
     v.notes.push_back(std::string(many ? "one of many optimal motions" : "optimal motion") + ", " +
@@ -503,10 +725,16 @@ std::optional<TrajectoryView> RunView(const std::string& db, const RunInfo& run,
       note += " (optimal " + FormatNumber(std::round(*run.optimal_time * 100) / 100) + ")";
     }
     v.notes.push_back(note);
+    if (run.status == "collision") {
+      v.collision_part = CollisionPart(run.collision_part, n);
+      v.notes.push_back("collision: " + (run.error.empty() ? run.collision_part + " at step " +
+                                                                 std::to_string(run.steps)
+                                                           : run.error));
+    }
   }
   if (overlay_optimal && !optimal) {
-    Motion o = ReadMotion(db, run.id, true, where);
-    if (o.size() > 0) {
+    Motion o = ReadMotion(db, run, true, where);
+    if (o.size() > 0 && o.robot_count() == n) {
       if (RunHasManyOptima(run, o)) v.overlay_label = "one optimal motion of many";
       v.overlay = std::move(o);
     }

@@ -23,18 +23,44 @@ struct View {
 
 void CheckMotion(const Motion& m, const char* what) {
   if (m.size() == 0) throw std::invalid_argument(std::string(what) + " has no samples");
-  if (m.a.size() != m.size() || m.b.size() != m.size() ||
-      (!m.end_a.empty() && (m.end_a.size() != m.size() || m.end_b.size() != m.size())) ||
-      (!m.sigma_a.empty() && (m.sigma_a.size() != m.size() || m.sigma_b.size() != m.size()))) {
+  if (m.robot_count() < 2) {
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(m.robot_count()) +
+                                " robots; a payload is carried by at least 2");
+  }
+  const auto same = [&](const auto& columns) {
+    return std::all_of(columns.begin(), columns.end(),
+                       [&](const auto& c) { return c.size() == m.size(); });
+  };
+  if (!same(m.robots) || (!m.attachments.empty() && m.attachments.size() != m.robot_count()) ||
+      !same(m.attachments) || (!m.sigma.empty() && m.sigma.size() != m.robot_count()) ||
+      !same(m.sigma)) {
     throw std::invalid_argument(std::string(what) + ": its columns have different lengths");
   }
 }
 
-const Vec2& EndA(const Motion& m, size_t i) {
-  return m.end_a.empty() ? m.a[i] : m.end_a[i];
+void CheckView(const TrajectoryView& v) {
+  CheckMotion(v.motion, "the motion");
+  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  const size_t n = v.motion.robot_count();
+  if (v.goals.size() != n || v.robot_radii.size() != n) {
+    throw std::invalid_argument("the view has " + std::to_string(v.goals.size()) + " goals and " +
+                                std::to_string(v.robot_radii.size()) + " radii for " +
+                                std::to_string(n) + " robots");
+  }
+  if (v.overlay && v.overlay->robot_count() != n) {
+    throw std::invalid_argument("the overlay has another number of robots than the motion");
+  }
 }
-const Vec2& EndB(const Motion& m, size_t i) {
-  return m.end_b.empty() ? m.b[i] : m.end_b[i];
+
+// Where the payload's point i is at sample k: the world's attachment point, else the robot.
+const Vec2& End(const Motion& m, size_t i, size_t k) {
+  return m.attachments.empty() ? m.robots[i][k] : m.attachments[i][k];
+}
+
+// The paper's names of its two robots, indices for more.
+std::string RobotName(size_t robot, size_t count) {
+  if (count == 2) return robot == 0 ? "A" : "B";
+  return std::to_string(robot);
 }
 
 std::string Format(const char* format, double v) {
@@ -139,17 +165,23 @@ Layout MakeLayout(const TrajectoryView& v, const ImageSize& size, const Canvas& 
     y0 = std::min(y0, p.y() - r), y1 = std::max(y1, p.y() + r);
   };
   auto grow_motion = [&](const Motion& m) {
-    for (size_t i = 0; i < m.size(); ++i) {
-      grow(m.a[i], v.robot_radius);
-      grow(m.b[i], v.robot_radius);
-      grow(EndA(m, i), 0.0);
-      grow(EndB(m, i), 0.0);
+    for (size_t k = 0; k < m.size(); ++k) {
+      for (size_t i = 0; i < m.robot_count(); ++i) {
+        grow(m.robots[i][k], v.robot_radii[i]);
+        grow(End(m, i, k), 0.0);
+      }
     }
   };
   grow_motion(v.motion);
   if (v.overlay) grow_motion(*v.overlay);
-  grow(v.goal_a, v.robot_radius);
-  grow(v.goal_b, v.robot_radius);
+  for (size_t i = 0; i < v.goals.size(); ++i) grow(v.goals[i], v.robot_radii[i]);
+  for (const std::vector<Vec2>& obstacle : v.obstacles) {
+    for (const Vec2& p : obstacle) grow(p, 0.0);
+  }
+  if (v.bounds) {
+    grow(v.bounds->first, 0.0);
+    grow(v.bounds->second, 0.0);
+  }
   Layout layout;
   const double pad = size.Px(10);
   double top = pad;
@@ -197,15 +229,43 @@ double FooterLegend(Canvas& c, const TrajectoryView& v, double y, double k, bool
     if (draw) c.Text(label, {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
     x += c.TextSize(label, pt).width + px(gap_pt);
   };
-  item("path of A", RobotColor(0), false);
-  item("path of B", RobotColor(1), false);
+  const size_t n = v.motion.robot_count();
+  if (n == 2) {
+    item("path of A", RobotColor(0), false);
+    item("path of B", RobotColor(1), false);
+  } else {
+    // One short stroke per robot's colour, then one label for them all.
+    const double part = seg / static_cast<double>(n);
+    for (size_t i = 0; i < n; ++i) {
+      if (draw) c.Line({x + part * i, y}, {x + part * (i + 1), y}, RobotColor(i), 2.5);
+    }
+    x += seg + px(4);
+    const std::string label = "paths of robots 0-" + std::to_string(n - 1);
+    if (draw) c.Text(label, {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize(label, pt).width + px(14);
+  }
   if (v.overlay) item(v.overlay_label, kAxis, true);
   marker("start", false, 10);
   marker("goal", true, 14);
+  if (!v.obstacles.empty()) {
+    if (draw) {
+      c.Rect(cv::Rect2d(x, y - px(4), px(10), px(8)), kObstacleColor, 1.0, true);
+      c.Rect(cv::Rect2d(x, y - px(4), px(10), px(8)), kObstacleEdgeColor, 1.0, false);
+    }
+    x += px(14);
+    if (draw) c.Text("obstacle", {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize("obstacle", pt).width + px(14);
+  }
+  if (v.collision_part) {
+    if (draw) c.Circle({x + px(5), y}, px(4), kCollisionColor, 2.0, false);
+    x += px(14);
+    if (draw) c.Text("collision", {x, y}, pt, kBlack, Align::kLeft, VAlign::kMiddle);
+    x += c.TextSize("collision", pt).width + px(14);
+  }
   return x;
 }
 
-// A scale bar of one ladder length (the distance between the first ladder ends) and the legend,
+// A scale bar of the payload's size (the distance between the first ladder ends) and the legend,
 // the legend drawn smaller (down to 4 pt) if it would not fit the width at 9 pt.
 void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
   const ImageSize& size = c.size();
@@ -219,10 +279,18 @@ void DrawFooter(Canvas& c, const TrajectoryView& v, const Layout& layout) {
   }
   const double x = FooterLegend(c, v, y, k, true);
   // A scale bar of one ladder length at the right, when it fits beside the legend.
-  const double world = (EndA(v.motion, 0) - EndB(v.motion, 0)).norm();
+  // The payload's size: the ladder's length, or the largest distance between two of its points.
+  const Motion& m = v.motion;
+  double world = 0.0;
+  for (size_t i = 0; i < m.robot_count(); ++i) {
+    for (size_t j = i + 1; j < m.robot_count(); ++j) {
+      world = std::max(world, (End(m, i, 0) - End(m, j, 0)).norm());
+    }
+  }
   const double length = world * layout.view.scale;
   const double right = size.width_px() - size.Px(12);
-  const std::string label = Format("%.4g", world) + " (ladder)";
+  const std::string label =
+      Format("%.4g", world) + (m.robot_count() == 2 ? " (ladder)" : " (payload diameter)");
   const double label_w = c.TextSize(label, kNotePt).width;
   if (length > 0.0 && right - length - size.Px(6) - label_w > x) {
     c.Line({right - length, y}, {right, y}, kBlack, 1.5);
@@ -240,10 +308,20 @@ std::vector<Vec2> Path(const std::vector<Vec2>& points, size_t upto, const View&
   return out;
 }
 
-// The ladder at sample i, grey from light (early) to dark (late) unless `color` is given.
-void DrawLadder(Canvas& c, const Motion& m, size_t i, const View& view, Color color,
-                double width_pt) {
-  c.Line(view(EndA(m, i)), view(EndB(m, i)), color, width_pt);
+// The payload at sample i: the ladder between its two ends, or the polygon through the
+// attachment points in order; grey from light (early) to dark (late) unless `color` is given.
+void DrawPayload(Canvas& c, const Motion& m, size_t i, const View& view, Color color,
+                 double width_pt) {
+  const size_t n = m.robot_count();
+  if (n == 2) {
+    c.Line(view(End(m, 0, i)), view(End(m, 1, i)), color, width_pt);
+    return;
+  }
+  std::vector<Vec2> outline;
+  outline.reserve(n + 1);
+  for (size_t r = 0; r < n; ++r) outline.push_back(view(End(m, r, i)));
+  outline.push_back(outline.front());
+  c.Polyline(outline, color, width_pt);
 }
 
 Color Shade(double fraction) {
@@ -251,14 +329,33 @@ Color Shade(double fraction) {
   return {g, g, g};
 }
 
+// The obstacles, filled, and the bounds' frame: under everything else.
+void DrawWorkspace(Canvas& c, const TrajectoryView& v, const View& view) {
+  for (const std::vector<Vec2>& obstacle : v.obstacles) {
+    std::vector<Vec2> pixels;
+    pixels.reserve(obstacle.size() + 1);
+    for (const Vec2& p : obstacle) pixels.push_back(view(p));
+    c.FillPolygon(pixels, kObstacleColor);
+    pixels.push_back(pixels.front());
+    c.Polyline(pixels, kObstacleEdgeColor, 1.0);
+  }
+  if (v.bounds) {
+    const Vec2 lo = view(v.bounds->first), hi = view(v.bounds->second);
+    const std::vector<Vec2> frame = {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y()), lo};
+    c.Polyline(frame, kObstacleEdgeColor, 2.0);
+  }
+}
+
 void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t upto, bool frame) {
   const View& view = layout.view;
   const Motion& m = v.motion;
-  const double r = v.robot_radius * view.scale;
+  const size_t robots = m.robot_count();
+  DrawWorkspace(c, v, view);
   // Start and goal disks.
-  for (int robot = 0; robot < 2; ++robot) {
-    const Vec2& start = robot == 0 ? m.a.front() : m.b.front();
-    const Vec2& goal = robot == 0 ? v.goal_a : v.goal_b;
+  for (size_t robot = 0; robot < robots; ++robot) {
+    const double r = v.robot_radii[robot] * view.scale;
+    const Vec2& start = m.robots[robot].front();
+    const Vec2& goal = v.goals[robot];
     const Color color = RobotColor(robot);
     const Color light{static_cast<uint8_t>((color.r + 2 * 255) / 3),
                       static_cast<uint8_t>((color.g + 2 * 255) / 3),
@@ -266,10 +363,10 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
     c.Circle(view(goal), r, light, 1.0, true);
     c.Circle(view(goal), r, color, 1.0, false);
     c.Circle(view(start), r, color, 1.0, false);
-    c.Text(robot == 0 ? "A" : "B", view(start) + Vec2(r + c.size().Px(2), 0), 9, color,
+    c.Text(RobotName(robot, robots), view(start) + Vec2(r + c.size().Px(2), 0), 9, color,
            Align::kLeft, VAlign::kMiddle);
   }
-  // Ladder snapshots, evenly spaced in time up to `upto`.
+  // Payload snapshots, evenly spaced in time up to `upto`.
   const int n = std::max(2, v.snapshots);
   const double t0 = m.t.front(), t1 = m.t.back();
   size_t next = 0;
@@ -277,33 +374,51 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
     const double t = t0 + (t1 - t0) * k / (n - 1);
     while (next + 1 < m.size() && m.t[next] < t - 1e-9) ++next;
     if (next > upto) break;
-    DrawLadder(c, m, next, view, Shade(static_cast<double>(k) / (n - 1)), 1.0);
+    DrawPayload(c, m, next, view, Shade(static_cast<double>(k) / (n - 1)), 1.0);
   }
   if (v.overlay) {
     const Motion& o = *v.overlay;
-    c.Polyline(Path(o.a, o.size(), view), kAxis, 1.0, true);
-    c.Polyline(Path(o.b, o.size(), view), kAxis, 1.0, true);
+    for (size_t robot = 0; robot < robots; ++robot) {
+      c.Polyline(Path(o.robots[robot], o.size(), view), kAxis, 1.0, true);
+    }
   }
-  c.Polyline(Path(m.a, upto, view), RobotColor(0), 1.5);
-  c.Polyline(Path(m.b, upto, view), RobotColor(1), 1.5);
+  for (size_t robot = 0; robot < robots; ++robot) {
+    c.Polyline(Path(m.robots[robot], upto, view), RobotColor(robot), 1.5);
+  }
   if (frame) {
-    DrawLadder(c, m, upto, view, kBlack, 2.5);
-    for (int robot = 0; robot < 2; ++robot) {
-      const Vec2& p = robot == 0 ? m.a[upto] : m.b[upto];
-      c.Circle(view(p), r, RobotColor(robot), 1.0, true);
+    DrawPayload(c, m, upto, view, kBlack, 2.5);
+    for (size_t robot = 0; robot < robots; ++robot) {
+      c.Circle(view(m.robots[robot][upto]), v.robot_radii[robot] * view.scale, RobotColor(robot),
+               1.0, true);
+    }
+  }
+  // The part that met an obstacle, where it met it (the motion's last state).
+  if (v.collision_part && upto + 1 == m.size()) {
+    const size_t part = *v.collision_part;
+    if (part < robots) {
+      const double r = v.robot_radii[part] * view.scale;
+      c.Circle(view(m.robots[part][upto]), r + c.size().Px(2), kCollisionColor, 2.0, false);
+    } else {
+      DrawPayload(c, m, upto, view, kCollisionColor, 2.5);
     }
   }
 }
 
 }  // namespace
 
-Color RobotColor(int robot) {
-  return PaletteColor(robot == 0 ? 0 : 1);
+Color RobotColor(size_t robot) {
+  // The palette's colours, then the same colours darker (a robot's neighbours in the second round
+  // stay apart from the first round's), and so on.
+  const Color c = PaletteColor(robot);
+  const size_t round = robot / Palette().size();
+  if (round == 0) return c;
+  const double k = std::pow(0.6, static_cast<double>(round));
+  const auto dark = [&](uint8_t v) { return static_cast<uint8_t>(std::lround(v * k)); };
+  return {dark(c.r), dark(c.g), dark(c.b)};
 }
 
 Canvas RenderTrajectory(const TrajectoryView& v, const ImageSize& size) {
-  CheckMotion(v.motion, "the motion");
-  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  CheckView(v);
   Canvas c(size);
   const Layout layout = MakeLayout(v, size, c);
   DrawHeader(c, v);
@@ -313,17 +428,24 @@ Canvas RenderTrajectory(const TrajectoryView& v, const ImageSize& size) {
 }
 
 Canvas RenderTrajectoryFrame(const TrajectoryView& v, size_t index, const ImageSize& size) {
-  CheckMotion(v.motion, "the motion");
-  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  CheckView(v);
   Canvas c(size);
   const size_t i = std::min(index, v.motion.size() - 1);
   const Layout layout = MakeLayout(v, size, c);
   DrawHeader(c, v);
   DrawScene(c, v, layout, i, true);
   std::string stamp = "t = " + Format("%.1f", v.motion.t[i]);
-  if (!v.motion.sigma_a.empty()) {
-    stamp += "   sigma_A = " + Format("%.2f", v.motion.sigma_a[i]) +
-             " %   sigma_B = " + Format("%.2f", v.motion.sigma_b[i]) + " %";
+  const std::vector<std::vector<double>>& sigma = v.motion.sigma;
+  if (sigma.size() == 2) {
+    stamp += "   sigma_A = " + Format("%.2f", sigma[0][i]) +
+             " %   sigma_B = " + Format("%.2f", sigma[1][i]) + " %";
+  } else if (!sigma.empty()) {
+    size_t most = 0;
+    for (size_t r = 1; r < sigma.size(); ++r) {
+      if (sigma[r][i] > sigma[most][i]) most = r;
+    }
+    stamp += "   max sigma = " + Format("%.2f", sigma[most][i]) + " % (robot " +
+             std::to_string(most) + ")";
   }
   // The stamp at the top left of the scene, broken and shrunk to stay inside a narrow image.
   double y = layout.area.y + size.Px(4);

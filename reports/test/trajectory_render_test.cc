@@ -16,18 +16,19 @@ TrajectoryView Turning() {
   TrajectoryView v;
   v.title = "test motion";
   v.notes = {"N = 300 steps"};
+  v.motion.robots.resize(2);
+  v.motion.sigma.resize(2);
   for (int i = 0; i <= 300; ++i) {
     const double t = i, angle = M_PI / 2 - M_PI / 4 * i / 300.0;
     const Vec2 b(i, 0);
     v.motion.t.push_back(t);
-    v.motion.b.push_back(b);
-    v.motion.a.emplace_back(b + Vec2(100 * std::cos(angle), 100 * std::sin(angle)));
-    v.motion.sigma_a.push_back(1.0);
-    v.motion.sigma_b.push_back(2.0);
+    v.motion.robots[1].push_back(b);
+    v.motion.robots[0].emplace_back(b + Vec2(100 * std::cos(angle), 100 * std::sin(angle)));
+    v.motion.sigma[0].push_back(1.0);
+    v.motion.sigma[1].push_back(2.0);
   }
-  v.goal_a = v.motion.a.back();
-  v.goal_b = v.motion.b.back();
-  v.robot_radius = 10;
+  v.goals = {v.motion.robots[0].back(), v.motion.robots[1].back()};
+  v.robot_radii = {10, 10};
   return v;
 }
 
@@ -82,10 +83,10 @@ TEST(TrajectoryRender, AnOverlayAddsItsDashedPaths) {
   TrajectoryView v = Turning();
   const Canvas plain = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
   Motion o = v.motion;
-  for (Vec2& p : o.b) p.y() -= 30;  // a path well apart from the motion's
-  for (Vec2& p : o.a) p.y() -= 30;
-  o.sigma_a.clear();
-  o.sigma_b.clear();
+  for (std::vector<Vec2>& robot : o.robots) {
+    for (Vec2& p : robot) p.y() -= 30;  // a path well apart from the motion's
+  }
+  o.sigma.clear();
   v.overlay = o;
   const Canvas with = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
   EXPECT_GT(CountColor(with.image(), kAxis, 20), CountColor(plain.image(), kAxis, 20) + 50);
@@ -153,11 +154,91 @@ TEST(TrajectoryRender, TheLegendFitsANarrowImage) {
   }
 }
 
+// A regular pentagon of radius 50 carried 300 to the right while turning by 60 degrees.
+TrajectoryView Pentagon() {
+  TrajectoryView v;
+  v.title = "pentagon";
+  const size_t n = 5;
+  v.motion.robots.resize(n);
+  v.motion.sigma.resize(n);
+  for (int k = 0; k <= 300; ++k) {
+    v.motion.t.push_back(k);
+    const double turn = M_PI / 3 * k / 300.0;
+    for (size_t i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * static_cast<double>(i) / n + turn;
+      v.motion.robots[i].emplace_back(k + 50 * std::cos(a), 50 * std::sin(a));
+      v.motion.sigma[i].push_back(0.5 * static_cast<double>(i));
+    }
+  }
+  for (size_t i = 0; i < n; ++i) v.goals.push_back(v.motion.robots[i].back());
+  v.robot_radii.assign(n, 8.0);
+  return v;
+}
+
+TEST(TrajectoryRender, EveryRobotOfManyInItsOwnColour) {
+  const TrajectoryView v = Pentagon();
+  const Canvas c = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  for (size_t i = 0; i < 5; ++i) EXPECT_GT(CountColor(c.image(), RobotColor(i), 20), 100) << i;
+  const Canvas frame = RenderTrajectoryFrame(v, 150, ImageSize{6.0, 4.0, 100.0});
+  for (size_t i = 0; i < 5; ++i) EXPECT_GT(CountColor(frame.image(), RobotColor(i), 20), 50) << i;
+  // Colours stay apart beyond the palette's seven.
+  for (size_t i = 0; i < 16; ++i) {
+    for (size_t j = i + 1; j < 16; ++j) EXPECT_NE(RobotColor(i), RobotColor(j)) << i << " " << j;
+  }
+  // A paper's pair keeps the paper's colours.
+  EXPECT_EQ(RobotColor(0), PaletteColor(0));
+  EXPECT_EQ(RobotColor(1), PaletteColor(1));
+}
+
+TEST(TrajectoryRender, ObstaclesAndBoundsAreDrawnAndFitTheView) {
+  TrajectoryView v = Pentagon();
+  const Canvas plain = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  const int before = CountColor(plain.image(), kObstacleColor, 6);  // a few blended edge pixels
+  v.obstacles = {{Vec2(100, 100), Vec2(200, 100), Vec2(200, 160), Vec2(100, 160)}};
+  v.bounds = std::make_pair(Vec2(-100, -150), Vec2(450, 250));
+  const Canvas with = RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0});
+  // The obstacle is 100 x 60 of the bounds' 550 x 400, which fill the height of the area.
+  const int fill = CountColor(with.image(), kObstacleColor, 6);
+  EXPECT_GT(fill, before + 1000);
+  EXPECT_GT(CountColor(with.image(), kObstacleEdgeColor, 30),
+            CountColor(plain.image(), kObstacleEdgeColor, 30) + 500);
+  // An obstacle far away is still in the picture: the view grows to hold it.
+  v.bounds.reset();
+  v.obstacles = {{Vec2(1000, 1000), Vec2(1100, 1000), Vec2(1100, 1100)}};
+  EXPECT_GT(CountColor(RenderTrajectory(v, ImageSize{6.0, 4.0, 100.0}).image(), kObstacleColor, 6),
+            before + 50);
+}
+
+TEST(TrajectoryRender, ACollisionIsMarkedAtTheLastStateOnly) {
+  TrajectoryView v = Pentagon();
+  const ImageSize size{6.0, 4.0, 100.0};
+  EXPECT_EQ(CountColor(RenderTrajectory(v, size).image(), kCollisionColor, 30), 0);
+  v.collision_part = 2;  // robot 2
+  // The legend's "collision" marker is in every picture of the run; the mark on the robot only
+  // where it met the obstacle.
+  const int legend = CountColor(RenderTrajectoryFrame(v, 299, size).image(), kCollisionColor, 30);
+  EXPECT_GT(legend, 0);
+  EXPECT_GT(CountColor(RenderTrajectory(v, size).image(), kCollisionColor, 30), legend + 50);
+  EXPECT_GT(CountColor(RenderTrajectoryFrame(v, 300, size).image(), kCollisionColor, 30),
+            legend + 50);
+  v.collision_part = 5;  // the payload
+  EXPECT_GT(CountColor(RenderTrajectory(v, size).image(), kCollisionColor, 30), legend + 100);
+}
+
 TEST(TrajectoryRender, BadMotionsAreRefused) {
   TrajectoryView v;
   EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
   v = Turning();
-  v.motion.a.pop_back();
+  v.motion.robots[0].pop_back();
+  EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
+  v = Turning();
+  v.goals.pop_back();
+  EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
+  v = Turning();
+  v.motion.robots.pop_back();
+  v.motion.sigma.pop_back();
+  v.goals.pop_back();
+  v.robot_radii.pop_back();
   EXPECT_THROW(RenderTrajectory(v, ImageSize{}), std::invalid_argument);
 }
 

@@ -87,10 +87,10 @@ gtest_discover_tests(sweep_durability_test PROPERTIES TIMEOUT 300)
 
 add_executable(report_cli_test report_cli_test.cc)
 target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs
-                      OpenCV::videoio)
+                      OpenCV::videoio SQLite::SQLite3)
 target_compile_definitions(report_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
 add_dependencies(report_cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2
-                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_plugin_goal_seeker)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(report_cli_test PRIVATE -Wno-maybe-uninitialized)  # std::regex, GCC 12
 endif()

@@ -13,6 +13,7 @@
 
 #include "cli_runner.h"
 #include "report_html.h"
+#include "sqlite_rows.h"
 
 namespace ladder {
 namespace {
@@ -258,6 +259,136 @@ TEST(Render, APngAndAnAnimationOfARecordedRun) {
   EXPECT_EQ(frames[0].cols, 960);
   EXPECT_EQ(frames[0].rows, 720);
   EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
+}
+
+// Pixels of `image` within `tolerance` (sum of channel differences) of the RGB colour.
+int CountRgb(const cv::Mat& image, int r, int g, int b, int tolerance = 12) {
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - r) + std::abs(p[1] - g) + std::abs(p[0] - b) <= tolerance) ++n;
+    }
+  }
+  return n;
+}
+
+// A square carried by four robots into a wall, which robot 1 meets: the run ends in a collision;
+// and the same square beside a shorter wall, reaching its goal. Both recorded.
+const char* kSquareScene = R"(name = "square"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "goal_seeker"
+[scene]
+payload = [[-40, -40], [40, -40], [40, 40], [-40, 40]]
+start = [0, 0, 0]
+goal = [500, 0, 45]
+robot_radius = 8
+bounds = [[-100, -300], [700, 300]]
+[run]
+record = "all"
+max_steps = 3000
+[sweep]
+"scene.obstacles" = [[[[250, -30], [280, -30], [280, 200], [250, 200]]],
+                     [[[250, 100], [280, 100], [280, 200], [250, 200]]]]
+)";
+
+TEST(Render, ManyRobotsObstaclesBoundsAndTheCollisionInPicturesAndVideos) {
+  const std::string db = (Dir() / "square.db").string();
+  fs::remove(db);
+  CliResult r = Ladder({"run", WriteFile("square.toml", kSquareScene), "--db", db, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT id, status, robot_count, collision_part FROM runs "
+                               "ORDER BY id"),
+            (std::vector<std::string>{"1|collision|4|robot 1", "2|reached|4|NULL"}));
+  // The obstacle's fill (222, 214, 198), the collision's red (200, 0, 0), each robot's colour.
+  const auto picture = [&](int run) {
+    const std::string png = (Dir() / ("square-" + std::to_string(run) + ".png")).string();
+    const CliResult rendered = Ladder({"render", db, "--run", std::to_string(run), "-o", png});
+    EXPECT_EQ(rendered.exit_code, 0) << rendered.err;
+    return cv::imread(png);
+  };
+  const cv::Mat collided = picture(1), reached = picture(2);
+  ASSERT_FALSE(collided.empty());
+  ASSERT_FALSE(reached.empty());
+  EXPECT_GT(CountRgb(collided, 222, 214, 198), 2000);
+  EXPECT_GT(CountRgb(reached, 222, 214, 198), 1000);
+  EXPECT_GT(CountRgb(collided, 200, 0, 0), 100);
+  EXPECT_EQ(CountRgb(reached, 200, 0, 0), 0);
+  // Okabe and Ito's first four colours: robots 0 to 3.
+  const int colours[4][3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}};
+  for (const auto& c : colours) {
+    EXPECT_GT(CountRgb(reached, c[0], c[1], c[2]), 300) << c[0] << " " << c[1] << " " << c[2];
+  }
+
+  const std::string avi = (Dir() / "square.avi").string();
+  fs::remove(avi);
+  r = Ladder({"render", db, "--run", "1", "-o", avi, "--seconds", "1", "--fps", "8"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  cv::VideoCapture video(avi);
+  ASSERT_TRUE(video.isOpened());
+  std::vector<cv::Mat> frames;
+  for (cv::Mat f; video.read(f);) frames.push_back(f.clone());
+  ASSERT_EQ(frames.size(), 8u);
+  EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
+  // The obstacle in every frame; the collision's red mark (beyond the legend's) in the last
+  // only (Motion-JPEG blurs colours, hence the tolerance).
+  for (const cv::Mat& f : frames) EXPECT_GT(CountRgb(f, 222, 214, 198, 30), 1000);
+  EXPECT_GT(CountRgb(frames.back(), 200, 0, 0, 60), CountRgb(frames.front(), 200, 0, 0, 60) + 50);
+}
+
+// A run of more robots whose stored states are incomplete is refused, saying so.
+TEST(Render, AManyRobotTrajectoryWithAMissingRowIsRefused) {
+  const std::string db = (Dir() / "square-damaged.db").string();
+  fs::remove(db);
+  CliResult r = Ladder({"run", WriteFile("square.toml", kSquareScene), "--db", db, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h,
+                         "DELETE FROM scene_trajectories WHERE run_id = 2 AND t = 5 AND "
+                         "robot = 2",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  r = Ladder({"render", db, "--run", "2", "-o", (Dir() / "damaged.png").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("run 2's scene_trajectories do not hold each of its 4 robots once at t = 5"),
+            std::string::npos)
+      << r.err;
+}
+
+// The paper's runs are drawn the same from a DB of schema 3 (goals and radii from the stored
+// scene) as from one without the scene's columns and tables (from the run's parameters), bit for
+// bit: the two describe one instance.
+TEST(Render, APaperRunIsDrawnAlikeWithAndWithoutItsStoredScene) {
+  const std::string db = SmallPaperDb();
+  const std::string old = (Dir() / "small-paper-old.db").string();
+  fs::remove(old);
+  fs::copy_file(db, old);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(old.c_str(), &h), SQLITE_OK);
+  char* error = nullptr;
+  ASSERT_EQ(sqlite3_exec(h,
+                         "DROP TABLE scenes; DROP TABLE scene_trajectories; "
+                         "DROP VIEW IF EXISTS run_summary; "
+                         "ALTER TABLE runs DROP COLUMN robot_count; "
+                         "ALTER TABLE runs DROP COLUMN scene_sha256;",
+                         nullptr, nullptr, &error),
+            SQLITE_OK)
+      << (error ? error : "");
+  sqlite3_close(h);
+  const int id = RunId(db, "controller = 'alg2' AND L = 400 AND alpha_deg = 45");
+  const std::string a = (Dir() / "with-scene.png").string(), b = (Dir() / "without.png").string();
+  ASSERT_EQ(Ladder({"render", db, "--run", std::to_string(id), "-o", a, "--optimal"}).exit_code, 0);
+  const CliResult r = Ladder({"render", old, "--run", std::to_string(id), "-o", b, "--optimal"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat with = cv::imread(a), without = cv::imread(b);
+  ASSERT_FALSE(with.empty());
+  ASSERT_EQ(with.size(), without.size());
+  EXPECT_EQ(cv::norm(with, without, cv::NORM_INF), 0.0);
 }
 
 TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
