@@ -333,6 +333,49 @@ void VerifyResultsDb(sqlite3* db, const std::string& path, const std::string& in
   VerifiedDbs().insert(DbStamp(path));
 }
 
+namespace {
+
+// Whether a read-only connection finds the DB in need of a recovery it cannot do, rather than
+// damaged: a write-ahead log to recover, or a hot rollback journal to roll back (its writer was
+// killed).
+bool NeedsRecovery(sqlite3* db) {
+  sqlite3_stmt* probe = nullptr;
+  const int rc = sqlite3_prepare_v2(db, "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
+  if (rc == SQLITE_OK) sqlite3_step(probe);
+  sqlite3_finalize(probe);
+  const int code = sqlite3_extended_errcode(db);
+  return code == SQLITE_READONLY_RECOVERY || code == SQLITE_READONLY_CANTINIT ||
+         code == SQLITE_READONLY_ROLLBACK;
+}
+
+// Recovers `path` (its write-ahead log, or its hot journal) through a read-write connection that
+// reads only.
+// @throws InputError when the DB cannot be opened for writing (with what to do instead).
+void Recover(const std::string& path) {
+  const std::string cannot =
+      "the results DB '" + path +
+      "' was left open by a process that was killed while writing it, and SQLite must recover "
+      "it (keeping every committed row, dropping what was never committed) before it can be "
+      "read, which needs write access to the DB and its folder";
+  if (access(path.c_str(), W_OK) != 0) {
+    throw InputError(cannot + "; make it writable for once (chmod u+w '" + path +
+                     "'), or read a copy of it with its -wal or -journal file beside it");
+  }
+  sqlite3* rw = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &rw, SQLITE_OPEN_READWRITE, nullptr);
+  sqlite3_busy_timeout(rw, DbBusyTimeoutMs());
+  sqlite3_stmt* read = nullptr;
+  if (rc == SQLITE_OK)
+    rc = sqlite3_prepare_v2(rw, "SELECT count(*) FROM sqlite_master", -1, &read, nullptr);
+  if (rc == SQLITE_OK) rc = sqlite3_step(read) == SQLITE_ROW ? SQLITE_OK : sqlite3_errcode(rw);
+  sqlite3_finalize(read);
+  const std::string why = rw != nullptr ? sqlite3_errmsg(rw) : "out of memory";
+  sqlite3_close(rw);
+  if (rc != SQLITE_OK) throw InputError(cannot + ", and that failed: " + why);
+}
+
+}  // namespace
+
 ResultsDbReader::ResultsDbReader(const std::string& path) : path_(path) {
   RefuseNonRegularFile(path, "");
   std::error_code ec;
@@ -346,14 +389,27 @@ ResultsDbReader::ResultsDbReader(const std::string& path) : path_(path) {
     throw InputError("the results DB '" + path +
                      "' is not readable; make it readable (chmod u+r '" + path + "')");
   }
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+  const auto open = [&] {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw InputError("cannot open the results DB '" + path + "' read-only: " + why +
+                       "; check that it is readable");
+    }
+    sqlite3_busy_timeout(db_, DbBusyTimeoutMs());
+  };
+  open();
+  if (NeedsRecovery(db_)) {
+    // A writer killed while it held the DB open (a sweep, a migration) leaves its write-ahead log
+    // or journal for the next connection to recover, which a read-only one cannot. SQLite's
+    // recovery keeps every committed row and drops what was never committed; a read-write
+    // connection that only reads does it, and the DB is read read-only from then on.
     sqlite3_close(db_);
     db_ = nullptr;
-    throw InputError("cannot open the results DB '" + path + "' read-only: " + why +
-                     "; check that it is readable");
+    Recover(path);
+    open();
   }
-  sqlite3_busy_timeout(db_, DbBusyTimeoutMs());
   try {
     // A file that is not SQLite fails on the first read of its header.
     sqlite3_stmt* probe = nullptr;
@@ -523,20 +579,35 @@ ResultsStore::ResultsStore(const std::string& path, const std::string& instead)
 }
 
 void ResultsStore::Backup(const std::string& to) {
+  // The copy is written under a name of its own and renamed when complete, so that a process
+  // killed while copying leaves "....bak.partial" (and perhaps its journal), never a ".bak" that
+  // is not the whole DB. A partial copy a killed process left is replaced.
+  const std::string partial = to + ".partial";
+  std::error_code ec;
+  std::filesystem::remove(partial, ec);
+  std::filesystem::remove(partial + "-journal", ec);
   sqlite3* copy = nullptr;
-  int rc = sqlite3_open_v2(to.c_str(), &copy, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  int rc =
+      sqlite3_open_v2(partial.c_str(), &copy, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   sqlite3_backup* backup =
       rc == SQLITE_OK ? sqlite3_backup_init(copy, "main", db_, "main") : nullptr;
   if (backup != nullptr) {
     rc = sqlite3_backup_step(backup, -1);
     sqlite3_backup_finish(backup);
   }
-  const bool ok = backup != nullptr && rc == SQLITE_DONE && sqlite3_errcode(copy) == SQLITE_OK;
-  const std::string why = copy != nullptr ? sqlite3_errmsg(copy) : "out of memory";
+  bool ok = backup != nullptr && rc == SQLITE_DONE && sqlite3_errcode(copy) == SQLITE_OK;
+  std::string why = copy != nullptr ? sqlite3_errmsg(copy) : "out of memory";
   sqlite3_close(copy);
+  if (ok) {
+    std::filesystem::rename(partial, to, ec);
+    if (ec) {
+      ok = false;
+      why = ec.message();
+    }
+  }
   if (!ok) {
-    std::error_code ec;
-    std::filesystem::remove(to, ec);
+    std::filesystem::remove(partial, ec);
+    std::filesystem::remove(partial + "-journal", ec);
     throw RuntimeFailure(
         "results DB '" + path_ + "' has schema version " + std::to_string(opened_version_) +
         " and is migrated to " + std::to_string(kResultsSchemaVersion) +

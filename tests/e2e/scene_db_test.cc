@@ -5,11 +5,17 @@
 // by query and report, and is migrated, after a copy is kept, by the next run into it or by
 // `ladder migrate`, every stored row unchanged.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_runner.h"
@@ -253,6 +259,103 @@ TEST(SceneDb, LadderMigrateMigratesOnceAndKeepsEachCopy) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(fs::path(dir) / "none.db"));
+}
+
+// `ladder migrate DB` killed with SIGKILL `delay` after it started (or ended before it).
+void MigrateKilledAfter(const std::string& db, std::chrono::milliseconds delay) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(99);
+    execl(LADDER_CLI, LADDER_CLI, "migrate", db.c_str(), static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  std::this_thread::sleep_for(delay);
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+}
+
+// Killed at any moment, a migration leaves the DB whole (of schema 2 as it was, or 3 with every
+// row), and a copy named .bak only when the copy is whole; the next migration completes.
+TEST(SceneDb, AMigrationKilledAtAnyMomentLosesNothingAndLeavesNoPartialCopy) {
+  const std::string dir = Dir("kill");
+  const std::string source = VersionTwoDb(dir, "big.db");
+  {
+    // About 20 MB of samples, so that copying takes long enough to be interrupted.
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(source.c_str(), &h), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(h,
+                           "INSERT INTO trajectories (run_id, t, ax, ay, bx, by, eax, eay, ebx, "
+                           "eby, sigma_a, sigma_b) WITH RECURSIVE c(i) AS (SELECT 1 UNION ALL "
+                           "SELECT i + 1 FROM c WHERE i < 200000) SELECT 1, i + 0.5, i * 0.25, "
+                           "i * 0.5, i * 0.75, i, i * 1.25, i * 1.5, i * 1.75, i * 2.0, 0.1, "
+                           "0.2 FROM c",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK)
+        << sqlite3_errmsg(h);
+    sqlite3_close(h);
+  }
+  // The schema version, the samples, and every stored run.
+  const std::string kState =
+      "SELECT (SELECT value FROM meta WHERE key = 'schema_version') AS version, count(*), "
+      "sum(t), sum(ax), (SELECT group_concat(id || point_key || status || steps || max_sigma || "
+      "params_json) FROM runs) AS runs FROM trajectories";
+  // Read as a user reads it: through ladder query, which also opens a DB a killed writer left
+  // with its write-ahead log or journal.
+  const auto state = [&](const std::string& db) {
+    const CliResult r = Ladder({"query", db, kState, "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << db << ": " << r.err;
+    nlohmann::json j = r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::array();
+    return j.empty() ? nlohmann::json() : j[0];
+  };
+  const nlohmann::json before = state(source);
+  ASSERT_EQ(before["version"], "2");
+  const auto same_rows = [&](nlohmann::json j) {
+    j.erase("version");
+    nlohmann::json b = before;
+    b.erase("version");
+    return j == b;
+  };
+  int copies_seen = 0, migrated_seen = 0, partial_seen = 0, journal_seen = 0;
+  for (const int ms : {0, 10, 30, 60, 100, 150, 3000}) {
+    const std::string db = (fs::path(dir) / ("kill-" + std::to_string(ms) + ".db")).string();
+    fs::copy_file(source, db, fs::copy_options::overwrite_existing);
+    MigrateKilledAfter(db, std::chrono::milliseconds(ms));
+    partial_seen += fs::exists(db + ".schema-2.bak.partial");
+    journal_seen += fs::exists(db + "-journal") || fs::exists(db + "-wal");
+    const nlohmann::json after = state(db);
+    EXPECT_TRUE(after["version"] == "2" || after["version"] == "3") << ms << ": " << after;
+    EXPECT_TRUE(same_rows(after)) << ms << ": " << after;
+    const std::string copy = db + ".schema-2.bak";
+    const bool migrated = after["version"] == "3";
+    migrated_seen += migrated;
+    // Migrated only after a whole copy was kept, and a copy named .bak is whole.
+    EXPECT_TRUE(!migrated || fs::exists(copy)) << ms;
+    if (fs::exists(copy)) {
+      ++copies_seen;
+      EXPECT_EQ(state(copy), before) << ms;
+    }
+    // The next migration completes and keeps a whole copy; no partial one is left.
+    const CliResult again = Ladder({"migrate", db});
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    const nlohmann::json now = state(db);
+    EXPECT_EQ(now["version"], "3") << ms;
+    EXPECT_TRUE(same_rows(now)) << ms;
+    EXPECT_EQ(state(copy), before) << ms;
+    EXPECT_FALSE(fs::exists(copy + ".partial")) << ms;
+    EXPECT_FALSE(fs::exists(copy + ".partial-journal")) << ms;
+    EXPECT_EQ(Ladder({"query", db, "PRAGMA integrity_check", "--format", "csv"}).out,
+              "integrity_check\nok\n")
+        << ms;
+  }
+  // The last kill comes after the migration ended: at least that one left a whole copy.
+  EXPECT_GE(copies_seen, 1);
+  EXPECT_GE(migrated_seen, 1);
+  // Kills before, during and after the copy (how many of each depends on the machine's speed).
+  std::printf(
+      "of 7 killed migrations, %d left a partial copy, %d a journal or log to recover, %d a whole "
+      "copy, and %d had migrated\n",
+      partial_seen, journal_seen, copies_seen, migrated_seen);
 }
 
 TEST(SceneDb, MergeCarriesARunOfSchemaTwoAsMigrationWould) {
