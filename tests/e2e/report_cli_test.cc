@@ -235,6 +235,15 @@ int RunId(const std::string& db, const std::string& where) {
   return std::stoi(r.out.substr(r.out.find('\n') + 1));
 }
 
+// Every frame of the video `path` (none when it cannot be opened).
+std::vector<cv::Mat> FramesOf(const std::string& path) {
+  cv::VideoCapture video(path);
+  EXPECT_TRUE(video.isOpened()) << path;
+  std::vector<cv::Mat> frames;
+  for (cv::Mat f; video.read(f);) frames.push_back(f.clone());
+  return frames;
+}
+
 TEST(Render, APngAndAnAnimationOfARecordedRun) {
   const std::string db = SmallPaperDb();
   const int id = RunId(db, "controller = 'alg2' AND L = 200 AND alpha_deg = 1");
@@ -251,10 +260,7 @@ TEST(Render, APngAndAnAnimationOfARecordedRun) {
       {"render", db, "--run", std::to_string(id), "-o", avi, "--seconds", "1", "--fps", "10"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Read back: 10 frames of 960 x 720, the first and the last different.
-  cv::VideoCapture video(avi);
-  ASSERT_TRUE(video.isOpened());
-  std::vector<cv::Mat> frames;
-  for (cv::Mat f; video.read(f);) frames.push_back(f.clone());
+  const std::vector<cv::Mat> frames = FramesOf(avi);
   ASSERT_EQ(frames.size(), 10u);
   EXPECT_EQ(frames[0].cols, 960);
   EXPECT_EQ(frames[0].rows, 720);
@@ -327,10 +333,7 @@ TEST(Render, ManyRobotsObstaclesBoundsAndTheCollisionInPicturesAndVideos) {
   fs::remove(avi);
   r = Ladder({"render", db, "--run", "1", "-o", avi, "--seconds", "1", "--fps", "8"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  cv::VideoCapture video(avi);
-  ASSERT_TRUE(video.isOpened());
-  std::vector<cv::Mat> frames;
-  for (cv::Mat f; video.read(f);) frames.push_back(f.clone());
+  const std::vector<cv::Mat> frames = FramesOf(avi);
   ASSERT_EQ(frames.size(), 8u);
   EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
   // The obstacle in every frame; the collision's red mark (beyond the legend's) in the last
