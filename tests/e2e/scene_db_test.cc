@@ -5,10 +5,10 @@
 // by query and report, and is migrated, after a copy is kept, by the next run into it or by
 // `ladder migrate`, every stored row unchanged.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
 
 #include <chrono>
 #include <cstdio>
