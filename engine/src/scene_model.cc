@@ -218,6 +218,23 @@ Scene BuildScene(const SceneSpec& spec, const Instance* instance, double dt) {
       }
     }
   }
+  // Obstacles and bounds too: the collision checks and the pictures work with their differences.
+  const auto far = [&](const Vec2& p) { return !(p.cwiseAbs().maxCoeff() <= extent); };
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+    for (const Vec2& p : scene.obstacles[k]) {
+      if (far(p)) {
+        throw InputError("scene.obstacles[" + std::to_string(k) + "] has the point " +
+                         PointText(p) + ", beyond " + FormatNumber(kMaxExtentInLadderLengths) +
+                         " payload diameters from the origin; move the obstacle nearer or "
+                         "rescale the scene");
+      }
+    }
+  }
+  if (scene.has_bounds && (far(scene.bounds_min) || far(scene.bounds_max))) {
+    throw InputError("scene.bounds reach beyond " + FormatNumber(kMaxExtentInLadderLengths) +
+                     " payload diameters from the origin; give bounds nearer the scene, or none "
+                     "for an unbounded plane");
+  }
   for (size_t i = 0; i < scene.robot_count(); ++i) {
     if (!(scene.robots[i].max_speed * dt <= extent)) {
       throw InputError("robot " + std::to_string(i) +

@@ -164,6 +164,14 @@ TEST_F(SceneConfigTest, EachBadSceneIsRefusedSayingWhereAndWhat) {
                   "goal = [400, 0, 30]\nobstacles = [[[40, 20], [60, 20], [50, 40]]]"),
             "cfg.toml:6:1: the scene's start is in collision: the payload meets obstacle 0; move "
             "the payload's start or the obstacle");
+  EXPECT_EQ(error("goal = [400, 0, 30]",
+                  "goal = [400, 0, 30]\nobstacles = [[[1e300, 0], [2e300, 0], [1e300, 1e300]]]"),
+            "cfg.toml:6:1: scene.obstacles[0] has the point (1e+300, 0), beyond 1e+06 payload "
+            "diameters from the origin; move the obstacle nearer or rescale the scene");
+  EXPECT_EQ(error("goal = [400, 0, 30]",
+                  "goal = [400, 0, 30]\nbounds = [[-1.7e308, -1.7e308], [1.7e308, 1.7e308]]"),
+            "cfg.toml:6:1: scene.bounds reach beyond 1e+06 payload diameters from the origin; give "
+            "bounds nearer the scene, or none for an unbounded plane");
   EXPECT_EQ(error("[scene]", "[scene]\npolygon_sides = 4"),
             "cfg.toml:8:11: [scene] gives both payload and a regular polygon (polygon_sides, "
             "polygon_radius); give one or the other");
