@@ -26,10 +26,12 @@ inline std::vector<std::string> StepRows(sqlite3_stmt* s) {
   return rows;
 }
 
-/// The rows of `sql` on `db`, as StepRows gives them.
+/// The rows of `sql` on `db`, as StepRows gives them. Waits for a lock as `ladder query` does (up
+/// to 5 s) rather than failing at once.
 inline std::vector<std::string> QueryRows(const std::string& db, const std::string& sql) {
   sqlite3* h = nullptr;
   EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db;
+  sqlite3_busy_timeout(h, 5000);
   sqlite3_stmt* s = nullptr;
   EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
   std::vector<std::string> rows = StepRows(s);

@@ -101,10 +101,11 @@ int StoredRuns(const std::string& db) {
 enum class Left { kNothing, kEmptyFile, kSchema };
 Left WhatIsLeft(const std::string& db) {
   if (!fs::exists(db)) return Left::kNothing;
-  return QueryRows(db, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'") ==
-                 std::vector<std::string>{"1"}
-             ? Left::kSchema
-             : Left::kEmptyFile;
+  const std::vector<std::string> tables =
+      QueryRows(db, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'");
+  // A DB that cannot be read is a failure of its own (QueryRows says why), not an empty file.
+  EXPECT_EQ(tables.size(), 1u) << db << " cannot be read";
+  return tables == std::vector<std::string>{"1"} ? Left::kSchema : Left::kEmptyFile;
 }
 
 bool HasExperiment(const std::string& db) {
