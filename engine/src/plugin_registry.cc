@@ -132,6 +132,10 @@ uint32_t PluginInfo::SceneRequires() const {
              : 0u;
 }
 
+bool PluginInfo::RunsPaperInstanceDirectly() const {
+  return HasPaperFunctions() && SceneRequires() == 0;
+}
+
 bool PluginInfo::HasExclusiveResources() const {
   return table->struct_size >= LADDER_PLUGIN_MIN_SIZE_V1_3 && table->exclusive_resources != nullptr;
 }

@@ -77,6 +77,9 @@ struct PluginInfo {
   uint32_t SceneSupport() const;
   /// The LADDER_REQUIRES_* bits it declares (ABI 1.5), 0 without scene functions.
   uint32_t SceneRequires() const;
+  /// Whether it runs the paper's instance through its paper functions: it has them and requires
+  /// nothing the paper's instance lacks (a plugin that does runs it through its scene functions).
+  bool RunsPaperInstanceDirectly() const;
   /// Whether its instances may name exclusive resources (ABI 1.3: exclusive_resources is set).
   bool HasExclusiveResources() const;
 };

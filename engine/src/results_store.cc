@@ -363,7 +363,7 @@ void Recover(const std::string& path) {
   }
   sqlite3* rw = nullptr;
   int rc = sqlite3_open_v2(path.c_str(), &rw, SQLITE_OPEN_READWRITE, nullptr);
-  sqlite3_busy_timeout(rw, DbBusyTimeoutMs());
+  if (rc == SQLITE_OK) sqlite3_busy_timeout(rw, DbBusyTimeoutMs());
   sqlite3_stmt* read = nullptr;
   if (rc == SQLITE_OK)
     rc = sqlite3_prepare_v2(rw, "SELECT count(*) FROM sqlite_master", -1, &read, nullptr);

@@ -263,13 +263,10 @@ Scene SceneOfInstance(const Instance& instance) {
   return scene;
 }
 
-std::string SceneNeedsText(uint32_t bits) {
-  std::vector<std::string> names;
-  if ((bits & LADDER_SCENE_MANY_ROBOTS) != 0) names.emplace_back("more than two robots");
-  if ((bits & LADDER_SCENE_UNEQUAL_ROBOTS) != 0) {
-    names.emplace_back("robots of different capabilities");
-  }
-  if ((bits & LADDER_SCENE_OBSTACLES) != 0) names.emplace_back("obstacles or workspace bounds");
+namespace {
+
+// "a", "a and b", "a, b and c".
+std::string JoinAsList(const std::vector<std::string>& names) {
   std::string out;
   for (size_t i = 0; i < names.size(); ++i) {
     out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
@@ -277,14 +274,22 @@ std::string SceneNeedsText(uint32_t bits) {
   return out;
 }
 
+}  // namespace
+
+std::string SceneNeedsText(uint32_t bits) {
+  std::vector<std::string> names;
+  if ((bits & LADDER_SCENE_MANY_ROBOTS) != 0) names.emplace_back("more than two robots");
+  if ((bits & LADDER_SCENE_UNEQUAL_ROBOTS) != 0) {
+    names.emplace_back("robots of different capabilities");
+  }
+  if ((bits & LADDER_SCENE_OBSTACLES) != 0) names.emplace_back("obstacles or workspace bounds");
+  return JoinAsList(names);
+}
+
 std::string SceneRequiresText(uint32_t bits) {
   std::vector<std::string> names;
   if ((bits & LADDER_REQUIRES_MAX_ACCEL) != 0) names.emplace_back("every robot's max acceleration");
-  std::string out;
-  for (size_t i = 0; i < names.size(); ++i) {
-    out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
-  }
-  return out;
+  return JoinAsList(names);
 }
 
 std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, const Scene& scene,
@@ -306,28 +311,18 @@ std::optional<std::string> WhyPluginCannotRun(const PluginInfo& plugin, const Sc
   }
   const uint32_t requires_bits = plugin.SceneRequires();
   if ((requires_bits & LADDER_REQUIRES_MAX_ACCEL) != 0) {
-    std::vector<size_t> lacking;
+    std::vector<std::string> lacking;
     for (size_t i = 0; i < scene.robot_count(); ++i) {
-      if (!std::isfinite(scene.robots[i].max_accel)) lacking.push_back(i);
+      if (!std::isfinite(scene.robots[i].max_accel)) lacking.push_back(std::to_string(i));
     }
     if (!lacking.empty()) {
-      std::string who;
-      if (lacking.size() == scene.robot_count()) {
-        who = "no robot has one";
-      } else {
-        who = lacking.size() == 1 ? "robot " : "robots ";
-        for (size_t k = 0; k < lacking.size(); ++k) {
-          who += (k == 0                    ? ""
-                  : k + 1 == lacking.size() ? " and "
-                                            : ", ") +
-                 std::to_string(lacking[k]);
-        }
-        who += lacking.size() == 1 ? " has none" : " have none";
-      }
+      const std::string who = lacking.size() == scene.robot_count() ? "no robot has one"
+                              : lacking.size() == 1
+                                  ? "robot " + lacking.front() + " has none"
+                                  : "robots " + JoinAsList(lacking) + " have none";
       return role + " requires " + SceneRequiresText(LADDER_REQUIRES_MAX_ACCEL) + ", but " + who +
-             "; give scene.max_accel (one for every robot) or scene.max_accels (one per robot) in "
-             "a "
-             "[scene] with a payload (docs/scenes.md)";
+             "; give scene.max_accel (one for every robot) or scene.max_accels (one per robot) "
+             "in a [scene] with a payload (docs/scenes.md)";
     }
   }
   return std::nullopt;

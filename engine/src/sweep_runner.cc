@@ -95,20 +95,16 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
     throw InputError(where + ": " + e.what());
   }
   const uint32_t needs = problem.scene.Needs();
-  // A plugin that requires what the paper's instance lacks (ABI 1.5) runs through its scene
-  // functions, which are given the scene's capabilities.
-  const auto paper_capable = [](const PluginInfo& p) {
-    return p.HasPaperFunctions() && p.SceneRequires() == 0;
-  };
-  problem.paper = problem.instance && needs == 0 && paper_capable(*config.world.plugin) &&
-                  paper_capable(*config.controller.plugin);
+  problem.paper = problem.instance && needs == 0 &&
+                  config.world.plugin->RunsPaperInstanceDirectly() &&
+                  config.controller.plugin->RunsPaperInstanceDirectly();
   if (problem.paper) return problem;
   std::vector<std::pair<const PluginInfo*, std::string>> plugins = {
       {config.world.plugin, "world"}, {config.controller.plugin, "controller"}};
   if (config.solver) plugins.emplace_back(config.solver->plugin, "solver");
   for (const auto& [plugin, kind] : plugins) {
     // A solver of the paper's instance still serves a paper-shaped scene.
-    if (kind == "solver" && needs == 0 && paper_capable(*plugin)) continue;
+    if (kind == "solver" && needs == 0 && plugin->RunsPaperInstanceDirectly()) continue;
     const std::string role = kind + " '" + std::string(plugin->name()) + "'";
     if (auto why = WhyPluginCannotRun(*plugin, problem.scene, role)) {
       throw InputError((config.scene.given ? where : config.instance_location) + ": " + *why);
@@ -171,7 +167,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
   if (config.solver) {
     const PluginInfo& solver = *config.solver->plugin;
     const ParamArguments& values = config.solver->values;
-    if (needs == 0 && solver.HasPaperFunctions() && solver.SceneRequires() == 0) {
+    if (needs == 0 && solver.RunsPaperInstanceDirectly()) {
       const Instance two = problem.instance ? *problem.instance : InstanceOfTwo(scene);
       reference = cache != nullptr ? cache->Solve(solver, values, two)
                                    : SolveReference(solver, values, two);
