@@ -1,0 +1,401 @@
+#include "collocation_math.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace ladder::collocation {
+namespace {
+
+// R(theta) q and its derivative in theta, R(theta + pi/2) q.
+Vec2 Rotate(double theta, const Vec2& q) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * q.x() - s * q.y(), s * q.x() + c * q.y()};
+}
+Vec2 RotateDerivative(double theta, const Vec2& q) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {-s * q.x() - c * q.y(), c * q.x() - s * q.y()};
+}
+
+// The problem in units where the payload's diameter is 1 and the fastest robot's speed is 1.
+struct Scaled {
+  std::vector<Vec2> body;
+  std::vector<double> speed;
+  Pose start, goal;
+  double length = 1.0, time = 1.0;  // a scaled length or time times these is the real one
+};
+
+Scaled Scale(const Problem& p) {
+  Scaled s;
+  s.length = 0.0;
+  for (size_t i = 0; i < p.body.size(); ++i) {
+    for (size_t j = i + 1; j < p.body.size(); ++j) {
+      s.length = std::max(s.length, (p.body[i] - p.body[j]).norm());
+    }
+  }
+  const double v = *std::max_element(p.speed.begin(), p.speed.end());
+  s.time = s.length / v;
+  for (const Vec2& q : p.body) s.body.push_back(q / s.length);
+  for (double vi : p.speed) s.speed.push_back(vi / v);
+  s.start = Pose{p.start.position / s.length, p.start.theta};
+  s.goal = Pose{p.goal.position / s.length, p.goal.theta};
+  return s;
+}
+
+// The NLP: minimise T over z = [T, x_0, y_0, theta_0, ..., x_N, y_N, theta_N] subject to
+// g_{k,i} = |d_{k,i}|^2 - (v_i T / N)^2 <= 0, d_{k,i} = p_i(k + 1) - p_i(k), nodes 0 and N fixed.
+class Transcription : public Ipopt::TNLP {
+ public:
+  Transcription(const Scaled& problem, std::vector<Pose> guess, double time_guess,
+                double time_lower)
+      : p_(problem),
+        guess_(std::move(guess)),
+        time_guess_(time_guess),
+        time_lower_(time_lower),
+        intervals_(static_cast<int>(guess_.size()) - 1) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
+                    IndexStyleEnum& style) override {
+    n = 1 + 3 * (intervals_ + 1);
+    m = intervals_ * Robots();
+    nnz_jac = 7 * m;
+    nnz_hess = 1 + 21 * intervals_;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
+    constexpr double kFree = 2e19;  // Ipopt's infinity
+    std::fill(x_l, x_l + n, -kFree);
+    std::fill(x_u, x_u + n, kFree);
+    x_l[0] = time_lower_;
+    for (const int k : {0, intervals_}) {
+      const Pose& fixed = k == 0 ? guess_.front() : guess_.back();
+      const double values[3] = {fixed.position.x(), fixed.position.y(), fixed.theta};
+      for (int c = 0; c < 3; ++c) x_l[Var(k, c)] = x_u[Var(k, c)] = values[c];
+    }
+    std::fill(g_l, g_l + m, -kFree);
+    std::fill(g_u, g_u + m, 0.0);
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    if (!init_x) return false;
+    x[0] = time_guess_;
+    for (int k = 0; k <= intervals_; ++k) {
+      x[Var(k, 0)] = guess_[k].position.x();
+      x[Var(k, 1)] = guess_[k].position.y();
+      x[Var(k, 2)] = guess_[k].theta;
+    }
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = x[0];
+    return true;
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number* grad) override {
+    std::fill(grad, grad + n, 0.0);
+    grad[0] = 1.0;
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    for (int k = 0; k < intervals_; ++k) {
+      for (int i = 0; i < Robots(); ++i) {
+        const double bound = p_.speed[i] * x[0] / intervals_;
+        g[Row(k, i)] = Chord(x, k, i).squaredNorm() - bound * bound;
+      }
+    }
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    int e = 0;
+    for (int k = 0; k < intervals_; ++k) {
+      for (int i = 0; i < Robots(); ++i) {
+        const int row = Row(k, i);
+        if (values == nullptr) {
+          const int vars[7] = {
+              0, Var(k, 0), Var(k, 1), Var(k, 2), Var(k + 1, 0), Var(k + 1, 1), Var(k + 1, 2)};
+          for (int v : vars) rows[e] = row, cols[e++] = v;
+          continue;
+        }
+        const Vec2 d = Chord(x, k, i);
+        const double rate = p_.speed[i] / intervals_;
+        values[e++] = -2.0 * rate * rate * x[0];
+        values[e++] = -2.0 * d.x();
+        values[e++] = -2.0 * d.y();
+        values[e++] = -2.0 * d.dot(RotateDerivative(x[Var(k, 2)], p_.body[i]));
+        values[e++] = 2.0 * d.x();
+        values[e++] = 2.0 * d.y();
+        values[e++] = 2.0 * d.dot(RotateDerivative(x[Var(k + 1, 2)], p_.body[i]));
+      }
+    }
+    return true;
+  }
+
+  // The Hessian of the Lagrangian (the objective is linear): per interval, the lower triangle of
+  // the 6 x 6 block of nodes k and k + 1 (duplicates at shared nodes are summed by Ipopt), and
+  // the T-T entry.
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
+              Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      rows[0] = cols[0] = 0;
+      int e = 1;
+      for (int k = 0; k < intervals_; ++k) {
+        for (int a = 0; a < 6; ++a) {
+          for (int b = 0; b <= a; ++b) {
+            rows[e] = BlockVar(k, a);
+            cols[e++] = BlockVar(k, b);
+          }
+        }
+      }
+      return true;
+    }
+    double tt = 0.0;
+    int e = 1;
+    for (int k = 0; k < intervals_; ++k) {
+      double block[6][6] = {};
+      for (int i = 0; i < Robots(); ++i) {
+        const double l = lambda[Row(k, i)];
+        const double rate = p_.speed[i] / intervals_;
+        tt -= 2.0 * l * rate * rate;
+        const Vec2 d = Chord(x, k, i);
+        const double th0 = x[Var(k, 2)], th1 = x[Var(k + 1, 2)];
+        // The columns of the Jacobian of d in (x_k, y_k, theta_k, x_k+1, y_k+1, theta_k+1).
+        const Vec2 jac[6] = {Vec2(-1, 0), Vec2(0, -1), -RotateDerivative(th0, p_.body[i]),
+                             Vec2(1, 0),  Vec2(0, 1),  RotateDerivative(th1, p_.body[i])};
+        for (int a = 0; a < 6; ++a) {
+          for (int b = 0; b <= a; ++b) block[a][b] += 2.0 * l * jac[a].dot(jac[b]);
+        }
+        // d contains -R(theta_k) q + R(theta_k+1) q, whose second derivatives are +R(theta_k) q
+        // and -R(theta_k+1) q.
+        block[2][2] += 2.0 * l * d.dot(Rotate(th0, p_.body[i]));
+        block[5][5] -= 2.0 * l * d.dot(Rotate(th1, p_.body[i]));
+      }
+      for (int a = 0; a < 6; ++a) {
+        for (int b = 0; b <= a; ++b) values[e++] = block[a][b];
+      }
+    }
+    values[0] = tt;
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    time_ = x[0];
+    path_.assign(intervals_ + 1, Pose{});
+    for (int k = 0; k <= intervals_; ++k) {
+      path_[k] = Pose{Vec2(x[Var(k, 0)], x[Var(k, 1)]), x[Var(k, 2)]};
+    }
+  }
+
+  Ipopt::SolverReturn status() const { return status_; }
+  double time() const { return time_; }
+  const std::vector<Pose>& path() const { return path_; }
+
+ private:
+  int Robots() const { return static_cast<int>(p_.body.size()); }
+  static int Var(int k, int c) { return 1 + 3 * k + c; }
+  int Row(int k, int i) const { return k * Robots() + i; }
+  static int BlockVar(int k, int a) { return Var(k + a / 3, a % 3); }
+  Vec2 Chord(const Ipopt::Number* x, int k, int i) const {
+    const Vec2 from = Vec2(x[Var(k, 0)], x[Var(k, 1)]) + Rotate(x[Var(k, 2)], p_.body[i]);
+    const Vec2 to = Vec2(x[Var(k + 1, 0)], x[Var(k + 1, 1)]) + Rotate(x[Var(k + 1, 2)], p_.body[i]);
+    return to - from;
+  }
+
+  const Scaled& p_;
+  std::vector<Pose> guess_;
+  double time_guess_, time_lower_;
+  int intervals_;
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+  double time_ = 0.0;
+  std::vector<Pose> path_;
+};
+
+Problem Unscaled(const Scaled& s) {
+  Problem p;
+  p.body = s.body;
+  p.speed = s.speed;
+  p.start = s.start;
+  p.goal = s.goal;
+  return p;
+}
+
+// The poses of `path` with a node inserted in the middle of every interval.
+std::vector<Pose> Refined(const std::vector<Pose>& path) {
+  std::vector<Pose> out;
+  out.reserve(2 * path.size() - 1);
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    out.push_back(path[k]);
+    out.push_back(Pose{(path[k].position + path[k + 1].position) / 2,
+                       (path[k].theta + path[k + 1].theta) / 2});
+  }
+  out.push_back(path.back());
+  return out;
+}
+
+// The straight interpolation from `start` to `goal` over `intervals`, turning by `turn`.
+std::vector<Pose> Straight(const Pose& start, const Pose& goal, double turn, int intervals) {
+  std::vector<Pose> out;
+  for (int k = 0; k <= intervals; ++k) {
+    const double s = static_cast<double>(k) / intervals;
+    out.push_back(
+        Pose{start.position + (goal.position - start.position) * s, start.theta + turn * s});
+  }
+  return out;
+}
+
+struct Attempt {
+  Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
+  double relaxed = 0.0, feasible = std::numeric_limits<double>::infinity();
+  std::vector<Pose> path;
+  int iterations = 0;
+};
+
+Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
+                  const Options& options) {
+  Attempt a;
+  const Problem unit = Unscaled(s);
+  const double time_guess = std::max(FeasibleTime(unit, guess) * 1.01, lower);
+  Ipopt::SmartPtr<Transcription> nlp = new Transcription(s, guess, time_guess, lower);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetNumericValue("tol", 1e-10);
+  app->Options()->SetNumericValue("constr_viol_tol", 1e-12);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    a.status = Ipopt::INTERNAL_ERROR;
+    return a;
+  }
+  const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(nlp);
+  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+  a.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
+  a.status = nlp->status();
+  if (rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level) {
+    a.relaxed = nlp->time();
+    a.path = nlp->path();
+    a.feasible = FeasibleTime(unit, a.path);
+  }
+  return a;
+}
+
+}  // namespace
+
+const char* StatusName(Status status) {
+  switch (status) {
+    case Status::kOptimal:
+      return "optimal";
+    case Status::kLocal:
+      return "local";
+    default:
+      return "failed";
+  }
+}
+
+double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
+                    std::vector<double>* node_time) {
+  constexpr int kPanels = 16;  // Simpson panels per interval (even)
+  double total = 0.0;
+  if (node_time != nullptr) node_time->assign(1, 0.0);
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    const Vec2 dx = path[k + 1].position - path[k].position;
+    const double dtheta = path[k + 1].theta - path[k].theta;
+    double slowest = 0.0;
+    for (size_t i = 0; i < problem.body.size(); ++i) {
+      // |dp/ds| = |dx + R'(theta(s)) q dtheta| for s in [0, 1].
+      const auto speed = [&](double s) {
+        return (dx + RotateDerivative(path[k].theta + dtheta * s, problem.body[i]) * dtheta).norm();
+      };
+      double arc = speed(0.0) + speed(1.0);
+      for (int j = 1; j < kPanels; ++j) {
+        arc += (j % 2 == 1 ? 4.0 : 2.0) * speed(static_cast<double>(j) / kPanels);
+      }
+      arc /= 3.0 * kPanels;
+      slowest = std::max(slowest, arc / problem.speed[i]);
+    }
+    total += slowest;
+    if (node_time != nullptr) node_time->push_back(total);
+  }
+  return total;
+}
+
+Result Solve(const Problem& problem, const Options& options) {
+  if (problem.body.size() < 2 || problem.speed.size() != problem.body.size()) {
+    throw std::invalid_argument("collocation: give at least two points and one speed for each");
+  }
+  for (double v : problem.speed) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument("collocation: every speed must be positive and finite");
+    }
+  }
+  if (!(options.initial_intervals >= 1 && options.max_intervals >= options.initial_intervals &&
+        options.tolerance > 0.0)) {
+    throw std::invalid_argument("collocation: bad mesh options");
+  }
+  const Scaled s = Scale(problem);
+  Result result;
+  for (size_t i = 0; i < s.body.size(); ++i) {
+    const Vec2 from = Place(s.start, s.body[i]), to = Place(s.goal, s.body[i]);
+    result.lower_bound = std::max(result.lower_bound, (to - from).norm() / s.speed[i]);
+  }
+  // The payload may turn either way to its goal: both are tried on the first mesh, the better
+  // one refined.
+  const double turn = std::remainder(s.goal.theta - s.start.theta, 2.0 * M_PI);
+  const double other = turn > 0 ? turn - 2.0 * M_PI : turn + 2.0 * M_PI;
+  Attempt best;
+  for (double t : {turn, other}) {
+    Attempt a = SolveOnce(
+        s,
+        Straight(s.start, Pose{s.goal.position, s.start.theta + t}, t, options.initial_intervals),
+        result.lower_bound, options);
+    result.iterations += a.iterations;
+    if (a.path.empty()) continue;
+    if (best.path.empty() || a.feasible < best.feasible) best = std::move(a);
+    if (turn == 0.0) break;  // a pure translation of the pose: no other way round
+  }
+  if (best.path.empty()) {
+    result.status = Status::kFailed;
+    result.message = "Ipopt found no solution on the first mesh";
+    return result;
+  }
+  int intervals = options.initial_intervals;
+  while ((best.feasible - best.relaxed) > options.tolerance * best.feasible &&
+         2 * intervals <= options.max_intervals) {
+    intervals *= 2;
+    Attempt a = SolveOnce(s, Refined(best.path), result.lower_bound, options);
+    result.iterations += a.iterations;
+    if (a.path.empty()) break;
+    best = std::move(a);
+  }
+  result.intervals = static_cast<int>(best.path.size()) - 1;
+  const bool closed = best.feasible - best.relaxed <= options.tolerance * best.feasible;
+  result.status = closed ? Status::kOptimal : Status::kLocal;
+  result.time = best.feasible * s.time;
+  result.relaxed_time = best.relaxed * s.time;
+  result.lower_bound *= s.time;
+  for (const Pose& p : best.path) result.path.push_back(Pose{p.position * s.length, p.theta});
+  FeasibleTime(Unscaled(s), best.path, &result.node_time);
+  for (double& t : result.node_time) t *= s.time;
+  result.message = std::to_string(result.intervals) + " intervals, gap " +
+                   std::to_string((best.feasible - best.relaxed) / best.feasible);
+  return result;
+}
+
+}  // namespace ladder::collocation

@@ -1,0 +1,63 @@
+// The minimum-time motion of a rigid payload carried by n robots, each with its own speed bound,
+// by direct transcription solved with Ipopt (docs/collocation.md).
+//
+// The payload's pose (x, y, theta) is the state, at N + 1 nodes of a free final time T; robot i
+// sits at p_i = (x, y) + R(theta) q_i. Between consecutive nodes, each robot's chord is bounded:
+// |p_i(k + 1) - p_i(k)| <= v_i T / N. A chord is never longer than the arc, so the NLP relaxes the
+// continuous problem: its time T_N is at most the optimum T* (for a global optimum of the NLP) and
+// at least the lower bound max_i |g_i - s_i| / v_i (the chords of one robot add up to at least its
+// straight distance). The pose path it finds, followed at the fastest pace each robot's bound
+// allows on each interval (pose linear in between), is a feasible motion of time T_feasible >= T*.
+// The mesh is refined (N doubled) until (T_feasible - T_N) / T_feasible falls below the
+// tolerance: both times then bracket T* that closely, if the NLP's optimum is global.
+#ifndef LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
+#define LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
+
+#include <string>
+#include <vector>
+
+#include "ladder/scene.h"
+
+namespace ladder::collocation {
+
+struct Problem {
+  std::vector<Vec2> body;     ///< q_i, the attachment points in the payload's frame
+  std::vector<double> speed;  ///< v_i > 0
+  Pose start, goal;           ///< the payload's poses (theta in radians)
+};
+
+struct Options {
+  int initial_intervals = 16;
+  int max_intervals = 512;
+  double tolerance = 1e-4;    ///< relative gap (T_feasible - T_N) / T_feasible that ends refining
+  int max_iterations = 3000;  ///< Ipopt's, per solve
+};
+
+enum class Status { kOptimal, kLocal, kFailed };
+
+struct Result {
+  Status status = Status::kFailed;
+  double time = 0.0;              ///< T_feasible: the time of the motion found (an upper bound)
+  double relaxed_time = 0.0;      ///< T_N of the last mesh
+  double lower_bound = 0.0;       ///< max_i |g_i - s_i| / v_i
+  int iterations = 0;             ///< Ipopt's, summed over every solve
+  int intervals = 0;              ///< N of the last mesh
+  std::string message;            ///< Ipopt's reason when it did not succeed; what was done
+  std::vector<Pose> path;         ///< the poses at the last mesh's nodes
+  std::vector<double> node_time;  ///< the time at each node of the feasible motion
+};
+
+/// Solves `problem`. Never throws for a well-formed problem (at least two points, positive
+/// speeds); @throws std::invalid_argument otherwise.
+Result Solve(const Problem& problem, const Options& options);
+
+/// The time of the feasible motion along `path` (poses linear between nodes): the sum over the
+/// intervals of max_i (arc length of robot i) / v_i, arcs by composite Simpson's rule.
+double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
+                    std::vector<double>* node_time = nullptr);
+
+const char* StatusName(Status status);
+
+}  // namespace ladder::collocation
+
+#endif  // LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
