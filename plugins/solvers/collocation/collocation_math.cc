@@ -62,8 +62,8 @@ class Transcription : public Ipopt::TNLP {
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
                     IndexStyleEnum& style) override {
     n = 1 + 3 * (intervals_ + 1);
-    m = intervals_ * Robots();
-    nnz_jac = 7 * m;
+    m = intervals_ * Robots() + intervals_;
+    nnz_jac = 7 * intervals_ * Robots() + 2 * intervals_;
     nnz_hess = 1 + 21 * intervals_;
     style = C_STYLE;
     return true;
@@ -82,6 +82,12 @@ class Transcription : public Ipopt::TNLP {
     }
     std::fill(g_l, g_l + m, -kFree);
     std::fill(g_u, g_u + m, 0.0);
+    // No interval turns the payload by more than kMaxTurn: a chord of a large turn is short, and
+    // would let the relaxation turn the payload almost for free between two nodes.
+    for (int k = 0; k < intervals_; ++k) {
+      g_l[TurnRow(k)] = -MaxTurn();
+      g_u[TurnRow(k)] = MaxTurn();
+    }
     return true;
   }
 
@@ -114,6 +120,7 @@ class Transcription : public Ipopt::TNLP {
         const double bound = p_.speed[i] * x[0] / intervals_;
         g[Row(k, i)] = Chord(x, k, i).squaredNorm() - bound * bound;
       }
+      g[TurnRow(k)] = x[Var(k + 1, 2)] - x[Var(k, 2)];
     }
     return true;
   }
@@ -139,6 +146,15 @@ class Transcription : public Ipopt::TNLP {
         values[e++] = 2.0 * d.x();
         values[e++] = 2.0 * d.y();
         values[e++] = 2.0 * d.dot(RotateDerivative(x[Var(k + 1, 2)], p_.body[i]));
+      }
+    }
+    for (int k = 0; k < intervals_; ++k) {
+      if (values == nullptr) {
+        rows[e] = TurnRow(k), cols[e++] = Var(k, 2);
+        rows[e] = TurnRow(k), cols[e++] = Var(k + 1, 2);
+      } else {
+        values[e++] = -1.0;
+        values[e++] = 1.0;
       }
     }
     return true;
@@ -212,6 +228,9 @@ class Transcription : public Ipopt::TNLP {
   int Robots() const { return static_cast<int>(p_.body.size()); }
   static int Var(int k, int c) { return 1 + 3 * k + c; }
   int Row(int k, int i) const { return k * Robots() + i; }
+  int TurnRow(int k) const { return intervals_ * Robots() + k; }
+  // 4 pi over the mesh: room for two full turns, and a chord within 1 % of its arc at N = 128.
+  double MaxTurn() const { return 4.0 * M_PI / intervals_; }
   static int BlockVar(int k, int a) { return Var(k + a / 3, a % 3); }
   Vec2 Chord(const Ipopt::Number* x, int k, int i) const {
     const Vec2 from = Vec2(x[Var(k, 0)], x[Var(k, 1)]) + Rotate(x[Var(k, 2)], p_.body[i]);
@@ -381,7 +400,11 @@ Result Solve(const Problem& problem, const Options& options) {
     intervals *= 2;
     Attempt a = SolveOnce(s, Refined(best.path), result.lower_bound, options);
     result.iterations += a.iterations;
-    if (a.path.empty()) break;
+    if (a.path.empty()) {
+      result.message = "Ipopt failed on the mesh of " + std::to_string(intervals) +
+                       " intervals (status " + std::to_string(static_cast<int>(a.status)) + "); ";
+      break;
+    }
     best = std::move(a);
   }
   result.intervals = static_cast<int>(best.path.size()) - 1;
@@ -393,8 +416,8 @@ Result Solve(const Problem& problem, const Options& options) {
   for (const Pose& p : best.path) result.path.push_back(Pose{p.position * s.length, p.theta});
   FeasibleTime(Unscaled(s), best.path, &result.node_time);
   for (double& t : result.node_time) t *= s.time;
-  result.message = std::to_string(result.intervals) + " intervals, gap " +
-                   std::to_string((best.feasible - best.relaxed) / best.feasible);
+  result.message += std::to_string(result.intervals) + " intervals, gap " +
+                    std::to_string((best.feasible - best.relaxed) / best.feasible);
   return result;
 }
 
