@@ -330,7 +330,12 @@ const char* StatusName(Status status) {
 
 double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
                     std::vector<double>* node_time) {
-  constexpr int kPanels = 16;  // Simpson panels per interval (even)
+  // Robot i's velocity in s on an interval is a + w(s): a constant (the translation) plus a
+  // vector of length |q_i| |dtheta| that turns at the rate dtheta. Its norm f(s) changes at most
+  // at the rate L = |q_i| dtheta^2, so on each of kPanels panels of width h the arc is at most
+  // h f(midpoint) + L h^2 / 4: an upper bound, whatever kinks f has where the velocity nears 0.
+  constexpr int kPanels = 64;
+  constexpr double h = 1.0 / kPanels;
   double total = 0.0;
   if (node_time != nullptr) node_time->assign(1, 0.0);
   for (size_t k = 0; k + 1 < path.size(); ++k) {
@@ -338,15 +343,13 @@ double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
     const double dtheta = path[k + 1].theta - path[k].theta;
     double slowest = 0.0;
     for (size_t i = 0; i < problem.body.size(); ++i) {
-      // |dp/ds| = |dx + R'(theta(s)) q dtheta| for s in [0, 1].
-      const auto speed = [&](double s) {
-        return (dx + RotateDerivative(path[k].theta + dtheta * s, problem.body[i]) * dtheta).norm();
-      };
-      double arc = speed(0.0) + speed(1.0);
-      for (int j = 1; j < kPanels; ++j) {
-        arc += (j % 2 == 1 ? 4.0 : 2.0) * speed(static_cast<double>(j) / kPanels);
+      const double rate = problem.body[i].norm() * dtheta * dtheta;
+      double arc = kPanels * rate * h * h / 4.0;
+      for (int j = 0; j < kPanels; ++j) {
+        const double s = (j + 0.5) * h;
+        arc += h *
+               (dx + RotateDerivative(path[k].theta + dtheta * s, problem.body[i]) * dtheta).norm();
       }
-      arc /= 3.0 * kPanels;
       slowest = std::max(slowest, arc / problem.speed[i]);
     }
     total += slowest;

@@ -52,7 +52,7 @@ struct Result {
 Result Solve(const Problem& problem, const Options& options);
 
 /// The time of the feasible motion along `path` (poses linear between nodes): the sum over the
-/// intervals of max_i (arc length of robot i) / v_i, arcs by composite Simpson's rule.
+/// intervals of max_i (an upper bound on robot i's arc length) / v_i.
 double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
                     std::vector<double>* node_time = nullptr);
 
