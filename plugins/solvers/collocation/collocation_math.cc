@@ -299,6 +299,9 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("tol", 1e-10);
   app->Options()->SetNumericValue("constr_viol_tol", 1e-12);
+  // Ipopt relaxes every bound by 1e-8 (absolute near 0) by default: a squared chord of an interval
+  // of a fine mesh is itself that small, so the relaxation would let chords grow by a large share.
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     a.status = Ipopt::INTERNAL_ERROR;
     return a;
