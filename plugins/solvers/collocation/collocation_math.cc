@@ -4,7 +4,10 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -28,6 +31,11 @@ struct Scaled {
   std::vector<double> speed;
   Pose start, goal;
   double length = 1.0, time = 1.0;  // a scaled length or time times these is the real one
+  Vec2 centre = Vec2::Zero();       // the scaled frame's origin in the problem's payload frame
+  // A pose of the scaled problem in the problem's own frame and units.
+  Pose Unscale(const Pose& p) const {
+    return Pose{(p.position - Rotate(p.theta, centre)) * length, p.theta};
+  }
 };
 
 Scaled Scale(const Problem& p) {
@@ -40,10 +48,15 @@ Scaled Scale(const Problem& p) {
   }
   const double v = *std::max_element(p.speed.begin(), p.speed.end());
   s.time = s.length / v;
-  for (const Vec2& q : p.body) s.body.push_back(q / s.length);
+  // The payload's frame is moved to the attachment points' centroid: translation and rotation
+  // then interact least, and Ipopt converges in far fewer iterations.
+  Vec2 centre = Vec2::Zero();
+  for (const Vec2& q : p.body) centre += q / s.length;
+  s.centre = centre / static_cast<double>(p.body.size());
+  for (const Vec2& q : p.body) s.body.push_back(q / s.length - s.centre);
   for (double vi : p.speed) s.speed.push_back(vi / v);
-  s.start = Pose{p.start.position / s.length, p.start.theta};
-  s.goal = Pose{p.goal.position / s.length, p.goal.theta};
+  s.start = Pose{p.start.position / s.length + Rotate(p.start.theta, s.centre), p.start.theta};
+  s.goal = Pose{p.goal.position / s.length + Rotate(p.goal.theta, s.centre), p.goal.theta};
   return s;
 }
 
@@ -74,7 +87,9 @@ class Transcription : public Ipopt::TNLP {
     constexpr double kFree = 2e19;  // Ipopt's infinity
     std::fill(x_l, x_l + n, -kFree);
     std::fill(x_u, x_u + n, kFree);
-    x_l[0] = time_lower_;
+    // Half the lower bound: the bound itself is implied by the chords, and a variable bound that
+    // is nearly active draws Ipopt's steps to it from the flat optimum.
+    x_l[0] = time_lower_ / 2.0;
     for (const int k : {0, intervals_}) {
       const Pose& fixed = k == 0 ? guess_.front() : guess_.back();
       const double values[3] = {fixed.position.x(), fixed.position.y(), fixed.theta};
@@ -220,6 +235,28 @@ class Transcription : public Ipopt::TNLP {
     }
   }
 
+  // Ends the solve once the iterate is feasible and the time has stopped falling: near a lower
+  // bound the optimum is flat, and Ipopt can spend hundreds of iterations on its multipliers
+  // (the KKT tolerance) after the time itself has settled to 1e-10.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number objective,
+                             Ipopt::Number infeasibility, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    constexpr int kWindow = 8;
+    history_[iter % kWindow] = objective;
+    // A squared chord is about (T / N)^2: its violation is held to 1e-8 of that.
+    const double feasible = 1e-8 * objective * objective / (intervals_ * intervals_);
+    if (iter < kWindow || !(infeasibility <= feasible)) {
+      settled_ = false;
+      return true;
+    }
+    const double oldest = history_[(iter + 1) % kWindow];
+    settled_ = std::abs(objective - oldest) <= kSettled * objective;
+    return !settled_;
+  }
+  bool settled() const { return settled_; }
+
   Ipopt::SolverReturn status() const { return status_; }
   double time() const { return time_; }
   const std::vector<Pose>& path() const { return path_; }
@@ -238,7 +275,10 @@ class Transcription : public Ipopt::TNLP {
     return to - from;
   }
 
+  static constexpr double kSettled = 1e-8;
   const Scaled& p_;
+  std::array<double, 8> history_{};
+  bool settled_ = false;
   std::vector<Pose> guess_;
   double time_guess_, time_lower_;
   int intervals_;
@@ -269,7 +309,7 @@ std::vector<Pose> Refined(const std::vector<Pose>& path) {
   return out;
 }
 
-// The straight interpolation from `start` to `goal` over `intervals`, turning by `turn`.
+// The straight interpolation from `start` to `goal`'s position over `intervals`, turning by `turn`.
 std::vector<Pose> Straight(const Pose& start, const Pose& goal, double turn, int intervals) {
   std::vector<Pose> out;
   for (int k = 0; k <= intervals; ++k) {
@@ -310,12 +350,65 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   a.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
   a.status = nlp->status();
-  if (rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level) {
+  if (rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level ||
+      (rc == Ipopt::User_Requested_Stop && nlp->settled())) {
     a.relaxed = nlp->time();
     a.path = nlp->path();
     a.feasible = FeasibleTime(unit, a.path);
   }
   return a;
+}
+
+std::string IpoptReason(Ipopt::SolverReturn status) {
+  static constexpr const char* kNames[] = {"success",
+                                           "too many iterations",
+                                           "CPU time exceeded",
+                                           "tiny step",
+                                           "acceptable point",
+                                           "local infeasibility",
+                                           "user stop",
+                                           "feasible point found",
+                                           "diverging iterates",
+                                           "restoration failure",
+                                           "error in step computation",
+                                           "invalid number",
+                                           "too few degrees of freedom",
+                                           "invalid option",
+                                           "out of memory",
+                                           "internal error"};
+  const auto i = static_cast<size_t>(status);
+  return std::string("Ipopt: ") + (i < std::size(kNames) ? kNames[i] : "unknown status");
+}
+
+// One way round (homotopy class) of the motion and its best solve so far.
+struct Branch {
+  double turn = 0.0;  // the payload's total rotation
+  Attempt attempt;
+  std::string note;  // why it stopped short, if it did
+  bool pruned = false;
+};
+
+// Doubles the mesh of `b` until its gap closes or the mesh is the largest allowed. A refinement
+// that fails from the last path is tried once more from the straight motion.
+void Refine(const Scaled& s, double lower, const Options& options, Branch& b, int& iterations) {
+  int intervals = static_cast<int>(b.attempt.path.size()) - 1;
+  while (b.attempt.feasible - b.attempt.relaxed > options.tolerance * b.attempt.feasible &&
+         2 * intervals <= options.max_intervals) {
+    intervals *= 2;
+    Attempt a = SolveOnce(s, Refined(b.attempt.path), lower, options);
+    iterations += a.iterations;
+    if (a.path.empty()) {
+      const Ipopt::SolverReturn first = a.status;
+      a = SolveOnce(s, Straight(s.start, s.goal, b.turn, intervals), lower, options);
+      iterations += a.iterations;
+      if (a.path.empty()) {
+        b.note = "refining to " + std::to_string(intervals) + " intervals failed (" +
+                 IpoptReason(first) + "; from a straight guess: " + IpoptReason(a.status) + ")";
+        return;
+      }
+    }
+    b.attempt = std::move(a);
+  }
 }
 
 }  // namespace
@@ -331,34 +424,41 @@ const char* StatusName(Status status) {
   }
 }
 
+double ArcPerChord(double dtheta) {
+  const double half = dtheta / 2.0;
+  return std::abs(half) < 1e-8 ? 1.0 + half * half / 6.0 : half / std::sin(half);
+}
+
 double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
                     std::vector<double>* node_time) {
-  // Robot i's velocity in s on an interval is a + w(s): a constant (the translation) plus a
-  // vector of length |q_i| |dtheta| that turns at the rate dtheta. Its norm f(s) changes at most
-  // at the rate L = |q_i| dtheta^2, so on each of kPanels panels of width h the arc is at most
-  // h f(midpoint) + L h^2 / 4: an upper bound, whatever kinks f has where the velocity nears 0.
-  constexpr int kPanels = 64;
-  constexpr double h = 1.0 / kPanels;
+  // Between two nodes the payload turns about the one point the displacement leaves fixed, at a
+  // constant rate (a translation when it does not turn): every point then moves along a circular
+  // arc at a constant speed, its arc length its chord times (dtheta / 2) / sin(dtheta / 2). The
+  // interval takes the time of its slowest robot at full speed; the others are slower than theirs.
   double total = 0.0;
   if (node_time != nullptr) node_time->assign(1, 0.0);
   for (size_t k = 0; k + 1 < path.size(); ++k) {
-    const Vec2 dx = path[k + 1].position - path[k].position;
-    const double dtheta = path[k + 1].theta - path[k].theta;
+    const double stretch = ArcPerChord(path[k + 1].theta - path[k].theta);
     double slowest = 0.0;
     for (size_t i = 0; i < problem.body.size(); ++i) {
-      const double rate = problem.body[i].norm() * dtheta * dtheta;
-      double arc = kPanels * rate * h * h / 4.0;
-      for (int j = 0; j < kPanels; ++j) {
-        const double s = (j + 0.5) * h;
-        arc += h *
-               (dx + RotateDerivative(path[k].theta + dtheta * s, problem.body[i]) * dtheta).norm();
-      }
-      slowest = std::max(slowest, arc / problem.speed[i]);
+      const double chord =
+          (Place(path[k + 1], problem.body[i]) - Place(path[k], problem.body[i])).norm();
+      slowest = std::max(slowest, chord * stretch / problem.speed[i]);
     }
     total += slowest;
     if (node_time != nullptr) node_time->push_back(total);
   }
   return total;
+}
+
+Pose Interpolate(const Pose& from, const Pose& to, double u) {
+  // x(u) = x_0 + (I - R(u dtheta)) (I - R(dtheta))^-1 (x_1 - x_0), with
+  // I - R(a) = 2 sin(a / 2) R(a / 2 - pi / 2): the rotation about the fixed point, stable as
+  // dtheta goes to 0.
+  const double dtheta = to.theta - from.theta, half = dtheta / 2.0;
+  const double scale = std::abs(half) < 1e-8 ? u : std::sin(u * half) / std::sin(half);
+  const Vec2 d = Rotate((u - 1.0) * half, to.position - from.position) * scale;
+  return Pose{from.position + d, from.theta + u * dtheta};
 }
 
 Result Solve(const Problem& problem, const Options& options) {
@@ -380,50 +480,81 @@ Result Solve(const Problem& problem, const Options& options) {
     const Vec2 from = Place(s.start, s.body[i]), to = Place(s.goal, s.body[i]);
     result.lower_bound = std::max(result.lower_bound, (to - from).norm() / s.speed[i]);
   }
-  // The payload may turn either way to its goal: both are tried on the first mesh, the better
-  // one refined.
+  // The payload may turn either way to its goal: each way is a homotopy class of its own, solved
+  // on the first mesh and refined. The way that is worse on the first mesh is refined only while
+  // its relaxed time (a bound for its class) is below the better way's motion.
   const double turn = std::remainder(s.goal.theta - s.start.theta, 2.0 * M_PI);
-  const double other = turn > 0 ? turn - 2.0 * M_PI : turn + 2.0 * M_PI;
-  Attempt best;
-  for (double t : {turn, other}) {
-    Attempt a = SolveOnce(
-        s,
-        Straight(s.start, Pose{s.goal.position, s.start.theta + t}, t, options.initial_intervals),
-        result.lower_bound, options);
-    result.iterations += a.iterations;
-    if (a.path.empty()) continue;
-    if (best.path.empty() || a.feasible < best.feasible) best = std::move(a);
+  std::vector<Branch> branches;
+  for (const double t : {turn, turn > 0 ? turn - 2.0 * M_PI : turn + 2.0 * M_PI}) {
+    Branch& b = branches.emplace_back();
+    b.turn = t;
+    b.attempt = SolveOnce(s, Straight(s.start, s.goal, t, options.initial_intervals),
+                          result.lower_bound, options);
+    result.iterations += b.attempt.iterations;
+    if (b.attempt.path.empty()) {  // once more on a mesh twice as fine
+      const Ipopt::SolverReturn first = b.attempt.status;
+      b.attempt = SolveOnce(s, Straight(s.start, s.goal, t, 2 * options.initial_intervals),
+                            result.lower_bound, options);
+      result.iterations += b.attempt.iterations;
+      if (b.attempt.path.empty()) {
+        b.note = "no solution on the first mesh (" + IpoptReason(first) +
+                 ") nor on one twice as fine (" + IpoptReason(b.attempt.status) + ")";
+      }
+    }
     if (turn == 0.0) break;  // a pure translation of the pose: no other way round
   }
-  if (best.path.empty()) {
+  std::sort(branches.begin(), branches.end(), [](const Branch& a, const Branch& b) {
+    return a.attempt.feasible < b.attempt.feasible;
+  });
+  for (Branch& b : branches) {
+    if (b.attempt.path.empty()) continue;
+    if (&b != &branches.front() && !branches.front().attempt.path.empty() &&
+        b.attempt.relaxed >= branches.front().attempt.feasible) {
+      b.note = "pruned: its relaxed time is above the other way's motion";
+      b.pruned = true;
+      continue;
+    }
+    Refine(s, result.lower_bound, options, b, result.iterations);
+  }
+  const Branch* best = nullptr;
+  for (const Branch& b : branches) {
+    if (b.attempt.path.empty()) continue;
+    if (best == nullptr || b.attempt.feasible < best->attempt.feasible) best = &b;
+  }
+  std::string notes;
+  for (const Branch& b : branches) {
+    if (b.note.empty()) continue;
+    notes += std::string(b.turn > 0 ? "counterclockwise" : "clockwise") + ": " + b.note + "; ";
+  }
+  if (best == nullptr) {
     result.status = Status::kFailed;
-    result.message = "Ipopt found no solution on the first mesh";
+    result.message = "Ipopt found no motion: " + notes.substr(0, notes.size() - 2);
     return result;
   }
-  int intervals = options.initial_intervals;
-  while ((best.feasible - best.relaxed) > options.tolerance * best.feasible &&
-         2 * intervals <= options.max_intervals) {
-    intervals *= 2;
-    Attempt a = SolveOnce(s, Refined(best.path), result.lower_bound, options);
-    result.iterations += a.iterations;
-    if (a.path.empty()) {
-      result.message = "Ipopt failed on the mesh of " + std::to_string(intervals) +
-                       " intervals (status " + std::to_string(static_cast<int>(a.status)) + "); ";
-      break;
+  const Attempt& a = best->attempt;
+  result.intervals = static_cast<int>(a.path.size()) - 1;
+  const double gap = (a.feasible - a.relaxed) / a.feasible;
+  bool closed = gap <= options.tolerance;
+  // The other way's class may still hold a faster motion if its relaxed time is below this one.
+  for (const Branch& b : branches) {
+    if (&b == best || b.pruned) continue;
+    if (b.attempt.path.empty() || b.attempt.relaxed < a.feasible * (1 - options.tolerance)) {
+      closed = false;
     }
-    best = std::move(a);
   }
-  result.intervals = static_cast<int>(best.path.size()) - 1;
-  const bool closed = best.feasible - best.relaxed <= options.tolerance * best.feasible;
   result.status = closed ? Status::kOptimal : Status::kLocal;
-  result.time = best.feasible * s.time;
-  result.relaxed_time = best.relaxed * s.time;
+  result.time = a.feasible * s.time;
+  result.relaxed_time = a.relaxed * s.time;
   result.lower_bound *= s.time;
-  for (const Pose& p : best.path) result.path.push_back(Pose{p.position * s.length, p.theta});
-  FeasibleTime(Unscaled(s), best.path, &result.node_time);
+  result.counterclockwise = best->turn > 0;
+  for (const Pose& p : a.path) result.path.push_back(s.Unscale(p));
+  FeasibleTime(Unscaled(s), a.path, &result.node_time);
   for (double& t : result.node_time) t *= s.time;
-  result.message += std::to_string(result.intervals) + " intervals, gap " +
-                    std::to_string((best.feasible - best.relaxed) / best.feasible);
+  char text[160];
+  std::snprintf(text, sizeof text, "%d intervals, relaxed time %.9g, gap %.2g", result.intervals,
+                result.relaxed_time, gap);
+  result.message = text;
+  if (!notes.empty()) result.message += "; " + notes.substr(0, notes.size() - 2);
   return result;
 }
 

@@ -6,8 +6,9 @@
 // |p_i(k + 1) - p_i(k)| <= v_i T / N. A chord is never longer than the arc, so the NLP relaxes the
 // continuous problem: its time T_N is at most the optimum T* (for a global optimum of the NLP) and
 // at least the lower bound max_i |g_i - s_i| / v_i (the chords of one robot add up to at least its
-// straight distance). The pose path it finds, followed at the fastest pace each robot's bound
-// allows on each interval (pose linear in between), is a feasible motion of time T_feasible >= T*.
+// straight distance). Through the poses it finds, the payload turning about each interval's fixed
+// point at a constant rate, the robots move at constant speeds along arcs: a feasible motion of
+// time T_feasible >= T*, longer than the chords only by (dtheta / 2) / sin(dtheta / 2).
 // The mesh is refined (N doubled) until (T_feasible - T_N) / T_feasible falls below the
 // tolerance: both times then bracket T* that closely, if the NLP's optimum is global.
 #ifndef LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
@@ -42,7 +43,8 @@ struct Result {
   double lower_bound = 0.0;       ///< max_i |g_i - s_i| / v_i
   int iterations = 0;             ///< Ipopt's, summed over every solve
   int intervals = 0;              ///< N of the last mesh
-  std::string message;            ///< Ipopt's reason when it did not succeed; what was done
+  bool counterclockwise = true;   ///< the payload's sense of rotation in the motion found
+  std::string message;            ///< the mesh, the gap, and Ipopt's reason where a solve failed
   std::vector<Pose> path;         ///< the poses at the last mesh's nodes
   std::vector<double> node_time;  ///< the time at each node of the feasible motion
 };
@@ -51,10 +53,19 @@ struct Result {
 /// speeds); @throws std::invalid_argument otherwise.
 Result Solve(const Problem& problem, const Options& options);
 
-/// The time of the feasible motion along `path` (poses linear between nodes): the sum over the
-/// intervals of max_i (an upper bound on robot i's arc length) / v_i.
+/// The time of the feasible motion through the poses of `path`: between two nodes the payload
+/// turns at a constant rate about the point the displacement leaves fixed (Interpolate), so each
+/// robot moves at a constant speed along an arc of its chord times ArcPerChord(dtheta); each
+/// interval takes its slowest robot's time. `node_time`, if given, gets the time at each node.
 double FeasibleTime(const Problem& problem, const std::vector<Pose>& path,
                     std::vector<double>* node_time = nullptr);
+
+/// (dtheta / 2) / sin(dtheta / 2): an arc's length over its chord when it turns by dtheta.
+double ArcPerChord(double dtheta);
+
+/// The pose at u in [0, 1] of the constant-rate rotation from `from` to `to` about their fixed
+/// point (a straight translation when they have one angle).
+Pose Interpolate(const Pose& from, const Pose& to, double u);
 
 const char* StatusName(Status status);
 
