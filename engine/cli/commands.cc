@@ -635,6 +635,9 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   out["counterclockwise"] =
       r.ok && r.status != LADDER_SOLUTION_TRANSLATION ? Json(r.counterclockwise) : Json(nullptr);
   out["message"] = r.message;
+  // ABI 1.6: a numerical solver's effort (null for a solver that gives none).
+  out["iterations"] = r.iterations >= 0 ? Json(r.iterations) : Json(nullptr);
+  out["mesh_intervals"] = r.mesh_intervals >= 0 ? Json(r.mesh_intervals) : Json(nullptr);
   out["solver"] = solver.plugin->name();
   out["L"] = frame.L;
   out["alpha_deg"] = frame.alpha_deg;
@@ -668,6 +671,8 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
         row("rotation", r.counterclockwise ? "counterclockwise" : "clockwise");
       }
     }
+    if (r.iterations >= 0) row("iterations", std::to_string(r.iterations));
+    if (r.mesh_intervals >= 0) row("mesh_intervals", std::to_string(r.mesh_intervals));
     row("message", r.message);
     for (const ReferenceSample& s : r.trajectory) {
       std::cout << "sample " << FormatNumber(s.t) << " " << FormatNumber(s.a.x()) << " "

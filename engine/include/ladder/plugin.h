@@ -42,6 +42,7 @@
 #include <exception>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -162,6 +163,10 @@ struct Solution {
   bool b_is_robot_b = true;
   bool counterclockwise = true;
   std::string message;
+  // ABI 1.6, for numerical solvers (see ladder_solution): NaN and -1 are "not given".
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
+  int iterations = -1;
+  int mesh_intervals = -1;
 };
 
 /// Receives sampled reference trajectories (t, A, B); a no-op when the host asked for none.
@@ -402,6 +407,11 @@ inline void WriteSolution(const Solution& s, ladder_solution* out) {
   out->b_is_robot_b = s.b_is_robot_b ? 1 : 0;
   out->counterclockwise = s.counterclockwise ? 1 : 0;
   WriteError(out->message, sizeof(out->message), s.message.c_str());
+  if (out->struct_size >= sizeof(ladder_solution)) {  // a host of ABI 1.6 or later
+    out->lower_bound = s.lower_bound;
+    out->iterations = s.iterations;
+    out->mesh_intervals = s.mesh_intervals;
+  }
 }
 
 template <class T>
@@ -532,7 +542,7 @@ struct SolverAdapter {
                             char* error, size_t error_size) noexcept {
     if constexpr (SceneSolver<T>) {
       return Guard(error, error_size, [&] {
-        if (out->struct_size < sizeof(ladder_solution)) {
+        if (out->struct_size < LADDER_SOLUTION_SIZE_V1_4) {
           throw std::invalid_argument("host's ladder_solution is smaller than ABI 1.4's");
         }
         const SceneTrajectorySink sink(out->scene_sink, out->scene_sink_context, out->sample_dt);

@@ -32,7 +32,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 5u
+#define LADDER_ABI_MINOR 6u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
@@ -232,7 +232,10 @@ typedef enum ladder_solution_status {
   LADDER_SOLUTION_UNSOLVED = 0,
   LADDER_SOLUTION_TRANSLATION = 1, /* alpha == beta: pure translation, time L/v */
   LADDER_SOLUTION_THEOREM1 = 2,    /* lower bound L/v attained (Theorem 1) */
-  LADDER_SOLUTION_THEOREM2 = 3     /* elliptic-integral solution (Theorem 2) */
+  LADDER_SOLUTION_THEOREM2 = 3,    /* elliptic-integral solution (Theorem 2) */
+  /* ABI 1.6, for numerical solvers. Both give the time of a motion the solver found. */
+  LADDER_SOLUTION_OPTIMAL = 4, /* within the solver's stated tolerance of the bound it found */
+  LADDER_SOLUTION_LOCAL = 5    /* not shown optimal (a local optimum, or a gap left open) */
 } ladder_solution_status;
 
 /* Receives the samples of a reference trajectory, in time order. */
@@ -257,11 +260,20 @@ typedef struct ladder_solution {
    * sample). Read only when struct_size covers it. */
   ladder_scene_trajectory_sink scene_sink;
   void* scene_sink_context;
+  /* ABI 1.6: what a numerical solver reports beside the time. The host sets them to NaN, -1 and
+   * -1 ("not given") before the call; a solver writes them only when struct_size covers them. */
+  double lower_bound;     /* a time no motion can beat, as the solver proved it (NaN: none) */
+  int32_t iterations;     /* the solver's iterations, summed over its solves (-1: not given) */
+  int32_t mesh_intervals; /* intervals of the solver's final mesh (-1: not given) */
 } ladder_solution;
 
 /* The size of a ladder_solution before ABI 1.4 added scene_sink: what a host of 1.0 to 1.3 gives.
  */
 #define LADDER_SOLUTION_SIZE_V1_0 ((uint32_t)offsetof(ladder_solution, scene_sink))
+
+/* The size of a ladder_solution before ABI 1.6 added lower_bound: what a host of 1.4 or 1.5
+ * gives. */
+#define LADDER_SOLUTION_SIZE_V1_4 ((uint32_t)offsetof(ladder_solution, lower_bound))
 
 /* The table every plugin returns. Fields marked (required) must be non-NULL; the kind-specific
  * block of the plugin's own kind is required, the others must be NULL. */
