@@ -569,9 +569,13 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
     throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) +
                      " is not allowed; give a finite number >= 0 (0: no trajectory)");
   }
+  if (options.max_speed_a) RequireFinite("--max-speed-a", *options.max_speed_a, true);
+  if (options.max_speed_b) RequireFinite("--max-speed-b", *options.max_speed_b, true);
   InstanceSpec spec;
   spec.ladder_length = options.ladder_length;
   spec.max_speed = options.max_speed;
+  spec.max_speed_a = options.max_speed_a;
+  spec.max_speed_b = options.max_speed_b;
   if (family) {
     if (!options.L || !options.alpha_deg) {
       throw InputError("the paper's family needs both --L and --alpha-deg");
@@ -596,7 +600,30 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const PluginChoice solver = ResolvePluginArguments("solver", LADDER_KIND_SOLVER, options.solver,
                                                      options.solver_params, registry);
-  ReferenceResult r = SolveReference(*solver.plugin, solver.values, instance);
+  // Robots of different speeds are a scene: solved through the solver's scene function.
+  Scene scene = SceneOfInstance(instance);
+  scene.robots[0].max_speed = spec.speed_a();
+  scene.robots[1].max_speed = spec.speed_b();
+  if (spec.unequal_speeds()) {
+    if (auto why = WhyPluginCannotRun(*solver.plugin, scene,
+                                      "solver '" + std::string(solver.plugin->name()) + "'")) {
+      throw InputError("--max-speed-a " + FormatNumber(spec.speed_a()) + " and --max-speed-b " +
+                       FormatNumber(spec.speed_b()) + ": " + *why +
+                       "; choose a solver of such scenes (ladder plugins), e.g. --solver "
+                       "collocation");
+    }
+  }
+  const auto solve = [&](double sample_dt) {
+    if (!spec.unequal_speeds()) {
+      return SolveReference(*solver.plugin, solver.values, instance, sample_dt);
+    }
+    ReferenceResult r = SolveSceneReference(*solver.plugin, solver.values, scene, sample_dt);
+    for (const SceneReferenceSample& s : r.scene_trajectory) {
+      r.trajectory.push_back({s.t, s.positions[0], s.positions[1]});
+    }
+    return r;
+  };
+  ReferenceResult r = solve(0.0);
   if (options.trajectory_dt > 0.0 && r.ok) {
     // Solved first without samples: a tiny dt would otherwise run for minutes and print
     // hundreds of millions of samples.
@@ -611,7 +638,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
                        std::to_string(kMaxSamples) + "; give --trajectory-dt " +
                        FormatNumber(suggested) + " or larger");
     }
-    r = SolveReference(*solver.plugin, solver.values, instance, options.trajectory_dt);
+    r = solve(options.trajectory_dt);
   }
   // The family is reported with its own parameters; explicit points in the paper's frame.
   PaperFrame frame = DescribeInstance(instance);
@@ -620,9 +647,8 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
     frame.alpha_deg = spec.alpha_deg;
     frame.beta_deg = 180.0 - spec.alpha_deg;
   }
-  const double lower_bound = std::max((instance.a_goal - instance.a_start).norm(),
-                                      (instance.b_goal - instance.b_start).norm()) /
-                             instance.max_speed;
+  const double lower_bound = std::max((instance.a_goal - instance.a_start).norm() / spec.speed_a(),
+                                      (instance.b_goal - instance.b_start).norm() / spec.speed_b());
 
   Json out;
   out["status"] = SolutionStatusName(r.status);
@@ -644,6 +670,8 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   out["beta_deg"] = frame.beta_deg;
   out["ladder_length"] = instance.ladder_length;
   out["max_speed"] = instance.max_speed;
+  out["max_speed_a"] = spec.speed_a();
+  out["max_speed_b"] = spec.speed_b();
   if (options.trajectory_dt > 0.0) {
     Json samples = Json::array();
     for (const ReferenceSample& s : r.trajectory) {

@@ -44,6 +44,7 @@ struct SolveOptions {
   std::optional<std::string> a_start, b_start, a_goal, b_goal;  ///< "X,Y"
   double ladder_length = 100.0;
   double max_speed = 1.0;
+  std::optional<double> max_speed_a, max_speed_b;  ///< per robot; unequal: a scene's solve
   double trajectory_dt = 0.0;  ///< > 0: include the sampled motion in the output
   bool json = false;
 };

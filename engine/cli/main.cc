@@ -121,6 +121,12 @@ int main(int argc, char** argv) {
       ->type_name("X");
   solve->add_option("--max-speed", solve_options.max_speed, "Robot speed v (default 1)")
       ->type_name("X");
+  solve
+      ->add_option("--max-speed-a", solve_options.max_speed_a,
+                   "Robot A's speed (default --max-speed; unequal speeds need a solver of scenes)")
+      ->type_name("X");
+  solve->add_option("--max-speed-b", solve_options.max_speed_b, "Robot B's speed (likewise)")
+      ->type_name("X");
   solve->add_option("--solver", solve_options.solver, "Solver plugin (default chen_optimal)")
       ->type_name("NAME");
   solve->add_option("--param", solve_options.solver_params, "Solver parameter KEY=VALUE")

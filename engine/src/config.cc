@@ -636,6 +636,10 @@ class ConfigReader {
     spec.ladder_length = resolved.At("ladder_length").number;
     spec.robot_radius = resolved.At("robot_radius").number;
     spec.max_speed = resolved.At("max_speed").number;
+    for (const char* k : {"max_speed_a", "max_speed_b"}) {
+      const Value& v = resolved.At(k);
+      if (v.set) (k[10] == 'a' ? spec.max_speed_a : spec.max_speed_b) = v.number;
+    }
     const bool family = table.contains("L") || table.contains("alpha_deg");
     const char* point_keys[] = {"a_start", "b_start", "a_goal", "b_goal"};
     bool any_point = false;
@@ -1448,6 +1452,15 @@ const std::vector<EngineKey>& EngineKeys() {
        DoubleParam("max_speed", 1.0, kMinMagnitude, kMaxMagnitude,
                    "v: each robot's largest speed (paper: 1; the range keeps a run's arithmetic "
                    "from overflowing)")},
+      {"instance",
+       DoubleParam("max_speed_a", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "v_A: robot A's largest speed (docs/capabilities.md); unequal speeds make the "
+                   "instance a scene of robots of different capabilities"),
+       "instance.max_speed"},
+      {"instance",
+       DoubleParam("max_speed_b", 1.0, kMinMagnitude, kMaxMagnitude,
+                   "v_B: robot B's largest speed (docs/capabilities.md)"),
+       "instance.max_speed"},
       {"instance",
        DoubleParam("L", 0.0, 0.0, kInfinity,
                    "the paper's family, with alpha_deg: the distance B travels, at most a million "

@@ -57,6 +57,7 @@ Instance PaperFamilyInstance(double L, double alpha_deg, double ladder_length, d
 
 Instance BuildInstance(const InstanceSpec& spec, double dt) {
   Instance inst;
+  const double speed = std::max(spec.speed_a(), spec.speed_b());
   if (spec.paper_family) {
     if (!std::isfinite(spec.L) || spec.L < 0.0) {
       throw InputError("instance.L = " + FormatNumber(spec.L) +
@@ -74,11 +75,11 @@ Instance BuildInstance(const InstanceSpec& spec, double dt) {
                        " is not allowed; alpha_deg must be in [0, 180] (the paper uses 0 < alpha "
                        "<= 90)");
     }
-    inst = PaperFamilyInstance(spec.L, spec.alpha_deg, spec.ladder_length, spec.robot_radius,
-                               spec.max_speed, dt);
+    inst = PaperFamilyInstance(spec.L, spec.alpha_deg, spec.ladder_length, spec.robot_radius, speed,
+                               dt);
   } else {
-    inst = Instance{spec.a_start,       spec.b_start,      spec.a_goal,    spec.b_goal,
-                    spec.ladder_length, spec.robot_radius, spec.max_speed, dt};
+    inst = Instance{spec.a_start,       spec.b_start,      spec.a_goal, spec.b_goal,
+                    spec.ladder_length, spec.robot_radius, speed,       dt};
   }
   ValidateInstance(inst);
   return inst;

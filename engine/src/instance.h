@@ -2,6 +2,7 @@
 #ifndef LADDER_ENGINE_INSTANCE_H_
 #define LADDER_ENGINE_INSTANCE_H_
 
+#include <optional>
 #include <string>
 
 #include "ladder/plugin.h"
@@ -13,9 +14,16 @@ struct InstanceSpec {
   double ladder_length = 100.0;  ///< l
   double robot_radius = 10.0;    ///< r
   double max_speed = 1.0;        ///< v
-  bool paper_family = true;      ///< true: L and alpha_deg; false: the four explicit points
-  double L = 0.0;                ///< |BB'| of the family
-  double alpha_deg = 0.0;        ///< alpha of the family, degrees; beta = 180 - alpha
+  /// v_A and v_B where given (instance.max_speed_a, max_speed_b); otherwise max_speed. When they
+  /// differ the instance is a scene of robots of different capabilities (RobotSpeeds), and the
+  /// Instance's own max_speed is the faster one's; when both are given alike, it is theirs.
+  std::optional<double> max_speed_a, max_speed_b;
+  double speed_a() const { return max_speed_a.value_or(max_speed); }
+  double speed_b() const { return max_speed_b.value_or(max_speed); }
+  bool unequal_speeds() const { return speed_a() != speed_b(); }
+  bool paper_family = true;  ///< true: L and alpha_deg; false: the four explicit points
+  double L = 0.0;            ///< |BB'| of the family
+  double alpha_deg = 0.0;    ///< alpha of the family, degrees; beta = 180 - alpha
   Vec2 a_start = Vec2::Zero();
   Vec2 b_start = Vec2::Zero();
   Vec2 a_goal = Vec2::Zero();

@@ -49,16 +49,39 @@ struct ReferenceCache::Impl {
 ReferenceCache::ReferenceCache() : impl_(std::make_unique<Impl>()) {}
 ReferenceCache::~ReferenceCache() = default;
 
-ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArguments& values,
-                                      const Instance& instance) {
+namespace {
+
+// The start of a cache key: the solver, identified by its registry entry (the same library's
+// same solver), and its parameter values.
+std::string SolverKey(const PluginInfo& solver, const ParamArguments& values) {
   std::string key;
-  // The solver is identified by its registry entry: the same library's same solver.
   AppendBytes(key, reinterpret_cast<std::uintptr_t>(&solver));
   for (double v : values.numbers) AppendBytes(key, v);
   for (const std::string& text : values.texts) {
     AppendBytes(key, text.size());
     key += text;
   }
+  return key;
+}
+
+}  // namespace
+
+ReferenceResult ReferenceCache::SolveScene(const PluginInfo& solver, const ParamArguments& values,
+                                           const Scene& scene) {
+  // The scene's hash covers everything a solver is given (docs/results-db.md, scene_sha256).
+  const std::string key = SolverKey(solver, values) + "scene " + SceneSha256(scene);
+  {
+    tbb::concurrent_hash_map<std::string, ReferenceResult>::const_accessor found;
+    if (impl_->solved.find(found, key)) return found->second;
+  }
+  ReferenceResult r = SolveSceneReference(solver, values, scene);
+  impl_->solved.insert({key, r});
+  return r;
+}
+
+ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArguments& values,
+                                      const Instance& instance) {
+  std::string key = SolverKey(solver, values) + "paper ";
   for (const Vec2& p : {instance.a_start, instance.b_start, instance.a_goal, instance.b_goal}) {
     AppendBytes(key, p.x());
     AppendBytes(key, p.y());
@@ -93,6 +116,11 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
         BuildScene(config.scene, problem.instance ? &*problem.instance : nullptr, config.run.dt);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
+  }
+  if (problem.instance && config.instance.unequal_speeds()) {
+    // instance.max_speed_a / max_speed_b: the paper's instance with robots of different speeds.
+    problem.scene.robots[0].max_speed = config.instance.speed_a();
+    problem.scene.robots[1].max_speed = config.instance.speed_b();
   }
   const uint32_t needs = problem.scene.Needs();
   problem.paper = problem.instance && needs == 0 &&
@@ -172,7 +200,8 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       reference = cache != nullptr ? cache->Solve(solver, values, two)
                                    : SolveReference(solver, values, two);
     } else {
-      reference = SolveSceneReference(solver, values, scene);
+      reference = cache != nullptr ? cache->SolveScene(solver, values, scene)
+                                   : SolveSceneReference(solver, values, scene);
     }
   }
   const RunMetrics m = SimulateScene(

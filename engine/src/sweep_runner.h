@@ -78,6 +78,10 @@ class ReferenceCache {
   /// The solver's answer for the instance (without trajectory), solved on first use.
   ReferenceResult Solve(const PluginInfo& solver, const ParamArguments& values,
                         const Instance& instance);
+  /// The solver's answer for a scene (SolveSceneReference, without motion), solved on first use:
+  /// the points of a sweep that share a scene (e.g. over controllers) share its solve.
+  ReferenceResult SolveScene(const PluginInfo& solver, const ParamArguments& values,
+                             const Scene& scene);
 
  private:
   struct Impl;

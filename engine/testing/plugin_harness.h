@@ -4,10 +4,12 @@
 #define LADDER_TESTING_PLUGIN_HARNESS_H_
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -72,6 +74,30 @@ inline ladder_observation Observe(const Vec2& self, const Vec2& other, const Vec
   return o;
 }
 
+/// Random states of the paper's pair seen by one robot: a ladder of random length anywhere, its
+/// goal pose anywhere within eight lengths, a random speed and step, random springs and forces,
+/// and now and then the robot at its goal.
+inline std::vector<ladder_observation> RandomPairStates(unsigned seed, int count) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<ladder_observation> out;
+  for (int k = 0; k < count; ++k) {
+    const double l = 20 + 200 * u(rng), turn = 6.283185307179586 * u(rng);
+    const Vec2 self(1000 * u(rng) - 500, 1000 * u(rng) - 500);
+    const Vec2 other = self + l * Vec2(std::cos(turn), std::sin(turn));
+    const double heading = 6.283185307179586 * u(rng), goal_turn = 6.283185307179586 * u(rng);
+    Vec2 self_goal = self + 8 * l * u(rng) * Vec2(std::cos(heading), std::sin(heading));
+    if (k % 7 == 3) self_goal = self;
+    const Vec2 other_goal = self_goal + l * Vec2(std::cos(goal_turn), std::sin(goal_turn));
+    ladder_observation o =
+        Observe(self, other, self_goal, other_goal, l, 0.2 + 2 * u(rng), k % 2 ? 1.0 : 0.25);
+    o.spring = ToC(Vec2(u(rng) - 0.5, u(rng) - 0.5));
+    o.force = ToC(Vec2(u(rng) - 0.5, u(rng) - 0.5));
+    out.push_back(o);
+  }
+  return out;
+}
+
 /// A registry of the plugins in `dir`, scanned once per process and kept for all tests.
 inline const PluginRegistry& RegistryOf(const std::string& dir) {
   static std::map<std::string, std::unique_ptr<PluginRegistry>> registries;
@@ -97,6 +123,48 @@ class ControllerUnderTest {
     ladder_vec2 out{};
     char error[512] = "";
     if (info_.table->controller_compute(object_.get(), &observation, &out, error, sizeof error) !=
+        LADDER_OK) {
+      throw std::runtime_error(error);
+    }
+    return ToVec2(out);
+  }
+  /// The same state as `observation`, seen through the scene function (ABI 1.4) as robot 0 of a
+  /// scene of two robots of speeds v_self and v_other (robot 1 is the other), the payload the
+  /// paper's segment. @throws std::runtime_error as Compute, or if there is no scene function.
+  Vec2 ComputeScene(const ladder_observation& observation, double v_self, double v_other) {
+    if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
+        info_.table->controller_compute_scene == nullptr) {
+      throw std::runtime_error("the controller has no scene function");
+    }
+    const double half = observation.ladder_length / 2;
+    const ladder_vec2 attachment[2] = {{-half, 0.0}, {half, 0.0}};
+    const ladder_robot_spec robots[2] = {{v_self, HUGE_VAL, observation.robot_radius},
+                                         {v_other, HUGE_VAL, observation.robot_radius}};
+    const ladder_vec2 position[2] = {observation.self_position, observation.other_position};
+    const ladder_vec2 goal[2] = {observation.self_goal, observation.other_goal};
+    ladder_scene scene{};
+    scene.struct_size = sizeof scene;
+    scene.robot_count = 2;
+    scene.attachment = attachment;
+    scene.robots = robots;
+    scene.start = position;
+    scene.goal = goal;
+    scene.reference_length = observation.ladder_length;
+    scene.dt = observation.dt;
+    ladder_scene_observation o{};
+    o.struct_size = sizeof o;
+    o.self = 0;
+    o.robot_count = 2;
+    o.position = position;
+    o.attachment = position;
+    o.goal = goal;
+    o.robots = robots;
+    o.spring = observation.spring;
+    o.force = observation.force;
+    o.scene = &scene;
+    ladder_vec2 out{};
+    char error[512] = "";
+    if (info_.table->controller_compute_scene(object_.get(), &o, &out, error, sizeof error) !=
         LADDER_OK) {
       throw std::runtime_error(error);
     }

@@ -14,18 +14,28 @@ class Alg1Controller {
   static constexpr ParamSpec kParams[] = {DoubleParam(
       "s", 3.0, 0.0, 100.0, "exponent of the slow-down (d_R/d_Q)^s of the robot nearer its goal")};
 
+  // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+
   explicit Alg1Controller(const ParamValues& params) : slow_down_(params.Double("s")) {}
 
-  Vec2 Compute(const Observation& o) const {
+  Vec2 Compute(const Observation& o) const { return Law(o, o.max_speed, o.max_speed); }
+
+  Vec2 Compute(const SceneObservation& s) const {
+    const PairObservation p = PairOf(s);
+    return Law(p.o, p.v_self, p.v_other);
+  }
+
+ private:
+  Vec2 Law(const Observation& o, double v_self, double v_other) const {
     const Vec2 to_goal = o.self_goal - o.self_position;
     const double d_self = to_goal.norm();
     const double d_other = (o.other_goal - o.other_position).norm();
     double speed = 0.0;
-    const Vec2 out = Velocity(to_goal, d_self, d_other, slow_down_, o.max_speed, &speed);
+    const Vec2 out = Velocity(to_goal, d_self, d_other, v_self, v_other, slow_down_, &speed);
     return ApplyArrivalRule(out, d_self, o.dt);
   }
 
- private:
   SlowDown slow_down_;
 };
 

@@ -48,6 +48,48 @@ inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, const SlowDown
   return to_goal * (*speed / d_r);
 }
 
+/// The same law for robots of different speeds (docs/capabilities.md; the project's
+/// generalisation, not the paper's): robot R compares times to goal, t = d / v, instead of
+/// distances, and slows by (t_R / t_Q)^s when it would arrive first. At v_r == v_q it is the
+/// paper's law above, bit for bit.
+inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, double v_r, double v_q,
+                     const SlowDown& slow_down, double* speed) {
+  if (v_r == v_q) return Velocity(to_goal, d_r, d_q, slow_down, v_r, speed);
+  if (d_r == 0.0) {
+    *speed = 0.0;
+    return Vec2::Zero();
+  }
+  const double t_r = d_r / v_r, t_q = d_q / v_q;
+  *speed = t_r >= t_q ? v_r : v_r * slow_down(t_r / t_q);
+  return to_goal * (*speed / d_r);
+}
+
+/// A scene of two robots seen as the paper's observation by robot self() (its max_speed is the
+/// robot's own), with both robots' speeds: how ALG1, ALG2 and ALG3 run robots of different
+/// capabilities.
+struct PairObservation {
+  Observation o;
+  double v_self = 0.0, v_other = 0.0;
+};
+
+inline PairObservation PairOf(const SceneObservation& s) {
+  const size_t self = s.self(), other = 1 - self;
+  PairObservation p;
+  p.o = Observation{s.position(self),
+                    s.position(other),
+                    s.goal(self),
+                    s.goal(other),
+                    s.spring(),
+                    s.force(),
+                    s.scene().reference_length(),
+                    s.robot(self).radius,
+                    s.robot(self).max_speed,
+                    s.scene().dt()};
+  p.v_self = s.robot(self).max_speed;
+  p.v_other = s.robot(other).max_speed;
+  return p;
+}
+
 /// Arrival rule (docs/model.md section 6; choice 4 of its table "Interpretations and deviations",
 /// since the paper leaves it open): never command a step longer than the remaining distance d_R;
 /// without it a robot at full speed oscillates around its goal and small tolerances never

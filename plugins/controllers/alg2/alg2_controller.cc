@@ -33,19 +33,33 @@ class Alg2Controller {
       DoubleParam("c", 0.5, 0.0, 100.0,
                   "rotation gain: |r_R| = c * |remaining rotation in radians| (speed units)")};
 
+  // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+
   explicit Alg2Controller(const ParamValues& params)
       : slow_down_(params.Double("s")), c_(params.Double("c")) {}
 
-  Vec2 Compute(const Observation& o) const {
-    const double v = o.max_speed;
+  Vec2 Compute(const Observation& o) const { return Law(o, o.max_speed, o.max_speed); }
+
+  Vec2 Compute(const SceneObservation& s) const {
+    const alg1::PairObservation p = alg1::PairOf(s);
+    return Law(p.o, p.v_self, p.v_other);
+  }
+
+ private:
+  // ALG2 for robots of speeds v_s (self) and v_o; at v_s == v_o the paper's law bit for bit.
+  // Otherwise ALG1's vectors compare times to goal, and the pair is scaled so that the robot
+  // nearest its own limit moves at its full speed (docs/capabilities.md).
+  Vec2 Law(const Observation& o, double v_s, double v_o) const {
     const Vec2 to_goal_self = o.self_goal - o.self_position;
     const Vec2 to_goal_other = o.other_goal - o.other_position;
     const double d_self = to_goal_self.norm();
     const double d_other = to_goal_other.norm();
     double speed_self = 0.0, speed_other = 0.0;
-    const Vec2 v_self = alg1::Velocity(to_goal_self, d_self, d_other, slow_down_, v, &speed_self);
+    const Vec2 v_self =
+        alg1::Velocity(to_goal_self, d_self, d_other, v_s, v_o, slow_down_, &speed_self);
     const Vec2 v_other =
-        alg1::Velocity(to_goal_other, d_other, d_self, slow_down_, v, &speed_other);
+        alg1::Velocity(to_goal_other, d_other, d_self, v_o, v_s, slow_down_, &speed_other);
     const Vec2 ladder = o.self_position - o.other_position;
     const double gain =
         c_ == 0.0 ? 0.0 : c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
@@ -54,6 +68,13 @@ class Alg2Controller {
         length > 0.0 ? Vec2(Vec2(-ladder.y(), ladder.x()) / length) : Vec2(Vec2::Zero());
     const Vec2 r_self = gain * normal;  // r_other = -r_self
     const Vec2 w_self = v_self + r_self;
+    if (v_s != v_o) {
+      const double a = gain == 0.0 ? std::max(speed_self / v_s, speed_other / v_o)
+                                   : std::max(w_self.norm() / v_s, (v_other - r_self).norm() / v_o);
+      if (a == 0.0) return Vec2::Zero();
+      return alg1::ApplyArrivalRule(w_self / a, d_self, o.dt);
+    }
+    const double v = v_s;
     // With no rotation term the norms are the ALG1 speeds exactly, which keeps c = 0 == ALG1.
     // max(|x|, |y|) == sqrt(max(|x|^2, |y|^2)) exactly (sqrt is monotone and correctly
     // rounded), which saves one square root per step.
@@ -64,7 +85,6 @@ class Alg2Controller {
     return alg1::ApplyArrivalRule(w_self * (v / a), d_self, o.dt);
   }
 
- private:
   alg1::SlowDown slow_down_;
   double c_;
 };

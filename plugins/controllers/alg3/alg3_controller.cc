@@ -87,6 +87,18 @@ class Alg3Controller {
         s_(params.Double("s")),
         c_(params.Double("c")) {}
 
+  // Two robots of any speeds (docs/capabilities.md): the pair moves as two robots of the slower
+  // one's speed, so that at equal speeds the law is the paper pair's, bit for bit.
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+
+  Vec2 Compute(const SceneObservation& s) const {
+    const size_t self = s.self(), other = 1 - self;
+    return Compute(
+        Observation{s.position(self), s.position(other), s.goal(self), s.goal(other), s.spring(),
+                    s.force(), s.scene().reference_length(), s.robot(self).radius,
+                    std::min(s.robot(self).max_speed, s.robot(other).max_speed), s.scene().dt()});
+  }
+
   Vec2 Compute(const Observation& o) const {
     const Vec2 to_self = o.self_goal - o.self_position;
     const Vec2 to_other = o.other_goal - o.other_position;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -333,6 +334,11 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
   const Problem unit = Unscaled(s);
   const double time_guess = std::max(FeasibleTime(unit, guess) * 1.01, lower);
   Ipopt::SmartPtr<Transcription> nlp = new Transcription(s, guess, time_guess, lower);
+  // Ipopt's linear solver, MUMPS, is not thread-safe: two solves at once in one process corrupt
+  // its state and abort the process (exit status 0, "PB allocation in DMUMPS_LOAD_INIT"). A sweep
+  // runs points in parallel, so the solves of this process take turns.
+  static std::mutex mumps;
+  const std::lock_guard<std::mutex> turn(mumps);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", 0);

@@ -82,6 +82,34 @@ TEST(Alg1Controller, OutputRotatesAndTranslatesWithTheObservation) {
   }
 }
 
+// Through the scene function (two robots of any speeds, docs/capabilities.md) at equal speeds,
+// ALG1 is the paper's law bit for bit.
+TEST(Alg1Controller, TheSceneFunctionAtEqualSpeedsIsThePapersLawBitForBit) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  for (const ladder_observation& o : testing::RandomPairStates(21, 2000)) {
+    const Vec2 paper = c.Compute(o), scene = c.ComputeScene(o, o.max_speed, o.max_speed);
+    ASSERT_EQ(paper.x(), scene.x());
+    ASSERT_EQ(paper.y(), scene.y());
+  }
+}
+
+// At different speeds a robot compares times to goal, d / v: the one that would arrive first
+// slows by (t_self / t_other)^s; the other moves at its own full speed.
+TEST(Alg1Controller, RobotsOfDifferentSpeedsCompareTimesToGoal) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  // self 300 from its goal, other 200 from its.
+  const ladder_observation self = Observe({0, 0}, {0, 100}, {300, 0}, {200, 100});
+  const ladder_observation other = Observe({0, 100}, {0, 0}, {200, 100}, {300, 0});
+  // Self at speed 2 (time 150) before other at 1 (time 200): self slows by 0.75^3.
+  const Vec2 fast = c.ComputeScene(self, 2.0, 1.0);
+  EXPECT_NEAR(fast.x(), 2.0 * 0.75 * 0.75 * 0.75, 1e-14);
+  EXPECT_EQ(fast.y(), 0.0);
+  EXPECT_NEAR(c.ComputeScene(other, 1.0, 2.0).norm(), 1.0, 1e-15);
+  // Self at speed 1 (time 300) after other at 2 (time 100): self at full speed, other slows.
+  EXPECT_NEAR(c.ComputeScene(self, 1.0, 2.0).norm(), 1.0, 1e-15);
+  EXPECT_NEAR(c.ComputeScene(other, 2.0, 1.0).norm(), 2.0 * std::pow(100.0 / 300.0, 3), 1e-14);
+}
+
 }  // namespace
 }  // namespace ladder
 

@@ -1,6 +1,7 @@
 // ALG2 through its built library and the real C ABI (docs/model.md section 5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -100,6 +101,45 @@ TEST(Alg2Controller, WithCZeroIsBitForBitAlg1) {
     EXPECT_EQ(a.x(), b.x());
     EXPECT_EQ(a.y(), b.y());
   }
+}
+
+// Through the scene function (two robots of any speeds, docs/capabilities.md) at equal speeds,
+// ALG2 is the paper's law bit for bit, for every c.
+TEST(Alg2Controller, TheSceneFunctionAtEqualSpeedsIsThePapersLawBitForBit) {
+  for (double c_gain : {0.0, 0.5, 3.0}) {
+    ControllerUnderTest c(LADDER_PLUGIN_FILE, {{"c", c_gain}});
+    for (const ladder_observation& o : testing::RandomPairStates(22, 1000)) {
+      const Vec2 paper = c.Compute(o), scene = c.ComputeScene(o, o.max_speed, o.max_speed);
+      ASSERT_EQ(paper.x(), scene.x());
+      ASSERT_EQ(paper.y(), scene.y());
+    }
+  }
+}
+
+// At different speeds neither robot exceeds its own speed, and the one nearest its limit moves
+// at its full speed (both computed from their own views of the same state).
+TEST(Alg2Controller, RobotsOfDifferentSpeedsEachStayWithinTheirOwnSpeed) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE, {{"c", 0.5}});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.25, 4.0);
+  int checked = 0;
+  for (const ladder_observation& o : testing::RandomPairStates(23, 1000)) {
+    const double v_self = u(rng), v_other = u(rng);
+    ladder_observation mirror = o;
+    std::swap(mirror.self_position, mirror.other_position);
+    std::swap(mirror.self_goal, mirror.other_goal);
+    const Vec2 a = c.ComputeScene(o, v_self, v_other), b = c.ComputeScene(mirror, v_other, v_self);
+    EXPECT_LE(a.norm(), v_self * (1 + 1e-12));
+    EXPECT_LE(b.norm(), v_other * (1 + 1e-12));
+    // Away from the goals (no arrival rule), the more constrained robot is at its limit.
+    const double d_a = (ToVec2(o.self_goal) - ToVec2(o.self_position)).norm();
+    const double d_b = (ToVec2(o.other_goal) - ToVec2(o.other_position)).norm();
+    if (d_a > 4 * o.dt * v_self && d_b > 4 * o.dt * v_other) {
+      EXPECT_NEAR(std::max(a.norm() / v_self, b.norm() / v_other), 1.0, 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // ideal_spring world.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -297,6 +298,25 @@ TEST(Alg3Run, ReachesTheGoalOnRandomInstances) {
     const int64_t n = RunToGoal(p, 20000);
     EXPECT_GE(n, 0) << "instance " << k << " did not arrive";
     EXPECT_LE(n, static_cast<int64_t>(3 * far + 500)) << "instance " << k;
+  }
+}
+
+// Through the scene function (two robots of any speeds, docs/capabilities.md), ALG3 moves the pair
+// as two robots of the slower one's speed: at equal speeds the paper's law bit for bit.
+TEST(Alg3Controller, TheSceneFunctionIsThePapersLawAtTheSlowerSpeedBitForBit) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(0.25, 4.0);
+  for (const ladder_observation& o : testing::RandomPairStates(24, 1000)) {
+    const Vec2 paper = c.Compute(o), equal = c.ComputeScene(o, o.max_speed, o.max_speed);
+    ASSERT_EQ(paper.x(), equal.x());
+    ASSERT_EQ(paper.y(), equal.y());
+    const double v_self = u(rng), v_other = u(rng);
+    ladder_observation slower = o;
+    slower.max_speed = std::min(v_self, v_other);
+    const Vec2 expected = c.Compute(slower), got = c.ComputeScene(o, v_self, v_other);
+    ASSERT_EQ(expected.x(), got.x());
+    ASSERT_EQ(expected.y(), got.y());
   }
 }
 
