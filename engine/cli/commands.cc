@@ -608,9 +608,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
     if (auto why = WhyPluginCannotRun(*solver.plugin, scene,
                                       "solver '" + std::string(solver.plugin->name()) + "'")) {
       throw InputError("--max-speed-a " + FormatNumber(spec.speed_a()) + " and --max-speed-b " +
-                       FormatNumber(spec.speed_b()) + ": " + *why +
-                       "; choose a solver of such scenes (ladder plugins), e.g. --solver "
-                       "collocation");
+                       FormatNumber(spec.speed_b()) + ": " + *why + ", e.g. --solver collocation");
     }
   }
   const auto solve = [&](double sample_dt) {

@@ -238,3 +238,14 @@ target_compile_definitions(scene_db_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladde
 add_dependencies(scene_db_test ladder ladder_reports_module ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_plugin_goal_seeker)
 gtest_discover_tests(scene_db_test PROPERTIES TIMEOUT 300)
+
+# Robots of different speeds through the CLI (docs/capabilities.md): a sweep of B's speed with the
+# collocation reference in two threads, equal speeds bit for bit the paper's rows, ladder solve.
+add_executable(capabilities_cli_test capabilities_cli_test.cc)
+target_link_libraries(capabilities_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(capabilities_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+add_dependencies(capabilities_cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_alg3 ladder_plugin_pacer ladder_plugin_ideal_spring
+                 ladder_plugin_collocation)
+gtest_discover_tests(capabilities_cli_test PROPERTIES TIMEOUT 300)

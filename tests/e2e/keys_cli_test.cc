@@ -105,7 +105,7 @@ TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
                                "scene.contact_tolerance"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
-  EXPECT_EQ(names.size(), 35u);
+  EXPECT_EQ(names.size(), 37u);
   const auto at = std::find(names.begin(), names.end(), "run.max_steps");
   ASSERT_NE(at, names.end());
   const Json& steps = keys[static_cast<size_t>(at - names.begin())];
@@ -157,7 +157,7 @@ TEST(KeysCli, TheUserGuideTablesAreTheList) {
     EXPECT_NE(guide.find(row), std::string::npos) << "docs/user-guide.md has no row " << row;
     ++rows;
   }
-  EXPECT_EQ(rows, 29);
+  EXPECT_EQ(rows, 31);
 }
 
 // [scene]'s keys of the robots (max_speed, ...) are set on a scene config: on the paper's

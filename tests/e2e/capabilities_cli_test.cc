@@ -1,0 +1,115 @@
+// Robots of different speeds through the real CLI (docs/capabilities.md): a sweep of B's speed
+// with the collocation reference in parallel threads, its rows at equal speeds identical to the
+// same points without the new keys, and `ladder solve --max-speed-b`.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+#include "sqlite_rows.h"
+
+namespace ladder {
+namespace {
+
+using testing::CliResult;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args, "");
+}
+
+std::string Config(const std::string& dir, const std::string& name, const std::string& speeds) {
+  const std::string path = dir + "/" + name + ".toml";
+  std::ofstream(path) << "name = \"" << name << "\"\n"
+                      << "[world]\nplugin = \"ideal_spring\"\n"
+                      << "[controller]\nplugin = \"alg2\"\n"
+                      << "[solver]\nplugin = \"collocation\"\n"
+                      << "[instance]\nL = 200.0\nalpha_deg = 10.0\n"
+                      << "[sweep]\n"
+                      << "controller = [{ plugin = \"alg1\" }, { plugin = \"alg2\" }, "
+                         "{ plugin = \"alg3\" }, { plugin = \"pacer\" }]\n"
+                      << "\"instance.L\" = [200, 400]\n"
+                      << "\"instance.alpha_deg\" = [10, 60]\n"
+                      << speeds;
+  return path;
+}
+
+// Two threads solve with collocation at once (Ipopt's MUMPS is not thread-safe: the solves take
+// turns): every point is stored, reached, and above its lower bound.
+TEST(CapabilitiesCli, ASweepOfSpeedsRunsInParallelAboveTheLowerBound) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-capabilities");
+  const std::string config = Config(dir, "speeds", "\"instance.max_speed_b\" = [0.5, 1.0, 2.0]\n");
+  const std::string db = dir + "/speeds.db";
+  const CliResult r = Ladder({"run", config, "--db", db, "--threads", "2", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> rows = testing::QueryRows(
+      db,
+      "SELECT status, L, alpha_deg, json_extract(params_json, '$.instance.max_speed_b'), "
+      "optimal_time, steps, ratio FROM runs ORDER BY point_index");
+  ASSERT_EQ(rows.size(), 48u);
+  for (const std::string& row : rows) {
+    double L = 0, alpha = 0, vb = 0, t = 0, ratio = 0;
+    long steps = 0;
+    char status[32] = "";
+    ASSERT_EQ(std::sscanf(row.c_str(), "%31[^|]|%lf|%lf|%lf|%lf|%ld|%lf", status, &L, &alpha, &vb,
+                          &t, &steps, &ratio),
+              7)
+        << row;
+    EXPECT_STREQ(status, "reached") << row;
+    // B travels L at vb; A's way is shorter than B's in the paper's family.
+    EXPECT_GE(t, L / vb * (1 - 1e-12)) << row;
+    EXPECT_GE(ratio, 0.99) << row;
+  }
+  // The robots' speeds are stored with each run's scene.
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT count(*) FROM runs WHERE robot_count = 2 AND "
+                               "scene_sha256 IN (SELECT sha256 FROM scenes)")[0],
+            "32");
+}
+
+// At equal speeds given explicitly the rows are those of the same points without the keys, bit
+// for bit (the paper's path), and params_json holds the keys only where the config gives them.
+TEST(CapabilitiesCli, EqualSpeedsGivenExplicitlyAreThePapersRunsBitForBit) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-capabilities-equal");
+  const std::string plain = dir + "/plain.db", given = dir + "/given.db";
+  ASSERT_EQ(Ladder({"run", Config(dir, "plain", ""), "--db", plain, "--quiet"}).exit_code, 0);
+  ASSERT_EQ(Ladder({"run", Config(dir, "given", "\"instance.max_speed_b\" = [1.0]\n"), "--db",
+                    given, "--quiet"})
+                .exit_code,
+            0);
+  const std::string columns =
+      "SELECT controller, L, alpha_deg, status, steps, printf('%.17g|%.17g|%.17g|%.17g', "
+      "optimal_time, ratio, max_sigma, mean_sigma), path_length_a, path_length_b, robot_count, "
+      "scene_sha256 FROM runs ORDER BY point_index";
+  EXPECT_EQ(testing::QueryRows(plain, columns), testing::QueryRows(given, columns));
+  EXPECT_EQ(testing::QueryRows(plain,
+                               "SELECT count(*) FROM runs WHERE params_json LIKE "
+                               "'%max_speed_b%'")[0],
+            "0");
+  EXPECT_EQ(testing::QueryRows(given,
+                               "SELECT count(*) FROM runs WHERE params_json LIKE "
+                               "'%\"max_speed_b\":1.0%'")[0],
+            "16");
+}
+
+TEST(CapabilitiesCli, SolveWithASlowerRobotBPrintsOneJsonObject) {
+  const CliResult r = Ladder({"solve", "--L", "400", "--alpha-deg", "10", "--max-speed-b", "0.5",
+                              "--solver", "collocation", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // exactly one object
+  EXPECT_EQ(j["status"], "optimal");
+  EXPECT_EQ(j["max_speed_a"], 1.0);
+  EXPECT_EQ(j["max_speed_b"], 0.5);
+  EXPECT_DOUBLE_EQ(j["lower_bound"].get<double>(), 800.0);
+  EXPECT_GE(j["optimal_time"].get<double>(), 800.0);
+  EXPECT_LT(j["optimal_time"].get<double>(), 800.0 * 1.001);
+  EXPECT_GT(j["iterations"].get<int>(), 0);
+  EXPECT_GE(j["mesh_intervals"].get<int>(), 16);
+}
+
+}  // namespace
+}  // namespace ladder
