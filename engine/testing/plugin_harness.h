@@ -170,6 +170,25 @@ class ControllerUnderTest {
     }
     return ToVec2(out);
   }
+  /// Both robots' commands for one state through the scene function: robot self's from
+  /// `observation`, the other's from the same state as the other robot sees it. `away`: both
+  /// robots are more than four steps from their goals (no arrival rule shortens a command).
+  struct PairCommands {
+    Vec2 self, other;
+    bool away;
+  };
+  PairCommands ComputeBothScene(const ladder_observation& observation, double v_self,
+                                double v_other) {
+    ladder_observation mirror = observation;
+    std::swap(mirror.self_position, mirror.other_position);
+    std::swap(mirror.self_goal, mirror.other_goal);
+    const auto far = [&](const ladder_vec2& at, const ladder_vec2& goal, double v) {
+      return (ToVec2(goal) - ToVec2(at)).norm() > 4 * observation.dt * v;
+    };
+    return {ComputeScene(observation, v_self, v_other), ComputeScene(mirror, v_other, v_self),
+            far(observation.self_position, observation.self_goal, v_self) &&
+                far(observation.other_position, observation.other_goal, v_other)};
+  }
   const PluginInfo& info() const { return info_; }
   const std::vector<double>& values() const { return values_; }
 

@@ -125,16 +125,11 @@ TEST(Alg2Controller, RobotsOfDifferentSpeedsEachStayWithinTheirOwnSpeed) {
   int checked = 0;
   for (const ladder_observation& o : testing::RandomPairStates(23, 1000)) {
     const double v_self = u(rng), v_other = u(rng);
-    ladder_observation mirror = o;
-    std::swap(mirror.self_position, mirror.other_position);
-    std::swap(mirror.self_goal, mirror.other_goal);
-    const Vec2 a = c.ComputeScene(o, v_self, v_other), b = c.ComputeScene(mirror, v_other, v_self);
+    const auto [a, b, away] = c.ComputeBothScene(o, v_self, v_other);
     EXPECT_LE(a.norm(), v_self * (1 + 1e-12));
     EXPECT_LE(b.norm(), v_other * (1 + 1e-12));
     // Away from the goals (no arrival rule), the more constrained robot is at its limit.
-    const double d_a = (ToVec2(o.self_goal) - ToVec2(o.self_position)).norm();
-    const double d_b = (ToVec2(o.other_goal) - ToVec2(o.other_position)).norm();
-    if (d_a > 4 * o.dt * v_self && d_b > 4 * o.dt * v_other) {
+    if (away) {
       EXPECT_NEAR(std::max(a.norm() / v_self, b.norm() / v_other), 1.0, 1e-12);
       ++checked;
     }
