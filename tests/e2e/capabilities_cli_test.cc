@@ -39,7 +39,7 @@ std::string Config(const std::string& dir, const std::string& name, const std::s
 }
 
 // Two threads solve with collocation at once (Ipopt's MUMPS is not thread-safe: the solves take
-// turns): every point is stored, reached, and above its lower bound.
+// turns): every point is stored, reached, and above its lower bound; the capabilities report runs.
 TEST(CapabilitiesCli, ASweepOfSpeedsRunsInParallelAboveTheLowerBound) {
   const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-capabilities");
   const std::string config = Config(dir, "speeds", "\"instance.max_speed_b\" = [0.5, 1.0, 2.0]\n");
@@ -64,6 +64,12 @@ TEST(CapabilitiesCli, ASweepOfSpeedsRunsInParallelAboveTheLowerBound) {
     EXPECT_GE(t, L / vb * (1 - 1e-12)) << row;
     EXPECT_GE(ratio, 0.99) << row;
   }
+  // The report of configs/capabilities.toml draws from such a DB (only the figures of its points).
+  const CliResult report =
+      Ladder({"report", db, "-o", dir + "/report", "--spec",
+              std::string(LADDER_SOURCE_DIR) + "/reports/specs/capabilities.toml"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.out.find("14 figures"), std::string::npos) << report.out;
   // The robots' speeds are stored with each run's scene.
   EXPECT_EQ(testing::QueryRows(db,
                                "SELECT count(*) FROM runs WHERE robot_count = 2 AND "
