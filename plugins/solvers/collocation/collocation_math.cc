@@ -5,6 +5,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -25,6 +26,13 @@ Vec2 RotateDerivative(double theta, const Vec2& q) {
   const double c = std::cos(theta), s = std::sin(theta);
   return {-s * q.x() - c * q.y(), c * q.x() - s * q.y()};
 }
+
+using Clock = std::chrono::steady_clock;
+
+// The options of one Solve, with the moment its time budget ends.
+struct Budgeted : Options {
+  Clock::time_point deadline;
+};
 
 // The problem in units where the payload's diameter is 1 and the fastest robot's speed is 1.
 struct Scaled {
@@ -66,12 +74,15 @@ Scaled Scale(const Problem& p) {
 class Transcription : public Ipopt::TNLP {
  public:
   Transcription(const Scaled& problem, std::vector<Pose> guess, double time_guess,
-                double time_lower)
+                double time_lower, Clock::time_point deadline)
       : p_(problem),
         guess_(std::move(guess)),
         time_guess_(time_guess),
         time_lower_(time_lower),
-        intervals_(static_cast<int>(guess_.size()) - 1) {}
+        deadline_(deadline),
+        intervals_(static_cast<int>(guess_.size()) - 1) {
+    smallest_speed_ = *std::min_element(p_.speed.begin(), p_.speed.end());
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
                     IndexStyleEnum& style) override {
@@ -244,10 +255,16 @@ class Transcription : public Ipopt::TNLP {
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    if (Clock::now() > deadline_) {
+      timed_out_ = true;
+      return false;
+    }
     constexpr int kWindow = 8;
     history_[iter % kWindow] = objective;
-    // A squared chord is about (T / N)^2: its violation is held to 1e-8 of that.
-    const double feasible = 1e-8 * objective * objective / (intervals_ * intervals_);
+    // The slowest robot's squared chord is about (v T / N)^2: its violation is held to 1e-8 of
+    // that.
+    const double bound = smallest_speed_ * objective / intervals_;
+    const double feasible = 1e-8 * bound * bound;
     if (iter < kWindow || !(infeasibility <= feasible)) {
       settled_ = false;
       return true;
@@ -257,6 +274,7 @@ class Transcription : public Ipopt::TNLP {
     return !settled_;
   }
   bool settled() const { return settled_; }
+  bool timed_out() const { return timed_out_; }
 
   Ipopt::SolverReturn status() const { return status_; }
   double time() const { return time_; }
@@ -279,9 +297,11 @@ class Transcription : public Ipopt::TNLP {
   static constexpr double kSettled = 1e-8;
   const Scaled& p_;
   std::array<double, 8> history_{};
-  bool settled_ = false;
+  bool settled_ = false, timed_out_ = false;
+  double smallest_speed_ = 1.0;
   std::vector<Pose> guess_;
   double time_guess_, time_lower_;
+  Clock::time_point deadline_;
   int intervals_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   double time_ = 0.0;
@@ -329,11 +349,16 @@ struct Attempt {
 };
 
 Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
-                  const Options& options) {
+                  const Budgeted& options) {
   Attempt a;
+  if (Clock::now() > options.deadline) {
+    a.status = Ipopt::CPUTIME_EXCEEDED;
+    return a;
+  }
   const Problem unit = Unscaled(s);
   const double time_guess = std::max(FeasibleTime(unit, guess) * 1.01, lower);
-  Ipopt::SmartPtr<Transcription> nlp = new Transcription(s, guess, time_guess, lower);
+  Ipopt::SmartPtr<Transcription> nlp =
+      new Transcription(s, guess, time_guess, lower, options.deadline);
   // Ipopt's linear solver, MUMPS, is not thread-safe: two solves at once in one process corrupt
   // its state and abort the process (exit status 0, "PB allocation in DMUMPS_LOAD_INIT"). A sweep
   // runs points in parallel, so the solves of this process take turns.
@@ -355,7 +380,7 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
   const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(nlp);
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   a.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
-  a.status = nlp->status();
+  a.status = nlp->timed_out() ? Ipopt::CPUTIME_EXCEEDED : nlp->status();
   if (rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level ||
       (rc == Ipopt::User_Requested_Stop && nlp->settled())) {
     a.relaxed = nlp->time();
@@ -368,7 +393,7 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
 std::string IpoptReason(Ipopt::SolverReturn status) {
   static constexpr const char* kNames[] = {"success",
                                            "too many iterations",
-                                           "CPU time exceeded",
+                                           "time budget spent",
                                            "tiny step",
                                            "acceptable point",
                                            "local infeasibility",
@@ -386,6 +411,16 @@ std::string IpoptReason(Ipopt::SolverReturn status) {
   return std::string("Ipopt: ") + (i < std::size(kNames) ? kNames[i] : "unknown status");
 }
 
+// The relative gap between the motion's time and the best lower estimate of the optimum: the
+// relaxed time where the NLP converged (it is then at most the feasible time), never below the
+// rigorous bound max_i |g_i - s_i| / v_i. A relaxed time above the feasible one means Ipopt
+// stopped short of the NLP's optimum; then only the rigorous bound counts.
+double Gap(const Attempt& a, double lower) {
+  const bool converged = a.relaxed <= a.feasible * (1 + 1e-9);
+  const double below = converged ? std::max(a.relaxed, lower) : lower;
+  return std::max(0.0, (a.feasible - below) / a.feasible);
+}
+
 // One way round (homotopy class) of the motion and its best solve so far.
 struct Branch {
   double turn = 0.0;  // the payload's total rotation
@@ -396,10 +431,9 @@ struct Branch {
 
 // Doubles the mesh of `b` until its gap closes or the mesh is the largest allowed. A refinement
 // that fails from the last path is tried once more from the straight motion.
-void Refine(const Scaled& s, double lower, const Options& options, Branch& b, int& iterations) {
+void Refine(const Scaled& s, double lower, const Budgeted& options, Branch& b, int& iterations) {
   int intervals = static_cast<int>(b.attempt.path.size()) - 1;
-  while (b.attempt.feasible - b.attempt.relaxed > options.tolerance * b.attempt.feasible &&
-         2 * intervals <= options.max_intervals) {
+  while (Gap(b.attempt, lower) > options.tolerance && 2 * intervals <= options.max_intervals) {
     intervals *= 2;
     Attempt a = SolveOnce(s, Refined(b.attempt.path), lower, options);
     iterations += a.iterations;
@@ -467,7 +501,7 @@ Pose Interpolate(const Pose& from, const Pose& to, double u) {
   return Pose{from.position + d, from.theta + u * dtheta};
 }
 
-Result Solve(const Problem& problem, const Options& options) {
+Result Solve(const Problem& problem, const Options& given) {
   if (problem.body.size() < 2 || problem.speed.size() != problem.body.size()) {
     throw std::invalid_argument("collocation: give at least two points and one speed for each");
   }
@@ -476,10 +510,16 @@ Result Solve(const Problem& problem, const Options& options) {
       throw std::invalid_argument("collocation: every speed must be positive and finite");
     }
   }
-  if (!(options.initial_intervals >= 1 && options.max_intervals >= options.initial_intervals &&
-        options.tolerance > 0.0)) {
+  // At least 4 intervals: no interval then turns by 2 pi (4 pi / N), where the fixed point of a
+  // displacement is undefined.
+  if (!(given.initial_intervals >= 4 && given.max_intervals >= given.initial_intervals &&
+        given.tolerance > 0.0 && given.max_seconds > 0.0)) {
     throw std::invalid_argument("collocation: bad mesh options");
   }
+  Budgeted options;
+  static_cast<Options&>(options) = given;
+  options.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(given.max_seconds));
   const Scaled s = Scale(problem);
   Result result;
   for (size_t i = 0; i < s.body.size(); ++i) {
@@ -539,7 +579,7 @@ Result Solve(const Problem& problem, const Options& options) {
   }
   const Attempt& a = best->attempt;
   result.intervals = static_cast<int>(a.path.size()) - 1;
-  const double gap = (a.feasible - a.relaxed) / a.feasible;
+  const double gap = Gap(a, result.lower_bound);
   bool closed = gap <= options.tolerance;
   // The other way's class may still hold a faster motion if its relaxed time is below this one.
   for (const Branch& b : branches) {

@@ -32,6 +32,7 @@ struct Options {
   int max_intervals = 512;
   double tolerance = 1e-4;    ///< relative gap (T_feasible - T_N) / T_feasible that ends refining
   int max_iterations = 3000;  ///< Ipopt's, per solve
+  double max_seconds = 60.0;  ///< wall-clock budget of the whole solve; spent, refining stops
 };
 
 enum class Status { kOptimal, kLocal, kFailed };

@@ -57,13 +57,18 @@ class CollocationSolver {
       IntParam("initial_intervals", 16, 4, 4096, "intervals of the first mesh"),
       IntParam("max_intervals", 512, 4, 16384,
                "the finest mesh; where the gap is still open there the status is 'local'"),
-      IntParam("max_iterations", 3000, 10, 100000, "Ipopt's iteration limit for each solve")};
+      IntParam("max_iterations", 3000, 10, 100000, "Ipopt's iteration limit for each solve"),
+      DoubleParam(
+          "max_seconds", 60.0, 0.01, 86400.0,
+          "wall-clock budget of one instance's solve; where it is spent, the best motion so "
+          "far is the answer ('local'), or none")};
 
   explicit CollocationSolver(const ParamValues& params) {
     options_.tolerance = params.Double("tolerance");
     options_.initial_intervals = static_cast<int>(params.Int("initial_intervals"));
     options_.max_intervals = static_cast<int>(params.Int("max_intervals"));
     options_.max_iterations = static_cast<int>(params.Int("max_iterations"));
+    options_.max_seconds = params.Double("max_seconds");
     if (options_.max_intervals < options_.initial_intervals) {
       throw std::invalid_argument("max_intervals (" + std::to_string(options_.max_intervals) +
                                   ") must be at least initial_intervals (" +
