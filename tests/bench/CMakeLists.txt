@@ -51,3 +51,12 @@ if(LADDER_BUILD_TESTS)
   add_test(NAME startup_bench_smoke
            COMMAND startup_bench --benchmark_min_time=0.01 --benchmark_filter=Version)
 endif()
+
+# The collocation solver's transcription on Ipopt, per solve of paper-family instances and of
+# random ones (target: under 50 ms per paper-family solve).
+add_executable(collocation_bench collocation_bench.cc)
+target_link_libraries(collocation_bench PRIVATE ladder_collocation_math benchmark::benchmark)
+if(LADDER_BUILD_TESTS)
+  add_test(NAME collocation_bench_smoke
+           COMMAND collocation_bench --benchmark_min_time=0.01 --benchmark_filter=Paper)
+endif()
