@@ -64,10 +64,12 @@ Scaled Scale(const Problem& p) {
 // g_{k,i} = |d_{k,i}|^2 - (v_i T / N)^2 <= 0, d_{k,i} = p_i(k + 1) - p_i(k), nodes 0 and N fixed.
 class Transcription : public Ipopt::TNLP {
  public:
+  // `multipliers`, if not empty, are the constraints' (one per row) for a warm start.
   Transcription(const Scaled& problem, std::vector<Pose> guess, double time_guess,
-                double time_lower)
+                double time_lower, std::vector<double> multipliers = {})
       : p_(problem),
         guess_(std::move(guess)),
+        guess_multipliers_(std::move(multipliers)),
         time_guess_(time_guess),
         time_lower_(time_lower),
         intervals_(static_cast<int>(guess_.size()) - 1) {}
@@ -106,8 +108,17 @@ class Transcription : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
-                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_l, Ipopt::Number* z_u, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override {
+    if (init_z) {
+      std::fill(z_l, z_l + n, 0.0);
+      std::fill(z_u, z_u + n, 0.0);
+    }
+    if (init_lambda) {
+      if (static_cast<int>(guess_multipliers_.size()) != m) return false;
+      std::copy(guess_multipliers_.begin(), guess_multipliers_.end(), lambda);
+    }
     if (!init_x) return false;
     x[0] = time_guess_;
     for (int k = 0; k <= intervals_; ++k) {
@@ -224,10 +235,11 @@ class Transcription : public Ipopt::TNLP {
   }
 
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status_ = status;
+    multipliers_.assign(lambda, lambda + m);
     time_ = x[0];
     path_.assign(intervals_ + 1, Pose{});
     for (int k = 0; k <= intervals_; ++k) {
@@ -235,9 +247,9 @@ class Transcription : public Ipopt::TNLP {
     }
   }
 
-  // Ends the solve once the iterate is feasible and the time has stopped falling: near a lower
-  // bound the optimum is flat, and Ipopt can spend hundreds of iterations on its multipliers
-  // (the KKT tolerance) after the time itself has settled to 1e-10.
+  // Ends the solve once the iterate is feasible and the time has stopped falling, or has reached
+  // the lower bound: near a lower bound the optimum is flat, and Ipopt can spend hundreds of
+  // iterations on its multipliers (the KKT tolerance) after the time itself has settled to 1e-10.
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number objective,
                              Ipopt::Number infeasibility, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
@@ -247,7 +259,16 @@ class Transcription : public Ipopt::TNLP {
     history_[iter % kWindow] = objective;
     // A squared chord is about (T / N)^2: its violation is held to 1e-8 of that.
     const double feasible = 1e-8 * objective * objective / (intervals_ * intervals_);
-    if (iter < kWindow || !(infeasibility <= feasible)) {
+    if (!(infeasibility <= feasible)) {
+      settled_ = false;
+      return true;
+    }
+    // No motion is faster than the lower bound: at it, the time has settled whatever the window.
+    if (objective <= time_lower_ * (1.0 + kSettled)) {
+      settled_ = true;
+      return false;
+    }
+    if (iter < kWindow) {
       settled_ = false;
       return true;
     }
@@ -260,6 +281,7 @@ class Transcription : public Ipopt::TNLP {
   Ipopt::SolverReturn status() const { return status_; }
   double time() const { return time_; }
   const std::vector<Pose>& path() const { return path_; }
+  const std::vector<double>& multipliers() const { return multipliers_; }
 
  private:
   int Robots() const { return static_cast<int>(p_.body.size()); }
@@ -280,6 +302,7 @@ class Transcription : public Ipopt::TNLP {
   std::array<double, 8> history_{};
   bool settled_ = false;
   std::vector<Pose> guess_;
+  std::vector<double> guess_multipliers_, multipliers_;
   double time_guess_, time_lower_;
   int intervals_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
@@ -296,14 +319,16 @@ Problem Unscaled(const Scaled& s) {
   return p;
 }
 
-// The poses of `path` with a node inserted in the middle of every interval.
-std::vector<Pose> Refined(const std::vector<Pose>& path) {
+// The poses of `path` resampled on `intervals` intervals of equal parameter: each new node on the
+// constant-rate rotation (Interpolate) between the two old nodes about it.
+std::vector<Pose> Resampled(const std::vector<Pose>& path, int intervals) {
+  const int old = static_cast<int>(path.size()) - 1;
   std::vector<Pose> out;
-  out.reserve(2 * path.size() - 1);
-  for (size_t k = 0; k + 1 < path.size(); ++k) {
-    out.push_back(path[k]);
-    out.push_back(Pose{(path[k].position + path[k + 1].position) / 2,
-                       (path[k].theta + path[k + 1].theta) / 2});
+  out.reserve(intervals + 1);
+  for (int k = 0; k < intervals; ++k) {
+    const double at = static_cast<double>(k) * old / intervals;
+    const int j = std::min(static_cast<int>(at), old - 1);
+    out.push_back(Interpolate(path[j], path[j + 1], at - j));
   }
   out.push_back(path.back());
   return out;
@@ -324,15 +349,44 @@ struct Attempt {
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   double relaxed = 0.0, feasible = std::numeric_limits<double>::infinity();
   std::vector<Pose> path;
+  std::vector<double> multipliers;  // Ipopt's, one per row of the transcription
   int iterations = 0;
 };
 
-Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
-                  const Options& options) {
-  Attempt a;
-  const Problem unit = Unscaled(s);
-  const double time_guess = std::max(FeasibleTime(unit, guess) * 1.01, lower);
-  Ipopt::SmartPtr<Transcription> nlp = new Transcription(s, guess, time_guess, lower);
+// A start for a solve on a finer mesh: the poses resampled, and the multipliers of each old
+// interval for the new intervals in it. Stationarity in T balances 1 against the sum of the chord
+// rows' multipliers times 2 v^2 T / N^2: over N rows, each scales as N; the turn rows' do not
+// scale.
+struct WarmStart {
+  std::vector<Pose> path;
+  std::vector<double> multipliers;
+};
+
+WarmStart Resampled(const Attempt& a, int robots, int intervals) {
+  WarmStart w{Resampled(a.path, intervals), {}};
+  const int old = static_cast<int>(a.path.size()) - 1;
+  if (static_cast<int>(a.multipliers.size()) != old * (robots + 1)) return w;
+  w.multipliers.resize(static_cast<size_t>(intervals) * (robots + 1));
+  const double scale = static_cast<double>(intervals) / old;
+  for (int k = 0; k < intervals; ++k) {
+    const int j = std::min(static_cast<int>((k + 0.5) * old / intervals), old - 1);
+    for (int i = 0; i < robots; ++i) {
+      w.multipliers[k * robots + i] = a.multipliers[j * robots + i] * scale;
+    }
+    w.multipliers[intervals * robots + k] = a.multipliers[old * robots + j];
+  }
+  return w;
+}
+
+// A refinement starts from the last solution: its time only just above the feasible time of the
+// resampled poses, its multipliers, a small barrier parameter, and bounds pushed in only a little
+// (by default Ipopt would push the slacks in by 1e-3, far above a squared chord of a fine mesh,
+// and the iterates would wander far from the start).
+constexpr double kWarmTimeFactor = 1.001, kWarmMu = 1e-5, kWarmPush = 1e-6;
+
+// One Ipopt application serves every solve of a problem (setting up one registers all of Ipopt's
+// options, a share of a small solve's time); each solve sets the options that differ.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication(const Options& options) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", 0);
@@ -342,10 +396,30 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
   // Ipopt relaxes every bound by 1e-8 (absolute near 0) by default: a squared chord of an interval
   // of a fine mesh is itself that small, so the relaxation would let chords grow by a large share.
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // The linear systems are small and well conditioned enough: refine a solution only where its
+  // residual asks for it (Ipopt's default refines each at least once), saving MUMPS back-solves.
+  app->Options()->SetIntegerValue("min_refinement_steps", 0);
+  app->Options()->SetNumericValue("warm_start_bound_push", kWarmPush);
+  app->Options()->SetNumericValue("warm_start_slack_bound_push", kWarmPush);
+  app->Options()->SetNumericValue("warm_start_mult_bound_push", kWarmPush);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) return nullptr;
+  return app;
+}
+
+Attempt SolveOnce(Ipopt::IpoptApplication* app, const Scaled& s, const std::vector<Pose>& guess,
+                  double lower, const std::vector<double>& multipliers = {}) {
+  Attempt a;
+  const Problem unit = Unscaled(s);
+  const bool warm = !multipliers.empty();
+  const double time_guess =
+      std::max(FeasibleTime(unit, guess) * (warm ? kWarmTimeFactor : 1.01), lower);
+  Ipopt::SmartPtr<Transcription> nlp = new Transcription(s, guess, time_guess, lower, multipliers);
+  if (app == nullptr) {
     a.status = Ipopt::INTERNAL_ERROR;
     return a;
   }
+  app->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  app->Options()->SetNumericValue("mu_init", warm ? kWarmMu : 0.1);  // Ipopt's default cold
   const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(nlp);
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   a.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
@@ -355,6 +429,7 @@ Attempt SolveOnce(const Scaled& s, const std::vector<Pose>& guess, double lower,
     a.relaxed = nlp->time();
     a.path = nlp->path();
     a.feasible = FeasibleTime(unit, a.path);
+    a.multipliers = nlp->multipliers();
   }
   return a;
 }
@@ -388,18 +463,32 @@ struct Branch {
   bool pruned = false;
 };
 
-// Doubles the mesh of `b` until its gap closes or the mesh is the largest allowed. A refinement
-// that fails from the last path is tried once more from the straight motion.
-void Refine(const Scaled& s, double lower, const Options& options, Branch& b, int& iterations) {
+// The mesh on which a gap of `gap` on `intervals` intervals should fall below `tolerance`: the gap
+// falls as 1 / N^2 (about 4 times per doubling), and a margin spares a solve that would end just
+// short of it.
+int PredictedIntervals(int intervals, double gap, double tolerance) {
+  constexpr double kMargin = 1.15, kLeast = 1.25;
+  const double factor = std::max(kLeast, kMargin * std::sqrt(gap / tolerance));
+  return static_cast<int>(std::ceil(intervals * std::min(factor, 64.0)));
+}
+
+// Refines the mesh of `b` until its gap closes or the mesh is the largest allowed, each time to
+// the mesh predicted to close it. A refinement that fails from the last path is tried once more
+// from the straight motion.
+void Refine(Ipopt::IpoptApplication* app, const Scaled& s, double lower, const Options& options,
+            Branch& b, int& iterations) {
   int intervals = static_cast<int>(b.attempt.path.size()) - 1;
   while (b.attempt.feasible - b.attempt.relaxed > options.tolerance * b.attempt.feasible &&
-         2 * intervals <= options.max_intervals) {
-    intervals *= 2;
-    Attempt a = SolveOnce(s, Refined(b.attempt.path), lower, options);
+         intervals < options.max_intervals) {
+    const double gap = (b.attempt.feasible - b.attempt.relaxed) / b.attempt.feasible;
+    intervals =
+        std::min(PredictedIntervals(intervals, gap, options.tolerance), options.max_intervals);
+    const WarmStart w = Resampled(b.attempt, static_cast<int>(s.body.size()), intervals);
+    Attempt a = SolveOnce(app, s, w.path, lower, w.multipliers);
     iterations += a.iterations;
     if (a.path.empty()) {
       const Ipopt::SolverReturn first = a.status;
-      a = SolveOnce(s, Straight(s.start, s.goal, b.turn, intervals), lower, options);
+      a = SolveOnce(app, s, Straight(s.start, s.goal, b.turn, intervals), lower);
       iterations += a.iterations;
       if (a.path.empty()) {
         b.note = "refining to " + std::to_string(intervals) + " intervals failed (" +
@@ -480,41 +569,60 @@ Result Solve(const Problem& problem, const Options& options) {
     const Vec2 from = Place(s.start, s.body[i]), to = Place(s.goal, s.body[i]);
     result.lower_bound = std::max(result.lower_bound, (to - from).norm() / s.speed[i]);
   }
-  // The payload may turn either way to its goal: each way is a homotopy class of its own, solved
-  // on the first mesh and refined. The way that is worse on the first mesh is refined only while
-  // its relaxed time (a bound for its class) is below the better way's motion.
+  // The payload may turn either way to its goal: each way is a homotopy class of its own. The
+  // shorter way is solved and refined first. The other way is not solved at all when that motion
+  // is within the tolerance of the lower bound (no motion of any class is faster than the bound),
+  // and is refined only while its relaxed time on the first mesh (a bound for its class) is below
+  // the first way's motion by more than the tolerance: either way, the first way's motion is then
+  // within the tolerance of the other class's optimum, as the status 'optimal' says.
   const double turn = std::remainder(s.goal.theta - s.start.theta, 2.0 * M_PI);
+  const Ipopt::SmartPtr<Ipopt::IpoptApplication> application = NewApplication(options);
+  Ipopt::IpoptApplication* const app = Ipopt::GetRawPtr(application);
   std::vector<Branch> branches;
-  for (const double t : {turn, turn > 0 ? turn - 2.0 * M_PI : turn + 2.0 * M_PI}) {
-    Branch& b = branches.emplace_back();
-    b.turn = t;
-    b.attempt = SolveOnce(s, Straight(s.start, s.goal, t, options.initial_intervals),
-                          result.lower_bound, options);
+  branches.reserve(2);
+  const auto first_mesh = [&](Branch& b) {
+    b.attempt = SolveOnce(app, s, Straight(s.start, s.goal, b.turn, options.initial_intervals),
+                          result.lower_bound);
     result.iterations += b.attempt.iterations;
     if (b.attempt.path.empty()) {  // once more on a mesh twice as fine
       const Ipopt::SolverReturn first = b.attempt.status;
-      b.attempt = SolveOnce(s, Straight(s.start, s.goal, t, 2 * options.initial_intervals),
-                            result.lower_bound, options);
+      b.attempt =
+          SolveOnce(app, s, Straight(s.start, s.goal, b.turn, 2 * options.initial_intervals),
+                    result.lower_bound);
       result.iterations += b.attempt.iterations;
       if (b.attempt.path.empty()) {
         b.note = "no solution on the first mesh (" + IpoptReason(first) +
                  ") nor on one twice as fine (" + IpoptReason(b.attempt.status) + ")";
       }
     }
-    if (turn == 0.0) break;  // a pure translation of the pose: no other way round
+  };
+  const double other = turn > 0 ? turn - 2.0 * M_PI : turn + 2.0 * M_PI;
+  Branch& shorter = branches.emplace_back();
+  shorter.turn = turn;
+  first_mesh(shorter);
+  if (!shorter.attempt.path.empty()) {
+    Refine(app, s, result.lower_bound, options, shorter, result.iterations);
   }
-  std::sort(branches.begin(), branches.end(), [](const Branch& a, const Branch& b) {
-    return a.attempt.feasible < b.attempt.feasible;
-  });
-  for (Branch& b : branches) {
-    if (b.attempt.path.empty()) continue;
-    if (&b != &branches.front() && !branches.front().attempt.path.empty() &&
-        b.attempt.relaxed >= branches.front().attempt.feasible) {
-      b.note = "pruned: its relaxed time is above the other way's motion";
-      b.pruned = true;
-      continue;
+  if (turn != 0.0) {
+    Branch& longer = branches.emplace_back();
+    longer.turn = other;
+    if (!shorter.attempt.path.empty() &&
+        shorter.attempt.feasible * (1 - options.tolerance) <= result.lower_bound) {
+      longer.note = "not solved: the other way's motion is within the tolerance of the lower bound";
+      longer.pruned = true;
+    } else {
+      first_mesh(longer);
+      if (!longer.attempt.path.empty()) {
+        if (!shorter.attempt.path.empty() &&
+            longer.attempt.relaxed >= shorter.attempt.feasible * (1 - options.tolerance)) {
+          longer.note =
+              "pruned: its relaxed time is above the other way's motion, within the tolerance";
+          longer.pruned = true;
+        } else {
+          Refine(app, s, result.lower_bound, options, longer, result.iterations);
+        }
+      }
     }
-    Refine(s, result.lower_bound, options, b, result.iterations);
   }
   const Branch* best = nullptr;
   for (const Branch& b : branches) {

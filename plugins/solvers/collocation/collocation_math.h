@@ -9,8 +9,10 @@
 // straight distance). Through the poses it finds, the payload turning about each interval's fixed
 // point at a constant rate, the robots move at constant speeds along arcs: a feasible motion of
 // time T_feasible >= T*, longer than the chords only by (dtheta / 2) / sin(dtheta / 2).
-// The mesh is refined (N doubled) until (T_feasible - T_N) / T_feasible falls below the
-// tolerance: both times then bracket T* that closely, if the NLP's optimum is global.
+// The mesh is refined until (T_feasible - T_N) / T_feasible falls below the tolerance: both times
+// then bracket T* that closely, if the NLP's optimum is global. The gap falls as 1 / N^2, so each
+// refinement goes straight to the N it predicts (with a margin), warm started from the last
+// solution's poses and multipliers.
 #ifndef LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
 #define LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
 
