@@ -247,7 +247,7 @@ class Transcription : public Ipopt::TNLP {
     }
   }
 
-  // Ends the solve once the iterate is feasible and the time has stopped falling, or has reached
+  // Ends the solve once the iterate is feasible and the time has stopped falling, or once it is at
   // the lower bound: near a lower bound the optimum is flat, and Ipopt can spend hundreds of
   // iterations on its multipliers (the KKT tolerance) after the time itself has settled to 1e-10.
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number objective,
@@ -257,16 +257,21 @@ class Transcription : public Ipopt::TNLP {
                              Ipopt::IpoptCalculatedQuantities*) override {
     constexpr int kWindow = 8;
     history_[iter % kWindow] = objective;
-    // A squared chord is about (T / N)^2: its violation is held to 1e-8 of that.
-    const double feasible = 1e-8 * objective * objective / (intervals_ * intervals_);
-    if (!(infeasibility <= feasible)) {
+    // A squared chord is about (T / N)^2: its violation is held to 1e-8 of that (1e-3 at the
+    // bound).
+    const double chord2 = objective * objective / (intervals_ * intervals_);
+    // No motion is faster than the lower bound. An iterate that nearly reaches it (and nearly
+    // meets the chords) ends the solve with the bound itself as the relaxed time: a bound whatever
+    // Ipopt's state, where T_N is no less than it, and the poses' feasible time is exact for any
+    // poses. Ipopt would spend many more iterations on the flat optimum for nothing.
+    if (infeasibility <= kAtBoundViolation * chord2 &&
+        objective <= time_lower_ * (1.0 + kAtBound)) {
+      settled_ = at_bound_ = true;
+      return false;
+    }
+    if (!(infeasibility <= 1e-8 * chord2)) {
       settled_ = false;
       return true;
-    }
-    // No motion is faster than the lower bound: at it, the time has settled whatever the window.
-    if (objective <= time_lower_ * (1.0 + kSettled)) {
-      settled_ = true;
-      return false;
     }
     if (iter < kWindow) {
       settled_ = false;
@@ -277,6 +282,7 @@ class Transcription : public Ipopt::TNLP {
     return !settled_;
   }
   bool settled() const { return settled_; }
+  bool at_bound() const { return at_bound_; }
 
   Ipopt::SolverReturn status() const { return status_; }
   double time() const { return time_; }
@@ -297,10 +303,10 @@ class Transcription : public Ipopt::TNLP {
     return to - from;
   }
 
-  static constexpr double kSettled = 1e-8;
+  static constexpr double kSettled = 1e-8, kAtBound = 1e-5, kAtBoundViolation = 1e-3;
   const Scaled& p_;
   std::array<double, 8> history_{};
-  bool settled_ = false;
+  bool settled_ = false, at_bound_ = false;
   std::vector<Pose> guess_;
   std::vector<double> guess_multipliers_, multipliers_;
   double time_guess_, time_lower_;
@@ -426,7 +432,7 @@ Attempt SolveOnce(Ipopt::IpoptApplication* app, const Scaled& s, const std::vect
   a.status = nlp->status();
   if (rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level ||
       (rc == Ipopt::User_Requested_Stop && nlp->settled())) {
-    a.relaxed = nlp->time();
+    a.relaxed = nlp->at_bound() ? lower : nlp->time();
     a.path = nlp->path();
     a.feasible = FeasibleTime(unit, a.path);
     a.multipliers = nlp->multipliers();
