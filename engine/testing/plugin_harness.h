@@ -182,12 +182,12 @@ class ControllerUnderTest {
     ladder_observation mirror = observation;
     std::swap(mirror.self_position, mirror.other_position);
     std::swap(mirror.self_goal, mirror.other_goal);
-    const auto far = [&](const ladder_vec2& at, const ladder_vec2& goal, double v) {
-      return (ToVec2(goal) - ToVec2(at)).norm() > 4 * observation.dt * v;
+    const auto far = [&](const Vec2& at, const Vec2& goal, double v) {
+      return (goal - at).norm() > 4 * observation.dt * v;
     };
     return {ComputeScene(observation, v_self, v_other), ComputeScene(mirror, v_other, v_self),
-            far(observation.self_position, observation.self_goal, v_self) &&
-                far(observation.other_position, observation.other_goal, v_other)};
+            far(ToVec2(observation.self_position), ToVec2(observation.self_goal), v_self) &&
+                far(ToVec2(observation.other_position), ToVec2(observation.other_goal), v_other)};
   }
   const PluginInfo& info() const { return info_; }
   const std::vector<double>& values() const { return values_; }

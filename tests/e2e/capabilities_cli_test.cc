@@ -23,7 +23,7 @@ CliResult Ladder(const std::vector<std::string>& args) {
 }
 
 std::string Config(const std::string& dir, const std::string& name, const std::string& speeds) {
-  const std::string path = dir + "/" + name + ".toml";
+  std::string path = dir + "/" + name + ".toml";
   std::ofstream(path) << "name = \"" << name << "\"\n"
                       << "[world]\nplugin = \"ideal_spring\"\n"
                       << "[controller]\nplugin = \"alg2\"\n"

@@ -57,7 +57,7 @@ Scaled Scale(const Problem& p) {
   Vec2 centre = Vec2::Zero();
   for (const Vec2& q : p.body) centre += q / s.length;
   s.centre = centre / static_cast<double>(p.body.size());
-  for (const Vec2& q : p.body) s.body.push_back(q / s.length - s.centre);
+  for (const Vec2& q : p.body) s.body.emplace_back(q / s.length - s.centre);
   for (double vi : p.speed) s.speed.push_back(vi / v);
   s.start = Pose{p.start.position / s.length + Rotate(p.start.theta, s.centre), p.start.theta};
   s.goal = Pose{p.goal.position / s.length + Rotate(p.goal.theta, s.centre), p.goal.theta};
