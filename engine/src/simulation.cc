@@ -182,6 +182,14 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
                     const PluginInfo& controller_info, const ParamArguments& controller_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory) {
+  const RobotController both{&controller_info, &controller_values};
+  return Simulate(world_info, world_values, {both, both}, instance, options, trajectory);
+}
+
+RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_values,
+                    const std::array<RobotController, 2>& robot_controllers,
+                    const Instance& instance, const SimulationOptions& options,
+                    std::vector<TrajectorySample>* trajectory) {
   RunMetrics m;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](RunStatus status, std::string error) {
@@ -191,15 +199,16 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
   std::optional<PluginObject> world, ctrl_a, ctrl_b;
   try {
     world.emplace(world_info, world_values);
-    ctrl_a.emplace(controller_info, controller_values);
-    ctrl_b.emplace(controller_info, controller_values);
+    ctrl_a.emplace(*robot_controllers[0].plugin, *robot_controllers[0].values);
+    ctrl_b.emplace(*robot_controllers[1].plugin, *robot_controllers[1].values);
   } catch (const Error& e) {
     return finish(RunStatus::kError, e.what());
   }
   const ladder_plugin& wt = world->table();
-  const ladder_plugin& ct = controller_info.table[0];
   const std::string world_name = std::string("world '") + wt.name + "'";
-  const std::string ctrl_name = std::string("controller '") + ct.name + "'";
+  const std::string ctrl_name[2] = {
+      std::string("controller '") + robot_controllers[0].plugin->table->name + "'",
+      std::string("controller '") + robot_controllers[1].plugin->table->name + "'"};
 
   const ladder_instance c_instance = ToC(instance);
   const Vec2 goal[2] = {instance.a_goal, instance.b_goal};
@@ -220,7 +229,9 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
     obs[r].dt = instance.dt;
   }
   void* const controllers[2] = {ctrl_a->get(), ctrl_b->get()};
-  const auto compute = ct.controller_compute;
+  const decltype(ladder_plugin::controller_compute) compute[2] = {
+      robot_controllers[0].plugin->table->controller_compute,
+      robot_controllers[1].plugin->table->controller_compute};
   const auto step = wt.world_step;
   const double tolerance2 = options.tolerance * options.tolerance;
   const double sigma_scale = 100.0 / instance.ladder_length;
@@ -262,10 +273,10 @@ RunMetrics Simulate(const PluginInfo& world_info, const ParamArguments& world_va
       obs[r].other_position = state.position[1 - r];
       obs[r].spring = state.spring[r];
       obs[r].force = state.force[r];
-      if (compute(controllers[r], &obs[r], &commands[r], error, sizeof error) != LADDER_OK) {
-        failure = ctrl_name + robot(r) + " failed at step " + std::to_string(t) + ": " + error;
+      if (compute[r](controllers[r], &obs[r], &commands[r], error, sizeof error) != LADDER_OK) {
+        failure = ctrl_name[r] + robot(r) + " failed at step " + std::to_string(t) + ": " + error;
       } else if (!ToVec2(commands[r]).allFinite()) {
-        failure = ctrl_name + robot(r) + " returned the non-finite velocity " +
+        failure = ctrl_name[r] + robot(r) + " returned the non-finite velocity " +
                   PointText(ToVec2(commands[r])) + " at step " + std::to_string(t);
       }
     }
@@ -311,13 +322,31 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
                          const Scene& scene, const SimulationOptions& options,
                          std::vector<TrajectorySample>* trajectory,
                          std::vector<SceneSample>* scene_trajectory) {
+  const std::vector<RobotController> all(scene.robot_count(),
+                                         RobotController{&controller_info, &controller_values});
+  return SimulateScene(world_info, world_values, all, scene, options, trajectory,
+                       scene_trajectory);
+}
+
+RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& world_values,
+                         const std::vector<RobotController>& robot_controllers, const Scene& scene,
+                         const SimulationOptions& options,
+                         std::vector<TrajectorySample>* trajectory,
+                         std::vector<SceneSample>* scene_trajectory) {
   RunMetrics m;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](RunStatus status, std::string error) {
     return Finish(m, status, std::move(error), started);
   };
   const size_t n = scene.robot_count();
-  for (const PluginInfo* plugin : {&world_info, &controller_info}) {
+  if (robot_controllers.size() != n) {
+    return finish(RunStatus::kError, "the scene has " + std::to_string(n) + " robots but " +
+                                         std::to_string(robot_controllers.size()) +
+                                         " controllers were given");
+  }
+  std::vector<const PluginInfo*> plugins = {&world_info};
+  for (const RobotController& c : robot_controllers) plugins.push_back(c.plugin);
+  for (const PluginInfo* plugin : plugins) {
     const std::string role =
         std::string(KindName(plugin->kind())) + " '" + std::string(plugin->name()) + "'";
     if (auto why = WhyPluginCannotRun(*plugin, scene, role)) return finish(RunStatus::kError, *why);
@@ -327,17 +356,21 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
   try {
     world.emplace(world_info, world_values);
     for (size_t i = 0; i < n; ++i) {
-      controllers.push_back(std::make_unique<PluginObject>(controller_info, controller_values));
+      controllers.push_back(std::make_unique<PluginObject>(*robot_controllers[i].plugin,
+                                                           *robot_controllers[i].values));
     }
   } catch (const Error& e) {
     return finish(RunStatus::kError, e.what());
   }
   const ladder_plugin& wt = world->table();
-  const ladder_plugin& ct = *controller_info.table;
   const std::string world_name = std::string("world '") + wt.name + "'";
-  const std::string ctrl_name = std::string("controller '") + ct.name + "'";
   const bool scene_world = world_info.HasSceneFunctions();
-  const bool scene_controller = controller_info.HasSceneFunctions();
+  std::vector<const ladder_plugin*> tables(n);
+  std::vector<char> scene_controller(n);  // the controller of robot i has scene functions
+  for (size_t i = 0; i < n; ++i) {
+    tables[i] = robot_controllers[i].plugin->table;
+    scene_controller[i] = robot_controllers[i].plugin->HasSceneFunctions() ? 1 : 0;
+  }
 
   const SceneC c_scene(scene);
   const ladder_scene_query query{const_cast<Scene*>(&scene), &QueryDistance, &QueryRay};
@@ -454,7 +487,8 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
       obs.spring = spring[r];
       obs.force = force[r];
       int32_t rc = LADDER_OK;
-      if (scene_controller) {
+      const ladder_plugin& ct = *tables[r];
+      if (scene_controller[r] != 0) {
         rc = ct.controller_compute_scene(controllers[r]->get(), &obs, &commands[r], error,
                                          sizeof error);
       } else {
@@ -474,10 +508,10 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
             ct.controller_compute(controllers[r]->get(), &paper, &commands[r], error, sizeof error);
       }
       if (rc != LADDER_OK) {
-        failure = ctrl_name + " (robot " + std::to_string(r) + ") failed at step " +
-                  std::to_string(t) + ": " + error;
+        failure = std::string("controller '") + ct.name + "' (robot " + std::to_string(r) +
+                  ") failed at step " + std::to_string(t) + ": " + error;
       } else if (!ToVec2(commands[r]).allFinite()) {
-        failure = ctrl_name + " (robot " + std::to_string(r) +
+        failure = std::string("controller '") + ct.name + "' (robot " + std::to_string(r) +
                   ") returned the non-finite velocity " + PointText(ToVec2(commands[r])) +
                   " at step " + std::to_string(t);
       }

@@ -4,6 +4,7 @@
 #ifndef LADDER_ENGINE_SIMULATION_H_
 #define LADDER_ENGINE_SIMULATION_H_
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -95,6 +96,18 @@ RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
                     const Instance& instance, const SimulationOptions& options,
                     std::vector<TrajectorySample>* trajectory = nullptr);
 
+/// One robot's controller: a plugin and its values (both must outlive the run).
+struct RobotController {
+  const PluginInfo* plugin;
+  const ParamArguments* values;
+};
+
+/// The same with robot A's and robot B's own controllers (a mixed pair, docs/capabilities.md).
+RunMetrics Simulate(const PluginInfo& world, const ParamArguments& world_values,
+                    const std::array<RobotController, 2>& controllers, const Instance& instance,
+                    const SimulationOptions& options,
+                    std::vector<TrajectorySample>* trajectory = nullptr);
+
 /// One state of a recorded run of a scene: every robot and every attachment point.
 struct SceneSample {
   double t = 0.0;
@@ -111,6 +124,13 @@ struct SceneSample {
 RunMetrics SimulateScene(const PluginInfo& world, const ParamArguments& world_values,
                          const PluginInfo& controller, const ParamArguments& controller_values,
                          const Scene& scene, const SimulationOptions& options,
+                         std::vector<TrajectorySample>* trajectory = nullptr,
+                         std::vector<SceneSample>* scene_trajectory = nullptr);
+
+/// The same with each robot's own controller (`controllers` has one entry per robot).
+RunMetrics SimulateScene(const PluginInfo& world, const ParamArguments& world_values,
+                         const std::vector<RobotController>& controllers, const Scene& scene,
+                         const SimulationOptions& options,
                          std::vector<TrajectorySample>* trajectory = nullptr,
                          std::vector<SceneSample>* scene_trajectory = nullptr);
 
