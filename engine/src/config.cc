@@ -32,8 +32,8 @@ namespace ladder {
 namespace {
 
 // The top level's tables; its other keys are the engine keys of table "".
-const std::vector<std::string> kTopLevelTables = {"world", "controller", "solver", "instance",
-                                                  "scene", "run",        "sweep"};
+const std::vector<std::string> kTopLevelTables = {
+    "world", "controller", "controller_b", "solver", "instance", "scene", "run", "sweep"};
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // 2^63, the first double beyond int64: an int parameter given as a float this large has no int64.
@@ -1087,6 +1087,9 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   }
   config.world = reader.Plugin(root, "world", LADDER_KIND_WORLD, registry);
   config.controller = reader.Plugin(root, "controller", LADDER_KIND_CONTROLLER, registry);
+  if (root.contains("controller_b")) {
+    config.controller_b = reader.Plugin(root, "controller_b", LADDER_KIND_CONTROLLER, registry);
+  }
   if (root.contains("solver")) {
     config.solver = reader.Plugin(root, "solver", LADDER_KIND_SOLVER, registry);
   }
@@ -1107,8 +1110,9 @@ namespace {
 // ParamsJson() from each table's JSON dumped (run's without record): the compact dump of the
 // object ResolvedJson() makes, written out.
 std::string JoinParamsJson(const std::string& world, const std::string& controller,
-                           const std::string* solver, const std::string* instance,
-                           const std::string* scene, const std::string& run) {
+                           const std::string* controller_b, const std::string* solver,
+                           const std::string* instance, const std::string* scene,
+                           const std::string& run) {
   std::string out;
   out.reserve(world.size() + controller.size() + (solver != nullptr ? solver->size() : 0) +
               (instance != nullptr ? instance->size() : 0) +
@@ -1117,6 +1121,10 @@ std::string JoinParamsJson(const std::string& world, const std::string& controll
   out += world;
   out += ",\"controller\":";
   out += controller;
+  if (controller_b != nullptr) {
+    out += ",\"controller_b\":";
+    out += *controller_b;
+  }
   if (solver != nullptr) {
     out += ",\"solver\":";
     out += *solver;
@@ -1142,8 +1150,8 @@ std::string RunJsonWithoutRecord(nlohmann::ordered_json run) {
 
 // The sections a point resolves apart (PointResolver), in the order ConfigDocument::Resolve reads
 // them.
-constexpr const char* kPointSections[] = {"world",    "controller", "solver",
-                                          "instance", "scene",      "run"};
+constexpr const char* kPointSections[] = {"world", "controller", "solver",      "instance",
+                                          "scene", "run",        "controller_b"};
 constexpr size_t kPointSectionCount = std::size(kPointSections);
 
 // The section a sweep override sets (its key's first dotted name), or kPointSectionCount for
@@ -1227,8 +1235,13 @@ struct PointResolver::Impl {
         case 4:
           out->scene = reader.Scene(root, &out->params);
           break;
-        default:
+        case 5:
           out->run = reader.Run(root, &out->params);
+          break;
+        default:
+          if (copy != nullptr) {
+            out->plugin = reader.Plugin(root, section, LADDER_KIND_CONTROLLER, registry);
+          }
       }
       if (out->plugin) out->json = out->plugin->params.dump();
       if (index == 3 || index == 4) out->json = out->params.dump();
@@ -1317,6 +1330,7 @@ ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_po
   config.world = *sections[0]->plugin;
   config.controller = *sections[1]->plugin;
   config.solver = sections[2]->plugin;
+  config.controller_b = sections[6]->plugin;
   const ResolvedSection& instance = *sections[3];
   const ResolvedSection& scene = *sections[4];
   // [instance] or a [scene] payload, not both: else the whole document says which is wrong.
@@ -1332,6 +1346,7 @@ ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_po
   config.has_sweep = impl.has_sweep;
   if (params_json != nullptr) {
     *params_json = JoinParamsJson(sections[0]->json, sections[1]->json,
+                                  sections[6]->plugin ? &sections[6]->json : nullptr,
                                   sections[2]->plugin ? &sections[2]->json : nullptr,
                                   instance.has_instance ? &instance.json : nullptr,
                                   scene.scene.given ? &scene.json : nullptr, sections[5]->json);
@@ -1646,9 +1661,11 @@ uint64_t ConfigMaxPoints(const toml::table& root, const std::string& source_name
 
 std::string ExperimentConfig::ParamsJson() const {
   const std::string solver_json = solver ? solver->params.dump() : std::string();
+  const std::string controller_b_json = controller_b ? controller_b->params.dump() : std::string();
   const std::string instance_json = instance_params.dump();
   const std::string scene_json = scene_params.dump();
   return JoinParamsJson(world.params.dump(), controller.params.dump(),
+                        controller_b ? &controller_b_json : nullptr,
                         solver ? &solver_json : nullptr, has_instance ? &instance_json : nullptr,
                         scene.given ? &scene_json : nullptr, RunJsonWithoutRecord(run_params));
 }
@@ -1656,6 +1673,7 @@ std::string ExperimentConfig::ParamsJson() const {
 const nlohmann::ordered_json* ExperimentConfig::Table(std::string_view name) const {
   if (name == "world") return &world.params;
   if (name == "controller") return &controller.params;
+  if (name == "controller_b") return controller_b ? &controller_b->params : nullptr;
   if (name == "solver") return solver ? &solver->params : nullptr;
   if (name == "instance") return has_instance ? &instance_params : nullptr;
   if (name == "scene") return scene.given ? &scene_params : nullptr;
@@ -1667,6 +1685,7 @@ nlohmann::ordered_json ExperimentConfig::ResolvedJson() const {
   nlohmann::ordered_json j;
   j["world"] = world.params;
   j["controller"] = controller.params;
+  if (controller_b) j["controller_b"] = controller_b->params;
   if (solver) j["solver"] = solver->params;
   if (has_instance) j["instance"] = instance_params;
   if (scene.given) j["scene"] = scene_params;

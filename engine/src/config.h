@@ -90,6 +90,9 @@ struct ExperimentConfig {
   std::vector<std::string> overrides;  ///< the --set arguments, in order
   PluginChoice world;
   PluginChoice controller;
+  /// [controller_b]: robot B's own controller (a mixed pair, docs/capabilities.md); without it
+  /// both robots run [controller].
+  std::optional<PluginChoice> controller_b;
   std::optional<PluginChoice> solver;
   bool has_instance = true;  ///< the config has [instance] (a [scene] with a payload needs none)
   InstanceSpec instance;

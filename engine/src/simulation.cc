@@ -324,8 +324,7 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
                          std::vector<SceneSample>* scene_trajectory) {
   const std::vector<RobotController> all(scene.robot_count(),
                                          RobotController{&controller_info, &controller_values});
-  return SimulateScene(world_info, world_values, all, scene, options, trajectory,
-                       scene_trajectory);
+  return SimulateScene(world_info, world_values, all, scene, options, trajectory, scene_trajectory);
 }
 
 RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& world_values,

@@ -123,12 +123,21 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
     problem.scene.robots[1].max_speed = config.instance.speed_b();
   }
   const uint32_t needs = problem.scene.Needs();
-  problem.paper = problem.instance && needs == 0 &&
-                  config.world.plugin->RunsPaperInstanceDirectly() &&
-                  config.controller.plugin->RunsPaperInstanceDirectly();
+  if (config.controller_b && problem.scene.robot_count() != 2) {
+    throw InputError((config.scene.given ? where : config.instance_location) +
+                     ": [controller_b] gives robot B of a pair its own controller, but this scene "
+                     "has " +
+                     std::to_string(problem.scene.robot_count()) +
+                     " robots; remove [controller_b] (every robot runs [controller])");
+  }
+  problem.paper =
+      problem.instance && needs == 0 && config.world.plugin->RunsPaperInstanceDirectly() &&
+      config.controller.plugin->RunsPaperInstanceDirectly() &&
+      (!config.controller_b || config.controller_b->plugin->RunsPaperInstanceDirectly());
   if (problem.paper) return problem;
   std::vector<std::pair<const PluginInfo*, std::string>> plugins = {
       {config.world.plugin, "world"}, {config.controller.plugin, "controller"}};
+  if (config.controller_b) plugins.emplace_back(config.controller_b->plugin, "controller");
   if (config.solver) plugins.emplace_back(config.solver->plugin, "solver");
   for (const auto& [plugin, kind] : plugins) {
     // A solver of the paper's instance still serves a paper-shaped scene.
@@ -204,9 +213,13 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
                                    : SolveSceneReference(solver, values, scene);
     }
   }
+  std::vector<RobotController> controllers(
+      scene.robot_count(), RobotController{config.controller.plugin, &config.controller.values});
+  if (config.controller_b) {
+    controllers[1] = RobotController{config.controller_b->plugin, &config.controller_b->values};
+  }
   const RunMetrics m = SimulateScene(
-      *config.world.plugin, config.world.values, *config.controller.plugin,
-      config.controller.values, scene,
+      *config.world.plugin, config.world.values, controllers, scene,
       SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
       record && scene.robot_count() == 2 ? &row.trajectory : nullptr,
       record ? &row.scene_trajectory : nullptr);
@@ -273,9 +286,12 @@ void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& proble
       }
     }
   }
+  const RobotController a{config.controller.plugin, &config.controller.values};
+  const RobotController b = config.controller_b ? RobotController{config.controller_b->plugin,
+                                                                  &config.controller_b->values}
+                                                : a;
   const RunMetrics m = Simulate(
-      *config.world.plugin, config.world.values, *config.controller.plugin,
-      config.controller.values, instance,
+      *config.world.plugin, config.world.values, {a, b}, instance,
       SimulationOptions{config.run.tolerance, config.run.max_steps, config.run.max_wall_s, stop},
       record ? &row.trajectory : nullptr);
   FillRow(m, result);
@@ -330,7 +346,10 @@ class PointReader {
       row.point_key = input_.plan.PointKey(index);
       ExperimentConfig& config =
           p.config.emplace(resolver_.Resolve(input_.plan.Overrides(index), &row.params_json));
+      // A mixed pair is named by both: "alg1+pacer" (robot A's, then robot B's).
       row.controller = config.controller.plugin->name();
+      if (config.controller_b)
+        row.controller += "+" + std::string(config.controller_b->plugin->name());
       row.world = config.world.plugin->name();
       if (config.solver) row.solver = config.solver->plugin->name();
       p.record = config.run.record != "none" &&
@@ -397,6 +416,7 @@ std::vector<std::string> PointResources(const ExperimentConfig& config) {
   };
   add(*config.world.plugin, config.world.values);
   add(*config.controller.plugin, config.controller.values);
+  if (config.controller_b) add(*config.controller_b->plugin, config.controller_b->values);
   if (config.solver) add(*config.solver->plugin, config.solver->values);
   return out;
 }
@@ -442,6 +462,7 @@ std::vector<PluginRecord> SweepPlugins(const SweepInput& input, const PluginRegi
   ForEachAxisValue(input, registry, [&](const ExperimentConfig& c) {
     used.insert(c.world.plugin);
     used.insert(c.controller.plugin);
+    if (c.controller_b) used.insert(c.controller_b->plugin);
     if (c.solver) used.insert(c.solver->plugin);
   });
   std::vector<PluginRecord> out;

@@ -525,9 +525,11 @@ TEST_F(ConfigTest, UnknownKeysAndParametersSayWhichOneWasPerhapsMeant) {
   EXPECT_NE(e.find("; did you mean 'gain'?"), std::string::npos) << e;
   e = ErrorOf(std::string("instances = 1\n") + kGood);
   EXPECT_NE(
-      e.find("unknown key 'instances'; the keys allowed at the top level are: name, "
-             "description, world, controller, solver, instance, scene, run, sweep; did you mean "
-             "'instance'?"),
+      e.find(
+          "unknown key 'instances'; the keys allowed at the top level are: name, "
+          "description, world, controller, controller_b, solver, instance, scene, run, sweep; did "
+          "you mean "
+          "'instance'?"),
       std::string::npos)
       << e;
   // Nothing near: no guess.
@@ -731,9 +733,10 @@ TEST_F(ConfigTest, PointResolverResolvesEachSectionOnceForThePointsThatShareIt) 
   const PointResolver resolver(ConfigDocument(text, "cfg.toml", {}), registry());
   for (uint64_t i = 0; i < plan.size(); ++i) resolver.Resolve(plan.Overrides(i));
   const PointResolver::Counts counts = resolver.counts();
-  // world, solver (none), scene (none) and run once; 3 controllers; 4 x 2 instances.
-  EXPECT_EQ(counts.sections_resolved, 1u + 1u + 1u + 1u + 3u + 8u);
-  EXPECT_EQ(counts.sections_resolved + counts.sections_reused, 6 * plan.size());
+  // world, solver (none), scene (none), run and controller_b (none) once; 3 controllers; 4 x 2
+  // instances.
+  EXPECT_EQ(counts.sections_resolved, 1u + 1u + 1u + 1u + 1u + 3u + 8u);
+  EXPECT_EQ(counts.sections_resolved + counts.sections_reused, 7 * plan.size());
   EXPECT_EQ(counts.whole_points, 0u);
 }
 
