@@ -246,7 +246,7 @@ target_link_libraries(capabilities_cli_test PRIVATE ladder_testing nlohmann_json
                       SQLite::SQLite3)
 target_compile_definitions(capabilities_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(capabilities_cli_test ladder ladder_reports_module ladder_plugin_alg1 ladder_plugin_alg2
+add_dependencies(capabilities_cli_test ladder ladder_reports_module ladder_plugin_goal_seeker ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_alg3 ladder_plugin_pacer ladder_plugin_ideal_spring
                  ladder_plugin_collocation)
 gtest_discover_tests(capabilities_cli_test PROPERTIES TIMEOUT 300)

@@ -117,5 +117,54 @@ TEST(CapabilitiesCli, SolveWithASlowerRobotBPrintsOneJsonObject) {
   EXPECT_GE(j["mesh_intervals"].get<int>(), 16);
 }
 
+// A mixed pair: [controller_b] gives robot B its own controller. The rows name both ("alg2+pacer")
+// and store B's in params_json; B given A's own controller is the plain pair, bit for bit; a scene
+// of three robots refuses it.
+TEST(CapabilitiesCli, EachRobotOfAPairRunsItsOwnController) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-mixed-pairs");
+  const std::string config = dir + "/mixed.toml";
+  std::ofstream(config) << "[world]\nplugin = \"ideal_spring\"\n"
+                        << "[controller]\nplugin = \"alg2\"\n"
+                        << "[solver]\nplugin = \"collocation\"\n"
+                        << "[instance]\nL = 400.0\nalpha_deg = 10.0\n"
+                        << "[sweep]\n"
+                        << "\"controller_b\" = [{ plugin = \"alg2\" }, { plugin = \"pacer\" }]\n"
+                        << "\"instance.max_speed_b\" = [0.5, 1.0]\n";
+  const std::string db = dir + "/mixed.db";
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "--quiet"}).exit_code, 0);
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT controller, json_extract(params_json, "
+                               "'$.controller_b.plugin') FROM runs ORDER BY point_index"),
+            (std::vector<std::string>{"alg2+alg2|alg2", "alg2+alg2|alg2", "alg2+pacer|pacer",
+                                      "alg2+pacer|pacer"}));
+  // alg2 for both, given twice, is alg2's pair.
+  const std::string plain = dir + "/plain.toml", plain_db = dir + "/plain.db";
+  std::ofstream(plain) << "[world]\nplugin = \"ideal_spring\"\n"
+                       << "[controller]\nplugin = \"alg2\"\n"
+                       << "[solver]\nplugin = \"collocation\"\n"
+                       << "[instance]\nL = 400.0\nalpha_deg = 10.0\n"
+                       << "[sweep]\n\"instance.max_speed_b\" = [0.5, 1.0]\n";
+  ASSERT_EQ(Ladder({"run", plain, "--db", plain_db, "--quiet"}).exit_code, 0);
+  const std::string metrics =
+      "SELECT steps, printf('%.17g|%.17g|%.17g', optimal_time, max_sigma, mean_sigma), "
+      "path_length_a, path_length_b FROM runs";
+  EXPECT_EQ(
+      testing::QueryRows(db, metrics + " WHERE controller = 'alg2+alg2' ORDER BY point_index"),
+      testing::QueryRows(plain_db, metrics + " ORDER BY point_index"));
+  // Not for three robots.
+  const std::string three = dir + "/three.toml";
+  std::ofstream(three) << "[world]\nplugin = \"ideal_spring\"\n"
+                       << "[controller]\nplugin = \"goal_seeker\"\n"
+                       << "[controller_b]\nplugin = \"goal_seeker\"\n"
+                       << "[scene]\npayload = [[0, 0], [100, 0], [50, 80]]\n"
+                       << "start = [0, 0, 0]\ngoal = [400, 0, 30]\n";
+  const CliResult r = Ladder({"run", three, "--db", dir + "/three.db"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("[controller_b] gives robot B of a pair its own controller, but this scene "
+                       "has 3 robots"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace ladder
