@@ -414,6 +414,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const ExperimentConfig config =
       ParseConfig(text, options.config_path, options.overrides, registry);
   WarnAboutPluginsUsed(registry, {config.world.plugin, config.controller.plugin,
+                                  config.controller_b ? config.controller_b->plugin : nullptr,
                                   config.solver ? config.solver->plugin : nullptr});
   const PointResult result = RunSingle(config);
   const RunRecord& r = result.row;
@@ -432,7 +433,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   out["final_error_b"] = result.final_error_b;
   out["wall_us"] = r.wall_us;
   out["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
-  out["controller"] = config.controller.plugin->name();
+  out["controller"] = config.ControllerName();
   out["world"] = config.world.plugin->name();
   out["solver"] = config.solver ? Json(config.solver->plugin->name()) : Json(nullptr);
   out["L"] = r.L;
@@ -469,6 +470,10 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
       row("config", config.name + " (" + config.source_path + ")");
       row("controller",
           std::string(config.controller.plugin->name()) + ParamSummary(config.controller.params));
+      if (config.controller_b) {
+        row("controller_b", std::string(config.controller_b->plugin->name()) +
+                                ParamSummary(config.controller_b->params));
+      }
       row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
       if (result.scene && !config.has_instance) {
         row("scene", std::to_string(result.scene->robot_count) + " robots, " +

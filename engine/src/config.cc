@@ -1670,6 +1670,12 @@ std::string ExperimentConfig::ParamsJson() const {
                         scene.given ? &scene_json : nullptr, RunJsonWithoutRecord(run_params));
 }
 
+std::string ExperimentConfig::ControllerName() const {
+  std::string name(controller.plugin->name());
+  if (controller_b) name += "+" + std::string(controller_b->plugin->name());
+  return name;
+}
+
 const nlohmann::ordered_json* ExperimentConfig::Table(std::string_view name) const {
   if (name == "world") return &world.params;
   if (name == "controller") return &controller.params;

@@ -106,6 +106,9 @@ struct ExperimentConfig {
   nlohmann::ordered_json run_params;
   bool has_sweep = false;
 
+  /// The run's controller as a results row names it: [controller]'s plugin, or for a mixed pair
+  /// both, robot A's then robot B's: "alg2+pacer".
+  std::string ControllerName() const;
   /// Every resolved setting: plugins with all parameters, instance (when given), scene (when
   /// given), run.
   nlohmann::ordered_json ResolvedJson() const;

@@ -346,10 +346,7 @@ class PointReader {
       row.point_key = input_.plan.PointKey(index);
       ExperimentConfig& config =
           p.config.emplace(resolver_.Resolve(input_.plan.Overrides(index), &row.params_json));
-      // A mixed pair is named by both: "alg1+pacer" (robot A's, then robot B's).
-      row.controller = config.controller.plugin->name();
-      if (config.controller_b)
-        row.controller += "+" + std::string(config.controller_b->plugin->name());
+      row.controller = config.ControllerName();
       row.world = config.world.plugin->name();
       if (config.solver) row.solver = config.solver->plugin->name();
       p.record = config.run.record != "none" &&
