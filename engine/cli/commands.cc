@@ -606,9 +606,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   const PluginChoice solver = ResolvePluginArguments("solver", LADDER_KIND_SOLVER, options.solver,
                                                      options.solver_params, registry);
   // Robots of different speeds are a scene: solved through the solver's scene function.
-  Scene scene = SceneOfInstance(instance);
-  scene.robots[0].max_speed = spec.speed_a();
-  scene.robots[1].max_speed = spec.speed_b();
+  const Scene scene = SceneOfInstance(instance, spec);
   if (spec.unequal_speeds()) {
     if (auto why = WhyPluginCannotRun(*solver.plugin, scene,
                                       "solver '" + std::string(solver.plugin->name()) + "'")) {

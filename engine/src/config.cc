@@ -636,10 +636,8 @@ class ConfigReader {
     spec.ladder_length = resolved.At("ladder_length").number;
     spec.robot_radius = resolved.At("robot_radius").number;
     spec.max_speed = resolved.At("max_speed").number;
-    for (const char* k : {"max_speed_a", "max_speed_b"}) {
-      const Value& v = resolved.At(k);
-      if (v.set) (k[10] == 'a' ? spec.max_speed_a : spec.max_speed_b) = v.number;
-    }
+    if (const Value& v = resolved.At("max_speed_a"); v.set) spec.max_speed_a = v.number;
+    if (const Value& v = resolved.At("max_speed_b"); v.set) spec.max_speed_b = v.number;
     const bool family = table.contains("L") || table.contains("alpha_deg");
     const char* point_keys[] = {"a_start", "b_start", "a_goal", "b_goal"};
     bool any_point = false;

@@ -15,8 +15,9 @@ struct InstanceSpec {
   double robot_radius = 10.0;    ///< r
   double max_speed = 1.0;        ///< v
   /// v_A and v_B where given (instance.max_speed_a, max_speed_b); otherwise max_speed. When they
-  /// differ the instance is a scene of robots of different capabilities (RobotSpeeds), and the
-  /// Instance's own max_speed is the faster one's; when both are given alike, it is theirs.
+  /// differ the instance is a scene of robots of different capabilities (SceneOfInstance with the
+  /// spec), and the Instance's own max_speed is the faster one's; when both are given alike, it is
+  /// theirs.
   std::optional<double> max_speed_a, max_speed_b;
   double speed_a() const { return max_speed_a.value_or(max_speed); }
   double speed_b() const { return max_speed_b.value_or(max_speed); }

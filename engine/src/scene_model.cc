@@ -263,6 +263,13 @@ Scene SceneOfInstance(const Instance& instance) {
   return scene;
 }
 
+Scene SceneOfInstance(const Instance& instance, const InstanceSpec& spec) {
+  Scene scene = SceneOfInstance(instance);
+  scene.robots[0].max_speed = spec.speed_a();
+  scene.robots[1].max_speed = spec.speed_b();
+  return scene;
+}
+
 namespace {
 
 // "a", "a and b", "a, b and c".

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "instance.h"
 #include "ladder/plugin.h"
 #include "plugin_registry.h"
 
@@ -70,6 +71,9 @@ Scene BuildScene(const SceneSpec& spec, const Instance* instance, double dt);
 /// The scene of one of the paper's instances: robot 0 is A, robot 1 is B, the segment's ends at
 /// (-l/2, 0) and (l/2, 0), both robots with the instance's speed and radius, no obstacles.
 Scene SceneOfInstance(const Instance& instance);
+/// The same with robot A's and robot B's speeds as `spec` gives them (instance.max_speed_a,
+/// max_speed_b): robots of different capabilities where they differ.
+Scene SceneOfInstance(const Instance& instance, const InstanceSpec& spec);
 
 /// The names of LADDER_SCENE_* bits, joined by ", ": "more than two robots, ...".
 std::string SceneNeedsText(uint32_t bits);

@@ -67,9 +67,9 @@ std::string SolverKey(const PluginInfo& solver, const ParamArguments& values) {
 }  // namespace
 
 ReferenceResult ReferenceCache::SolveScene(const PluginInfo& solver, const ParamArguments& values,
-                                           const Scene& scene) {
+                                           const Scene& scene, const std::string& scene_sha256) {
   // The scene's hash covers everything a solver is given (docs/results-db.md, scene_sha256).
-  const std::string key = SolverKey(solver, values) + "scene " + SceneSha256(scene);
+  const std::string key = SolverKey(solver, values) + "scene " + scene_sha256;
   {
     tbb::concurrent_hash_map<std::string, ReferenceResult>::const_accessor found;
     if (impl_->solved.find(found, key)) return found->second;
@@ -119,8 +119,8 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
   }
   if (problem.instance && config.instance.unequal_speeds()) {
     // instance.max_speed_a / max_speed_b: the paper's instance with robots of different speeds.
-    problem.scene.robots[0].max_speed = config.instance.speed_a();
-    problem.scene.robots[1].max_speed = config.instance.speed_b();
+    const Scene two = SceneOfInstance(*problem.instance, config.instance);
+    problem.scene.robots = two.robots;
   }
   const uint32_t needs = problem.scene.Needs();
   if (config.controller_b && problem.scene.robot_count() != 2) {
@@ -200,6 +200,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
   } else {
     row.L = row.alpha_deg = row.beta_deg = std::nan("");
   }
+  row.scene_sha256 = SceneSha256(scene);
   std::optional<ReferenceResult>& reference = result.reference;
   if (config.solver) {
     const PluginInfo& solver = *config.solver->plugin;
@@ -209,7 +210,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       reference = cache != nullptr ? cache->Solve(solver, values, two)
                                    : SolveReference(solver, values, two);
     } else {
-      reference = cache != nullptr ? cache->SolveScene(solver, values, scene)
+      reference = cache != nullptr ? cache->SolveScene(solver, values, scene, row.scene_sha256)
                                    : SolveSceneReference(solver, values, scene);
     }
   }
@@ -224,7 +225,6 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       record && scene.robot_count() == 2 ? &row.trajectory : nullptr,
       record ? &row.scene_trajectory : nullptr);
   row.robot_count = static_cast<int64_t>(scene.robot_count());
-  row.scene_sha256 = SceneSha256(scene);
   row.scene_json = SceneJson(scene);
   if (std::isfinite(m.clearance)) row.clearance = m.clearance;
   if (m.collision_step >= 0) row.collision_step = m.collision_step;

@@ -80,8 +80,9 @@ class ReferenceCache {
                         const Instance& instance);
   /// The solver's answer for a scene (SolveSceneReference, without motion), solved on first use:
   /// the points of a sweep that share a scene (e.g. over controllers) share its solve.
+  /// `scene_sha256` is SceneSha256(scene), which the caller has for the row anyway.
   ReferenceResult SolveScene(const PluginInfo& solver, const ParamArguments& values,
-                             const Scene& scene);
+                             const Scene& scene, const std::string& scene_sha256);
 
  private:
   struct Impl;
