@@ -213,6 +213,19 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
       reference = cache != nullptr ? cache->SolveScene(solver, values, scene, row.scene_sha256)
                                    : SolveSceneReference(solver, values, scene);
     }
+    // A recorded run of two robots keeps the optimal motion beside its own, as the paper's
+    // instance does (robot 0 as a, robot 1 as b), sampled on the run's time grid.
+    if (record && reference->ok && scene.robot_count() == 2) {
+      const double per_dt = reference->optimal_time / scene.dt;
+      const double k = std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
+      const ReferenceResult sampled = SolveSceneReference(solver, values, scene, k * scene.dt);
+      if (sampled.ok) {
+        row.optimal.reserve(sampled.scene_trajectory.size());
+        for (const SceneReferenceSample& p : sampled.scene_trajectory) {
+          if (p.positions.size() == 2) row.optimal.push_back({p.t, p.positions[0], p.positions[1]});
+        }
+      }
+    }
   }
   std::vector<RobotController> controllers(
       scene.robot_count(), RobotController{config.controller.plugin, &config.controller.values});

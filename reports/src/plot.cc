@@ -349,6 +349,7 @@ cv::Rect PixelRect(const cv::Rect2d& area, const cv::Mat& image) {
 struct Texts {
   double title_pt = kTitlePt, x_label_pt = kAxisLabelPt, y_label_pt = kAxisLabelPt;
   double title_h = 0.0, x_label_h = 0.0, y_label_h = 0.0, tick_h = 0.0;
+  double x_tick_h = 0.0;  ///< the x tick labels' height: tick_h, or the widest one drawn upright
 };
 
 Texts FitTexts(const Canvas& c, const ImageSize& s, const std::string& title,
@@ -362,6 +363,7 @@ Texts FitTexts(const Canvas& c, const ImageSize& s, const std::string& title,
   t.x_label_h = Extent(c, x_label, t.x_label_pt).height;
   t.y_label_h = Extent(c, y_label, t.y_label_pt).height;
   t.tick_h = Extent(c, "0", kTickLabelPt).height;
+  t.x_tick_h = t.tick_h;
   return t;
 }
 
@@ -381,7 +383,7 @@ double TopMargin(const Canvas& c, const Texts& t) {
 
 double BottomMargin(const Canvas& c, const Texts& t) {
   const ImageSize& s = c.size();
-  return s.Px(kOuterMarginPt) + (t.x_label_h > 0 ? t.x_label_h + s.Px(kGapPt) : 0.0) + t.tick_h +
+  return s.Px(kOuterMarginPt) + (t.x_label_h > 0 ? t.x_label_h + s.Px(kGapPt) : 0.0) + t.x_tick_h +
          s.Px(kTickLenPt) + s.Px(kGapPt);
 }
 
@@ -406,6 +408,8 @@ struct AxesDrawing {
   Texts texts;
   std::vector<Tick> x_ticks, y_ticks;
   bool grid = true;
+  bool x_ticks_upright =
+      false;  ///< x tick labels read upwards (names too wide to stand side by side)
 };
 
 void DrawGrid(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
@@ -437,8 +441,12 @@ void DrawAxes(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
     const double x = f.ToPixel(t.value, f.y_log ? f.y_min : 0.0).x();
     if (!(x >= a.x - 0.5 && x <= a.x + a.width + 0.5)) continue;
     c.Line({x, bottom}, {x, bottom + (t.major ? tick : minor)}, kAxis, kFrameWidthPt);
-    if (t.major)
+    if (t.major && d.x_ticks_upright) {
+      c.Text(t.label, {x, bottom + tick + gap}, kTickLabelPt, kBlack, Align::kCenter, VAlign::kTop,
+             90.0);
+    } else if (t.major) {
       c.Text(t.label, {x, bottom + tick + gap}, kTickLabelPt, kBlack, Align::kCenter, VAlign::kTop);
+    }
   }
   const double centering = DigitCentering(c, kTickLabelPt);
   for (const Tick& t : d.y_ticks) {
@@ -462,9 +470,10 @@ void DrawAxes(Canvas& c, const PlotFrame& f, const AxesDrawing& d) {
   }
   if (!d.x_label.empty()) {
     const double lw = Extent(c, d.x_label, d.texts.x_label_pt).width;
-    c.Text(d.x_label,
-           {centre(a.x + a.width / 2.0, lw, m, w - m), bottom + tick + gap + d.texts.tick_h + gap},
-           d.texts.x_label_pt, kBlack, Align::kCenter, VAlign::kTop);
+    c.Text(
+        d.x_label,
+        {centre(a.x + a.width / 2.0, lw, m, w - m), bottom + tick + gap + d.texts.x_tick_h + gap},
+        d.texts.x_label_pt, kBlack, Align::kCenter, VAlign::kTop);
   }
   if (!d.y_label.empty()) {
     const double lw = Extent(c, d.y_label, d.texts.y_label_pt).width;
@@ -948,10 +957,75 @@ void CheckHeatMap(const HeatMap& map) {
                                 " z values for " + std::to_string(map.ys.size()) + " x " +
                                 std::to_string(map.xs.size()) + " cells");
   }
+  const auto check_names = [&](const std::vector<std::string>& names,
+                               const std::vector<double>& centres, const char* axis) {
+    if (names.empty()) return;
+    bool counting = names.size() == centres.size();
+    for (size_t i = 0; counting && i < centres.size(); ++i) {
+      counting = centres[i] == static_cast<double>(i);
+    }
+    if (!counting) {
+      throw std::invalid_argument("heat map '" + map.title + "' names its " + axis + " cells (" +
+                                  std::to_string(names.size()) +
+                                  " names) but their centres are not 0, 1, ..., n - 1");
+    }
+  };
+  check_names(map.x_names, map.xs, "x");
+  check_names(map.y_names, map.ys, "y");
 }
 
-HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize& s) {
-  CheckHeatMap(map);
+// The ticks of a heat map's axis: its names where it has them (every one labelled), else the
+// cell centres' numbers (CentreTicks).
+std::vector<Tick> HeatTicks(const std::vector<double>& centres,
+                            const std::vector<std::string>& names, Range r, const TickFit& fits) {
+  if (names.empty()) return CentreTicks(centres, r, fits);
+  std::vector<Tick> ticks;
+  ticks.reserve(names.size());
+  for (size_t i = 0; i < names.size(); ++i) ticks.push_back({centres[i], names[i], true});
+  return ticks;
+}
+
+// A cell's value as its annotation: 3 significant digits, trailing zeros kept (1.00, 0.0500).
+std::string CellText(double z) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%#.3g", z);
+  std::string s = buf;
+  if (s.find('e') == std::string::npos && s.back() == '.') s.pop_back();
+  return s;
+}
+
+// The value of every cell of a map of numbers, centred in it, at the tick labels' size or, where
+// that is too wide, down to 60 % of it; left out where it does not fit even then.
+void AnnotateCells(Canvas& c, const HeatMap& map, const PlotFrame& f, double z_lo, double z_hi,
+                   const std::vector<double>& x_edges, const std::vector<double>& y_edges) {
+  const double pad = c.size().Px(1.5);
+  for (size_t iy = 0; iy < map.ys.size(); ++iy) {
+    for (size_t ix = 0; ix < map.xs.size(); ++ix) {
+      const double z = map.z[iy * map.xs.size() + ix];
+      if (!std::isfinite(z)) continue;
+      const Vec2 lo = f.ToPixel(std::max(x_edges[ix], f.x_min), std::max(y_edges[iy], f.y_min));
+      const Vec2 hi =
+          f.ToPixel(std::min(x_edges[ix + 1], f.x_max), std::min(y_edges[iy + 1], f.y_max));
+      const double w = hi.x() - lo.x() - 2 * pad, h = lo.y() - hi.y() - 2 * pad;
+      if (w <= 0 || h <= 0) continue;
+      const std::string text = CellText(z);
+      double pt = kTickLabelPt;
+      while (pt >= 0.6 * kTickLabelPt &&
+             (Extent(c, text, pt).width > w || Extent(c, text, pt).height > h)) {
+        pt -= 0.05 * kTickLabelPt;
+      }
+      if (pt < 0.6 * kTickLabelPt) continue;
+      const double t = std::clamp((z - z_lo) / (z_hi - z_lo), 0.0, 1.0);
+      // Viridis is dark below about 0.55 of its range and light above.
+      const Color ink = t < 0.55 ? kWhite : kBlack;
+      c.Text(text, {(lo.x() + hi.x()) / 2.0, (lo.y() + hi.y()) / 2.0 + DigitCentering(c, pt)}, pt,
+             ink, Align::kCenter, VAlign::kMiddle);
+    }
+  }
+}
+
+// `upright`: the x tick labels read upwards (for names that do not fit side by side).
+HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize& s, bool upright) {
   const double width = s.width_px(), height = s.height_px(), m = s.Px(kOuterMarginPt);
   const double gap = s.Px(kGapPt), tick = s.Px(kTickLenPt);
   HeatLayout out;
@@ -960,6 +1034,14 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   out.axes.y_label = map.y.label;
   out.axes.grid = false;
   out.axes.texts = FitTexts(c, s, map.title, map.x.label, map.y.label);
+  out.axes.x_ticks_upright = upright;
+  if (upright) {
+    double widest = 0.0;
+    for (const std::string& name : map.x_names) {
+      widest = std::max(widest, Extent(c, name, kTickLabelPt).width);
+    }
+    out.axes.texts.x_tick_h = widest;
+  }
   const Texts& t = out.axes.texts;
   std::tie(out.z_lo, out.z_hi) = HeatMapRange(map);
 
@@ -972,7 +1054,7 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   const double z_label_h = Extent(c, map.z_label, out.z_label_pt).height;
   const auto y_pos = [&](double v) { return (v - yr.lo) / (yr.hi - yr.lo) * area_h; };
   out.axes.y_ticks =
-      CentreTicks(map.ys, yr, SpacedLabels(c, kTickLabelPt, false, y_pos, s.Px(2.0)));
+      HeatTicks(map.ys, map.y_names, yr, SpacedLabels(c, kTickLabelPt, false, y_pos, s.Px(2.0)));
   const bool categorical = !map.categories.empty();
   const auto z_pos = [&](double v) { return (v - out.z_lo) / (out.z_hi - out.z_lo) * area_h; };
   if (!categorical) {
@@ -991,8 +1073,10 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
     const double area_w = std::max(1.0, width - left - right);
     const auto x_pos = [&](double v) { return (v - xr.lo) / (xr.hi - xr.lo) * area_w; };
     out.axes.x_ticks =
-        CentreTicks(map.xs, xr, SpacedLabels(c, kTickLabelPt, true, x_pos, s.Px(6.0)));
-    const auto [before, after] = LabelOverhang(c, out.axes.x_ticks, kTickLabelPt, x_pos, area_w);
+        HeatTicks(map.xs, map.x_names, xr, SpacedLabels(c, kTickLabelPt, true, x_pos, s.Px(6.0)));
+    const auto [before, after] =
+        upright ? std::pair(t.tick_h / 2.0, t.tick_h / 2.0)
+                : LabelOverhang(c, out.axes.x_ticks, kTickLabelPt, x_pos, area_w);
     // The colour bar's gap takes the last label's overhang.
     const double new_left = std::max(left0, m + before);
     const double new_right = std::max(right0, right0 - s.Px(kColorBarGapPt) + after + gap);
@@ -1017,6 +1101,24 @@ HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize&
   f.color_bar = cv::Rect2d(bar_x, a.y, std::round(s.Px(kColorBarWidthPt)), bar_h);
   out.z_label_x = bar_x + f.color_bar.width + tick + gap + z_widest + gap;
   return out;
+}
+
+// A heat map's layout: its x names side by side where they fit with room between them, else
+// reading upwards.
+HeatLayout DoLayoutHeatMap(const HeatMap& map, const Canvas& c, const ImageSize& s) {
+  CheckHeatMap(map);
+  HeatLayout flat = DoLayoutHeatMap(map, c, s, false);
+  if (map.x_names.size() < 2) return flat;
+  const double pitch =
+      flat.frame.area.width * (map.xs[1] - map.xs[0]) / (flat.frame.x_max - flat.frame.x_min);
+  double need = 0.0;
+  for (size_t i = 1; i < map.x_names.size(); ++i) {
+    need = std::max(need, (Extent(c, map.x_names[i - 1], kTickLabelPt).width +
+                           Extent(c, map.x_names[i], kTickLabelPt).width) /
+                                  2.0 +
+                              s.Px(6.0));
+  }
+  return need <= pitch ? flat : DoLayoutHeatMap(map, c, s, true);
 }
 
 // The legend of a categorical map: a swatch per category, top down, with its label beside it.
@@ -1188,6 +1290,7 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
       }
     }
   }
+  if (map.annotate && !categorical) AnnotateCells(c, map, f, l.z_lo, l.z_hi, x_edges, y_edges);
   DrawAxes(c, f, l.axes);
   if (categorical) {
     DrawCategoryLegend(c, map, l);

@@ -110,6 +110,9 @@ struct HeatMap {
   AxisSpec x, y;  ///< x and y labels (log ignored); min/max, if set, crop the cells shown
   /// Cell centres, ascending (need not be evenly spaced; cells span the midpoints).
   std::vector<double> xs, ys;
+  /// Non-empty: the axis is one of names, xs (ys) are 0, 1, ..., n - 1 and each column (row) is
+  /// labelled with its name instead of a number.
+  std::vector<std::string> x_names, y_names;
   /// ys.size() * xs.size(), row-major by y then x; NaN = missing (drawn as a light grey hatch).
   std::vector<double> z;
   std::string z_label;                 ///< colour bar (or category legend) label
@@ -118,6 +121,9 @@ struct HeatMap {
   /// missing); each cell takes its category's colour, and a legend of the categories replaces the
   /// colour bar (z_min, z_max are not used).
   std::vector<HeatCategory> categories;
+  /// Each cell of a map of numbers also shows its value (3 significant digits), in black or white
+  /// as its colour needs; where it does not fit even at a smaller size, it is left out.
+  bool annotate = false;
 };
 
 /// The colour range a heat map uses (z_min/z_max, else the finite data's; widened if empty).

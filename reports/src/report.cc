@@ -35,10 +35,10 @@ using Json = nlohmann::ordered_json;
 
 const std::vector<std::string> kFigureTypes = {"lines", "heatmap", "trajectory"};
 const std::vector<std::string> kFigureKeys = {
-    "id",       "title",     "caption", "type",       "query",  "x_label",         "y_label",
-    "x_log",    "y_log",     "x_min",   "x_max",      "y_min",  "y_max",           "reference",
-    "markers",  "z_label",   "z_min",   "z_max",      "source", "overlay_optimal", "snapshots",
-    "width_in", "height_in", "dpi",     "categorical"};
+    "id",       "title",     "caption", "type",        "query",   "x_label",         "y_label",
+    "x_log",    "y_log",     "x_min",   "x_max",       "y_min",   "y_max",           "reference",
+    "markers",  "z_label",   "z_min",   "z_max",       "source",  "overlay_optimal", "snapshots",
+    "width_in", "height_in", "dpi",     "categorical", "annotate"};
 // The category of a categorical heat map drawn in the tie colour.
 const char* const kTie = "tie";
 const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure", "claims",
@@ -50,6 +50,7 @@ struct FigureSpec {
   std::string x_label, y_label, z_label, reference = "optimal", source = "run";
   bool x_log = false, y_log = false, markers = true, overlay_optimal = false;
   bool categorical = false;  ///< heatmap: z values are categories, "tie" drawn in kTieColor
+  bool annotate = false;     ///< heatmap of numbers: every cell shows its value
   std::optional<double> x_min, x_max, y_min, y_max, z_min, z_max;
   int snapshots = 12;
   ImageSize size;
@@ -182,6 +183,12 @@ Spec ReadSpec(const std::string& path) {
     f.markers = BoolKey(*t, "markers", f.where, true);
     f.overlay_optimal = BoolKey(*t, "overlay_optimal", f.where, false);
     f.categorical = BoolKey(*t, "categorical", f.where, false);
+    f.annotate = BoolKey(*t, "annotate", f.where, false);
+    if (f.annotate && f.categorical) {
+      SpecError(f.where,
+                "annotate shows the numbers of a map of numbers; a categorical map's "
+                "legend already names its cells: drop one of the two");
+    }
     f.x_min = NumberKey(*t, "x_min", f.where);
     f.x_max = NumberKey(*t, "x_max", f.where);
     f.y_min = NumberKey(*t, "y_min", f.where);
@@ -295,19 +302,56 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
   const std::string need = "heatmap figure needs columns x, y and z";
   const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need),
                z = Column(r, "z", f.where, need);
+  // An axis with a text among its values is one of names, in order of first appearance (a number
+  // there is a name too); otherwise its cells are its distinct numbers, ascending.
+  const auto named = [&](size_t col) {
+    return std::any_of(r.rows.begin(), r.rows.end(),
+                       [&](const auto& row) { return row[col].is_string(); });
+  };
+  const bool x_named = named(x), y_named = named(y);
+  std::vector<std::string> x_names, y_names;
+  const auto name_of = [](const Json& v) { return v.is_null() ? std::string() : Text(v); };
+  const auto add_name = [&](std::vector<std::string>& names, const Json& v) {
+    if (v.is_null()) return;
+    if (std::find(names.begin(), names.end(), name_of(v)) == names.end()) {
+      names.push_back(name_of(v));
+    }
+  };
+  // A cell's coordinate on an axis: its name's index, or its number (NaN: not drawn).
+  const auto coordinate = [&](const Json& v, bool is_named, const std::vector<std::string>& names) {
+    if (!is_named) return Number(v);
+    if (v.is_null()) return std::nan("");
+    return static_cast<double>(std::find(names.begin(), names.end(), name_of(v)) - names.begin());
+  };
   std::set<double> xs, ys;
   for (const auto& row : r.rows) {
-    if (std::isfinite(Number(row[x])) && std::isfinite(Number(row[y]))) {
-      xs.insert(Number(row[x]));
-      ys.insert(Number(row[y]));
+    if (x_named) add_name(x_names, row[x]);
+    if (y_named) add_name(y_names, row[y]);
+  }
+  for (const auto& row : r.rows) {
+    const double vx = coordinate(row[x], x_named, x_names);
+    const double vy = coordinate(row[y], y_named, y_names);
+    if (std::isfinite(vx) && std::isfinite(vy)) {
+      xs.insert(vx);
+      ys.insert(vy);
     }
   }
   HeatMap map;
   map.title = f.title;
   map.x = AxisSpec{f.x_label, false, std::nullopt, std::nullopt};
   map.y = AxisSpec{f.y_label, false, std::nullopt, std::nullopt};
-  map.xs.assign(xs.begin(), xs.end());
-  map.ys.assign(ys.begin(), ys.end());
+  // A named axis keeps every name, even one whose cells are all missing.
+  const auto centres = [](const std::set<double>& values, const std::vector<std::string>& names) {
+    if (names.empty()) return std::vector<double>(values.begin(), values.end());
+    std::vector<double> out(names.size());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<double>(i);
+    return out;
+  };
+  map.xs = centres(xs, x_names);
+  map.ys = centres(ys, y_names);
+  map.x_names = x_names;
+  map.y_names = y_names;
+  map.annotate = f.annotate;
   map.z.assign(map.xs.size() * map.ys.size(), std::nan(""));
   map.z_label = f.z_label;
   map.z_min = f.z_min;
@@ -346,7 +390,8 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
     }
   }
   for (const auto& row : r.rows) {
-    const double vx = Number(row[x]), vy = Number(row[y]);
+    const double vx = coordinate(row[x], x_named, x_names);
+    const double vy = coordinate(row[y], y_named, y_names);
     if (!std::isfinite(vx) || !std::isfinite(vy)) continue;
     const size_t i =
         std::distance(map.xs.begin(), std::lower_bound(map.xs.begin(), map.xs.end(), vx));

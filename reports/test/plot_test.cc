@@ -533,6 +533,90 @@ TEST(HeatMap, CategoricalCellsTakeTheirCategorysColourAndTheLegendShowsThem) {
   }
 }
 
+// A map with named axes: cell i of an axis is at i, its name labels it. Names that do not fit
+// side by side read upwards, which takes room below the cells; the cells keep their colours.
+TEST(HeatMap, NamedAxesLabelEveryCellAndReadUpwardsWhenCrowded) {
+  const auto map_with = [](const std::vector<std::string>& x_names) {
+    HeatMap map;
+    map.y_names = {"first row", "second row"};
+    map.ys = {0, 1};
+    map.x_names = x_names;
+    for (size_t i = 0; i < x_names.size(); ++i) map.xs.push_back(static_cast<double>(i));
+    for (size_t k = 0; k < 2 * x_names.size(); ++k) map.z.push_back(static_cast<double>(k));
+    map.x.label = "robot B";
+    map.y.label = "robot A";
+    return map;
+  };
+  const HeatMap short_names = map_with({"a", "b", "c", "d", "e", "f"});
+  const HeatMap long_names = map_with({"ALG1 v=1", "ALG2 v=1", "ALG3 v=1", "pacer v=1",
+                                       "ALG1 v=0.5", "ALG2 v=0.5", "ALG3 v=0.5", "pacer v=0.5"});
+  for (const ImageSize& size : kSizes) {
+    for (const HeatMap* map : {&short_names, &long_names}) {
+      const Canvas c = RenderHeatMap(*map, size);
+      const PlotFrame f = LayoutHeatMap(*map, size);
+      const double top = 2.0 * static_cast<double>(map->xs.size()) - 1.0;
+      for (size_t iy = 0; iy < 2; ++iy) {
+        for (size_t ix = 0; ix < map->xs.size(); ++ix) {
+          const double z = map->z[iy * map->xs.size() + ix];
+          EXPECT_LE(Distance(At(c.image(), f.ToPixel(map->xs[ix], map->ys[iy])), Viridis(z / top)),
+                    2)
+              << ix << ", " << iy;
+        }
+      }
+      EXPECT_EQ(InkAtBorder(c.image(), 2), 0);
+      // Every name is drawn under its column: ink below each cell.
+      const double below = f.area.y + f.area.height + 1;
+      for (size_t ix = 0; ix < map->xs.size(); ++ix) {
+        const Vec2 left = f.ToPixel(map->xs[ix] - 0.2, 0), right = f.ToPixel(map->xs[ix] + 0.2, 0);
+        EXPECT_GT(NonWhite(c.image(), ToInt(cv::Rect2d(left.x(), below, right.x() - left.x(),
+                                                       c.image().rows - below))),
+                  0)
+            << ix;
+      }
+    }
+    // Upright names need more room below the cells than one line of text.
+    const PlotFrame flat = LayoutHeatMap(short_names, size);
+    const PlotFrame upright = LayoutHeatMap(long_names, size);
+    EXPECT_LT(upright.area.y + upright.area.height, flat.area.y + flat.area.height - size.Px(10.0));
+  }
+  HeatMap bad = short_names;
+  bad.xs[2] = 2.5;
+  EXPECT_THROW(RenderHeatMap(bad, kSizes[0]), std::invalid_argument);
+  bad = short_names;
+  bad.x_names.pop_back();
+  EXPECT_THROW(RenderHeatMap(bad, kSizes[0]), std::invalid_argument);
+}
+
+// An annotated map writes each cell's value in it: white on the dark end of viridis, black on
+// the light end; without annotate, the cells are plain colour.
+TEST(HeatMap, AnnotatedCellsShowTheirValueInInkThatContrasts) {
+  HeatMap map;
+  map.xs = {1, 2};
+  map.ys = {1, 2};
+  map.z = {0.0, 1.0, 2.0, 3.0};
+  for (const ImageSize& size : kSizes) {
+    for (bool annotate : {false, true}) {
+      map.annotate = annotate;
+      const Canvas c = RenderHeatMap(map, size);
+      const PlotFrame f = LayoutHeatMap(map, size);
+      for (size_t k = 0; k < 4; ++k) {
+        const double x = map.xs[k % 2], y = map.ys[k / 2];
+        const cv::Rect2d cell = Between(f.ToPixel(x - 0.3, y - 0.3), f.ToPixel(x + 0.3, y + 0.3));
+        const Color fill = Viridis(map.z[k] / 3.0);
+        const Color ink = map.z[k] / 3.0 < 0.55 ? kWhite : kBlack;
+        const int inked = CountColor(c.image(), ink, cell, false, {}, 40);
+        if (annotate) {
+          EXPECT_GT(inked, 5) << k;
+        } else {
+          EXPECT_EQ(inked, 0) << k;
+        }
+        // The text is small beside the cell: it stays mostly its colour.
+        EXPECT_GT(CountColor(c.image(), fill, cell, false, {}, 2), cell.area() / 2) << k;
+      }
+    }
+  }
+}
+
 // Lines and categories get colours that differ from each other and from black (the reference
 // line), white (the background) and the tie grey, however many there are.
 TEST(Plot, DistinctColorsAreAllDifferent) {

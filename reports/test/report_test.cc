@@ -241,5 +241,66 @@ TEST(ReportSpec, ImageSizesOutOfRangeAreRefusedWithTheirPlace) {
   }
 }
 
+// A query whose x or y holds text makes that axis one of names, in order of first appearance:
+// here x is 'later' then 'earlier' and y 'low' then 'high', so the smallest value (later, low)
+// is the bottom-left cell and the largest (earlier, high) the top-right one.
+TEST(ReportSpec, TextInAHeatMapsXOrYNamesItsCellsInOrderOfFirstAppearance) {
+  const std::string spec = testing::WriteTextFile(
+      Dir().string(), "named.toml",
+      "[[figure]]\nid = \"named\"\ntype = \"heatmap\"\nannotate = true\nquery = \"\"\"\n"
+      "SELECT 'later' AS x, 'low' AS y, 1.0 AS z UNION ALL SELECT 'earlier', 'low', 2.0\n"
+      "UNION ALL SELECT 'later', 'high', 3.0 UNION ALL SELECT 'earlier', 'high', 4.0\"\"\"\n");
+  ReportOptions options;
+  options.db = EmptyExperimentDb("named.db");
+  options.out_dir = (Dir() / "named").string();
+  options.spec = spec;
+  const ReportSummary summary = WriteReport(options);
+  EXPECT_EQ(summary.figures, 1);
+  EXPECT_EQ(summary.no_data, 0);
+  const cv::Mat image = cv::imread((fs::path(options.out_dir) / "named.png").string());
+  ASSERT_FALSE(image.empty());
+  const auto centre = [](const cv::Mat& part, Color color) {
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int y = 0; y < part.rows; ++y) {
+      for (int x = 0; x < part.cols; ++x) {
+        const cv::Vec3b& p = part.at<cv::Vec3b>(y, x);
+        if (std::abs(p[2] - color.r) <= 2 && std::abs(p[1] - color.g) <= 2 &&
+            std::abs(p[0] - color.b) <= 2) {
+          sx += x;
+          sy += y;
+          ++n;
+        }
+      }
+    }
+    return std::pair(n > 0 ? sx / n : -1.0, n > 0 ? sy / n : -1.0);
+  };
+  const auto [low_x, low_y] = centre(image, Viridis(0.0));
+  const auto [high_x, high_y] = centre(image, Viridis(1.0));
+  ASSERT_GE(low_x, 0.0);
+  ASSERT_GE(high_x, 0.0);
+  EXPECT_LT(low_x, high_x) << "'later' appears first, so it is the left column";
+  EXPECT_GT(low_y, high_y) << "'low' appears first, so it is the bottom row";
+}
+
+TEST(ReportSpec, AnnotatingACategoricalMapIsRefused) {
+  const std::string spec = testing::WriteTextFile(
+      Dir().string(), "annotate-categorical.toml",
+      "[[figure]]\nid = \"a\"\ntype = \"heatmap\"\ncategorical = true\nannotate = true\n"
+      "query = \"SELECT 1 AS x, 1 AS y, 'x' AS z\"\n");
+  ReportOptions options;
+  options.db = EmptyExperimentDb("annotate-categorical.db");
+  options.out_dir = (Dir() / "annotate-categorical").string();
+  options.spec = spec;
+  try {
+    WriteReport(options);
+    FAIL() << "annotate with categorical was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("annotate-categorical.toml:1:1: figure 'a'"), std::string::npos) << m;
+    EXPECT_NE(m.find("drop one of the two"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace ladder::reports

@@ -166,5 +166,67 @@ TEST(CapabilitiesCli, EachRobotOfAPairRunsItsOwnController) {
       << r.err;
 }
 
+// A pool in small: two controllers at two speeds, every ordered pair. The pool report
+// (reports/specs/pool.toml) draws its figures from it, and the recorded run of robots of unequal
+// speeds keeps its optimal motion: from the run's start, ending at the optimal time, rigid, each
+// robot within its own speed between samples.
+TEST(CapabilitiesCli, APoolOfRobotsPairsEveryTwoAndKeepsTheRecordedRunsOptimalMotion) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-pool");
+  const std::string config = dir + "/pool.toml";
+  std::ofstream(config)
+      << "[world]\nplugin = \"ideal_spring\"\n[controller]\nplugin = \"alg2\"\n"
+      << "[solver]\nplugin = \"collocation\"\n[instance]\nL = 200.0\nalpha_deg = 10.0\n"
+      << "[run]\nrecord = '''instance.max_speed_a == 0.5 && instance.max_speed_b == 1 && "
+         "controller.plugin == \"pacer\" && controller_b.plugin == \"pacer\"'''\n"
+      << "[sweep]\ncontroller = [{ plugin = \"alg1\" }, { plugin = \"pacer\" }]\n"
+      << "controller_b = [{ plugin = \"alg1\" }, { plugin = \"pacer\" }]\n"
+      << "\"instance.max_speed_a\" = [1.0, 0.5]\n\"instance.max_speed_b\" = [1.0, 0.5]\n";
+  const std::string db = dir + "/pool.db";
+  const CliResult r = Ladder({"run", config, "--db", db, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::QueryRows(db, "SELECT count(DISTINCT controller), count(*) FROM runs")[0],
+            "4|16");
+  const std::vector<std::string> recorded =
+      testing::QueryRows(db, "SELECT DISTINCT run_id FROM optimal_trajectories");
+  ASSERT_EQ(recorded.size(), 1u);
+  double optimal_time = 0;
+  ASSERT_EQ(std::sscanf(
+                testing::QueryRows(db, "SELECT optimal_time FROM runs WHERE id = " + recorded[0])[0]
+                    .c_str(),
+                "%lf", &optimal_time),
+            1);
+  const auto read = [&](const std::string& table) {
+    std::vector<std::vector<double>> out;
+    for (const std::string& row : testing::QueryRows(
+             db, "SELECT printf('%.17g %.17g %.17g %.17g %.17g', t, ax, ay, bx, by) FROM " + table +
+                     " WHERE run_id = " + recorded[0] + " ORDER BY t")) {
+      std::vector<double> v(5);
+      EXPECT_EQ(std::sscanf(row.c_str(), "%lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4]),
+                5);
+      out.push_back(v);
+    }
+    return out;
+  };
+  const std::vector<std::vector<double>> samples = read("optimal_trajectories");
+  const std::vector<std::vector<double>> run = read("trajectories");
+  ASSERT_GT(samples.size(), 100u);
+  ASSERT_FALSE(run.empty());
+  EXPECT_EQ(samples.front()[0], 0.0);
+  EXPECT_NEAR(samples.back()[0], optimal_time, 1e-9 * optimal_time);
+  for (int k = 1; k <= 4; ++k) EXPECT_NEAR(samples.front()[k], run.front()[k], 1e-6) << k;
+  for (size_t k = 1; k < samples.size(); ++k) {
+    const std::vector<double>&p = samples[k - 1], &q = samples[k];
+    const double dt = q[0] - p[0];
+    ASSERT_GT(dt, 0.0);
+    EXPECT_LE(std::hypot(q[1] - p[1], q[2] - p[2]), 0.5 * dt * (1 + 1e-6) + 1e-9) << k;
+    EXPECT_LE(std::hypot(q[3] - p[3], q[4] - p[4]), 1.0 * dt * (1 + 1e-6) + 1e-9) << k;
+    EXPECT_NEAR(std::hypot(q[3] - q[1], q[4] - q[2]), 100.0, 1e-6) << k;
+  }
+  const CliResult report = Ladder({"report", db, "-o", dir + "/report", "--spec",
+                                   std::string(LADDER_SOURCE_DIR) + "/reports/specs/pool.toml"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.out.find("6 figures (1 without data)"), std::string::npos) << report.out;
+}
+
 }  // namespace
 }  // namespace ladder
