@@ -290,6 +290,31 @@ TEST_F(SceneConfigTest, ASolverOfScenesGivesTheReferenceOfAScene) {
   EXPECT_EQ(*r.row.ratio, static_cast<double>(r.row.steps) / bound);
 }
 
+// The host refuses a time below the bound the solver reported itself (a bug in the solver): the
+// run is stored without a reference time, with the reason. The bound itself is accepted.
+TEST_F(SceneConfigTest, ATimeBelowTheSolversOwnLowerBoundIsRefused) {
+  for (const double claim : {0.0, 1.0, 1.01}) {
+    std::string text = kScene;
+    text += "max_speeds = [1, 0.5, 1]\n[solver]\nplugin = \"scene_lower_bound\"\nclaim_bound = " +
+            std::to_string(claim) + "\n";
+    const PointResult r = RunSingle(Parse(text));
+    ASSERT_TRUE(r.reference);
+    if (claim <= 1.0) {
+      EXPECT_TRUE(r.reference->ok) << claim << ": " << r.reference->message;
+      EXPECT_TRUE(r.row.optimal_time) << claim;
+      continue;
+    }
+    EXPECT_FALSE(r.reference->ok);
+    EXPECT_NE(r.reference->message.find("below the lower bound"), std::string::npos)
+        << r.reference->message;
+    EXPECT_NE(r.reference->message.find("it reported itself"), std::string::npos)
+        << r.reference->message;
+    EXPECT_FALSE(r.row.optimal_time);
+    EXPECT_FALSE(r.row.ratio);
+    EXPECT_EQ(r.row.status, "reached");
+  }
+}
+
 // The resolver reads [scene] apart, as it reads the other sections (config_test.cc holds the
 // general property); a sweep of scene keys gives each point exactly what the whole document does.
 TEST_F(SceneConfigTest, SweepsOverSceneKeysResolveAsWholeDocuments) {
