@@ -17,6 +17,16 @@ if(GIT_FOUND)
                   ERROR_QUIET)
 endif()
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
+# The commit and its dirty flag, read at every build (an experiment stores them): a configure-time
+# value would go stale with each commit made after configuring.
+add_custom_target(ladder_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/src/git_version.h.in
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/git_version.h
+          -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/git_version.h
+  COMMENT "Reading the source tree's git commit"
+  VERBATIM)
 
 # CRC-32, shared by the engine (result files) and the robot link (frames), which a world plugin
 # links without the rest of the engine: its own folder, so that linking it exposes no header of
@@ -52,6 +62,7 @@ add_library(ladder_engine STATIC
 target_include_directories(ladder_engine PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(ladder_engine ladder_git_version)
 target_link_libraries(ladder_engine
   PUBLIC ladder_sdk ladder_crc32 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})

@@ -361,7 +361,9 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
   settings.resume = options.resume;
   settings.progress = !options.quiet && !options.json && isatty(STDERR_FILENO) == 1;
   // The config is parsed once, here; every point is checked and run from that document.
-  const SweepInput input{text, options.config_path, options.overrides, plan};
+  settings.tag = options.tag;
+  settings.note = options.note;
+  const SweepInput input{text, options.config_path, options.overrides, plan, options.sweeps};
   settings.warn = [](const std::string& w) { std::cerr << "ladder: warning: " << w << "\n"; };
   Experiment experiment(input, registry, settings);
   const SweepSummary s = experiment.Run();
@@ -403,13 +405,18 @@ int RunSweepCommand(const RunOptions& options, const std::string& text, const Sw
 int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const std::string text = ReadConfigText(options.config_path);
-  const SweepPlan plan =
-      SweepPlan::Parse(text, options.config_path, SweepPlan::kDefaultMaxPoints, options.overrides);
+  const SweepPlan plan = SweepPlan::Parse(text, options.config_path, SweepPlan::kDefaultMaxPoints,
+                                         options.overrides, options.sweeps);
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }
   if (!plan.axes().empty() || !options.db.empty() || options.resume || options.shard) {
     return RunSweepCommand(options, text, plan, registry);
+  }
+  if (!options.tag.empty() || !options.note.empty()) {
+    throw InputError(std::string(options.tag.empty() ? "--note" : "--tag") +
+                     " labels a sweep's experiment in a results DB, and this run stores "
+                     "nothing; give --db (or sweep it) to store it");
   }
   const ExperimentConfig config =
       ParseConfig(text, options.config_path, options.overrides, registry);

@@ -28,6 +28,8 @@ struct NewPluginOptions {
 struct RunOptions {
   std::string config_path;
   std::vector<std::string> overrides;
+  std::vector<std::string> sweeps;  ///< --sweep KEY=VALUES
+  std::string tag, note;            ///< --tag, --note (sweeps only)
   bool json = false;
   bool quiet = false;
   bool dry_run = false;

@@ -18,6 +18,7 @@
 #include "results_store.h"
 #include "sha256.h"
 #include "sweep.h"
+#include "git_version.h"
 #include "version.h"
 
 namespace ladder {
@@ -32,9 +33,11 @@ std::string ShortSha(const std::string& sha) {
 }  // namespace
 
 std::string ConfigFingerprint(std::string_view config_text,
-                              const std::vector<std::string>& overrides) {
+                              const std::vector<std::string>& overrides,
+                              const std::vector<std::string>& sweeps) {
   std::string fingerprint(config_text);
   for (const std::string& o : overrides) fingerprint += "\n--set " + o;
+  for (const std::string& w : sweeps) fingerprint += "\n--sweep " + w;
   return Sha256Hex(fingerprint);
 }
 
@@ -134,8 +137,18 @@ struct Experiment::Impl {
     ExperimentRecord record;
     record.name = config.name;
     record.config = input.text;
-    record.config_sha256 = ConfigFingerprint(input.text, input.overrides);
+    record.config_sha256 = ConfigFingerprint(input.text, input.overrides, input.sweeps);
     record.overrides_json = nlohmann::json(input.overrides).dump();
+    record.sweeps_json = nlohmann::json(input.sweeps).dump();
+    record.tag = options.tag;
+    record.note = options.note;
+    record.git_commit = LADDER_GIT_COMMIT;
+    if (record.git_commit.empty()) {
+      record.git_dirty = std::nullopt;
+    } else {
+      record.git_dirty = LADDER_GIT_DIRTY != 0;
+    }
+    for (const SweepAxis& axis : input.plan.axes()) record.swept_keys.push_back(axis.key);
     record.engine_version = LADDER_VERSION;
     record.git_describe = LADDER_GIT_DESCRIBE;
     char host[256] = "";
@@ -172,6 +185,7 @@ struct Experiment::Impl {
       skip = store->StoredPoints(id);
       already = skip.size();
       store->FinishExperiment(id, "running");
+      store->SetExperimentLabels(id, options.tag, options.note);
     } else {
       id = store->BeginExperiment(record, plugins);
     }
@@ -213,7 +227,7 @@ SweepSummary Experiment::Run() {
   sweep.skip = std::move(impl_->skip);
   const SweepSummary s = RunSweep(impl_->input, impl_->registry, *impl_->store, impl_->id, sweep);
   impl_->status = s.interrupted ? "interrupted" : "done";
-  impl_->store->FinishExperiment(impl_->id, impl_->status);
+  impl_->store->FinishExperiment(impl_->id, impl_->status, s.wall_seconds);
   return s;
 }
 

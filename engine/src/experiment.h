@@ -23,10 +23,12 @@
 namespace ladder {
 
 /// What identifies an experiment's inputs: the SHA-256 (hex) of the config's text followed by
-/// each override as "\n--set KEY=VALUE". --resume continues only an experiment with the same
-/// fingerprint, and merge joins only shards with the same one.
+/// each override as "\n--set KEY=VALUE" and each command-line sweep as "\n--sweep KEY=VALUES".
+/// --resume continues only an experiment with the same fingerprint, and merge joins only shards
+/// with the same one.
 std::string ConfigFingerprint(std::string_view config_text,
-                              const std::vector<std::string>& overrides);
+                              const std::vector<std::string>& overrides,
+                              const std::vector<std::string>& sweeps = {});
 
 /// Where a sweep's rows go when no DB is given: results/<experiment name>.db.
 std::string DefaultResultsDb(const std::string& experiment_name);
@@ -43,6 +45,8 @@ struct ExperimentOptions {
   uint32_t shard_count = 1;
   bool resume = false;    ///< continue the newest experiment of this name instead of starting one
   bool progress = false;  ///< a progress line on stderr (SweepOptions::progress)
+  /// --tag and --note: stored with a new experiment; given with resume, they replace the stored.
+  std::string tag, note;
   /// Called with each of PluginWarnings for the sweep's plugins, as soon as they are known: before
   /// the resume checks, since a refused build is often explained by one (another copy first on
   /// the search path). May be empty.

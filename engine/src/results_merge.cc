@@ -21,14 +21,20 @@ constexpr const char* kRunColumns =
     "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
     "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
     "path_length_b, error, wall_us, robot_count, scene_sha256, clearance, collision_step, "
-    "collision_part";
-constexpr int kRunColumnCount = 25;
-// What an input of schema 1 or 2 gives for the columns of schema 3 (Migrate's values): every run
-// of those was one of the paper's two robots.
+    "collision_part, solver_status";
+constexpr int kRunColumnCount = 26;
+// What an input of schema 1 or 2 gives for the columns of schema 3 and 4 (Migrate's values):
+// every run of those was one of the paper's two robots.
 constexpr const char* kRunColumnsBefore3 =
     "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
     "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
-    "path_length_b, error, wall_us, 2, NULL, NULL, NULL, NULL";
+    "path_length_b, error, wall_us, 2, NULL, NULL, NULL, NULL, NULL";
+// An input of schema 3: no solver status was stored.
+constexpr const char* kRunColumnsBefore4 =
+    "point_index, point_key, controller, world, solver, L, alpha_deg, beta_deg, params_json, "
+    "status, steps, reached, optimal_time, ratio, max_sigma, mean_sigma, path_length_a, "
+    "path_length_b, error, wall_us, robot_count, scene_sha256, clearance, collision_step, "
+    "collision_part, NULL";
 constexpr const char* kSampleColumns = "t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b";
 constexpr const char* kRobotColumns = "robot, path_length, max_sigma, final_error";
 constexpr const char* kSceneSampleColumns = "t, robot, x, y, ex, ey, sigma";
@@ -49,6 +55,10 @@ struct Shard {
   sqlite3* db = nullptr;
   StoredExperiment experiment;
   std::string engine_version, git_describe;
+  // Schema 4: its labels, its engine's commit, the time it ran (NULL/empty before).
+  std::string tag, note, git_commit;
+  std::optional<bool> git_dirty;
+  double elapsed_s = 0.0;
   std::vector<PluginRecord> plugins;
   std::vector<SceneFileRecord> scene_files;  // schema 3; none before
   Statement runs;                            // its runs in point order: run id, then kRunColumns
@@ -88,9 +98,12 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
   {
     Statement e;
     Prepare(shard->db,
-            "SELECT id, name, config, config_sha256, overrides, status, host, threads, points, "
-            "shard_index, shard_count, engine_version, git_describe FROM experiments "
-            "ORDER BY id DESC LIMIT 1",
+            std::string("SELECT id, name, config, config_sha256, overrides, status, host, "
+                        "threads, points, shard_index, shard_count, engine_version, "
+                        "git_describe, ") +
+                (version >= 4 ? "sweeps, tag, note, git_commit, git_dirty, elapsed_s"
+                              : "'[]', NULL, NULL, NULL, NULL, NULL") +
+                " FROM experiments ORDER BY id DESC LIMIT 1",
             e, path);
     if (sqlite3_step(e.s) != SQLITE_ROW) Refuse("'" + path + "' holds no experiment");
     StoredExperiment& x = shard->experiment;
@@ -107,6 +120,14 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
     x.shard_count = static_cast<uint32_t>(sqlite3_column_int64(e.s, 10));
     shard->engine_version = Text(e.s, 11);
     shard->git_describe = Text(e.s, 12);
+    x.sweeps_json = Text(e.s, 13);
+    shard->tag = Text(e.s, 14);
+    shard->note = Text(e.s, 15);
+    shard->git_commit = Text(e.s, 16);
+    if (sqlite3_column_type(e.s, 17) != SQLITE_NULL) {
+      shard->git_dirty = sqlite3_column_int(e.s, 17) != 0;
+    }
+    shard->elapsed_s = sqlite3_column_double(e.s, 18);
   }
   {
     Statement p;
@@ -138,7 +159,10 @@ std::unique_ptr<Shard> OpenShard(const std::string& path) {
     }
   }
   Prepare(shard->db,
-          std::string("SELECT id, ") + (version >= 3 ? kRunColumns : kRunColumnsBefore3) +
+          std::string("SELECT id, ") +
+              (version >= 4   ? kRunColumns
+               : version >= 3 ? kRunColumnsBefore4
+                              : kRunColumnsBefore3) +
               " FROM runs WHERE experiment_id = ?1 ORDER BY point_index",
           shard->runs, path);
   sqlite3_bind_int64(shard->runs.s, 1, shard->experiment.id);
@@ -227,8 +251,15 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
   record.config = first.config;
   record.config_sha256 = first.config_sha256;
   record.overrides_json = first.overrides_json;
+  record.sweeps_json = first.sweeps_json;
   record.engine_version = shards.front()->engine_version;
   record.git_describe = shards.front()->git_describe;
+  record.tag = shards.front()->tag;
+  record.note = shards.front()->note;
+  record.git_commit = shards.front()->git_commit;
+  record.git_dirty = shards.front()->git_dirty;
+  double elapsed = 0.0;
+  for (const auto& s : shards) elapsed += s->elapsed_s;
   std::set<std::string> hosts;
   for (const auto& s : shards) {
     if (hosts.insert(s->experiment.host).second) {
@@ -396,7 +427,20 @@ MergeSummary MergeShards(const std::string& out, const std::vector<std::string>&
                                 " points are in none of the inputs (shards missing or unfinished)");
       }
       summary.status = summary.notes.empty() ? "done" : "partial";
-      store.FinishExperiment(id, summary.status);
+      // The merged experiment's time is its shards' summed (the machine time its points took),
+      // its view that of its points' keys.
+      store.FinishExperiment(id, summary.status, elapsed);
+      std::vector<std::string> swept_keys;
+      {
+        Statement first_key;
+        prepare("SELECT point_key FROM runs WHERE experiment_id = ?1 ORDER BY point_index LIMIT 1",
+                first_key);
+        sqlite3_bind_int64(first_key.s, 1, id);
+        if (sqlite3_step(first_key.s) == SQLITE_ROW) {
+          swept_keys = SweptKeysOfPointKey(Text(first_key.s, 0));
+        }
+      }
+      store.CreateExperimentView(id, swept_keys);
       store.Exec("COMMIT");
     } catch (...) {
       sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -37,7 +37,9 @@ CREATE TABLE IF NOT EXISTS experiments (
   overrides TEXT NOT NULL DEFAULT '[]',
   points INTEGER NOT NULL DEFAULT 0,
   shard_index INTEGER NOT NULL DEFAULT 0,
-  shard_count INTEGER NOT NULL DEFAULT 1);
+  shard_count INTEGER NOT NULL DEFAULT 1,
+  sweeps TEXT NOT NULL DEFAULT '[]', tag TEXT, note TEXT, finished_at TEXT, elapsed_s REAL,
+  git_commit TEXT, git_dirty INTEGER);
 CREATE TABLE IF NOT EXISTS plugins (
   experiment_id INTEGER NOT NULL REFERENCES experiments(id),
   kind TEXT NOT NULL, name TEXT NOT NULL, version TEXT NOT NULL,
@@ -59,7 +61,7 @@ CREATE TABLE IF NOT EXISTS runs (
   error TEXT,
   wall_us INTEGER NOT NULL,
   robot_count INTEGER, scene_sha256 TEXT, clearance REAL, collision_step INTEGER,
-  collision_part TEXT,
+  collision_part TEXT, solver_status TEXT,
   UNIQUE (experiment_id, point_index));
 CREATE TABLE IF NOT EXISTS trajectories (
   run_id INTEGER NOT NULL REFERENCES runs(id),
@@ -100,6 +102,46 @@ std::string NowUtc() {
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
 }
+
+// The view experiment_<id> (docs/results-db.md): a run per row, its swept keys as columns.
+std::string ExperimentViewSql(int64_t experiment_id, const std::vector<std::string>& swept_keys) {
+  const auto identifier = [](const std::string& name) {
+    std::string out = "\"";
+    for (char c : name) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  };
+  const auto literal = [](const std::string& text) {
+    std::string out = "'";
+    for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+    return out + "'";
+  };
+  // A key's value: a number or text as it is, a table (a swept [controller]) as its JSON text.
+  std::string columns;
+  for (const std::string& key : swept_keys) {
+    std::string path = "$";
+    for (const std::string& part : Split(key, '.')) {
+      std::string quoted = "\"";
+      for (char c : part) quoted += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+      path += "." + quoted + "\"";
+    }
+    columns += "json_extract(r.params_json, " + literal(path) + ") AS " + identifier(key) +
+               ",\n         ";
+  }
+  const std::string id = std::to_string(experiment_id);
+  return "CREATE VIEW experiment_" + id +
+         " AS\n  SELECT r.id AS run_id, r.point_index, r.point_key,\n         " + columns +
+         "r.controller, r.world, r.solver, r.status, r.reached, r.steps, r.optimal_time, "
+         "r.ratio, r.solver_status,\n         r.max_sigma, r.mean_sigma, r.path_length_a, "
+         "r.path_length_b,\n         (SELECT max(m.final_error) FROM robot_metrics m WHERE "
+         "m.run_id = r.id) AS final_error,\n         (SELECT m.final_error FROM robot_metrics m "
+         "WHERE m.run_id = r.id AND m.robot = 0) AS final_error_a,\n         (SELECT "
+         "m.final_error FROM robot_metrics m WHERE m.run_id = r.id AND m.robot = 1) AS "
+         "final_error_b,\n         r.wall_us / 1e6 AS wall_s, r.error, r.L, r.alpha_deg, "
+         "r.beta_deg, r.robot_count,\n         r.clearance, r.collision_step, r.collision_part\n"
+         "  FROM runs r WHERE r.experiment_id = " +
+         id;
+}
+
 
 void BindText(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
@@ -183,6 +225,20 @@ bool HasLadderTables(sqlite3* db) {
 }
 
 }  // namespace
+
+std::vector<std::string> SweptKeysOfPointKey(const std::string& point_key) {
+  std::vector<std::string> keys;
+  if (point_key.empty()) return keys;
+  size_t begin = 0;
+  while (begin < point_key.size()) {
+    const size_t end = std::min(point_key.find("; ", begin), point_key.size());
+    const std::string part = point_key.substr(begin, end - begin);
+    const size_t eq = part.find('=');
+    if (eq != std::string::npos && eq > 0) keys.push_back(part.substr(0, eq));
+    begin = end + 2;
+  }
+  return keys;
+}
 
 int DbBusyTimeoutMs() {
   if (const char* v = std::getenv("LADDER_DB_TIMEOUT_MS")) {
@@ -683,9 +739,9 @@ void ResultsStore::Initialize() {
           "INSERT INTO runs (experiment_id, point_key, controller, world, solver, L, alpha_deg, "
           "beta_deg, params_json, status, steps, reached, optimal_time, ratio, max_sigma, "
           "mean_sigma, path_length_a, path_length_b, error, wall_us, point_index, robot_count, "
-          "scene_sha256, clearance, collision_step, collision_part) VALUES "
+          "scene_sha256, clearance, collision_step, collision_part, solver_status) VALUES "
           "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
-          "?20, ?21, ?22, ?23, ?24, ?25, ?26)",
+          "?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27)",
           -1, &insert_run_, nullptr) != SQLITE_OK ||
       sqlite3_prepare_v2(db_,
                          "INSERT INTO robot_metrics (run_id, robot, path_length, max_sigma, "
@@ -750,6 +806,32 @@ void ResultsStore::Migrate(int from) {
         "SELECT id, 1, path_length_b FROM runs WHERE id NOT IN (SELECT run_id FROM robot_metrics) "
         "ORDER BY 1, 2");
   }
+  if (from < 4) {
+    // Experiments before schema 4 had no command-line sweeps, tags, notes, end times or commits;
+    // their runs no stored solver status. Each gets its view, its swept keys read off its first
+    // run's point key (key=value; key=value; ...).
+    add("experiments", "sweeps", "TEXT NOT NULL DEFAULT '[]'");
+    for (const char* c : {"tag", "note", "finished_at", "git_commit"}) add("experiments", c, "TEXT");
+    add("experiments", "elapsed_s", "REAL");
+    add("experiments", "git_dirty", "INTEGER");
+    add("runs", "solver_status", "TEXT");
+    std::vector<std::pair<int64_t, std::string>> keys_of;
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_,
+                           "SELECT e.id, (SELECT r.point_key FROM runs r WHERE r.experiment_id = "
+                           "e.id ORDER BY r.point_index LIMIT 1) FROM experiments e ORDER BY e.id",
+                           -1, &s, nullptr) != SQLITE_OK) {
+      sqlite3_finalize(s);
+      Fail("reading the experiments to migrate");
+    }
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      const unsigned char* key = sqlite3_column_text(s, 1);
+      keys_of.emplace_back(sqlite3_column_int64(s, 0),
+                           key != nullptr ? reinterpret_cast<const char*>(key) : "");
+    }
+    sqlite3_finalize(s);
+    for (const auto& [id, point_key] : keys_of) CreateExperimentView(id, SweptKeysOfPointKey(point_key));
+  }
   Exec(("UPDATE meta SET value = '" + std::to_string(kResultsSchemaVersion) +
         "' WHERE key = 'schema_version'")
            .c_str());
@@ -797,8 +879,9 @@ int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
   sqlite3_prepare_v2(db_,
                      "INSERT INTO experiments (name, created_at, config, config_sha256, "
                      "engine_version, git_describe, host, threads, status, overrides, points, "
-                     "shard_index, shard_count) VALUES "
-                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 'running', ?9, ?10, ?11, ?12)",
+                     "shard_index, shard_count, sweeps, tag, note, git_commit, git_dirty) VALUES "
+                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 'running', ?9, ?10, ?11, ?12, ?13, ?14, "
+                     "?15, ?16, ?17)",
                      -1, &s, nullptr);
   BindText(s, 1, e.name);
   BindText(s, 2, NowUtc());
@@ -812,10 +895,27 @@ int64_t ResultsStore::InsertExperiment(const ExperimentRecord& e,
   sqlite3_bind_int64(s, 10, static_cast<int64_t>(e.points));
   sqlite3_bind_int64(s, 11, e.shard_index);
   sqlite3_bind_int64(s, 12, e.shard_count);
+  BindText(s, 13, e.sweeps_json);
+  const auto text_or_null = [&](int i, const std::string& v) {
+    if (v.empty()) {
+      sqlite3_bind_null(s, i);
+    } else {
+      BindText(s, i, v);
+    }
+  };
+  text_or_null(14, e.tag);
+  text_or_null(15, e.note);
+  text_or_null(16, e.git_commit);
+  if (e.git_dirty) {
+    sqlite3_bind_int(s, 17, *e.git_dirty ? 1 : 0);
+  } else {
+    sqlite3_bind_null(s, 17);
+  }
   const int rc = sqlite3_step(s);
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) Fail("adding the experiment");
   const int64_t id = sqlite3_last_insert_rowid(db_);
+  CreateExperimentView(id, e.swept_keys);
   sqlite3_prepare_v2(db_,
                      "INSERT INTO plugins (experiment_id, kind, name, version, path, sha256, "
                      "optimised, ndebug) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -928,6 +1028,11 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
     } else {
       BindStaticText(s, 26, r.collision_part);
     }
+    if (r.solver_status.empty()) {
+      sqlite3_bind_null(s, 27);
+    } else {
+      BindStaticText(s, 27, r.solver_status);
+    }
     if (sqlite3_step(s) != SQLITE_DONE) fail(r);
     const int64_t run_id = sqlite3_last_insert_rowid(db_);
     if (!r.scene_json.empty() && !r.scene_sha256.empty()) {
@@ -981,11 +1086,44 @@ void ResultsStore::InsertRuns(int64_t experiment_id, const std::vector<RunRecord
   Exec("COMMIT");
 }
 
-void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& status) {
+void ResultsStore::SetExperimentLabels(int64_t experiment_id, const std::string& tag,
+                                       const std::string& note) {
+  for (const auto& [column, value] : {std::pair{"tag", &tag}, std::pair{"note", &note}}) {
+    if (value->empty()) continue;
+    sqlite3_stmt* s = nullptr;
+    sqlite3_prepare_v2(db_,
+                       ("UPDATE experiments SET " + std::string(column) + " = ?1 WHERE id = ?2")
+                           .c_str(),
+                       -1, &s, nullptr);
+    BindText(s, 1, *value);
+    sqlite3_bind_int64(s, 2, experiment_id);
+    const int rc = sqlite3_step(s);
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) Fail("setting the experiment's " + std::string(column));
+  }
+}
+
+void ResultsStore::CreateExperimentView(int64_t experiment_id,
+                                        const std::vector<std::string>& swept_keys) {
+  const std::string id = std::to_string(experiment_id);
+  Exec(("DROP VIEW IF EXISTS experiment_" + id).c_str());
+  Exec(ExperimentViewSql(experiment_id, swept_keys).c_str());
+}
+
+void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& status,
+                                    std::optional<double> elapsed_s) {
   sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(db_, "UPDATE experiments SET status = ?1 WHERE id = ?2", -1, &s, nullptr);
+  sqlite3_prepare_v2(db_,
+                     elapsed_s ? "UPDATE experiments SET status = ?1, finished_at = ?3, elapsed_s = "
+                                 "coalesce(elapsed_s, 0) + ?4 WHERE id = ?2"
+                               : "UPDATE experiments SET status = ?1 WHERE id = ?2",
+                     -1, &s, nullptr);
   BindStaticText(s, 1, status);
   sqlite3_bind_int64(s, 2, experiment_id);
+  if (elapsed_s) {
+    BindText(s, 3, NowUtc());
+    sqlite3_bind_double(s, 4, *elapsed_s);
+  }
   const int rc = sqlite3_step(s);
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) Fail("finishing the experiment");
@@ -996,7 +1134,7 @@ std::optional<StoredExperiment> ResultsStore::LatestExperiment(const std::string
   if (sqlite3_prepare_v2(
           db_,
           "SELECT id, name, config, config_sha256, overrides, status, host, threads, "
-          "points, shard_index, shard_count FROM experiments WHERE name = ?1 "
+          "points, shard_index, shard_count, sweeps FROM experiments WHERE name = ?1 "
           "ORDER BY id DESC LIMIT 1",
           -1, &s, nullptr) != SQLITE_OK) {
     Fail("reading the experiments");
@@ -1020,6 +1158,7 @@ std::optional<StoredExperiment> ResultsStore::LatestExperiment(const std::string
     e.points = static_cast<uint64_t>(sqlite3_column_int64(s, 8));
     e.shard_index = static_cast<uint32_t>(sqlite3_column_int64(s, 9));
     e.shard_count = static_cast<uint32_t>(sqlite3_column_int64(s, 10));
+    e.sweeps_json = text(11);
     out = e;
   }
   sqlite3_finalize(s);

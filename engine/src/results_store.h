@@ -23,7 +23,7 @@ namespace ladder {
 /// (NULL for the rows stored before); version 3 the scenes (docs/scenes.md): the runs' columns
 /// robot_count, scene_sha256, clearance, collision_step, collision_part, the tables robot_metrics
 /// and scene_trajectories.
-inline constexpr int kResultsSchemaVersion = 3;
+inline constexpr int kResultsSchemaVersion = 4;
 
 /// Where the copy of a DB of schema `from` is kept before it is migrated: PATH.schema-FROM.bak,
 /// or PATH.schema-FROM.K.bak with the first K = 1, 2, ... not taken.
@@ -117,6 +117,13 @@ struct ExperimentRecord {
   uint32_t shard_index = 0;           ///< this experiment runs points i with i % count == index
   uint32_t shard_count = 1;
   std::vector<SceneFileRecord> scene_files;  ///< the table scene_files (schema 3)
+  // Schema 4 (docs/results-db.md).
+  std::string sweeps_json = "[]";  ///< the --sweep arguments, a JSON array of "KEY=VALUES"
+  std::string tag, note;           ///< --tag and --note ("" stores NULL)
+  std::string git_commit;          ///< the engine's source commit (40 hex digits), or ""
+  std::optional<bool> git_dirty;   ///< whether its tree had changes; nullopt: unknown
+  /// The swept keys, in the sweep's axis order: the columns of the view experiment_<id>.
+  std::vector<std::string> swept_keys;
 };
 
 /// An experiment as stored, for --resume and merge.
@@ -126,6 +133,7 @@ struct StoredExperiment {
   int threads = 1;
   uint64_t points = 0;
   uint32_t shard_index = 0, shard_count = 1;
+  std::string sweeps_json = "[]";
 };
 
 struct PluginRecord {
@@ -165,7 +173,13 @@ struct RunRecord {
   std::string collision_part;                 ///< "" stores NULL
   std::vector<RobotRecord> robots;            ///< robot_metrics, one per robot
   std::vector<SceneSample> scene_trajectory;  ///< recorded runs of more than two robots
+  // Schema 4.
+  std::string solver_status;  ///< the reference's status (SolutionStatusName, or "failed"); "": none
 };
+
+/// The swept keys of a point key (key=value; key=value; ...), in order. A value holding "; "
+/// (a text that has it) would cut a part short: for stored DBs, where nothing else tells them.
+std::vector<std::string> SweptKeysOfPointKey(const std::string& point_key);
 
 /// An open results DB. Non-copyable; closes the file on destruction.
 class ResultsStore {
@@ -186,8 +200,16 @@ class ResultsStore {
                           const std::vector<PluginRecord>& plugins);
   /// Appends runs (and their trajectories) in one transaction.
   void InsertRuns(int64_t experiment_id, const std::vector<RunRecord>& runs);
-  /// Sets the experiment's status ("running", "done", "interrupted", ...).
-  void FinishExperiment(int64_t experiment_id, const std::string& status);
+  /// Sets the experiment's status ("running", "done", "interrupted", ...); with `elapsed_s`, also
+  /// finished_at (now) and adds `elapsed_s` to the experiment's elapsed time (a resumed
+  /// experiment's time is the sum of its runs').
+  void FinishExperiment(int64_t experiment_id, const std::string& status,
+                        std::optional<double> elapsed_s = std::nullopt);
+  /// Sets the experiment's tag and note where given (an empty one is left as it is).
+  void SetExperimentLabels(int64_t experiment_id, const std::string& tag, const std::string& note);
+  /// (Re)creates the view experiment_<id>: one row per run of the experiment, every swept key
+  /// of `swept_keys` a column named by the key, and the runs' outcomes (docs/results-db.md).
+  void CreateExperimentView(int64_t experiment_id, const std::vector<std::string>& swept_keys);
 
   /// The newest experiment called `name`, if any.
   std::optional<StoredExperiment> LatestExperiment(const std::string& name);

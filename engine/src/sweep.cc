@@ -138,10 +138,139 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
   return values;
 }
 
+
+// One axis of a sweep, `key` with the values of `v` (a list, or a range table), `where` naming it
+// in messages; a range of more than `most` values throws `too_many`.
+SweepAxis ReadAxis(const std::string& key, const toml::node& v, const std::string& where,
+                   uint64_t most, const InputError& too_many) {
+  SweepAxis axis;
+  axis.key = key;
+  for (const std::string& part : Split(axis.key, '.')) {
+    if (part.empty()) throw InputError(where + " is not a dotted config key");
+  }
+  if (const toml::array* list = v.as_array()) {
+    if (list->empty()) throw InputError(where + " has an empty list of values");
+    for (const toml::node& value : *list) axis.values.push_back(Canonical(value, where));
+  } else if (const toml::table* range = v.as_table()) {
+    axis.values = RangeValues(*range, where, most, too_many);
+  } else {
+    throw InputError(where +
+                     " must be a list [a, b, ...], a range {from, to, step} or a list "
+                     "of tables, not a single value (use --set for that)");
+  }
+  if (axis.values.size() > most) throw too_many;
+  // In a hash set: comparing every pair takes some 18 minutes for a range of a million values.
+  std::unordered_set<std::string_view> seen;
+  for (const std::string& value : axis.values) {
+    if (!seen.insert(value).second) {
+      throw InputError(where + " lists the value " + value + " twice");
+    }
+  }
+  return axis;
+}
+
+// `text` cut at the commas (or colons) that are outside quotes, brackets and braces.
+std::vector<std::string> SplitTopLevel(const std::string& text, char separator) {
+  std::vector<std::string> parts(1);
+  int depth = 0;
+  char quote = 0;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quote != 0) {
+      if (c == '\\' && quote == '"' && i + 1 < text.size()) {
+        parts.back() += c;
+        parts.back() += text[++i];
+        continue;
+      }
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == separator && depth == 0) {
+      parts.emplace_back();
+      continue;
+    }
+    parts.back() += c;
+  }
+  return parts;
+}
+
+std::string Trim(const std::string& s) {
+  const size_t begin = s.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  return s.substr(begin, s.find_last_not_of(" \t") + 1 - begin);
+}
+
+// A --sweep argument, KEY=VALUES: a range FROM:TO:STEP, or a list of values separated by commas,
+// each TOML (a number, true, "text", { plugin = "alg1" }) or else a bare word taken as text.
+SweepAxis CommandLineAxis(const std::string& arg, uint64_t most, const InputError& too_many) {
+  const std::string where = "--sweep '" + arg + "'";
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(where +
+                     ": give KEY=VALUES, a range FROM:TO:STEP or a list A,B,...: e.g. --sweep "
+                     "instance.alpha_deg=1:90:1 or --sweep controller.c=0,0.5,1");
+  }
+  const std::string key = Trim(arg.substr(0, eq)), values = Trim(arg.substr(eq + 1));
+  if (values.empty()) {
+    throw InputError(where + ": no values after '='; give a range FROM:TO:STEP or a list A,B,...");
+  }
+  const std::vector<std::string> items = SplitTopLevel(values, ',');
+  const std::vector<std::string> bounds = SplitTopLevel(values, ':');
+  std::string toml_text;
+  if (items.size() == 1 && bounds.size() > 1) {
+    if (bounds.size() != 3) {
+      throw InputError(where + ": a range is FROM:TO:STEP, three numbers, e.g. 1:90:1; this one " +
+                       "has " + std::to_string(bounds.size()) + " parts");
+    }
+    const char* names[] = {"from", "to", "step"};
+    toml::table range;
+    for (size_t i = 0; i < 3; ++i) {
+      const std::string part = Trim(bounds[i]);
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+      if (part.empty() || ec != std::errc() || end != part.data() + part.size()) {
+        throw InputError(where + ": the range's " + names[i] + " '" + part +
+                         "' is not a number; a range is FROM:TO:STEP, e.g. 1:90:1");
+      }
+      range.insert(names[i], v);
+    }
+    return ReadAxis(key, range, where, most, too_many);
+  }
+  std::vector<std::string> texts;
+  for (const std::string& raw : items) {
+    const std::string item = Trim(raw);
+    if (item.empty()) {
+      throw InputError(where + ": an empty value in the list; separate values by single commas");
+    }
+    // TOML where the item is one (a number, a boolean, a quoted string, an inline table or
+    // array), a string otherwise.
+    bool is_toml = false;
+    try {
+      const toml::table t = toml::parse("v = " + item);
+      is_toml = t.size() == 1 && t.contains("v");
+    } catch (const toml::parse_error&) {
+      is_toml = false;
+    }
+    texts.push_back(is_toml ? item : Quote(item));
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = [" + Join(texts, ", ") + "]");
+  } catch (const toml::parse_error& e) {
+    throw InputError(where + ": the values do not make a list: " + std::string(e.description()));
+  }
+  return ReadAxis(key, *parsed.get("v"), where, most, too_many);
+}
+
 }  // namespace
 
 SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_name,
-                           uint64_t max_points, const std::vector<std::string>& overrides) {
+                           uint64_t max_points, const std::vector<std::string>& overrides,
+                           const std::vector<std::string>& sweeps) {
   const toml::table root = ParseTomlDocument(text, source_name);
   max_points = ConfigMaxPoints(root, source_name, max_points, overrides);
   const InputError too_many(
@@ -150,39 +279,34 @@ SweepPlan SweepPlan::Parse(const std::string& text, const std::string& source_na
       "run.max_points=N)");
   SweepPlan plan;
   const toml::node* sweep_node = root.get("sweep");
-  if (sweep_node == nullptr) return plan;
-  const toml::table* sweep = sweep_node->as_table();
-  if (sweep == nullptr) {
+  const toml::table* sweep = sweep_node != nullptr ? sweep_node->as_table() : nullptr;
+  if (sweep_node != nullptr && sweep == nullptr) {
     throw InputError(Location(source_name, *sweep_node) + ": [sweep] must be a table");
   }
-  for (auto&& [k, v] : *sweep) {
-    SweepAxis axis;
-    axis.key = std::string(k.str());
-    const std::string where = Location(source_name, v) + ": sweep key '" + axis.key + "'";
-    for (const std::string& part : Split(axis.key, '.')) {
-      if (part.empty()) throw InputError(where + " is not a dotted config key");
+  // The file's axes, then the command line's: one of those replaces the file's axis of its key.
+  // Axes are in key order either way (toml++ keeps a table's keys sorted), so a --sweep gives the
+  // points the same axis in [sweep] would.
+  std::map<std::string, SweepAxis> axes;
+  uint64_t size = 1;
+  const auto add = [&](SweepAxis axis) {
+    if (const auto it = axes.find(axis.key); it != axes.end()) {
+      size /= it->second.values.size();
+      axes.erase(it);
     }
-    if (const toml::array* list = v.as_array()) {
-      if (list->empty()) throw InputError(where + " has an empty list of values");
-      for (const toml::node& value : *list) axis.values.push_back(Canonical(value, where));
-    } else if (const toml::table* range = v.as_table()) {
-      axis.values = RangeValues(*range, where, max_points / plan.size_, too_many);
-    } else {
-      throw InputError(where +
-                       " must be a list [a, b, ...], a range {from, to, step} or a list "
-                       "of tables, not a single value (use --set for that)");
+    if (size > max_points / axis.values.size()) throw too_many;
+    size *= axis.values.size();
+    axes.emplace(axis.key, std::move(axis));
+  };
+  if (sweep != nullptr) {
+    for (auto&& [k, v] : *sweep) {
+      const std::string key(k.str());
+      add(ReadAxis(key, v, Location(source_name, v) + ": sweep key '" + key + "'",
+                   max_points / size, too_many));
     }
-    // In a hash set: comparing every pair takes some 18 minutes for a range of a million values.
-    std::unordered_set<std::string_view> seen;
-    for (const std::string& value : axis.values) {
-      if (!seen.insert(value).second) {
-        throw InputError(where + " lists the value " + value + " twice");
-      }
-    }
-    if (plan.size_ > max_points / axis.values.size()) throw too_many;
-    plan.size_ *= axis.values.size();
-    plan.axes_.push_back(std::move(axis));
   }
+  for (const std::string& arg : sweeps) add(CommandLineAxis(arg, max_points / size, too_many));
+  for (auto& [key, axis] : axes) plan.axes_.push_back(std::move(axis));
+  plan.size_ = size;
   if (plan.size_ > max_points) {
     throw InputError(TomlLocation(source_name) + ": the sweep has " + std::to_string(plan.size_) +
                      " points, more than the limit of " + std::to_string(max_points) +

@@ -33,9 +33,14 @@ class SweepPlan {
   /// more points than `max_points`, or than the text's [run] max_points (checked against its
   /// declaration in EngineKeys(), by the code that checks it in a resolved config).
   /// `overrides` are the --set arguments: a run.max_points among them wins over the text's.
+  /// `sweeps` are --sweep arguments, KEY=VALUES with VALUES a range FROM:TO:STEP (inclusive, as
+  /// {from, to, step}) or a list A,B,... of TOML values or bare words (text); each adds the axis
+  /// of its key, or replaces the text's axis of that key. The points are those of the same axes
+  /// written in [sweep].
   static SweepPlan Parse(const std::string& text, const std::string& source_name,
                          uint64_t max_points = kDefaultMaxPoints,
-                         const std::vector<std::string>& overrides = {});
+                         const std::vector<std::string>& overrides = {},
+                         const std::vector<std::string>& sweeps = {});
 
   uint64_t size() const { return size_; }
   const std::vector<SweepAxis>& axes() const { return axes_; }

@@ -35,6 +35,14 @@
 namespace ladder {
 namespace {
 
+// A run's solver_status: the solver's status when it gave a time, "unsolved" when it said so,
+// "failed" when it failed or its answer was refused (the reason is in the run's error, or
+// ladder solve tells it).
+std::string StoredSolverStatus(const ReferenceResult& r) {
+  if (r.ok) return SolutionStatusName(r.status);
+  return r.status == LADDER_SOLUTION_UNSOLVED ? "unsolved" : "failed";
+}
+
 template <typename T>
 void AppendBytes(std::string& key, const T& value) {
   key.append(reinterpret_cast<const char*>(&value), sizeof value);
@@ -255,6 +263,7 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
   sm.clearance = m.clearance;
   sm.collision_step = m.collision_step;
   sm.collision_part = m.collision_part;
+  if (reference) row.solver_status = StoredSolverStatus(*reference);
   if (reference && reference->ok) {
     row.optimal_time = reference->optimal_time;
     if (reference->optimal_time > 0.0 && m.status == RunStatus::kReached) {
@@ -310,6 +319,7 @@ void RunResolvedPoint(const ExperimentConfig& config, const PointProblem& proble
   FillRow(m, result);
   row.robots = {{m.path_length_a, m.max_sigma_a, m.final_error_a},
                 {m.path_length_b, m.max_sigma_b, m.final_error_b}};
+  if (reference) row.solver_status = StoredSolverStatus(*reference);
   if (reference && reference->ok) {
     row.optimal_time = reference->optimal_time;
     if (reference->optimal_time > 0.0 && m.status != RunStatus::kError) {

@@ -53,16 +53,18 @@ struct SweepSummary {
 struct SweepInput {
   /// @throws InputError for malformed TOML or a bad override (checked before, as a rule).
   SweepInput(std::string text_in, std::string source_name_in, std::vector<std::string> overrides_in,
-             SweepPlan plan_in)
+             SweepPlan plan_in, std::vector<std::string> sweeps_in = {})
       : text(std::move(text_in)),
         source_name(std::move(source_name_in)),
         overrides(std::move(overrides_in)),
+        sweeps(std::move(sweeps_in)),
         plan(std::move(plan_in)),
         document(text, source_name, overrides) {}
 
   std::string text;
   std::string source_name;
   std::vector<std::string> overrides;
+  std::vector<std::string> sweeps;  ///< the --sweep arguments `plan` was made with
   SweepPlan plan;
   ConfigDocument document;  ///< `text` with `overrides`, parsed once; every point is read from it
 };

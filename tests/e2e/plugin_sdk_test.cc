@@ -417,7 +417,7 @@ TEST(PluginProvenance, ASchema1DbIsMigratedKeepingEveryStoredRow) {
   const CliResult again = testing::RunProgram(LADDER_CLI, {"run", config, "--db", db, "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(testing::QueryRows(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
-            std::vector<std::string>{"3"});
+            std::vector<std::string>{"4"});
   std::vector<std::string> after = testing::QueryRows(db, stored);
   ASSERT_EQ(after.size(), 2 * before.size());
   after.resize(before.size());

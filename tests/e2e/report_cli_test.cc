@@ -376,7 +376,7 @@ TEST(Render, APaperRunIsDrawnAlikeWithAndWithoutItsStoredScene) {
   char* error = nullptr;
   ASSERT_EQ(sqlite3_exec(h,
                          "DROP TABLE scenes; DROP TABLE scene_trajectories; "
-                         "DROP VIEW IF EXISTS run_summary; "
+                         "DROP VIEW IF EXISTS run_summary; DROP VIEW IF EXISTS experiment_1; "
                          "ALTER TABLE runs DROP COLUMN robot_count; "
                          "ALTER TABLE runs DROP COLUMN scene_sha256;",
                          nullptr, nullptr, &error),

@@ -208,11 +208,11 @@ TEST(SceneDb, WritingToADbOfSchemaTwoMigratesItAfterACopy) {
       Ladder({"run", kSource + "/tests/e2e/fixtures/results_v2.toml", "--db", db, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "ladder: warning: the results DB '" + db +
-                       "' had schema version 2 and was migrated to 3 (docs/results-db.md); its "
+                       "' had schema version 2 and was migrated to 4 (docs/results-db.md); its "
                        "copy as it was is '" +
                        db + ".schema-2.bak', which older versions of ladder can still write to\n");
   EXPECT_EQ(testing::QueryRows(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
-            std::vector<std::string>{"3"});
+            std::vector<std::string>{"4"});
   std::vector<std::string> after = testing::QueryRows(db, kStored);
   ASSERT_EQ(after.size(), 6u);
   after.resize(3);
@@ -240,18 +240,18 @@ TEST(SceneDb, LadderMigrateMigratesOnceAndKeepsEachCopy) {
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const nlohmann::json j = nlohmann::json::parse(first.out);
   EXPECT_EQ(j["from"], 2);
-  EXPECT_EQ(j["to"], 3);
+  EXPECT_EQ(j["to"], 4);
   EXPECT_EQ(j["migrated"], true);
   EXPECT_EQ(j["backup"], db + ".schema-2.bak");
   EXPECT_EQ(testing::QueryRows(db, kStored), before);
   const CliResult again = Ladder({"migrate", db});
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(again.out, db + " has schema version 3 already; nothing to do\n");
+  EXPECT_EQ(again.out, db + " has schema version 4 already; nothing to do\n");
   // A second old DB at the same path keeps the first copy and makes its own.
   VersionTwoDb(dir, "old.db");
   const CliResult third = Ladder({"migrate", db});
   EXPECT_EQ(third.exit_code, 0) << third.err;
-  EXPECT_EQ(third.out, "migrated " + db + " from schema version 2 to 3; its copy as it was is " +
+  EXPECT_EQ(third.out, "migrated " + db + " from schema version 2 to 4; its copy as it was is " +
                            db + ".schema-2.1.bak\n");
   EXPECT_TRUE(fs::exists(db + ".schema-2.bak"));
   // What is not a results DB is refused, and nothing is created.
@@ -324,10 +324,10 @@ TEST(SceneDb, AMigrationKilledAtAnyMomentLosesNothingAndLeavesNoPartialCopy) {
     partial_seen += fs::exists(db + ".schema-2.bak.partial");
     journal_seen += fs::exists(db + "-journal") || fs::exists(db + "-wal");
     const nlohmann::json after = state(db);
-    EXPECT_TRUE(after["version"] == "2" || after["version"] == "3") << ms << ": " << after;
+    EXPECT_TRUE(after["version"] == "2" || after["version"] == "4") << ms << ": " << after;
     EXPECT_TRUE(same_rows(after)) << ms << ": " << after;
     const std::string copy = db + ".schema-2.bak";
-    const bool migrated = after["version"] == "3";
+    const bool migrated = after["version"] == "4";
     migrated_seen += migrated;
     // Migrated only after a whole copy was kept, and a copy named .bak is whole.
     EXPECT_TRUE(!migrated || fs::exists(copy)) << ms;
@@ -339,7 +339,7 @@ TEST(SceneDb, AMigrationKilledAtAnyMomentLosesNothingAndLeavesNoPartialCopy) {
     const CliResult again = Ladder({"migrate", db});
     ASSERT_EQ(again.exit_code, 0) << again.err;
     const nlohmann::json now = state(db);
-    EXPECT_EQ(now["version"], "3") << ms;
+    EXPECT_EQ(now["version"], "4") << ms;
     EXPECT_TRUE(same_rows(now)) << ms;
     EXPECT_EQ(state(copy), before) << ms;
     EXPECT_FALSE(fs::exists(copy + ".partial")) << ms;

@@ -188,7 +188,7 @@ TEST(Query, ANewerSchemaIsRefusedLikeRunAndMerge) {
         std::vector<std::string>{"report", newer, "-o", (Dir() / "newer-report").string()}}) {
     const CliResult r = Ladder(args);
     EXPECT_EQ(r.exit_code, 2) << args[0];
-    EXPECT_NE(r.err.find("has schema version 99, newer than this ladder's 3; use a newer ladder"),
+    EXPECT_NE(r.err.find("has schema version 99, newer than this ladder's 4; use a newer ladder"),
               std::string::npos)
         << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
