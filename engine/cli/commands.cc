@@ -406,7 +406,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
   const std::string text = ReadConfigText(options.config_path);
   const SweepPlan plan = SweepPlan::Parse(text, options.config_path, SweepPlan::kDefaultMaxPoints,
-                                         options.overrides, options.sweeps);
+                                          options.overrides, options.sweeps);
   if (options.dry_run) {
     return DryRun(options.config_path, text, plan, options.overrides, registry, options.json);
   }

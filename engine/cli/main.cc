@@ -83,10 +83,11 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_options.overrides, "Override a config key: --set controller.s=2.5")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  run->add_option("--sweep", run_options.sweeps,
-                  "Sweep a key without editing the config: a range --sweep "
-                  "instance.alpha_deg=1:90:1 (from:to:step) or a list --sweep controller.c=0,0.5,1; "
-                  "replaces the config's own axis of that key")
+  run->add_option(
+         "--sweep", run_options.sweeps,
+         "Sweep a key without editing the config: a range --sweep "
+         "instance.alpha_deg=1:90:1 (from:to:step) or a list --sweep controller.c=0,0.5,1; "
+         "replaces the config's own axis of that key")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUES");
   run->add_option("--tag", run_options.tag, "A label stored with the sweep's experiment")

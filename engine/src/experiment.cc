@@ -14,11 +14,11 @@
 
 #include "config.h"
 #include "error.h"
+#include "git_version.h"
 #include "instance.h"
 #include "results_store.h"
 #include "sha256.h"
 #include "sweep.h"
-#include "git_version.h"
 #include "version.h"
 
 namespace ladder {

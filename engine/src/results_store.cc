@@ -121,11 +121,12 @@ std::string ExperimentViewSql(int64_t experiment_id, const std::vector<std::stri
     std::string path = "$";
     for (const std::string& part : Split(key, '.')) {
       std::string quoted = "\"";
-      for (char c : part) quoted += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+      for (char c : part)
+        quoted += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
       path += "." + quoted + "\"";
     }
-    columns += "json_extract(r.params_json, " + literal(path) + ") AS " + identifier(key) +
-               ",\n         ";
+    columns +=
+        "json_extract(r.params_json, " + literal(path) + ") AS " + identifier(key) + ",\n         ";
   }
   const std::string id = std::to_string(experiment_id);
   return "CREATE VIEW experiment_" + id +
@@ -141,7 +142,6 @@ std::string ExperimentViewSql(int64_t experiment_id, const std::vector<std::stri
          "  FROM runs r WHERE r.experiment_id = " +
          id;
 }
-
 
 void BindText(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
@@ -811,7 +811,8 @@ void ResultsStore::Migrate(int from) {
     // their runs no stored solver status. Each gets its view, its swept keys read off its first
     // run's point key (key=value; key=value; ...).
     add("experiments", "sweeps", "TEXT NOT NULL DEFAULT '[]'");
-    for (const char* c : {"tag", "note", "finished_at", "git_commit"}) add("experiments", c, "TEXT");
+    for (const char* c : {"tag", "note", "finished_at", "git_commit"})
+      add("experiments", c, "TEXT");
     add("experiments", "elapsed_s", "REAL");
     add("experiments", "git_dirty", "INTEGER");
     add("runs", "solver_status", "TEXT");
@@ -830,7 +831,8 @@ void ResultsStore::Migrate(int from) {
                            key != nullptr ? reinterpret_cast<const char*>(key) : "");
     }
     sqlite3_finalize(s);
-    for (const auto& [id, point_key] : keys_of) CreateExperimentView(id, SweptKeysOfPointKey(point_key));
+    for (const auto& [id, point_key] : keys_of)
+      CreateExperimentView(id, SweptKeysOfPointKey(point_key));
   }
   Exec(("UPDATE meta SET value = '" + std::to_string(kResultsSchemaVersion) +
         "' WHERE key = 'schema_version'")
@@ -1091,10 +1093,9 @@ void ResultsStore::SetExperimentLabels(int64_t experiment_id, const std::string&
   for (const auto& [column, value] : {std::pair{"tag", &tag}, std::pair{"note", &note}}) {
     if (value->empty()) continue;
     sqlite3_stmt* s = nullptr;
-    sqlite3_prepare_v2(db_,
-                       ("UPDATE experiments SET " + std::string(column) + " = ?1 WHERE id = ?2")
-                           .c_str(),
-                       -1, &s, nullptr);
+    sqlite3_prepare_v2(
+        db_, ("UPDATE experiments SET " + std::string(column) + " = ?1 WHERE id = ?2").c_str(), -1,
+        &s, nullptr);
     BindText(s, 1, *value);
     sqlite3_bind_int64(s, 2, experiment_id);
     const int rc = sqlite3_step(s);
@@ -1114,9 +1115,10 @@ void ResultsStore::FinishExperiment(int64_t experiment_id, const std::string& st
                                     std::optional<double> elapsed_s) {
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db_,
-                     elapsed_s ? "UPDATE experiments SET status = ?1, finished_at = ?3, elapsed_s = "
-                                 "coalesce(elapsed_s, 0) + ?4 WHERE id = ?2"
-                               : "UPDATE experiments SET status = ?1 WHERE id = ?2",
+                     elapsed_s
+                         ? "UPDATE experiments SET status = ?1, finished_at = ?3, elapsed_s = "
+                           "coalesce(elapsed_s, 0) + ?4 WHERE id = ?2"
+                         : "UPDATE experiments SET status = ?1 WHERE id = ?2",
                      -1, &s, nullptr);
   BindStaticText(s, 1, status);
   sqlite3_bind_int64(s, 2, experiment_id);

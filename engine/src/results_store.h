@@ -174,7 +174,8 @@ struct RunRecord {
   std::vector<RobotRecord> robots;            ///< robot_metrics, one per robot
   std::vector<SceneSample> scene_trajectory;  ///< recorded runs of more than two robots
   // Schema 4.
-  std::string solver_status;  ///< the reference's status (SolutionStatusName, or "failed"); "": none
+  std::string
+      solver_status;  ///< the reference's status (SolutionStatusName, or "failed"); "": none
 };
 
 /// The swept keys of a point key (key=value; key=value; ...), in order. A value holding "; "

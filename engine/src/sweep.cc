@@ -138,7 +138,6 @@ std::vector<std::string> RangeValues(const toml::table& range, const std::string
   return values;
 }
 
-
 // One axis of a sweep, `key` with the values of `v` (a list, or a range table), `where` naming it
 // in messages; a range of more than `most` values throws `too_many`.
 SweepAxis ReadAxis(const std::string& key, const toml::node& v, const std::string& where,

@@ -374,5 +374,94 @@ TEST(ValidateSweep, RefusesARecordedRunThatMayKeepMoreStepsThanTheCap) {
   EXPECT_EQ(error_of("\"none\""), "(no error)");
 }
 
+// Every point of a plan, as text.
+std::vector<std::string> PointsOf(const SweepPlan& plan) {
+  std::vector<std::string> out;
+  for (uint64_t i = 0; i < plan.size(); ++i) out.push_back(plan.PointKey(i));
+  return out;
+}
+
+SweepPlan CommandLine(const std::vector<std::string>& sweeps, const std::string& sweep = "") {
+  return SweepPlan::Parse(kBase + (sweep.empty() ? "" : "[sweep]\n" + sweep), "s.toml",
+                          SweepPlan::kDefaultMaxPoints, {}, sweeps);
+}
+
+std::string CommandLineError(const std::vector<std::string>& sweeps) {
+  try {
+    CommandLine(sweeps);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A --sweep gives the points the same axis gives in [sweep], in the same order, whatever order
+// the axes come in on the command line: ranges, lists of numbers, bare words, quoted strings and
+// tables.
+TEST(SweepPlan, CommandLineSweepsGiveThePointsOfTheSameAxesInTheFile) {
+  EXPECT_EQ(PointsOf(CommandLine({"instance.alpha_deg=1:90:1"})),
+            PointsOf(Plan("\"instance.alpha_deg\" = { from = 1, to = 90, step = 1 }\n")));
+  EXPECT_EQ(PointsOf(CommandLine({"instance.L=200:1600:200", "controller.gain=0,0.5,1"})),
+            PointsOf(Plan("\"controller.gain\" = [0, 0.5, 1]\n"
+                          "\"instance.L\" = { from = 200, to = 1600, step = 200 }\n")));
+  EXPECT_EQ(PointsOf(CommandLine({"controller.gain=0,0.5,1", "instance.L=200:1600:200"})),
+            PointsOf(CommandLine({"instance.L=200:1600:200", "controller.gain=0,0.5,1"})));
+  EXPECT_EQ(PointsOf(CommandLine({"world.plugin=kinematic, \"kinematic2\""})),
+            PointsOf(Plan("\"world.plugin\" = [\"kinematic\", \"kinematic2\"]\n")));
+  EXPECT_EQ(PointsOf(CommandLine({"controller={ plugin = \"go_to_goal\", gain = 0.5 },{ plugin "
+                                  "= \"go_to_goal\" }"})),
+            PointsOf(Plan("controller = [{ plugin = \"go_to_goal\", gain = 0.5 }, { plugin = "
+                          "\"go_to_goal\" }]\n")));
+  EXPECT_EQ(PointsOf(CommandLine({"instance.alpha_deg=-10:10:5"})),
+            PointsOf(Plan("\"instance.alpha_deg\" = [-10, -5, 0, 5, 10]\n")));
+  EXPECT_EQ(PointsOf(CommandLine({"instance.alpha_deg=90:10:-40"})),
+            PointsOf(Plan("\"instance.alpha_deg\" = [90, 50, 10]\n")));
+  // A one-value list is a sweep of one point (as [a] in the file).
+  EXPECT_EQ(PointsOf(CommandLine({"instance.L=400"})), PointsOf(Plan("\"instance.L\" = [400]\n")));
+}
+
+// A --sweep of a key the file sweeps replaces that axis; the file's other axes stay.
+TEST(SweepPlan, ACommandLineSweepReplacesTheFilesAxisOfItsKey) {
+  const std::string file = "\"instance.L\" = [200, 400]\n\"instance.alpha_deg\" = [1, 2]\n";
+  EXPECT_EQ(PointsOf(CommandLine({"instance.alpha_deg=10,20,30"}, file)),
+            PointsOf(Plan("\"instance.L\" = [200, 400]\n\"instance.alpha_deg\" = [10, 20, 30]\n")));
+  // The last of two --sweep of one key wins, as the last --set does.
+  EXPECT_EQ(PointsOf(CommandLine({"instance.L=1,2", "instance.L=3:5:1"})),
+            PointsOf(Plan("\"instance.L\" = [3, 4, 5]\n")));
+}
+
+TEST(SweepPlan, BadCommandLineSweepsAreRefusedWithTheArgumentAndAnExample) {
+  EXPECT_EQ(CommandLineError({"instance.alpha_deg"}),
+            "--sweep 'instance.alpha_deg': give KEY=VALUES, a range FROM:TO:STEP or a list "
+            "A,B,...: e.g. --sweep instance.alpha_deg=1:90:1 or --sweep controller.c=0,0.5,1");
+  EXPECT_EQ(CommandLineError({"=1,2"}).substr(0, 22), "--sweep '=1,2': give K");
+  EXPECT_EQ(CommandLineError({"instance.L="}),
+            "--sweep 'instance.L=': no values after '='; give a range FROM:TO:STEP or a list "
+            "A,B,...");
+  EXPECT_EQ(CommandLineError({"instance.L=1:9"}),
+            "--sweep 'instance.L=1:9': a range is FROM:TO:STEP, three numbers, e.g. 1:90:1; this "
+            "one has 2 parts");
+  EXPECT_EQ(CommandLineError({"instance.L=1:x:1"}),
+            "--sweep 'instance.L=1:x:1': the range's to 'x' is not a number; a range is "
+            "FROM:TO:STEP, e.g. 1:90:1");
+  EXPECT_EQ(CommandLineError({"instance.L=1:9:0"}),
+            "--sweep 'instance.L=1:9:0': the range's step is 0; give a step != 0");
+  EXPECT_EQ(CommandLineError({"instance.L=9:1:1"}),
+            "--sweep 'instance.L=9:1:1': the range from 9 to 1 with step 1 is empty (the step "
+            "has the wrong sign)");
+  EXPECT_EQ(CommandLineError({"instance.L=1,,2"}),
+            "--sweep 'instance.L=1,,2': an empty value in the list; separate values by single "
+            "commas");
+  EXPECT_EQ(CommandLineError({"instance.L=1,2,1"}),
+            "--sweep 'instance.L=1,2,1' lists the value 1 twice");
+  EXPECT_EQ(CommandLineError({"instance..L=1,2"}),
+            "--sweep 'instance..L=1,2' is not a dotted config key");
+  EXPECT_EQ(CommandLineError({"instance.L=0:1e12:1"}),
+            "--sweep 'instance.L=0:1e12:1': the range has more than a billion values");
+  // Quoted, a colon is text, not a range.
+  EXPECT_EQ(PointsOf(CommandLine({"world.plugin=\"a:b\""})),
+            std::vector<std::string>{"world.plugin=\"a:b\""});
+}
+
 }  // namespace
 }  // namespace ladder

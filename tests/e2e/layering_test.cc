@@ -147,7 +147,7 @@ TEST(Layering, EachModuleIncludesOnlyFromTheModulesItMayUse) {
   }
   ASSERT_GT(files.size(), 100u) << "the sources were not found under " << root;
   auto resolve = [&](const std::string& from, const std::string& included) -> std::string {
-    if (included == "version.h") return "engine/src/version.h.in";  // generated from it
+    if (included == "version.h") return "engine/src/version.h.in";          // generated from it
     if (included == "git_version.h") return "engine/src/git_version.h.in";  // likewise
     std::string beside = fs::path(from).parent_path().generic_string() + "/" + included;
     if (std::find(files.begin(), files.end(), beside) != files.end()) return beside;

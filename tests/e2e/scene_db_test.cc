@@ -184,6 +184,59 @@ const char* kSamples =
     "SELECT run_id, t, ax, ay, bx, by, eax, eay, ebx, eby, sigma_a, sigma_b FROM trajectories "
     "ORDER BY rowid";
 
+// A DB of schema 3 (made here from one of schema 4 by removing what schema 4 added) is migrated
+// keeping every row: its experiments get the new columns (NULL: not recorded) and their views,
+// with the swept keys read off their point keys.
+TEST(SceneDb, ADbOfSchemaThreeIsMigratedWithAViewPerExperiment) {
+  const std::string dir = Dir("schema-3");
+  const std::string config = testing::WriteTextFile(
+      dir, "three.toml",
+      "name = \"three\"\n[world]\nplugin = \"ideal_spring\"\n[controller]\nplugin = \"alg2\"\n"
+      "[instance]\nL = 200\nalpha_deg = 10\n[sweep]\n\"instance.alpha_deg\" = [10, 20]\n"
+      "controller = [{ plugin = \"alg1\" }, { plugin = \"alg2\", c = 0.5 }]\n");
+  const std::string db = (fs::path(dir) / "three.db").string();
+  fs::remove(db);
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "-q"}).exit_code, 0);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  char* error = nullptr;
+  ASSERT_EQ(sqlite3_exec(h,
+                         "DROP VIEW experiment_1; ALTER TABLE runs DROP COLUMN solver_status; "
+                         "ALTER TABLE experiments DROP COLUMN sweeps; "
+                         "ALTER TABLE experiments DROP COLUMN tag; "
+                         "ALTER TABLE experiments DROP COLUMN note; "
+                         "ALTER TABLE experiments DROP COLUMN finished_at; "
+                         "ALTER TABLE experiments DROP COLUMN elapsed_s; "
+                         "ALTER TABLE experiments DROP COLUMN git_commit; "
+                         "ALTER TABLE experiments DROP COLUMN git_dirty; "
+                         "UPDATE meta SET value = '3' WHERE key = 'schema_version';",
+                         nullptr, nullptr, &error),
+            SQLITE_OK)
+      << (error ? error : "");
+  sqlite3_close(h);
+  const std::vector<std::string> before = testing::QueryRows(db, kStored);
+  ASSERT_EQ(before.size(), 4u);
+  const CliResult m = Ladder({"migrate", db});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(m.out, "migrated " + db + " from schema version 3 to 4; its copy as it was is " + db +
+                       ".schema-3.bak\n");
+  EXPECT_EQ(testing::QueryRows(db, kStored), before);
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT sweeps, tag IS NULL, finished_at IS NULL, git_commit "
+                               "IS NULL FROM experiments"),
+            std::vector<std::string>{"[]|1|1|1"});
+  EXPECT_EQ(testing::QueryRows(db, "SELECT count(*) FROM runs WHERE solver_status IS NULL"),
+            std::vector<std::string>{"4"});
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT json_extract(\"controller\", '$.plugin'), "
+                               "\"instance.alpha_deg\", steps FROM experiment_1 ORDER BY "
+                               "point_index"),
+            testing::QueryRows(db,
+                               "SELECT json_extract(params_json, '$.controller.plugin'), "
+                               "json_extract(params_json, '$.instance.alpha_deg'), steps FROM "
+                               "runs ORDER BY point_index"));
+}
+
 TEST(SceneDb, ADbOfSchemaTwoIsReadAsItIs) {
   const std::string dir = Dir("read");
   const std::string db = VersionTwoDb(dir, "old.db");

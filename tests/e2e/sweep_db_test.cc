@@ -103,6 +103,78 @@ TEST(SweepDb, ExperimentsCarryProvenanceAndAreAppendedNeverOverwritten) {
   EXPECT_EQ(Query(db, "SELECT count(*) FROM plugins WHERE length(sha256) != 64")[0], "0");
 }
 
+// --sweep gives the rows the same axes give in [sweep], bit for bit; the experiment stores its
+// --sweep arguments, --tag and --note, when it finished and how long it ran, and the engine's
+// commit; its view has every swept key as a column beside each run's outcome.
+TEST(SweepDb, CommandLineSweepsStoreTheRowsOfTheSameAxesInTheFileAndAView) {
+  const char* base = R"(name = "small"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg2"
+[solver]
+plugin = "chen_optimal"
+[instance]
+alpha_deg = 1
+)";
+  const std::string file = WriteFile("small.toml", kSweep);
+  const std::string plain = WriteFile("plain.toml", base);
+  const std::string db_file = (Dir() / "in-file.db").string();
+  const std::string db_cli = (Dir() / "on-command-line.db").string();
+  fs::remove(db_file);
+  fs::remove(db_cli);
+  ASSERT_EQ(Ladder({"run", file, "--db", db_file, "--quiet"}).exit_code, 0);
+  const CliResult r =
+      Ladder({"run", plain, "--db", db_cli, "--quiet", "--sweep", "instance.L=200,400", "--sweep",
+              "instance.alpha_deg=1:41:10", "--sweep",
+              "controller={ plugin = \"alg1\", s = 3 },{ plugin = \"alg2\", c = 0.5 }", "--tag",
+              "pilot", "--note", "first look at ALG1 against ALG2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string rows =
+      std::string("SELECT point_index, ") + kRowColumns + " FROM runs ORDER BY point_index";
+  EXPECT_EQ(Query(db_cli, rows), Query(db_file, rows));
+  EXPECT_EQ(Query(db_cli, "SELECT count(*) FROM runs"), std::vector<std::string>{"20"});
+  const std::vector<std::string> e =
+      Query(db_cli,
+            "SELECT sweeps, tag, note, status, finished_at >= created_at, elapsed_s > 0, "
+            "length(git_commit), git_dirty IN (0, 1) FROM experiments");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0],
+            "[\"instance.L=200,400\",\"instance.alpha_deg=1:41:10\",\"controller={ plugin = "
+            "\\\"alg1\\\", s = 3 },{ plugin = \\\"alg2\\\", c = 0.5 }\"]|pilot|first look at ALG1 "
+            "against ALG2|done|1|1|40|1");
+  // Without --sweep, --tag and --note: the columns say so.
+  EXPECT_EQ(Query(db_file, "SELECT sweeps, tag IS NULL, note IS NULL FROM experiments"),
+            std::vector<std::string>{"[]|1|1"});
+  // The view: a row per run, the swept keys as columns, the outcome beside them.
+  EXPECT_EQ(Query(db_cli,
+                  "SELECT \"instance.L\", \"instance.alpha_deg\", json_extract(controller_1, "
+                  "'$.plugin'), status, solver_status, final_error <= 0.5, wall_s >= 0 FROM "
+                  "(SELECT *, \"controller\" AS controller_1 FROM experiment_1) ORDER BY "
+                  "point_index LIMIT 2"),
+            (std::vector<std::string>{"200.0|1.0|alg1|reached|theorem2|1|1",
+                                      "200.0|11.0|alg1|reached|theorem2|1|1"}));
+  EXPECT_EQ(Query(db_cli, "SELECT count(*) FROM experiment_1"), std::vector<std::string>{"20"});
+  // The file's view is the same (but for the wall times).
+  const std::string view =
+      "SELECT run_id, point_index, point_key, \"controller\", \"instance.L\", "
+      "\"instance.alpha_deg\", status, steps, ratio, solver_status, final_error, final_error_a, "
+      "final_error_b, max_sigma FROM experiment_1 ORDER BY point_index";
+  EXPECT_EQ(Query(db_cli, view), Query(db_file, view));
+  // --resume needs the same --sweep arguments (they are the experiment's inputs).
+  const CliResult other =
+      Ladder({"run", plain, "--db", db_cli, "--resume", "--sweep", "instance.L=200,400,600"});
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("--resume: the config and its --set overrides differ"),
+            std::string::npos)
+      << other.err;
+  // --tag on a run that stores nothing is refused.
+  const CliResult single = Ladder({"run", plain, "--tag", "x"});
+  EXPECT_EQ(single.exit_code, 2);
+  EXPECT_NE(single.err.find("--tag labels a sweep's experiment in a results DB"), std::string::npos)
+      << single.err;
+}
+
 TEST(SweepDb, BadDbPathsAreRefusedAndExistingFilesAreLeftAlone) {
   const std::string config = WriteFile("small.toml", kSweep);
   CliResult r = Ladder({"run", config, "--db", (Dir() / "no/such/folder/x.db").string()});

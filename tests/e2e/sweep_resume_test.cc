@@ -378,6 +378,48 @@ TEST(Shards, SeveralProcessesThenMergeGiveTheSingleMachineDb) {
             QueryRows(single, "SELECT kind, name, sha256 FROM plugins ORDER BY kind, name"));
 }
 
+// Shards of a sweep given on the command line merge into its experiment: its --sweep arguments,
+// tag and note, its view with the swept keys, and the shards' elapsed times summed.
+TEST(Shards, MergedShardsOfACommandLineSweepKeepItsSweepsLabelsAndView) {
+  const std::string config = WriteFile("plain.toml", R"(name = "plain"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg2"
+[instance]
+L = 200
+alpha_deg = 1
+)");
+  const std::vector<std::string> sweep = {"--sweep", "instance.alpha_deg=1:41:10",
+                                          "--sweep", "controller.c=0.25,0.5",
+                                          "--tag",   "split",
+                                          "--note",  "two shards"};
+  std::vector<std::string> parts;
+  for (int i = 0; i < 2; ++i) {
+    parts.push_back(Fresh("cli-shard" + std::to_string(i) + ".db"));
+    std::vector<std::string> args = {
+        "run", config, "--db", parts.back(), "-q", "--shard", std::to_string(i) + "/2"};
+    args.insert(args.end(), sweep.begin(), sweep.end());
+    ASSERT_EQ(Ladder(args).exit_code, 0);
+  }
+  const std::string merged = Fresh("cli-merged.db");
+  const CliResult r = Ladder({"merge", merged, parts[0], parts[1]});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(QueryRows(merged,
+                      "SELECT sweeps, tag, note, status, finished_at IS NOT NULL FROM "
+                      "experiments"),
+            std::vector<std::string>{"[\"instance.alpha_deg=1:41:10\",\"controller.c=0.25,0.5\"]|"
+                                     "split|two shards|done|1"});
+  const double a = std::stod(QueryRows(parts[0], "SELECT elapsed_s FROM experiments")[0]);
+  const double b = std::stod(QueryRows(parts[1], "SELECT elapsed_s FROM experiments")[0]);
+  EXPECT_NEAR(std::stod(QueryRows(merged, "SELECT elapsed_s FROM experiments")[0]), a + b,
+              1e-9 * (a + b));
+  EXPECT_EQ(QueryRows(merged,
+                      "SELECT count(*), count(DISTINCT \"controller.c\"), count(DISTINCT "
+                      "\"instance.alpha_deg\") FROM experiment_1"),
+            std::vector<std::string>{"10|2|5"});
+}
+
 // configs/slurm/paper-array.sbatch as a job array would run it (the Slurm variables set by hand,
 // three tasks at once), on a small config, then merged.
 TEST(Shards, TheSlurmArrayScriptRunsShardsThatMergeIntoTheSingleRun) {
