@@ -13,6 +13,12 @@
 // then bracket T* that closely, if the NLP's optimum is global. The gap falls as 1 / N^2, so each
 // refinement goes straight to the N it predicts (with a margin), warm started from the last
 // solution's poses and multipliers.
+//
+// With accelerations (Problem::accel, docs/collocation.md "Acceleration bounds"), the state is the
+// pose and its rate at the nodes, the pose's acceleration constant on each interval, the payload
+// at rest at both ends; speeds are bounded at the nodes and accelerations at both ends of every
+// interval. The motion the NLP finds is checked densely with a bound on its curvature between the
+// samples and slowed down uniformly where it is needed: its time is always a real motion's.
 #ifndef LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
 #define LADDER_PLUGINS_SOLVERS_COLLOCATION_COLLOCATION_MATH_H_
 
@@ -26,7 +32,9 @@ namespace ladder::collocation {
 struct Problem {
   std::vector<Vec2> body;     ///< q_i, the attachment points in the payload's frame
   std::vector<double> speed;  ///< v_i > 0
-  Pose start, goal;           ///< the payload's poses (theta in radians)
+  /// a_i > 0, +infinity for a robot without a bound; empty: no robot has one (speeds only)
+  std::vector<double> accel;
+  Pose start, goal;  ///< the payload's poses (theta in radians)
 };
 
 struct Options {
@@ -50,10 +58,16 @@ struct Result {
   std::string message;            ///< the mesh, the gap, and Ipopt's reason where a solve failed
   std::vector<Pose> path;         ///< the poses at the last mesh's nodes
   std::vector<double> node_time;  ///< the time at each node of the feasible motion
+  /// With accelerations only (empty otherwise): at each node, the velocity of `pivot` and the
+  /// payload's rate of turn. Between two nodes the pivot's position and theta are quadratic in
+  /// time (constant accelerations), the motion PoseAt follows.
+  std::vector<Pose> rate;
+  Vec2 pivot = Vec2::Zero();  ///< a point of the payload's frame (its attachment points' centroid)
 };
 
 /// Solves `problem`. Never throws for a well-formed problem (at least two points, positive
-/// speeds); @throws std::invalid_argument otherwise.
+/// speeds, accelerations either none or one per robot, each positive or +infinity);
+/// @throws std::invalid_argument otherwise. With no finite acceleration, the speeds-only problem.
 Result Solve(const Problem& problem, const Options& options);
 
 /// The time of the feasible motion through the poses of `path`: between two nodes the payload
@@ -71,6 +85,18 @@ double ArcPerChord(double dtheta);
 Pose Interpolate(const Pose& from, const Pose& to, double u);
 
 const char* StatusName(Status status);
+
+/// The payload's pose at time t (clamped to [0, r.time]) of an accelerated motion (r.rate not
+/// empty): constant accelerations of the pivot and of theta between two nodes.
+Pose PoseAt(const Result& r, double t);
+
+/// For tests: the largest relative error of the accelerated transcription's exact Jacobian and
+/// Hessian of the Lagrangian against central finite differences, at a random point (from `seed`)
+/// on `intervals` intervals of `problem` (which must have accelerations).
+struct DerivativeErrors {
+  double jacobian = 0.0, hessian = 0.0;
+};
+DerivativeErrors CheckAcceleratedDerivatives(const Problem& problem, int intervals, unsigned seed);
 
 }  // namespace ladder::collocation
 

@@ -16,11 +16,19 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The motion found, sampled every `dt` from 0 to its time (which is always the last sample).
+// The motion found, sampled every `dt` from 0 to its time (which is always the last sample):
+// along the constant-rate turns between the nodes, or with accelerations (r.rate given) along the
+// constant accelerations between them (PoseAt).
 template <class Emit>
 void Sample(const Problem& problem, const Result& r, double dt, const Emit& emit) {
   std::vector<Vec2> positions(problem.body.size());
   const auto at = [&](double t) {
+    if (!r.rate.empty()) {
+      const Pose pose = PoseAt(r, t);
+      for (size_t i = 0; i < problem.body.size(); ++i) positions[i] = Place(pose, problem.body[i]);
+      emit(t, positions);
+      return;
+    }
     const auto upper = std::upper_bound(r.node_time.begin(), r.node_time.end(), t);
     const size_t k = std::min<size_t>(std::max<ptrdiff_t>(upper - r.node_time.begin(), 1) - 1,
                                       r.path.size() - 2);
@@ -47,8 +55,8 @@ class CollocationSolver {
   static constexpr const char* kName = "collocation";
   static constexpr const char* kVersion = "1.0.0";
   static constexpr const char* kDescription =
-      "Minimum-time motion of a payload carried by n robots of any speeds, direct transcription "
-      "on Ipopt with mesh refinement; no obstacles";
+      "Minimum-time motion of a payload carried by n robots of any speeds (and accelerations, "
+      "from rest to rest), direct transcription on Ipopt with mesh refinement; no obstacles";
   static constexpr uint32_t kSceneSupport = LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS;
   static constexpr ParamSpec kParams[] = {
       DoubleParam("tolerance", 1e-4, 1e-7, 1e-1,
@@ -102,17 +110,22 @@ class CollocationSolver {
     Problem p;
     for (size_t i = 0; i < scene.robot_count(); ++i) {
       const RobotSpec robot = scene.robot(i);
-      if (std::isfinite(robot.max_accel)) {
+      // +infinity: no bound (the scene gives none); a bound must be positive.
+      if (!(robot.max_accel > 0.0)) {
         Solution out;
         out.status = LADDER_SOLUTION_UNSOLVED;
         out.optimal_time = kNaN;
-        out.message = "unsolved: robot " + std::to_string(i) +
-                      " has a max acceleration, and collocation bounds speeds only; its time "
-                      "would not be the optimum of these robots";
+        out.message = "unsolved: robot " + std::to_string(i) + "'s max acceleration (" +
+                      std::to_string(robot.max_accel) + ") is not positive";
         return out;
       }
       p.body.push_back(scene.attachment(i));
       p.speed.push_back(robot.max_speed);
+      p.accel.push_back(robot.max_accel);
+    }
+    // Robots without a bound are unbounded; with none at all, the speeds-only problem.
+    if (std::none_of(p.accel.begin(), p.accel.end(), [](double a) { return std::isfinite(a); })) {
+      p.accel.clear();
     }
     p.start = scene.start_pose();
     p.goal = scene.goal_pose();
