@@ -82,6 +82,28 @@ BENCHMARK(BM_Paper)
     ->ArgNames({"L", "alpha"})
     ->ArgsProduct({{200, 400, 800, 1600}, {1, 10, 45}})
     ->Unit(benchmark::kMillisecond);
+// With accelerations (v = 1, a = accel_x1000 / 1000), L = 400, alpha = 45, from rest to rest
+// (not named Paper: collocation_bench_smoke runs the Paper cases only).
+void BM_Accelerated(benchmark::State& state) {
+  Problem p = Paper(400, 45);
+  p.accel.assign(2, static_cast<double>(state.range(0)) / 1000.0);
+  Result r;
+  for (auto _ : state) {
+    r = Solve(p, Options{});
+    benchmark::DoNotOptimize(r);  // (r.time itself read back wrong after the loop)
+  }
+  if (r.status == Status::kFailed) state.SkipWithError(r.message.c_str());
+  Report(state, r);
+  state.counters["motion_time"] = r.time;
+}
+
+BENCHMARK(BM_Accelerated)
+    ->ArgName("accel_x1000")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_Random)->ArgName("instances")->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

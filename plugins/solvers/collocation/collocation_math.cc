@@ -1160,7 +1160,7 @@ std::vector<double> GradedMesh(int intervals, double first) {
     near_end.push_back(x);
   }
   s.push_back(0.0);
-  for (auto it = near_end.rbegin(); it != near_end.rend(); ++it) s.push_back(*it);
+  s.insert(s.end(), near_end.rbegin(), near_end.rend());
   for (int k = 1; k < intervals; ++k) s.push_back(static_cast<double>(k) / intervals);
   for (double x : near_end) s.push_back(1.0 - x);
   s.push_back(1.0);

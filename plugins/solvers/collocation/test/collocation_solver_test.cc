@@ -191,14 +191,84 @@ TEST(CollocationSolver, AnNGonOfUnequalRobotsTurnsAboveItsBoundAndStaysRigid) {
   }
 }
 
-TEST(CollocationSolver, RobotsWithAMaxAccelerationAreRefusedWithTheReason) {
+// A max acceleration on one robot (the others unbounded) is solved from rest to rest: above the
+// speeds-only time, never below the rigorous bound.
+TEST(CollocationSolver, RobotsWithAMaxAccelerationAreSolvedFromRestToRest) {
   Scene s = Pentagon(1.0, Vec2(100, 0), 1.0);
-  s.robots[3].max_accel = 0.5;
-  const ReferenceResult r =
+  const ReferenceResult speeds =
       SolveSceneReference(Collocation(), testing::ParamVector(Collocation(), {}), s);
-  EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.status, LADDER_SOLUTION_UNSOLVED);
-  EXPECT_NE(r.message.find("robot 3 has a max acceleration"), std::string::npos) << r.message;
+  ASSERT_TRUE(speeds.ok) << speeds.message;
+  s.robots[3].max_accel = 0.5;
+  const ReferenceResult r = SolveSceneReference(
+      Collocation(), testing::ParamVector(Collocation(), {{"tolerance", 1e-3}}), s);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NE(r.status, LADDER_SOLUTION_UNSOLVED);
+  EXPECT_GE(r.optimal_time, r.lower_bound);
+  EXPECT_GE(r.optimal_time, speeds.optimal_time * (1 - 1e-4)) << r.message;
+  // Robot 3 alone, from rest to rest over its distance at speed 1 and acceleration 0.5.
+  const double d = (s.goal[3] - s.start[3]).norm();
+  const double alone = d >= 1 / 0.5 ? d + 1 / 0.5 : 2 * std::sqrt(d / 0.5);
+  EXPECT_GE(r.lower_bound, alone * (1 - 1e-12));
+}
+
+TEST(CollocationSolver, NonPositiveOrNaNAccelerationsAreRefusedWithTheReason) {
+  for (const double a : {0.0, -2.0, std::nan("")}) {
+    Scene s = Pentagon(1.0, Vec2(100, 0), 1.0);
+    s.robots[2].max_accel = a;
+    const ReferenceResult r =
+        SolveSceneReference(Collocation(), testing::ParamVector(Collocation(), {}), s);
+    EXPECT_FALSE(r.ok) << a;
+    EXPECT_EQ(r.status, LADDER_SOLUTION_UNSOLVED);
+    EXPECT_NE(r.message.find("robot 2's max acceleration"), std::string::npos) << r.message;
+  }
+}
+
+// The sampled motion with accelerations: from rest at the start to rest at the goal in its time,
+// the payload rigid, every robot within its speed and (second differences) its acceleration.
+TEST(CollocationSolver, ItsAcceleratedSampledMotionKeepsEveryBound) {
+  Scene s = Pentagon(1.2, Vec2(150, 40), 0.6);
+  for (size_t i = 0; i < s.robots.size(); ++i) s.robots[i].max_accel = i == 1 ? 0.02 : 0.05;
+  const double dt = 0.05;
+  const ReferenceResult r = SolveSceneReference(
+      Collocation(), testing::ParamVector(Collocation(), {{"tolerance", 1e-3}}), s, dt);
+  ASSERT_TRUE(r.ok) << r.message;
+  const std::vector<SceneReferenceSample>& x = r.scene_trajectory;
+  ASSERT_GT(x.size(), 100u);
+  EXPECT_EQ(x.front().t, 0.0);
+  EXPECT_NEAR(x.back().t, r.optimal_time, 1e-9 * r.optimal_time);
+  const size_t n = s.robots.size();
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_LT((x.front().positions[i] - s.start[i]).norm(), 1e-9);
+    EXPECT_LT((x.back().positions[i] - s.goal[i]).norm(), 1e-6);
+  }
+  // Slack: 1e-6 relative, and the rounding of a second difference (1e-12 of the positions over
+  // dt^2).
+  constexpr double kSlack = 1e-6;
+  for (size_t k = 1; k + 1 < x.size(); ++k) {
+    const double h0 = x[k].t - x[k - 1].t, h1 = x[k + 1].t - x[k].t;
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        EXPECT_NEAR((x[k].positions[i] - x[k].positions[j]).norm(),
+                    (s.attachment[i] - s.attachment[j]).norm(), 1e-9);
+      }
+      const Vec2 v0 = (x[k].positions[i] - x[k - 1].positions[i]) / h0;
+      const Vec2 v1 = (x[k + 1].positions[i] - x[k].positions[i]) / h1;
+      EXPECT_LE(v0.norm(), s.robots[i].max_speed * (1 + kSlack)) << k << " " << i;
+      if (h0 > dt / 2 && h1 > dt / 2) {  // not the short last step
+        EXPECT_LE((v1 - v0).norm() / ((h0 + h1) / 2),
+                  s.robots[i].max_accel * (1 + kSlack) + 1e-12 * 300 / (dt * dt))
+            << k << " " << i;
+      }
+    }
+  }
+  // At rest at both ends: the first and last steps move by at most a dt^2 / 2.
+  for (size_t i = 0; i < n; ++i) {
+    const double a = s.robots[i].max_accel;
+    EXPECT_LE((x[1].positions[i] - x[0].positions[i]).norm(), a * dt * dt / 2 * (1 + kSlack));
+    const double last = x.back().t - x[x.size() - 2].t;
+    EXPECT_LE((x.back().positions[i] - x[x.size() - 2].positions[i]).norm(),
+              a * last * last / 2 * (1 + kSlack) + 1e-9);
+  }
 }
 
 TEST(CollocationSolver, AMotionOfTheWholeInstanceChangesNothing) {
