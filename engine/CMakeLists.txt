@@ -68,13 +68,24 @@ target_link_libraries(ladder_engine
   PRIVATE tomlplusplus::tomlplusplus SQLite::SQLite3 TBB::tbb ${CMAKE_DL_LIBS})
 
 add_executable(ladder cli/main.cc cli/commands.cc cli/keys_command.cc cli/new_plugin.cc
-                      cli/reports_loader.cc)
+                      cli/reports_loader.cc cli/shell_docs.cc)
 # No OpenCV here: `report` and `render` load the reports module (reports/module) when they run,
 # so every other command starts without its libraries (docs/design.md). Building ladder builds
 # the module too.
 target_link_libraries(ladder PRIVATE ladder_engine ladder_reports_module_api CLI11::CLI11
                       ${CMAKE_DL_LIBS})
 add_dependencies(ladder ladder_reports_module)
+# The man page, made by ladder itself from its command line (so it cannot drift from it), and
+# installed with it.
+set(LADDER_MAN_PAGE ${PROJECT_BINARY_DIR}/share/man/man1/ladder.1)
+add_custom_command(OUTPUT ${LADDER_MAN_PAGE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/man/man1
+  COMMAND $<TARGET_FILE:ladder> manpage -o ${LADDER_MAN_PAGE}
+  DEPENDS ladder
+  COMMENT "Writing the man page ladder(1)"
+  VERBATIM)
+add_custom_target(ladder_man_page ALL DEPENDS ${LADDER_MAN_PAGE})
+install(FILES ${LADDER_MAN_PAGE} DESTINATION share/man/man1)
 
 # Test support shared by the engine's, the plugins' and the end-to-end tests.
 if(LADDER_BUILD_TESTS)

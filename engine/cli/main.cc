@@ -4,6 +4,7 @@
 #include <charconv>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 
 #include "commands.h"
 #include "error.h"
+#include "shell_docs.h"
 #include "ladder/plugin_abi.h"
 #include "version.h"
 
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) must fail the write with an error the results DB reports
   // ("disk full", rows stored so far intact), not kill the process with SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);
-  CLI::App app{"ladder: experiments with two omnidirectional robots carrying a ladder", "ladder"};
+  CLI::App app{"ladder: experiments with omnidirectional robots carrying a ladder or another payload",
+               "ladder"};
   app.require_subcommand(0, 1);
   app.fallthrough();
   ladder::GlobalOptions global;
@@ -222,6 +225,17 @@ int main(int argc, char** argv) {
   render->add_option("--seconds", render_options.seconds, "Length of an animation (10)")
       ->type_name("S");
 
+  std::string completion_shell;
+  CLI::App* completion = app.add_subcommand(
+      "completion", "Print the shell's completion script: source <(ladder completion bash)");
+  completion->add_option("shell", completion_shell, "bash, zsh or fish")
+      ->required()
+      ->type_name("SHELL");
+  std::string manpage_out;
+  CLI::App* manpage =
+      app.add_subcommand("manpage", "Print the man page ladder(1) (man -l <(ladder manpage))");
+  manpage->add_option("-o,--out", manpage_out, "Write it to this file instead")->type_name("FILE");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -248,6 +262,24 @@ int main(int argc, char** argv) {
     if (migrate->parsed()) return ladder::RunMigrateCommand(migrate_options);
     if (report->parsed()) return ladder::RunReportCommand(report_options);
     if (render->parsed()) return ladder::RunRenderCommand(render_options);
+    if (completion->parsed()) {
+      std::cout << ladder::CompletionScript(app, completion_shell);
+      return 0;
+    }
+    if (manpage->parsed()) {
+      const std::string page = ladder::ManPage(app, LADDER_VERSION);
+      if (manpage_out.empty()) {
+        std::cout << page;
+        return 0;
+      }
+      std::ofstream out(manpage_out, std::ios::binary);
+      out << page;
+      if (!out.flush()) {
+        throw ladder::InputError("manpage: cannot write '" + manpage_out +
+                                 "'; check the folder exists and is writable");
+      }
+      return 0;
+    }
     std::cout << app.help();
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const ladder::Error& e) {

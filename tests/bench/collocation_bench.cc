@@ -90,7 +90,7 @@ void BM_Accelerated(benchmark::State& state) {
   Result r;
   for (auto _ : state) {
     r = Solve(p, Options{});
-    benchmark::DoNotOptimize(r);  // (r.time itself read back wrong after the loop)
+    benchmark::DoNotOptimize(r);
   }
   if (r.status == Status::kFailed) state.SkipWithError(r.message.c_str());
   Report(state, r);

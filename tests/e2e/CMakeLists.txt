@@ -250,3 +250,13 @@ add_dependencies(capabilities_cli_test ladder ladder_reports_module ladder_plugi
                  ladder_plugin_alg3 ladder_plugin_pacer ladder_plugin_ideal_spring
                  ladder_plugin_collocation)
 gtest_discover_tests(capabilities_cli_test PROPERTIES TIMEOUT 300)
+
+# Shell completion (bash, zsh, fish, each in the real shell where installed) and the man page,
+# both made from the command line's own definition; the user guide's synopsis.
+add_executable(shell_docs_test shell_docs_test.cc)
+target_link_libraries(shell_docs_test PRIVATE ladder_testing)
+target_compile_definitions(shell_docs_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LADDER_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(shell_docs_test ladder ladder_man_page)
+gtest_discover_tests(shell_docs_test PROPERTIES TIMEOUT 120)
