@@ -250,3 +250,15 @@ add_dependencies(capabilities_cli_test ladder ladder_reports_module ladder_plugi
                  ladder_plugin_alg3 ladder_plugin_pacer ladder_plugin_ideal_spring
                  ladder_plugin_collocation)
 gtest_discover_tests(capabilities_cli_test PROPERTIES TIMEOUT 300)
+
+# configs/slurm/paper-array.sbatch on a real one-node Slurm cluster that the test starts on this
+# machine (munged, slurmctld and slurmd configured in a scratch folder): its shards merged equal
+# the single-process run, a failed task fails. Named slurm.*; skipped without root or without the
+# packages (scripts/deps installs them).
+add_executable(slurm_cluster_test slurm_cluster_test.cc)
+target_link_libraries(slurm_cluster_test PRIVATE ladder_testing SQLite::SQLite3)
+target_compile_definitions(slurm_cluster_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(slurm_cluster_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+                 ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
+gtest_discover_tests(slurm_cluster_test TEST_PREFIX "slurm." PROPERTIES TIMEOUT 300 LABELS slurm)
