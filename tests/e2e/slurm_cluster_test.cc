@@ -4,13 +4,12 @@
 // or changed. The array's shards, merged by a job that waits for them (afterok, as
 // docs/results-db.md shows), equal the single-process run row for row; a failed task is seen as
 // failed and its merge never starts. Skipped, with the reason, without root or without the
-// packages (scripts/deps installs them); every daemon is stopped when a test ends, whatever its
-// outcome, and dies with the test process if that is killed.
+// packages (scripts/deps installs them). When a test ends, whatever its outcome, its jobs are
+// cancelled and its daemons stopped; if the test process is killed, they are killed after it.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -18,7 +17,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -59,6 +60,20 @@ const char* const kTrajectoryRows =
 const char* const kOptimalRows =
     "SELECT r.point_index, o.t, o.ax, o.ay, o.bx, o.by FROM optimal_trajectories o "
     "JOIN runs r ON r.id = o.run_id ORDER BY r.point_index, o.t";
+
+// Expects the rows of `sql` in `db` to be those in `expected_db`, in order; on a difference, says
+// where it is rather than printing thousands of rows.
+void ExpectSameRows(const std::string& expected_db, const std::string& db, const char* sql) {
+  const std::vector<std::string> expected = QueryRows(expected_db, sql);
+  const std::vector<std::string> got = QueryRows(db, sql);
+  EXPECT_EQ(got.size(), expected.size()) << "rows of " << sql;
+  const auto [e, g] = std::mismatch(expected.begin(), expected.end(), got.begin(), got.end());
+  if (e != expected.end() || g != got.end()) {
+    ADD_FAILURE() << "first difference at row " << (e - expected.begin()) << " of " << sql
+                  << "\n  expected: " << (e != expected.end() ? *e : "(no row)")
+                  << "\n  got:      " << (g != got.end() ? *g : "(no row)");
+  }
+}
 
 CliResult Shell(const std::string& script) {
   return testing::RunProgram("/bin/sh", {"-c", script});
@@ -114,8 +129,56 @@ int FreePort() {
   return port;
 }
 
+// Kills (SIGKILL) every process but this one whose environment has `variable`, e.g.
+// "SLURM_CONF=<scratch>/slurm.conf": what a cluster of this test left, the job steps slurmd
+// started (slurmstepd detaches from it, and outlives it) and their jobs. Returns how many.
+int KillProcessesWith(const std::string& variable) {
+  int killed = 0;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = std::stoi(name);
+    if (pid == getpid()) continue;
+    const std::string environment = testing::ReadWholeFile(entry.path().string() + "/environ");
+    std::istringstream entries(environment);
+    for (std::string e; std::getline(entries, e, '\0');) {
+      if (e == variable) {
+        killed += kill(pid, SIGKILL) == 0 ? 1 : 0;
+        break;
+      }
+    }
+  }
+  return killed;
+}
+
+// Starts a watchdog for when this process is killed (at ctest's timeout, say) and no destructor
+// runs: the daemons die with it (Daemon), but job steps already started would stay. The watchdog
+// is outside this process's tree (ctest kills that tree), waits until this process has ended,
+// however it ended, and then kills what still has `variable` in its environment.
+void StartWatchdog(const std::string& variable) {
+  int fds[2];
+  // The write end stays open in this process only (close-on-exec), until it ends.
+  if (pipe2(fds, O_CLOEXEC) != 0) return;
+  const pid_t child = fork();
+  if (child == 0) {
+    if (fork() != 0) _exit(0);  // the grandchild, a child of init from now on
+    setsid();
+    close(fds[1]);
+    const int null = open("/dev/null", O_RDWR);
+    for (int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) dup2(null, fd);
+    char byte = 0;
+    while (read(fds[0], &byte, 1) < 0 && errno == EINTR) {
+    }
+    KillProcessesWith(variable);
+    _exit(0);
+  }
+  close(fds[0]);
+  if (child > 0) waitpid(child, nullptr, 0);
+}
+
 // A daemon run in the foreground as a child of this process, its output in `log`. It gets SIGKILL
-// if this process dies first (a test killed at ctest's timeout leaves nothing running); Stop(),
+// if this process dies first (a test killed at ctest's timeout leaves no daemon running); Stop(),
 // or the destructor, ends it with SIGTERM, then SIGKILL after 10 s.
 class Daemon {
  public:
@@ -222,12 +285,16 @@ class Cluster {
     for (Daemon* d : {node_.get(), controller_.get(), munge_.get()}) {
       if (d != nullptr) d->Stop();
     }
+    if (!conf_.empty()) {
+      if (const int left = KillProcessesWith("SLURM_CONF=" + conf_); left > 0) {
+        std::cout << "killed " << left << " processes the cluster left (job steps)\n";
+      }
+    }
   }
 
   // Starts the three daemons and waits (at most 30 s) for the node to be idle. Fails the test
   // and returns false if any of them does not come up.
   bool Start() {
-    std::error_code ec;
     // munged wants the folders on its socket's path searchable by everyone.
     fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                               fs::perms::others_read | fs::perms::others_exec);
@@ -243,6 +310,8 @@ class Cluster {
       ADD_FAILURE() << "cannot write a munge key in " << dir_;
       return false;
     }
+    // --force: run even where munged finds the scratch folder's path less safe than it would like
+    // (a TMPDIR writable by a group, say); the key is this test's own.
     munge_ = std::make_unique<Daemon>(
         "munged",
         std::vector<std::string>{"munged", "--foreground", "--force", "--socket=" + socket,
@@ -253,7 +322,7 @@ class Cluster {
         (dir_ / "munged.out").string());
     if (!WaitFor([&] { return fs::exists(socket) || !munge_->Running(); }, seconds(10)) ||
         !munge_->Running()) {
-      ADD_FAILURE() << "munged did not start";
+      ADD_FAILURE() << "munged did not start" << (munge_->Running() ? "" : ": " + munge_->ended());
       return false;
     }
 
@@ -266,42 +335,44 @@ class Cluster {
     int node_port = FreePort();
     while (node_port == controller_port) node_port = FreePort();
     const int cpus = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-    const fs::path conf = dir_ / "slurm.conf";
-    testing::WriteTextFile(
-        dir_.string(), "slurm.conf",
-        "ClusterName=ladder-test\n"
-        "SlurmctldHost=" +
-            host_ + "(127.0.0.1)\n" + "SlurmctldPort=" + std::to_string(controller_port) + "\n" +
-            "SlurmdPort=" + std::to_string(node_port) + "\n" +
-            "SlurmUser=root\n"
-            "SlurmdUser=root\n"
-            "AuthType=auth/munge\n"
-            "CredType=cred/munge\n"
-            "AuthInfo=socket=" +
-            socket + "\n" + "StateSaveLocation=" + (dir_ / "state").string() + "\n" +
-            "SlurmdSpoolDir=" + (dir_ / "spool").string() + "\n" +
-            "SlurmctldPidFile=" + (dir_ / "slurmctld.pid").string() + "\n" +
-            "SlurmdPidFile=" + (dir_ / "slurmd.pid").string() + "\n" +
-            "ProctrackType=proctrack/linuxproc\n"
-            "TaskPlugin=task/none\n"
-            "JobAcctGatherType=jobacct_gather/none\n"
-            "AccountingStorageType=accounting_storage/none\n"
-            "JobCompType=jobcomp/none\n"
-            "MpiDefault=none\n"
-            "SwitchType=switch/none\n"
-            // Several tasks share the node's CPUs, one each.
-            "SelectType=select/cons_tres\n"
-            "SelectTypeParameters=CR_CPU\n"
-            // The node as configured here, whatever its sockets and cores are.
-            "SlurmdParameters=config_overrides\n"
-            "ReturnToService=2\n"
-            // Finished jobs stay known (scontrol show job) for 10 minutes.
-            "MinJobAge=600\n"
-            "NodeName=" +
-            host_ + " NodeAddr=127.0.0.1 CPUs=" + std::to_string(cpus) +
-            " RealMemory=1000 State=UNKNOWN\n" + "PartitionName=test Nodes=" + host_ +
-            " Default=YES MaxTime=INFINITE State=UP\n");
-    setenv("SLURM_CONF", conf.c_str(), 1);
+    std::ostringstream conf;
+    conf << "ClusterName=ladder-test\n"
+         << "SlurmctldHost=" << host_ << "(127.0.0.1)\n"
+         << "SlurmctldPort=" << controller_port << "\n"
+         << "SlurmdPort=" << node_port << "\n"
+         << "SlurmUser=root\n"
+         << "SlurmdUser=root\n"
+         << "AuthType=auth/munge\n"
+         << "CredType=cred/munge\n"
+         << "AuthInfo=socket=" << socket << "\n"
+         << "StateSaveLocation=" << (dir_ / "state").string() << "\n"
+         << "SlurmdSpoolDir=" << (dir_ / "spool").string() << "\n"
+         << "SlurmctldPidFile=" << (dir_ / "slurmctld.pid").string() << "\n"
+         << "SlurmdPidFile=" << (dir_ / "slurmd.pid").string()
+         << "\n"
+         // No cgroups, no accounting database: what a machine without systemd has.
+         << "ProctrackType=proctrack/linuxproc\n"
+         << "TaskPlugin=task/none\n"
+         << "JobAcctGatherType=jobacct_gather/none\n"
+         << "AccountingStorageType=accounting_storage/none\n"
+         << "JobCompType=jobcomp/none\n"
+         << "MpiDefault=none\n"
+         << "SwitchType=switch/none\n"
+         // Several tasks share the node's CPUs, one each.
+         << "SelectType=select/cons_tres\n"
+         << "SelectTypeParameters=CR_CPU\n"
+         // The node as configured here, whatever its sockets and cores are.
+         << "SlurmdParameters=config_overrides\n"
+         << "ReturnToService=2\n"
+         // Finished jobs stay known (scontrol show job) for 10 minutes.
+         << "MinJobAge=600\n"
+         << "NodeName=" << host_ << " NodeAddr=127.0.0.1 CPUs=" << cpus
+         << " RealMemory=1000 State=UNKNOWN\n"
+         << "PartitionName=test Nodes=" << host_ << " Default=YES MaxTime=INFINITE State=UP\n";
+    const std::string conf_file = testing::WriteTextFile(dir_.string(), "slurm.conf", conf.str());
+    conf_ = conf_file;
+    StartWatchdog("SLURM_CONF=" + conf_);
+    setenv("SLURM_CONF", conf_file.c_str(), 1);
     controller_ = std::make_unique<Daemon>("slurmctld", std::vector<std::string>{"slurmctld", "-D"},
                                            (dir_ / "slurmctld.out").string());
     node_ =
@@ -315,7 +386,11 @@ class Cluster {
           return state == "idle\n";
         },
         seconds(30));
-    if (!controller_->Running() || !node_->Running() || !idle) {
+    if (const std::string stopped = Stopped(); !stopped.empty()) {
+      ADD_FAILURE() << stopped << " while the cluster started";
+      return false;
+    }
+    if (!idle) {
       ADD_FAILURE() << "the node is not idle after 30 s (sinfo says '" << state << "')";
       return false;
     }
@@ -327,7 +402,7 @@ class Cluster {
     std::vector<std::string> all = {"--parsable"};
     all.insert(all.end(), args.begin(), args.end());
     const CliResult r = Client("sbatch", all);
-    const std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
+    std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
     if (r.exit_code != 0 || id.empty()) {
       ADD_FAILURE() << "sbatch failed (" << r.exit_code << "): " << r.err;
       return "";
@@ -354,8 +429,8 @@ class Cluster {
           return r.exit_code == 0 && r.out.empty();
         },
         limit);
-    if (!controller_->Running() || !node_->Running()) {
-      ADD_FAILURE() << "a daemon stopped while job " << job << " ran";
+    if (const std::string stopped = Stopped(); !stopped.empty()) {
+      ADD_FAILURE() << stopped << " while job " << job << " ran";
       return false;
     }
     if (!done) {
@@ -366,17 +441,27 @@ class Cluster {
     return true;
   }
 
+  // Which of slurmctld and slurmd has ended, and how; "" if both run.
+  std::string Stopped() {
+    std::string stopped;
+    for (Daemon* d : {controller_.get(), node_.get()}) {
+      if (!d->Running()) stopped += (stopped.empty() ? "" : ", ") + d->name() + " " + d->ended();
+    }
+    return stopped;
+  }
+
   void PrintLogs() const {
     for (const Daemon* d : {munge_.get(), controller_.get(), node_.get()}) {
       if (d == nullptr) continue;
-      std::cout << "---- " << d->name() << " (" << d->log() << "), last lines:\n"
+      std::cout << "---- " << d->name() << " (" << (d->ended().empty() ? "running" : d->ended())
+                << "), the last lines of " << d->log() << ":\n"
                 << Shell("tail -n 30 " + ShellQuote(d->log())).out;
     }
   }
 
  private:
   fs::path dir_;
-  std::string host_;
+  std::string host_, conf_;
   std::unique_ptr<Daemon> munge_, controller_, node_;
   std::vector<std::string> jobs_;
 };
@@ -391,42 +476,45 @@ std::string LadderCommand(const std::vector<std::string>& args) {
   return command;
 }
 
-// The job's environment: this one, with the script's settings.
-std::string Export(const std::string& config, const fs::path& out_dir,
-                   const std::string& more = "") {
-  return "--export=ALL,LADDER=" LADDER_CLI ",CONFIG=" + config + ",OUT_DIR=" + out_dir.string() +
-         more;
+// `sbatch` arguments for the array script: tasks `array` (--array) of CONFIG `config` from the
+// project folder, into `shards` (OUT_DIR, with the task logs), the environment this one plus the
+// script's settings and `more`. The script's own #SBATCH settings are kept but for what this
+// node has: 1 CPU and 100 MB a task.
+std::vector<std::string> ArrayJob(const std::string& array, const std::string& config,
+                                  const fs::path& shards, const std::string& more = "") {
+  return {"--array=" + array,
+          "--cpus-per-task=1",
+          "--mem=100M",
+          std::string("--chdir=") + LADDER_SOURCE_DIR,
+          "--output=" + (shards / "slurm-%A_%a.out").string(),
+          std::string("--export=ALL,LADDER=") + LADDER_CLI + ",CONFIG=" + config +
+              ",OUT_DIR=" + shards.string() + more,
+          kScript};
 }
 
 int StoredRuns(const std::string& db) {
   return std::stoi(QueryRows(db, "SELECT count(*) FROM runs")[0]);
 }
 
-#define SKIP_WITHOUT_A_CLUSTER()                                \
-  do {                                                          \
-    if (const std::string why = WhyNoCluster(); !why.empty()) { \
-      GTEST_SKIP() << why;                                      \
-    }                                                           \
-  } while (false)
+// Skipped, with the reason, where a cluster cannot be started.
+class OneNodeCluster : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const std::string why = WhyNoCluster(); !why.empty()) GTEST_SKIP() << why;
+  }
+};
 
-// The documented use: an array of 3 shards of a small sweep from the project folder, and the
+// The documented use: an array of 3 shards of the paper's sweep from the project folder, and the
 // merge submitted after it with --dependency=afterok; the merged DB equals `ladder run` of the
 // whole sweep in one process. Then task 1 resubmitted alone with SHARDS=3 resumes its DB and runs
 // nothing again.
-TEST(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRun) {
-  SKIP_WITHOUT_A_CLUSTER();
+TEST_F(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRun) {
   const fs::path dir = Dir();
   Cluster cluster(dir);
   ASSERT_TRUE(cluster.Start());
   const fs::path shards = dir / "shards";
   fs::create_directories(shards);  // Slurm writes the task logs there before the script runs
-  // The script's own #SBATCH settings, but for what this node has: 1 CPU and 100 MB a task.
-  const std::vector<std::string> resources = {"--cpus-per-task=1", "--mem=100M",
-                                              "--chdir=" LADDER_SOURCE_DIR,
-                                              "--output=" + (shards / "slurm-%A_%a.out").string()};
-  std::vector<std::string> args = resources;
-  args.insert(args.end(), {"--array=0-2", Export(kConfig, shards), kScript});
-  const std::string array = cluster.Submit(args);
+  const std::string array = cluster.Submit(ArrayJob("0-2", kConfig, shards));
   ASSERT_FALSE(array.empty());
   const std::string merged = testing::FreshDbPath(dir.string(), "merged.db");
   const std::string merge = cluster.Submit(
@@ -438,7 +526,7 @@ TEST(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRu
   // The single-process run, while the cluster works.
   const std::string single = testing::FreshDbPath(dir.string(), "single.db");
   const CliResult s = testing::RunProgram(
-      LADDER_CLI, {"run", LADDER_SOURCE_DIR "/" + std::string(kConfig), "--db", single, "-q"});
+      LADDER_CLI, {"run", (fs::path(LADDER_SOURCE_DIR) / kConfig).string(), "--db", single, "-q"});
   ASSERT_EQ(s.exit_code, 0) << s.err;
 
   ASSERT_TRUE(cluster.WaitUntilDone(array, seconds(120)));
@@ -457,9 +545,9 @@ TEST(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRu
 
   EXPECT_EQ(StoredRuns(single), 10080);
   EXPECT_GT(std::stoi(QueryRows(single, "SELECT count(*) FROM trajectories")[0]), 0);
-  EXPECT_EQ(QueryRows(merged, kRunRows), QueryRows(single, kRunRows));
-  EXPECT_EQ(QueryRows(merged, kTrajectoryRows), QueryRows(single, kTrajectoryRows));
-  EXPECT_EQ(QueryRows(merged, kOptimalRows), QueryRows(single, kOptimalRows));
+  for (const char* rows : {kRunRows, kTrajectoryRows, kOptimalRows}) {
+    ExpectSameRows(single, merged, rows);
+  }
   EXPECT_EQ(QueryRows(merged, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
   EXPECT_EQ(QueryRows(merged, "SELECT status FROM experiments"), std::vector<std::string>{"done"});
 
@@ -467,9 +555,7 @@ TEST(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRu
   const std::string shard1 = (shards / "paper-1-of-3.db").string();
   const int before = StoredRuns(shard1);
   EXPECT_EQ(before, 10080 / 3);
-  args = resources;
-  args.insert(args.end(), {"--array=1", Export(kConfig, shards, ",SHARDS=3"), kScript});
-  const std::string again = cluster.Submit(args);
+  const std::string again = cluster.Submit(ArrayJob("1", kConfig, shards, ",SHARDS=3"));
   ASSERT_FALSE(again.empty());
   ASSERT_TRUE(cluster.WaitUntilDone(again, seconds(60)));
   const TaskState resumed = JobStates(again)["1"];
@@ -480,19 +566,15 @@ TEST(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRu
   EXPECT_FALSE(fs::exists(shards / "paper-0-of-1.db")) << "the resubmitted task was not shard 1/3";
 }
 
-// A task that fails (here: a config that does not exist) ends FAILED with ladder's exit code and
+// A task that fails (here: a config that does not exist) ends FAILED with a non-zero exit code and
 // its error in its log, and the merge waiting on the array with afterok never starts.
-TEST(OneNodeCluster, AFailedTaskIsAFailureAndItsMergeNeverStarts) {
-  SKIP_WITHOUT_A_CLUSTER();
+TEST_F(OneNodeCluster, AFailedTaskIsAFailureAndItsMergeNeverStarts) {
   const fs::path dir = Dir();
   Cluster cluster(dir);
   ASSERT_TRUE(cluster.Start());
   const fs::path shards = dir / "shards";
   fs::create_directories(shards);
-  const std::string array = cluster.Submit(
-      {"--array=0-1", "--cpus-per-task=1", "--mem=100M", "--chdir=" LADDER_SOURCE_DIR,
-       "--output=" + (shards / "slurm-%A_%a.out").string(),
-       Export("configs/no-such-config.toml", shards), kScript});
+  const std::string array = cluster.Submit(ArrayJob("0-1", "configs/no-such-config.toml", shards));
   ASSERT_FALSE(array.empty());
   const std::string marker = (dir / "merge-ran").string();
   const std::string merge = cluster.Submit({"--dependency=afterok:" + array, "--mem=100M",
