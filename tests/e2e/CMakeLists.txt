@@ -259,6 +259,6 @@ add_executable(slurm_cluster_test slurm_cluster_test.cc)
 target_link_libraries(slurm_cluster_test PRIVATE ladder_testing SQLite::SQLite3)
 target_compile_definitions(slurm_cluster_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(slurm_cluster_test ladder ladder_plugin_alg1 ladder_plugin_alg2
+add_dependencies(slurm_cluster_test ladder ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_alg3
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(slurm_cluster_test TEST_PREFIX "slurm." PROPERTIES TIMEOUT 300 LABELS slurm)

@@ -44,9 +44,10 @@ using testing::QueryRows;
 using testing::ShellQuote;
 
 const char* const kScript = LADDER_SOURCE_DIR "/configs/slurm/paper-array.sbatch";
-// The paper's sweep, the script's default (10080 points, some recorded: a second or two on one
-// thread), given as the script's documentation says: relative to the project folder.
-const char* const kConfig = "configs/paper.toml";
+// A shipped sweep of 2160 points, some recorded (trajectories and optimal motions): under a
+// second on one thread, a few seconds under the sanitizers. Given as the script's documentation
+// says: relative to the project folder.
+const char* const kConfig = "configs/alg3.toml";
 
 // Every run of a DB except its id, experiment, wall-clock time and host, in point order (as
 // Shards.TheSlurmArrayScriptRunsShardsThatMergeIntoTheSingleRun compares them).
@@ -504,7 +505,7 @@ class OneNodeCluster : public ::testing::Test {
   }
 };
 
-// The documented use: an array of 3 shards of the paper's sweep from the project folder, and the
+// The documented use: an array of 3 shards of a sweep from the project folder, and the
 // merge submitted after it with --dependency=afterok; the merged DB equals `ladder run` of the
 // whole sweep in one process. Then task 1 resubmitted alone with SHARDS=3 resumes its DB and runs
 // nothing again.
@@ -543,8 +544,10 @@ TEST_F(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcess
   ASSERT_EQ(merge_state.state, "COMPLETED")
       << testing::ReadWholeFile((dir / ("merge-" + merge + ".out")).string());
 
-  EXPECT_EQ(StoredRuns(single), 10080);
-  EXPECT_GT(std::stoi(QueryRows(single, "SELECT count(*) FROM trajectories")[0]), 0);
+  EXPECT_EQ(StoredRuns(single), 2160);
+  for (const char* recorded : {"trajectories", "optimal_trajectories"}) {
+    EXPECT_GT(std::stoi(QueryRows(single, std::string("SELECT count(*) FROM ") + recorded)[0]), 0);
+  }
   for (const char* rows : {kRunRows, kTrajectoryRows, kOptimalRows}) {
     ExpectSameRows(single, merged, rows);
   }
@@ -554,7 +557,7 @@ TEST_F(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcess
   // Task 1 resubmitted alone, the shard count given: it finds its DB and has nothing left to do.
   const std::string shard1 = (shards / "paper-1-of-3.db").string();
   const int before = StoredRuns(shard1);
-  EXPECT_EQ(before, 10080 / 3);
+  EXPECT_EQ(before, 2160 / 3);
   const std::string again = cluster.Submit(ArrayJob("1", kConfig, shards, ",SHARDS=3"));
   ASSERT_FALSE(again.empty());
   ASSERT_TRUE(cluster.WaitUntilDone(again, seconds(60)));
