@@ -297,12 +297,12 @@ class Cluster {
   // and returns false if any of them does not come up.
   bool Start() {
     // munged wants the folders on its socket's path searchable by everyone.
-    fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                              fs::perms::others_read | fs::perms::others_exec);
+    const fs::perms searchable = fs::perms::owner_all | fs::perms::group_read |
+                                 fs::perms::group_exec | fs::perms::others_read |
+                                 fs::perms::others_exec;
+    fs::permissions(dir_, searchable);
     for (const char* sub : {"munge", "state", "spool"}) fs::create_directories(dir_ / sub);
-    fs::permissions(dir_ / "munge", fs::perms::owner_all | fs::perms::group_exec |
-                                        fs::perms::others_exec | fs::perms::group_read |
-                                        fs::perms::others_read);
+    fs::permissions(dir_ / "munge", searchable);
     const std::string key = (dir_ / "munge" / "munge.key").string();
     const std::string socket = (dir_ / "munge" / "munge.socket").string();
     if (Shell("dd if=/dev/urandom of=" + ShellQuote(key) + " bs=1024 count=1 2>/dev/null && " +
@@ -467,8 +467,18 @@ class Cluster {
   std::vector<std::string> jobs_;
 };
 
-fs::path Dir() {
-  return testing::ScratchDir(::testing::TempDir(), "ladder-slurm");
+// A fresh folder for one test's cluster and files, inside this process's scratch folder: the
+// tests of one process (the binary run without ctest) do not share state, sockets or jobs. Kept
+// short: the munge socket's path must fit in a socket address.
+fs::path FreshDir() {
+  static int made = 0;
+  const fs::path scratch = testing::ScratchDir(::testing::TempDir(), "ladder-slurm");
+  // munged wants the folders on its socket's path searchable by everyone.
+  fs::permissions(scratch, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                               fs::perms::others_read | fs::perms::others_exec);
+  fs::path dir = scratch / std::to_string(++made);
+  fs::create_directories(dir);
+  return dir;
 }
 
 std::string LadderCommand(const std::vector<std::string>& args) {
@@ -510,7 +520,7 @@ class OneNodeCluster : public ::testing::Test {
 // whole sweep in one process. Then task 1 resubmitted alone with SHARDS=3 resumes its DB and runs
 // nothing again.
 TEST_F(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcessRun) {
-  const fs::path dir = Dir();
+  const fs::path dir = FreshDir();
   Cluster cluster(dir);
   ASSERT_TRUE(cluster.Start());
   const fs::path shards = dir / "shards";
@@ -572,7 +582,7 @@ TEST_F(OneNodeCluster, TheArrayScriptsShardsMergedAfterThemEqualTheSingleProcess
 // A task that fails (here: a config that does not exist) ends FAILED with a non-zero exit code and
 // its error in its log, and the merge waiting on the array with afterok never starts.
 TEST_F(OneNodeCluster, AFailedTaskIsAFailureAndItsMergeNeverStarts) {
-  const fs::path dir = Dir();
+  const fs::path dir = FreshDir();
   Cluster cluster(dir);
   ASSERT_TRUE(cluster.Start());
   const fs::path shards = dir / "shards";
