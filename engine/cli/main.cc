@@ -13,8 +13,8 @@
 
 #include "commands.h"
 #include "error.h"
-#include "shell_docs.h"
 #include "ladder/plugin_abi.h"
+#include "shell_docs.h"
 #include "version.h"
 
 namespace {
@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) must fail the write with an error the results DB reports
   // ("disk full", rows stored so far intact), not kill the process with SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);
-  CLI::App app{"ladder: experiments with omnidirectional robots carrying a ladder or another payload",
-               "ladder"};
+  CLI::App app{
+      "ladder: experiments with omnidirectional robots carrying a ladder or another payload",
+      "ladder"};
   app.require_subcommand(0, 1);
   app.fallthrough();
   ladder::GlobalOptions global;

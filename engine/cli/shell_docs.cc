@@ -20,7 +20,7 @@ struct ValueKind {
 // By the value's name in the help (its type_name), the one place the command line says it.
 ValueKind KindOf(const std::string& type_name) {
   ValueKind k;
-  static const std::vector<std::string> kFiles = {"CONFIG", "DB",     "FILE",  "IN.db...",
+  static const std::vector<std::string> kFiles = {"CONFIG", "DB",     "FILE", "IN.db...",
                                                   "LIB.so", "OUT.db", "PATH"};
   if (std::find(kFiles.begin(), kFiles.end(), type_name) != kFiles.end()) k.file = true;
   if (type_name == "DIR") k.folder = true;
@@ -141,8 +141,8 @@ std::string Quoted(const std::string& text) {
 std::string BashValue(const ValueKind& k) {
   if (k.file) return "COMPREPLY=($(compgen -f -- \"$cur\"))";
   if (k.folder) return "COMPREPLY=($(compgen -d -- \"$cur\"))";
-  if (!k.words.empty()) return "COMPREPLY=($(compgen -W " + Quoted(Join(k.words, " ")) +
-                               " -- \"$cur\"))";
+  if (!k.words.empty())
+    return "COMPREPLY=($(compgen -W " + Quoted(Join(k.words, " ")) + " -- \"$cur\"))";
   return "COMPREPLY=()";
 }
 
@@ -170,7 +170,8 @@ std::string Bash(const Model& m) {
   // The value of a global option, wherever it is.
   for (const Opt& o : m.globals) {
     if (o.value.empty()) continue;
-    s << "  case $prev in " << Join(o.flags, "|") << ") " << BashValue(o.kind) << "; return ;; esac\n";
+    s << "  case $prev in " << Join(o.flags, "|") << ") " << BashValue(o.kind)
+      << "; return ;; esac\n";
   }
   s << "  case $sub in\n";
   s << "    '')\n"
@@ -254,8 +255,8 @@ std::string ZshOption(const Opt& o) {
   const std::string help = "[" + ZshHelp(o.help) + "]" + value;
   if (o.flags.size() == 1) return Quoted((o.repeatable ? "*" : "") + o.flags[0] + help);
   // Either name, not both: (-q --quiet){-q,--quiet}'[...]'.
-  return Quoted((o.repeatable ? "*" : "(" + Join(o.flags, " ") + ")")) + "{" +
-         Join(o.flags, ",") + "}" + Quoted(help);
+  return Quoted((o.repeatable ? "*" : "(" + Join(o.flags, " ") + ")")) + "{" + Join(o.flags, ",") +
+         "}" + Quoted(help);
 }
 
 std::string Zsh(const Model& m) {
@@ -408,20 +409,23 @@ std::string Man(const Model& m, const std::string& version) {
   std::ostringstream s;
   s << ".\\\" The man page of " << m.name << ", made by '" << m.name
     << " manpage' from its own command line.\n"
-    << ".TH " << "LADDER" << " 1 \"\" \"" << Roff(m.name + " " + version) << "\" \"User Commands\"\n"
+    << ".TH "
+    << "LADDER"
+    << " 1 \"\" \"" << Roff(m.name + " " + version) << "\" \"User Commands\"\n"
     << ".SH NAME\n"
-    << Roff(m.name) << " \\- " << Roff(m.help.substr(m.help.find(':') == std::string::npos
-                                                           ? 0
-                                                           : m.help.find(':') + 2))
-    << "\n"
+    << Roff(m.name) << " \\- "
+    << Roff(m.help.substr(m.help.find(':') == std::string::npos ? 0 : m.help.find(':') + 2)) << "\n"
     << ".SH SYNOPSIS\n"
     << ".B " << Roff(m.name) << "\n[\\fIglobal options\\fR] \\fIcommand\\fR [\\fIoptions\\fR]\n";
   for (const Command& c : m.commands) s << ".br\n" << Usage(m.name, c) << "\n";
   s << ".SH DESCRIPTION\n"
-    << Roff(m.name) << " runs experiments with omnidirectional robots carrying a payload: sweeps "
+    << Roff(m.name)
+    << " runs experiments with omnidirectional robots carrying a payload: sweeps "
        "of configs into an SQLite results DB, the reference solvers, queries, reports and "
        "renders. Results go to standard output; errors and warnings go to standard error, each "
-       "as one sentence starting with \\(lq" << Roff(m.name) << ":\\(rq. The global options may "
+       "as one sentence starting with \\(lq"
+    << Roff(m.name)
+    << ":\\(rq. The global options may "
        "also come after the command. The user guide (docs/user-guide.md) says more of each.\n"
     << ".SH GLOBAL OPTIONS\n";
   for (const Opt& o : m.globals) s << ".TP\n" << OptionLine(o) << "\n" << OptionHelp(o) << "\n";
@@ -447,8 +451,8 @@ std::string Man(const Model& m, const std::string& version) {
        "another process (default 5000)\n"
     << ".SH SEE ALSO\n"
     << "The project's docs: README.md, docs/user-guide.md, docs/results-db.md, "
-       "docs/plugin-authoring.md. Shell completion: \\fB" << Roff(m.name)
-    << " completion bash\\fR (or zsh, fish).\n";
+       "docs/plugin-authoring.md. Shell completion: \\fB"
+    << Roff(m.name) << " completion bash\\fR (or zsh, fish).\n";
   return s.str();
 }
 

@@ -126,7 +126,7 @@ target_compile_definitions(plugin_sdk_test PRIVATE LADDER_CLI="$<TARGET_FILE:lad
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            LADDER_BUILD_DIR="${PROJECT_BINARY_DIR}"
                            LADDER_FIXTURE_ROOT="${LADDER_FIXTURE_ROOT}")
-add_dependencies(plugin_sdk_test ladder ladder-robotd ladder_test_fixtures ladder_plugin_alg1
+add_dependencies(plugin_sdk_test ladder ladder_man_page ladder-robotd ladder_test_fixtures ladder_plugin_alg1
                  ladder_plugin_alg2 ladder_plugin_ideal_spring ladder_plugin_spring_damper
                  ladder_plugin_hardware ladder_plugin_chen_optimal ladder_plugin_alg3)
 gtest_discover_tests(plugin_sdk_test PROPERTIES TIMEOUT 600)

@@ -68,6 +68,14 @@ std::string Prelude(const fs::path& work) {
          ShellQuote(work.string());
 }
 
+// cmake --install puts the man page beside the rest, as the build wrote it.
+TEST(PluginSdk, TheInstallHasTheManPage) {
+  const fs::path page = Prefix() / "share" / "man" / "man1" / "ladder.1";
+  ASSERT_TRUE(fs::is_regular_file(page)) << page;
+  EXPECT_EQ(testing::ReadWholeFile(page.string()),
+            testing::RunProgram(LADDER_CLI, {"manpage"}).out);
+}
+
 TEST(PluginSdk, EveryCommandOfThePluginGuideWorksAsWritten) {
   const std::vector<std::string> commands = GuideCommands();
   ASSERT_GE(commands.size(), 15u) << "the guide lost its commands";

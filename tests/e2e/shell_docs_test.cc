@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -105,8 +105,7 @@ TEST(Completion, BashCompletesCommandsOptionsAndTheirValues) {
   fs::create_directories(here / "sub");
   std::ofstream(here / "quick.toml") << "";
   EXPECT_EQ(Bash(script, "ladder run " + (here / "qu").string()), (here / "quick.toml").string());
-  EXPECT_EQ(Bash(script, "ladder --plugin-path " + (here / "s").string()),
-            (here / "sub").string());
+  EXPECT_EQ(Bash(script, "ladder --plugin-path " + (here / "s").string()), (here / "sub").string());
   // Every command and every long option of every command is offered.
   for (const std::string& c : Commands()) {
     EXPECT_NE((" " + Bash(script, "ladder ''") + " ").find(" " + c + " "), std::string::npos) << c;
@@ -209,8 +208,7 @@ TEST(ManPage, HasEveryCommandAndOptionAndRendersWithoutWarnings) {
   // The page the build wrote (and cmake --install installs) is this one.
   EXPECT_EQ(testing::ReadWholeFile(std::string(LADDER_BUILD_DIR) + "/share/man/man1/ladder.1"),
             testing::ReadWholeFile(page));
-  EXPECT_EQ(Ladder({"manpage", "-o", (Dir() / "no" / "such" / "ladder.1").string()}).exit_code,
-            2);
+  EXPECT_EQ(Ladder({"manpage", "-o", (Dir() / "no" / "such" / "ladder.1").string()}).exit_code, 2);
 }
 
 // The user guide's synopsis has a line for every command of `ladder --help`.
