@@ -723,24 +723,6 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   return 0;
 }
 
-namespace {
-
-std::string CellText(const Json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) return FormatNumber(v.get<double>());
-  return v.dump();
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-}  // namespace
-
 int RunMergeCommand(const MergeOptions& options) {
   const MergeSummary s = MergeShards(options.out, options.inputs);
   if (options.json) {
@@ -900,7 +882,7 @@ int RunQueryCommand(const QueryOptions& options) {
           return true;
         }
         cells.clear();
-        for (const Json& v : row) cells.push_back(CellText(v));
+        for (const Json& v : row) cells.push_back(QueryCellText(v));
         if (options.format == "csv") {
           for (std::string& cell : cells) cell = CsvField(cell);
           std::cout << Join(cells, ",") << "\n";

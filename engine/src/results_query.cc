@@ -82,6 +82,20 @@ bool IsPragmaRead(const std::string& sql) {
 
 }  // namespace
 
+std::string QueryCellText(const nlohmann::ordered_json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return FormatNumber(v.get<double>());
+  return v.dump();
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 const char* const kExperimentSummarySql =
     "SELECT e.id, e.name, e.created_at, e.status, e.threads, count(r.id) AS runs, "
     "coalesce(sum(r.reached), 0) AS reached, coalesce(sum(r.status = 'error'), 0) AS errors "

@@ -19,6 +19,14 @@ struct QueryResult {
 /// The query `ladder query DB` runs when no SQL is given: one line per experiment.
 extern const char* const kExperimentSummarySql;
 
+/// A cell of a query's row as text: "" for NULL, a float in its shortest exact form, a text as
+/// it is (what `ladder query --format csv` and a report's data files write).
+std::string QueryCellText(const nlohmann::ordered_json& value);
+
+/// A field of a CSV row (RFC 4180): quoted, its quotes doubled, where it holds a comma, a quote
+/// or a line break.
+std::string CsvField(const std::string& text);
+
 /// What a query's parameters are bound to. `:experiment` is the only parameter: the id of the
 /// experiment asked for, or of the newest in the DB when `experiment_id` is 0.
 struct QueryBindings {

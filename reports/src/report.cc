@@ -823,7 +823,25 @@ struct RenderedFigure {
   const FigureSpec* spec;
   std::string file;
   std::string no_data;  // the reason when drawn as "no data"
+  std::string csv;      // its data file, the query's rows
+  size_t rows = 0;
 };
+
+// A figure's data: its query's columns and rows as CSV (RFC 4180), cells as `ladder query
+// --format csv` writes them.
+void WriteFigureData(const std::string& path, const QueryResult& r) {
+  std::ofstream out(path, std::ios::binary);
+  std::vector<std::string> cells;
+  for (const std::string& c : r.columns) cells.push_back(CsvField(c));
+  out << Join(cells, ",") << "\n";
+  for (const auto& row : r.rows) {
+    cells.clear();
+    for (const Json& v : row) cells.push_back(CsvField(QueryCellText(v)));
+    out << Join(cells, ",") << "\n";
+  }
+  out.close();
+  if (!out) throw InputError("cannot write '" + path + "'; check that the folder is writable");
+}
 
 // The table of the paper's claims with their verdicts.
 void WriteClaims(std::ostream& h, const std::vector<ClaimResult>& claims) {
@@ -860,6 +878,9 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
        "th,td{border:1px solid #ccc;padding:.35em .6em;vertical-align:top;text-align:left}\n"
        "th{background:#f3f3f3} .holds{background:#e3f4e8} .fails{background:#fbe3e0}\n"
        ".nodatarow{background:#eee}\n"
+       "nav ol{margin:.2em 0} nav li{margin:.1em 0}\n"
+       "details{margin-top:.3em} details pre{white-space:pre-wrap;font-size:.85em;"
+       "background:#f6f6f6;padding:.5em;border:1px solid #ddd}\n"
        "</style>\n</head>\n<body>\n";
   h << "<h1>" << HtmlEscape(spec.title.empty() ? "ladder report" : spec.title) << "</h1>\n";
   if (!spec.intro.empty()) h << "<p>" << HtmlEscape(spec.intro) << "</p>\n";
@@ -871,14 +892,32 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
     << "</code>, engine " << HtmlEscape(Text(experiment["engine_version"]))
     << "). Report spec <code>" << HtmlEscape(fs::path(spec.path).filename().string())
     << "</code>, written " << NowUtc() << ".</p>\n";
+  // Contents: the claims, then every figure by its title.
+  h << "<nav id=\"contents\"><h2>Contents</h2>\n<ol>\n";
+  if (spec.claims) h << "<li><a href=\"#claims\">The paper's claims</a></li>\n";
+  h << "<li><a href=\"#figures\">Figures</a>\n<ol>\n";
+  for (const RenderedFigure& f : figures) {
+    h << "<li><a href=\"#" << HtmlEscape(f.spec->id) << "\">"
+      << HtmlEscape(f.spec->title.empty() ? f.spec->id : f.spec->title) << "</a>"
+      << (f.no_data.empty() ? "" : " <span class=\"nodata\">(no data)</span>") << "</li>\n";
+  }
+  h << "</ol></li>\n</ol></nav>\n";
   if (spec.claims) WriteClaims(h, claims);
-  h << "<h2>Figures</h2>\n<div class=\"grid\">\n";
+  h << "<h2 id=\"figures\">Figures</h2>\n<div class=\"grid\">\n";
+  const std::string experiment_id = Text(experiment["id"]);
   for (const RenderedFigure& f : figures) {
     h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"><img src=\"" << HtmlEscape(f.file)
       << "\" alt=\"" << HtmlEscape(f.spec->title) << "\"><figcaption><b>" << HtmlEscape(f.spec->id)
       << "</b>. " << HtmlEscape(f.spec->caption);
     if (!f.no_data.empty())
       h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
+    // Where its numbers come from: the query's rows as a file, and the query itself.
+    h << " <span class=\"data\"><a href=\"" << HtmlEscape(f.csv) << "\">data (" << f.rows
+      << (f.rows == 1 ? " row" : " rows") << ", CSV)</a></span>"
+      << "<details><summary>SQL</summary><pre>" << HtmlEscape(f.spec->query)
+      << "</pre><p>with :experiment = " << HtmlEscape(experiment_id)
+      << "; run it with <code>ladder query " << HtmlEscape(db) << " \"...\" --experiment "
+      << HtmlEscape(experiment_id) << "</code></p></details>";
     h << "</figcaption></figure>\n";
   }
   // Marks the page once loaded with how many of its images the browser could show (read by the
@@ -974,7 +1013,8 @@ ReportSummary WriteReport(const ReportOptions& options) {
   for (size_t k = 0; k < spec.figures.size(); ++k) {
     const FigureSpec& f = spec.figures[k];
     const QueryResult& r = results[k];
-    RenderedFigure out{&f, f.id + ".png", ""};
+    RenderedFigure out{&f, f.id + ".png", "", f.id + ".csv", r.rows.size()};
+    WriteFigureData((fs::path(options.out_dir) / out.csv).string(), r);
     std::optional<Canvas> canvas;
     if (r.rows.empty()) {
       out.no_data = "the query returned no rows for experiment " + std::to_string(id);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -175,6 +176,37 @@ TEST_F(PaperLikeReport, BestSAndBestCMapsDrawTiesInTheTieColour) {
 
 // Theorem 1's motions (the bound L/v attained, the nearer robot with time to spare) are one of
 // many optimal motions; a translation, a motion slower than the bound and a bad speed are not.
+// Every figure's data is beside it as CSV (its query's rows), the page links it and shows the
+// query, and a table of contents links every figure.
+TEST_F(PaperLikeReport, EachFigureHasItsDataAsCsvItsSqlAndAnEntryInTheContents) {
+  const fs::path dir = fs::path(summary_->index_html).parent_path();
+  const std::string html = testing::ReadWholeFile(summary_->index_html);
+  EXPECT_NE(html.find("<nav id=\"contents\">"), std::string::npos);
+  int figures = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".png") continue;
+    ++figures;
+    const std::string id = entry.path().stem().string();
+    const fs::path csv = dir / (id + ".csv");
+    ASSERT_TRUE(fs::is_regular_file(csv)) << csv;
+    EXPECT_NE(html.find("<li><a href=\"#" + id + "\">"), std::string::npos) << id;
+    EXPECT_NE(html.find("<a href=\"" + id + ".csv\">data ("), std::string::npos) << id;
+  }
+  EXPECT_EQ(figures, summary_->figures);
+  size_t details = 0;
+  for (size_t at = html.find("<details><summary>SQL</summary>"); at != std::string::npos;
+       at = html.find("<details><summary>SQL</summary>", at + 1)) {
+    ++details;
+  }
+  EXPECT_EQ(details, static_cast<size_t>(summary_->figures));
+  // Fig. 9 at L = 200: a line per s over alpha, each row of the CSV one point of it, as stored.
+  const std::string fig9 = testing::ReadWholeFile((dir / "fig09-L200.csv").string());
+  EXPECT_EQ(fig9.substr(0, fig9.find('\n')), "series,x,y");
+  EXPECT_NE(html.find("data (" + std::to_string(std::count(fig9.begin(), fig9.end(), '\n') - 1) +
+                      " rows, CSV)"),
+            std::string::npos);
+}
+
 TEST(OptimalMotion, OnlyTheoremOneMotionsWithSlackAreOneOfMany) {
   const auto many = [](double L, double alpha, double time, double v = 1.0) {
     const Instance i = PaperFamilyInstance(L, alpha, 100.0, 10.0, v, 1.0);
