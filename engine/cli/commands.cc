@@ -778,6 +778,7 @@ int RunReportCommand(const ReportOptions& options) {
     std::cerr << "ladder: error: " << error << "\n";
     return code;
   }
+  if (s.note[0] != '\0') std::cerr << "ladder: " << s.note << "\n";
   std::cout << "wrote " << s.index_html << ": " << s.figures << " figures (" << s.no_data
             << " without data), claims: ";
   if (s.claims_checked != 0) {

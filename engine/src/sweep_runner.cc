@@ -213,8 +213,12 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
   if (config.solver) {
     const PluginInfo& solver = *config.solver->plugin;
     const ParamArguments& values = config.solver->values;
-    if (needs == 0 && solver.RunsPaperInstanceDirectly()) {
-      const Instance two = problem.instance ? *problem.instance : InstanceOfTwo(scene);
+    // The paper's instance goes to a solver of the paper's functions as such; anything else is
+    // solved as a scene (by a solver that declares it, as the checks before ensured).
+    const bool as_paper = needs == 0 && solver.RunsPaperInstanceDirectly();
+    const Instance two =
+        as_paper ? (problem.instance ? *problem.instance : InstanceOfTwo(scene)) : Instance{};
+    if (as_paper) {
       reference = cache != nullptr ? cache->Solve(solver, values, two)
                                    : SolveReference(solver, values, two);
     } else {
@@ -222,12 +226,17 @@ void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, 
                                    : SolveSceneReference(solver, values, scene);
     }
     // A recorded run of two robots keeps the optimal motion beside its own, as the paper's
-    // instance does (robot 0 as a, robot 1 as b), sampled on the run's time grid.
+    // instance does (robot 0 as a, robot 1 as b), sampled on the run's time grid, through the
+    // same entry point of the solver.
     if (record && reference->ok && scene.robot_count() == 2) {
       const double per_dt = reference->optimal_time / scene.dt;
       const double k = std::max(1.0, std::ceil(per_dt / static_cast<double>(kMaxReferenceSamples)));
-      const ReferenceResult sampled = SolveSceneReference(solver, values, scene, k * scene.dt);
-      if (sampled.ok) {
+      const ReferenceResult sampled =
+          as_paper ? SolveReference(solver, values, two, k * scene.dt)
+                   : SolveSceneReference(solver, values, scene, k * scene.dt);
+      if (sampled.ok && as_paper) {
+        row.optimal.assign(sampled.trajectory.begin(), sampled.trajectory.end());
+      } else if (sampled.ok) {
         row.optimal.reserve(sampled.scene_trajectory.size());
         for (const SceneReferenceSample& p : sampled.scene_trajectory) {
           if (p.positions.size() == 2) row.optimal.push_back({p.t, p.positions[0], p.positions[1]});

@@ -54,6 +54,7 @@ int WriteReport(const ladder_report_request* request, ladder_report_summary* sum
         const ladder::reports::ReportSummary s = ladder::reports::WriteReport(options);
         *summary = ladder_report_summary{};
         Say(s.index_html, summary->index_html, sizeof summary->index_html);
+        Say(s.note, summary->note, sizeof summary->note);
         summary->experiment_id = s.experiment_id;
         summary->figures = s.figures;
         summary->no_data = s.no_data;

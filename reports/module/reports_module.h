@@ -39,6 +39,7 @@ typedef struct ladder_report_summary {
   int32_t claims_checked; /* 0 when the spec sets claims = false */
   int32_t claims_hold, claims_fail, claims_no_data;
   double seconds;
+  char note[1024]; /* a sentence for the user (the spec chosen for them), or "" */
 } ladder_report_summary;
 
 /* `ladder render DB --run ID -o FILE [--optimal] [--fps N] [--seconds S]`. */

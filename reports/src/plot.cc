@@ -985,9 +985,15 @@ std::vector<Tick> HeatTicks(const std::vector<double>& centres,
   return ticks;
 }
 
-// A cell's value as its annotation: 3 significant digits, trailing zeros kept (1.00, 0.0500).
+// A cell's value as its annotation: 3 significant digits, trailing zeros kept (1.00, 0.0500);
+// a whole number below a million as it is (36).
 std::string CellText(double z) {
   char buf[32];
+  // A count (a whole number, as a query's count(*) gives) as it is.
+  if (z == std::floor(z) && std::abs(z) < 1e6) {
+    std::snprintf(buf, sizeof buf, "%.0f", z);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%#.3g", z);
   std::string s = buf;
   if (s.find('e') == std::string::npos && s.back() == '.') s.pop_back();

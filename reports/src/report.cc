@@ -946,19 +946,22 @@ bool OneOfManyOptima(double optimal_time, const Vec2& a_start, const Vec2& b_sta
          std::abs(da - db) > 1e-9 * std::max(1.0, far);
 }
 
-std::string DefaultSpecPath() {
+std::string ShippedSpecPath(const std::string& file) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share/ladder/reports/paper.toml";
+    const fs::path installed = exe.parent_path().parent_path() / "share/ladder/reports" / file;
     if (fs::is_regular_file(installed, ec)) return installed.string();
   }
-  return std::string(LADDER_REPORT_SPEC_DIR) + "/paper.toml";
+  return std::string(LADDER_REPORT_SPEC_DIR) + "/" + file;
+}
+
+std::string DefaultSpecPath() {
+  return ShippedSpecPath("paper.toml");
 }
 
 ReportSummary WriteReport(const ReportOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  const Spec spec = ReadSpec(options.spec.empty() ? DefaultSpecPath() : options.spec);
   // The experiment: the one asked for, or the newest.
   const QueryResult experiments = QueryResultsDb(
       options.db,
@@ -985,6 +988,26 @@ ReportSummary WriteReport(const ReportOptions& options) {
                      options.db);
   }
   const int64_t id = experiment["id"].get<int64_t>();
+  // Without --spec: the paper's report, or, for an experiment of controllers it does not draw
+  // (anything but ALG1 and ALG2, or scenes of more than two robots), the comparison of them.
+  std::string spec_path = options.spec;
+  ReportSummary summary;
+  if (spec_path.empty()) {
+    const QueryResult others = QueryResultsDb(
+        options.db,
+        "SELECT count(*) FROM runs WHERE experiment_id = " + std::to_string(id) +
+            " AND (controller NOT IN ('alg1', 'alg2') OR coalesce(robot_count, 2) != 2)");
+    const bool compare = !others.rows.empty() && others.rows[0][0].is_number_integer() &&
+                         others.rows[0][0].get<int64_t>() > 0;
+    spec_path = compare ? ShippedSpecPath("compare-controllers.toml") : DefaultSpecPath();
+    if (compare) {
+      summary.note =
+          "the experiment has controllers the paper's figures do not draw (not ALG1 or ALG2), so "
+          "the report compares them (reports/specs/compare-controllers.toml); give --spec "
+          "reports/specs/paper.toml for the paper's figures";
+    }
+  }
+  const Spec spec = ReadSpec(spec_path);
   // Every query is prepared (and so checked) before anything is drawn or written.
   std::vector<QueryResult> results;
   for (const FigureSpec& f : spec.figures) {
@@ -1007,7 +1030,6 @@ ReportSummary WriteReport(const ReportOptions& options) {
     throw InputError("cannot write the report into '" + options.out_dir +
                      "': the folder cannot be created or is not writable; choose another -o");
   }
-  ReportSummary summary;
   summary.experiment_id = id;
   std::vector<RenderedFigure> rendered;
   for (size_t k = 0; k < spec.figures.size(); ++k) {

@@ -28,6 +28,7 @@ struct ReportSummary {
   bool claims_checked = true;  ///< false when the spec sets claims = false
   int claims_hold = 0, claims_fail = 0, claims_no_data = 0;
   double seconds = 0.0;
+  std::string note;  ///< a sentence for the user (the spec chosen for them), or ""
 };
 
 /// Whether a time-optimal motion from `a_start`, `b_start` to `a_goal`, `b_goal` of duration

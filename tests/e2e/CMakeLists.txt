@@ -88,7 +88,8 @@ gtest_discover_tests(sweep_durability_test PROPERTIES TIMEOUT 300)
 add_executable(report_cli_test report_cli_test.cc)
 target_link_libraries(report_cli_test PRIVATE ladder_testing OpenCV::core OpenCV::imgcodecs
                       OpenCV::videoio SQLite::SQLite3)
-target_compile_definitions(report_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+target_compile_definitions(report_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(report_cli_test ladder ladder_plugin_alg1 ladder_plugin_alg2
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal ladder_plugin_goal_seeker)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -178,6 +178,57 @@ alpha_deg = 30
   }
 }
 
+// Without --spec, an experiment of controllers the paper's figures do not draw gets the
+// comparison of its controllers, and says so; the paper's controllers keep the paper's report.
+// A recorded run of a controller of scenes only (goal_seeker) with a solver of the paper's
+// instance (chen_optimal) keeps the optimal motion the solver gives for that instance.
+TEST(Report, ControllersThePaperDoesNotDrawGetTheComparisonSpec) {
+  const std::string config = WriteFile("compare.toml", R"(name = "compare"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg2"
+[solver]
+plugin = "chen_optimal"
+[instance]
+L = 200
+alpha_deg = 1
+[run]
+record = "all"
+[sweep]
+controller = [{ plugin = "goal_seeker" }, { plugin = "alg2", c = 0.5 }]
+"instance.alpha_deg" = [1, 30, 60]
+)");
+  const std::string db = (Dir() / "compare.db").string();
+  fs::remove(db);
+  const CliResult run = Ladder({"run", config, "--db", db, "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string optimal =
+      "SELECT r.alpha_deg, o.t, o.ax, o.ay, o.bx, o.by FROM optimal_trajectories o JOIN runs r ON "
+      "r.id = o.run_id WHERE r.controller = '";
+  const std::vector<std::string> seeker =
+      testing::QueryRows(db, optimal + "goal_seeker' ORDER BY 1, 2");
+  ASSERT_FALSE(seeker.empty());
+  EXPECT_EQ(seeker, testing::QueryRows(db, optimal + "alg2' ORDER BY 1, 2"));
+  const std::string out = (Dir() / "compare-report").string();
+  const CliResult r = Ladder({"report", db, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ladder: the experiment has controllers the paper's figures do not draw"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("6 figures (0 without data)"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "outcomes.png"));
+  EXPECT_EQ(testing::ReadWholeFile((fs::path(out) / "outcomes.csv").string()),
+            "x,y,z\nreached,\"goal_seeker {\"\"synchronise\"\":true}\",3\n"
+            "reached,\"alg2 {\"\"s\"\":3.0,\"\"c\"\":0.5}\",3\n");
+  // --spec still chooses: the paper's figures of the same DB.
+  const CliResult paper = Ladder({"report", db, "-o", out + "-paper", "--spec",
+                                  std::string(LADDER_SOURCE_DIR) + "/reports/specs/paper.toml"});
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_EQ(paper.err, "");
+  EXPECT_NE(paper.out.find("21 figures"), std::string::npos) << paper.out;
+}
+
 TEST(Report, BadSpecsNameTheFileTheFigureAndWhatIsWrong) {
   const std::string db = SmallPaperDb();
   const fs::path out = Dir() / "bad-spec";
