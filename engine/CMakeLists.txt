@@ -55,6 +55,7 @@ add_library(ladder_engine STATIC
   src/scene_model.cc
   src/scene_geometry.cc
   src/sha256.cc
+  src/summary_json.cc
   src/simulation.cc
   src/sweep.cc
   src/sweep_runner.cc

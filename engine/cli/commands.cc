@@ -25,6 +25,7 @@
 #include "results_store.h"
 #include "scene_model.h"
 #include "simulation.h"
+#include "summary_json.h"
 #include "sweep.h"
 #include "sweep_runner.h"
 #include "text.h"
@@ -47,79 +48,11 @@ PluginRegistry ScanPlugins(const GlobalOptions& global, bool warn) {
   return registry;
 }
 
-// A schema bound as JSON: ints as integers, bools as booleans, infinite bounds as null.
-Json SchemaValue(const ladder_param_spec& p, double v) {
-  if (!std::isfinite(v)) return nullptr;
-  if (p.type == LADDER_PARAM_BOOL) return v != 0.0;
-  if (p.type == LADDER_PARAM_INT) return static_cast<int64_t>(v);
-  return v;
-}
-
 // A text the plugin supplies (version, description, docs, default texts), as JSON can hold it:
 // nothing checks that a library's strings are UTF-8, and one bad byte must not break the listing
 // of every plugin, so bad bytes are written as \xNN.
 std::string PluginText(std::string_view text) {
   return EscapeInvalidUtf8(text);
-}
-
-// The default of parameter `i` as JSON: its text for a string parameter.
-Json DefaultJson(const PluginInfo& info, uint32_t i) {
-  const ladder_param_spec& p = info.table->params[i];
-  if (p.type == LADDER_PARAM_STRING) {
-    const char* text = info.DefaultText(i);
-    return text == nullptr ? Json(nullptr) : Json(PluginText(text));
-  }
-  return SchemaValue(p, p.default_value);
-}
-
-Json OptionalBool(const std::optional<bool>& v) {
-  return v ? Json(*v) : Json(nullptr);
-}
-
-Json BuildJson(const PluginInfo& info) {
-  const PluginBuild build = info.Build();
-  return Json{{"summary", build.Summary()},
-              {"optimised", OptionalBool(build.optimised)},
-              {"ndebug", OptionalBool(build.ndebug)}};
-}
-
-Json PluginJson(const PluginInfo& info) {
-  Json params = Json::array();
-  for (uint32_t i = 0; i < info.table->param_count; ++i) {
-    const ladder_param_spec& p = info.table->params[i];
-    if (p.type == LADDER_PARAM_STRING) {
-      params.push_back({{"name", p.name},
-                        {"type", ParamTypeName(p.type)},
-                        {"default", DefaultJson(info, i)},
-                        {"doc", PluginText(p.doc)}});
-      continue;
-    }
-    params.push_back({{"name", p.name},
-                      {"type", ParamTypeName(p.type)},
-                      {"default", SchemaValue(p, p.default_value)},
-                      {"min", SchemaValue(p, p.min_value)},
-                      {"max", SchemaValue(p, p.max_value)},
-                      {"doc", PluginText(p.doc)}});
-  }
-  const uint32_t support = info.SceneSupport();
-  const uint32_t requires_bits = info.SceneRequires();
-  Json requirements = Json::array();
-  if ((requires_bits & LADDER_REQUIRES_MAX_ACCEL) != 0) requirements.push_back("max_accel");
-  return Json{
-      {"kind", KindName(info.kind())},
-      {"name", info.name()},
-      {"version", PluginText(info.version())},
-      {"description", PluginText(info.description())},
-      {"path", info.path},
-      {"build", BuildJson(info)},
-      {"scenes",
-       {{"paper", (info.HasPaperFunctions() || info.HasSceneFunctions()) && requires_bits == 0},
-        {"scene_functions", info.HasSceneFunctions()},
-        {"many_robots", (support & LADDER_SCENE_MANY_ROBOTS) != 0},
-        {"unequal_robots", (support & LADDER_SCENE_UNEQUAL_ROBOTS) != 0},
-        {"obstacles", (support & LADDER_SCENE_OBSTACLES) != 0},
-        {"requires", requirements}}},
-      {"params", params}};
 }
 
 // The scenes a plugin handles (docs/scenes.md), or "" for the paper's only: "the paper's, and
@@ -210,7 +143,7 @@ static int CheckPluginLibrary(const PluginsOptions& options) {
   for (uint32_t i = 0; i < t.param_count; ++i) {
     const ladder_param_spec& s = t.params[i];
     std::cout << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
-              << DumpJson(DefaultJson(info, i));
+              << DumpJson(PluginDefaultJson(info, i));
     if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
       std::cout << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
     }
@@ -236,7 +169,7 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
       for (const PluginInfo* copy : registry.ShadowedBy(*p)) {
         copies.push_back({{"path", copy->path},
                           {"version", PluginText(copy->version())},
-                          {"build", BuildJson(*copy)}});
+                          {"build", PluginBuildJson(*copy)}});
       }
       j["shadowed"] = copies;
       all.push_back(j);
@@ -271,7 +204,7 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
       const ladder_param_spec& s = p->table->params[i];
       std::ostringstream line;
       line << "    " << s.name << " : " << ParamTypeName(s.type) << " = "
-           << DumpJson(DefaultJson(*p, i));
+           << DumpJson(PluginDefaultJson(*p, i));
       if (s.type != LADDER_PARAM_BOOL && s.type != LADDER_PARAM_STRING) {
         line << " in [" << FormatNumber(s.min_value) << ", " << FormatNumber(s.max_value) << "]";
       }
@@ -427,45 +360,7 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
   const RunRecord& r = result.row;
   const std::optional<ReferenceResult>& reference = result.reference;
 
-  Json out;
-  out["name"] = config.name;
-  out["status"] = r.status;
-  out["steps"] = r.steps;
-  out["reached"] = r.reached;
-  out["max_sigma"] = r.max_sigma;
-  out["mean_sigma"] = r.mean_sigma;
-  out["path_length_a"] = r.path_length_a;
-  out["path_length_b"] = r.path_length_b;
-  out["final_error_a"] = result.final_error_a;
-  out["final_error_b"] = result.final_error_b;
-  out["wall_us"] = r.wall_us;
-  out["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
-  out["controller"] = config.ControllerName();
-  out["world"] = config.world.plugin->name();
-  out["solver"] = config.solver ? Json(config.solver->plugin->name()) : Json(nullptr);
-  out["L"] = r.L;
-  out["alpha_deg"] = r.alpha_deg;
-  out["beta_deg"] = r.beta_deg;
-  if (reference) {
-    out["solver_status"] = SolutionStatusName(reference->status);
-    out["optimal_time"] = r.optimal_time ? Number(*r.optimal_time) : Json(nullptr);
-    out["ratio"] = r.ratio ? Json(*r.ratio) : Json(nullptr);
-    out["solver_message"] = reference->message;
-  }
-  if (result.scene) {
-    const SceneRunMetrics& sm = *result.scene;
-    Json robots = Json::array();
-    for (size_t i = 0; i < sm.robot_count; ++i) {
-      robots.push_back({{"path_length", sm.path_length[i]},
-                        {"final_error", sm.final_error[i]},
-                        {"max_sigma", sm.max_sigma[i]}});
-    }
-    out["robots"] = robots;
-    out["clearance"] = Number(sm.clearance);
-    out["collision_step"] = sm.collision_step >= 0 ? Json(sm.collision_step) : Json(nullptr);
-    out["collision_part"] = sm.collision_part.empty() ? Json(nullptr) : Json(sm.collision_part);
-  }
-  out["params"] = config.ResolvedJson();
+  const Json out = SingleRunJson(config, result);
 
   if (options.json) {
     std::cout << out.dump() << "\n";

@@ -224,6 +224,7 @@ SweepSummary Experiment::Run() {
   sweep.shard_index = impl_->options.shard_index;
   sweep.shard_count = impl_->options.shard_count;
   sweep.progress = impl_->options.progress;
+  sweep.on_progress = impl_->options.on_progress;
   sweep.skip = std::move(impl_->skip);
   const SweepSummary s = RunSweep(impl_->input, impl_->registry, *impl_->store, impl_->id, sweep);
   impl_->status = s.interrupted ? "interrupted" : "done";
@@ -231,10 +232,11 @@ SweepSummary Experiment::Run() {
   return s;
 }
 
-PointResult RunSingle(const ExperimentConfig& config) {
+PointResult RunSingle(const ExperimentConfig& config, bool record) {
   const PointProblem problem = BuildProblem(config);
+  if (record) CheckRecordable(config.run);
   PointResult result;
-  RunResolvedPoint(config, problem, /*record=*/false, /*cache=*/nullptr, /*stop=*/nullptr, result);
+  RunResolvedPoint(config, problem, record, /*cache=*/nullptr, /*stop=*/nullptr, result);
   return result;
 }
 

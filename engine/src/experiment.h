@@ -45,6 +45,8 @@ struct ExperimentOptions {
   uint32_t shard_count = 1;
   bool resume = false;    ///< continue the newest experiment of this name instead of starting one
   bool progress = false;  ///< a progress line on stderr (SweepOptions::progress)
+  /// Called as points finish (SweepOptions::on_progress); may be empty.
+  std::function<bool(uint64_t done, uint64_t planned)> on_progress;
   /// --tag and --note: stored with a new experiment; given with resume, they replace the stored.
   std::string tag, note;
   /// Called with each of PluginWarnings for the sweep's plugins, as soon as they are known: before
@@ -89,11 +91,14 @@ class Experiment {
 };
 
 /// One run without a DB: a config with no [sweep] (ParseConfig), computed as a sweep's point is
-/// (RunResolvedPoint), nothing recorded. The row's point_key and params_json are left empty (the
-/// config has them: ResolvedJson), as are its plugin names.
+/// (RunResolvedPoint). The row's point_key and params_json are left empty (the config has them:
+/// ResolvedJson), as are its plugin names. With `record`, the row keeps the visited states
+/// (row.trajectory, and row.scene_trajectory for a scene) and the optimal motion (row.optimal)
+/// as a recorded point of a sweep does; recording changes no number.
 /// @throws InputError for an instance the config cannot build (the message names [instance] in
-///         the file); what the solver throws.
-PointResult RunSingle(const ExperimentConfig& config);
+///         the file), or with `record` for a run that may record more than
+///         run.max_recorded_steps (CheckRecordable); what the solver throws.
+PointResult RunSingle(const ExperimentConfig& config, bool record = false);
 
 }  // namespace ladder
 

@@ -50,6 +50,11 @@ int InterruptExitCode() {
   return 128 + (signal != 0 ? signal : SIGINT);
 }
 
+void ResetInterrupts() {
+  g_count.store(0);
+  g_first.store(0);
+}
+
 void SetInterruptWatchdog(bool active) {
   g_watchdog.store(active);
 }

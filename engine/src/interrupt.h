@@ -20,6 +20,9 @@ int InterruptSignal();
 /// The exit code for a process stopped by InterruptSignal(): 128 + the signal, so 130 for SIGINT
 /// and 143 for SIGTERM (130 when no signal arrived).
 int InterruptExitCode();
+/// Forgets the signals that have arrived, for a front end whose process lives on after an
+/// interrupted sweep (the Python module): the next sweep starts as if none had arrived.
+void ResetInterrupts();
 /// Whether a watchdog (the sweep's writer thread) handles a second signal. While none does, a
 /// second signal ends the process from the handler with InterruptExitCode().
 void SetInterruptWatchdog(bool active);

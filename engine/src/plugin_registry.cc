@@ -455,17 +455,23 @@ PluginInfo LoadPluginLibrary(const std::string& path) {
 }
 
 std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& cli_dirs) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return SearchPath(
+      cli_dirs,
+      ec ? std::string()
+         : (exe.parent_path() / ".." / "lib" / "ladder" / "plugins").lexically_normal().string());
+}
+
+std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& cli_dirs,
+                                                    const std::string& default_dir) {
   std::vector<std::string> dirs = cli_dirs;
   if (const char* env = std::getenv("LADDER_PLUGIN_PATH")) {
     for (const std::string& part : Split(env, ':')) {
       if (!part.empty()) dirs.push_back(part);
     }
   }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back((exe.parent_path() / ".." / "lib" / "ladder" / "plugins").lexically_normal());
-  }
+  if (!default_dir.empty()) dirs.push_back(default_dir);
   return dirs;
 }
 

@@ -145,6 +145,10 @@ class PluginRegistry {
   /// The search path: `cli_dirs` in order, then LADDER_PLUGIN_PATH (colon-separated), then
   /// ../lib/ladder/plugins relative to the running executable.
   static std::vector<std::string> SearchPath(const std::vector<std::string>& cli_dirs);
+  /// The same with another last folder: `default_dir` (a front end that is no executable of the
+  /// install, such as the Python module, gives the folder beside its own library).
+  static std::vector<std::string> SearchPath(const std::vector<std::string>& cli_dirs,
+                                             const std::string& default_dir);
 
   /// Scans every folder in order (missing folders are noted and skipped).
   void Scan(const std::vector<std::string>& dirs);

@@ -566,7 +566,9 @@ class SweepWriter {
         store_(store),
         experiment_id_(experiment_id),
         commit_rows_(std::max<uint64_t>(1, options.commit_rows)),
-        progress_(options.progress, planned) {}
+        progress_(options.progress, planned),
+        on_progress_(options.on_progress),
+        planned_(planned) {}
 
   const std::atomic<bool>& stop() const { return stop_; }
   bool stopping() const { return stop_.load(); }
@@ -644,9 +646,21 @@ class SweepWriter {
       progress_.Update(summary_.points, std::chrono::duration<double>(now - started_).count(),
                        false);
       if (closing_ && pending_.empty() && waiting_.empty()) break;
+      if (on_progress_ && summary_.points != reported_ && now - reported_at_ >= kReportPeriod) {
+        reported_at_ = now;
+        lock.unlock();
+        Report();
+        lock.lock();
+      }
     }
     progress_.Finish();
+    const bool unreported = summary_.points != reported_;
+    lock.unlock();
+    if (on_progress_ && unreported) Report();
   }
+
+  /// Whether on_progress stopped the sweep.
+  bool cancelled() const { return cancelled_.load(); }
 
   /// Called once the workers are done: the writer stores what is left and returns.
   void Close() {
@@ -762,6 +776,24 @@ class SweepWriter {
     }
   }
 
+  // Tells on_progress how many points are finished (no lock held); a false answer, or a throw,
+  // stops the sweep as a first signal does.
+  void Report() {
+    uint64_t done = 0;
+    {
+      const std::lock_guard lock(mutex_);
+      done = summary_.points;
+    }
+    reported_ = done;
+    bool go_on = false;
+    try {
+      go_on = on_progress_(done, planned_);
+    } catch (...) {
+      go_on = false;
+    }
+    if (!go_on && !cancelled_.exchange(true)) stop_ = true;
+  }
+
   // Writes pending_ in one transaction (store_mutex_ held throughout, so that ExitNow never
   // misses a batch taken out of pending_).
   void Commit() {
@@ -809,6 +841,13 @@ class SweepWriter {
   bool closing_ = false;
   bool failed_ = false;
   ProgressLine progress_;
+  // on_progress, called by the writer thread alone (Report): what it was told last, and when.
+  static constexpr auto kReportPeriod = std::chrono::milliseconds(100);
+  const std::function<bool(uint64_t, uint64_t)> on_progress_;
+  const uint64_t planned_;
+  uint64_t reported_ = UINT64_MAX;  // none yet: the first call comes at once, with 0 if need be
+  Clock::time_point reported_at_;
+  std::atomic<bool> cancelled_{false};
 };
 
 // The sweep whose rows a plugin's exit() must not lose, and the handler that stores them.
@@ -972,7 +1011,9 @@ SweepSummary RunSweep(const SweepInput& input, const PluginRegistry& registry, R
   if (writer.failure()) std::rethrow_exception(writer.failure());
   SweepSummary summary = writer.summary();
   summary.planned = planned;
-  summary.interrupted = InterruptRequested() && summary.points < summary.planned;
+  summary.cancelled = writer.cancelled();
+  summary.interrupted =
+      (InterruptRequested() || summary.cancelled) && summary.points < summary.planned;
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return summary;
 }

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,10 +39,18 @@ struct SweepOptions {
   uint32_t shard_count = 1;
   std::vector<uint64_t> skip;  ///< points already stored (--resume), any order
   bool progress = false;       ///< a progress line on stderr, redrawn in place
+  /// Called on the writer thread, with no lock held, as points finish: the points finished so far
+  /// and those this call has to run (SweepSummary::planned), at most about every 0.1 s and once
+  /// at the end (done == planned when every point ran). Returning false (or throwing) stops the
+  /// sweep as a first Ctrl-C does: the runs in flight stop at their next step, every finished row
+  /// is stored, and the summary says interrupted and cancelled. May be empty.
+  std::function<bool(uint64_t done, uint64_t planned)> on_progress;
 };
 
 struct SweepSummary {
-  bool interrupted = false;  ///< SIGINT/SIGTERM arrived; the rows stored so far are complete
+  bool interrupted = false;  ///< SIGINT/SIGTERM arrived, or on_progress stopped the sweep, before
+                             ///< every point ran; the rows stored so far are complete
+  bool cancelled = false;    ///< on_progress asked to stop
   uint64_t planned = 0;      ///< points this call had to run (shard and resume applied)
   uint64_t points = 0, reached = 0, timeout = 0, error = 0;
   uint64_t collision = 0;  ///< runs of scenes that met an obstacle or left the bounds
