@@ -15,6 +15,9 @@ option(LADDER_BUILD_TESTS "Build the unit, end-to-end and fixture targets" ON)
 option(LADDER_BUILD_BENCHMARKS "Build the Google Benchmark targets in tests/bench" ON)
 option(LADDER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LADDER_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+option(LADDER_PYTHON "Build the Python module ladder (python/, docs/python.md) when pybind11 is found" ON)
+set(LADDER_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where cmake --install puts the Python package ladder (relative to the prefix, or absolute)")
 option(LADDER_WERROR "Turn compiler warnings into errors (scripts/test sets it; a newer compiler may warn more)" OFF)
 
 # Layout contract: executables in <build>/bin, plugins in <build>/lib/ladder/plugins.
@@ -58,6 +61,33 @@ add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(reports)
 add_subdirectory(hw_drivers)
+# The Python module: optional, on when pybind11 (Debian's pybind11-dev) is found. Not under the
+# sanitizers: an instrumented extension cannot be loaded by the uninstrumented python3 without
+# preloading the sanitizer's runtime into the interpreter, whose own allocations (CPython keeps
+# memory to the end by design) it would then report; the engine the module calls is tested there.
+if(LADDER_PYTHON AND (LADDER_SANITIZE OR LADDER_SANITIZE_THREAD))
+  message(STATUS "ladder: the Python module (python/) and its python.* tests are not built under "
+                 "the sanitizers (LADDER_SANITIZE, LADDER_SANITIZE_THREAD)")
+elseif(LADDER_PYTHON)
+  # Debian's interpreter, for which pybind11-dev, python3-numpy and python3-pandas are installed,
+  # unless -DPython3_EXECUTABLE names another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "ladder: the Python module, for ${Python3_EXECUTABLE} (${Python3_VERSION}), "
+                   "pybind11 ${pybind11_VERSION}")
+    add_subdirectory(python)
+  else()
+    message(STATUS "ladder: the Python module is not built: pybind11 or Python's headers are "
+                   "missing (scripts/deps installs pybind11-dev and python3-dev)")
+  endif()
+endif()
 if(LADDER_BUILD_TESTS OR LADDER_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()

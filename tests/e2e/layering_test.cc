@@ -101,6 +101,8 @@ const std::vector<IncludeRule>& IncludeRules() {
       {"engine/physics/", {"engine/physics/", "engine/include/"}},
       {"engine/src/", {"engine/src/", "engine/include/", "engine/crc32/"}},
       {"engine/cli/", {"engine/cli/", "engine/src/", "engine/include/", "reports/module/"}},
+      // The Python module is a front end of the engine, as the CLI is.
+      {"python/", {"python/", "engine/src/", "engine/include/"}},
       {"reports/module/", {"reports/module/", "reports/src/", "engine/src/", "engine/include/"}},
       {"reports/src/", {"reports/src/", "engine/src/", "engine/include/", "engine/crc32/"}},
       {"hw_drivers/", {"hw_drivers/src/", "engine/include/", "engine/physics/", "engine/crc32/"}},
@@ -135,7 +137,7 @@ TEST(Layering, EachModuleIncludesOnlyFromTheModulesItMayUse) {
   // its ALG1 are no header the modules include, only namesakes that would make every include of
   // them ambiguous.
   const std::string frozen = "tests/e2e/fixtures/abi_1_3/";
-  for (const char* top : {"engine", "plugins", "reports", "hw_drivers", "tests"}) {
+  for (const char* top : {"engine", "plugins", "reports", "hw_drivers", "tests", "python"}) {
     for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
       const std::string ext = entry.path().extension().string();
       const std::string path = fs::relative(entry.path(), root).generic_string();
