@@ -50,13 +50,13 @@ install(FILES ${LADDER_PYTHON_PACKAGE_DIR}/__init__.py ${LADDER_PYTHON_PACKAGE_D
 
 if(LADDER_BUILD_TESTS)
   # One ctest test per file of python/tests (python.<name>), run with the build tree's package.
-  set(_tests plugins run sweep interrupt results errors)
+  set(_tests plugins run sweep interrupt results errors install)
   foreach(name IN LISTS _tests)
     add_test(NAME python.${name}
              COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.${name} PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LADDER_BUILD_DIR=${PROJECT_BINARY_DIR};LADDER_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CMAKE_COMMAND=${CMAKE_COMMAND};LADDER_BUILD_DIR=${PROJECT_BINARY_DIR};LADDER_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
       TIMEOUT 300)
   endforeach()
   # The notebook of docs/python.md, executed as the documentation shows it (nbconvert, ipykernel).
