@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_runner.h"
@@ -96,6 +97,55 @@ TEST(Experiment, ASingleRunIsTheOnePointOfASweep) {
   EXPECT_LE(single.final_error_b, config.run.tolerance);
   EXPECT_TRUE(s.trajectory.empty());
   EXPECT_TRUE(s.optimal.empty());
+}
+
+TEST(Experiment, ARecordedSingleRunKeepsEveryStateAndChangesNoNumber) {
+  const ExperimentConfig config = ParseConfig(kSingle, "single.toml", {}, Registry());
+  const PointResult plain = RunSingle(config);
+  const PointResult recorded = RunSingle(config, /*record=*/true);
+  EXPECT_EQ(recorded.row.steps, plain.row.steps);
+  EXPECT_EQ(recorded.row.max_sigma, plain.row.max_sigma);
+  EXPECT_EQ(recorded.row.ratio, plain.row.ratio);
+  ASSERT_EQ(recorded.row.trajectory.size(), static_cast<size_t>(recorded.row.steps) + 1);
+  EXPECT_EQ(recorded.row.trajectory.front().t, 0.0);
+  EXPECT_EQ(recorded.row.trajectory.back().t, static_cast<double>(recorded.row.steps));
+}
+
+TEST(Experiment, ProgressReachesTheCallerInIncreasingCountsAndCanStopTheSweep) {
+  const SweepInput input{kSweep, "lifecycle.toml", {}, SweepPlan::Parse(kSweep, "l.toml")};
+  ExperimentOptions options;
+  options.db = NewDb("progress.db");
+  std::vector<std::pair<uint64_t, uint64_t>> calls;
+  options.on_progress = [&](uint64_t done, uint64_t planned) {
+    calls.emplace_back(done, planned);
+    return true;
+  };
+  Experiment e(input, Registry(), options);
+  const SweepSummary s = e.Run();
+  EXPECT_FALSE(s.interrupted);
+  EXPECT_FALSE(s.cancelled);
+  ASSERT_FALSE(calls.empty());
+  for (size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].second, input.plan.size());
+    if (i > 0) {
+      EXPECT_GT(calls[i].first, calls[i - 1].first);
+    }
+  }
+  EXPECT_EQ(calls.back().first, input.plan.size());
+
+  // A sweep of many points, stopped by the first answer: what finished is stored, no more.
+  const std::string many =
+      std::string(kSweep) + "\"instance.L\" = { from = 200, to = 2000, step = 5 }\n";
+  const SweepInput big{many, "many.toml", {}, SweepPlan::Parse(many, "many.toml")};
+  options.db = NewDb("stopped.db");
+  options.threads = 1;
+  options.on_progress = [](uint64_t, uint64_t) { return false; };
+  Experiment stopped(big, Registry(), options);
+  const SweepSummary t = stopped.Run();
+  ASSERT_LT(t.points, t.planned) << "the sweep ended before the first call";
+  EXPECT_TRUE(t.cancelled);
+  EXPECT_TRUE(t.interrupted);
+  EXPECT_EQ(stopped.status(), "interrupted");
 }
 
 TEST(Experiment, ASingleRunOfAnInstanceItCannotBuildNamesTheInstanceTable) {
