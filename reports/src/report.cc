@@ -993,10 +993,15 @@ ReportSummary WriteReport(const ReportOptions& options) {
   std::string spec_path = options.spec;
   ReportSummary summary;
   if (spec_path.empty()) {
+    // (robot_count came with schema 3: before it, every run was of the paper's two robots.)
+    const QueryResult columns = QueryResultsDb(
+        options.db, "SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'robot_count'");
+    const bool has_robot_count = !columns.rows.empty() && columns.rows[0][0].is_number_integer() &&
+                                 columns.rows[0][0].get<int64_t>() > 0;
     const QueryResult others = QueryResultsDb(
-        options.db,
-        "SELECT count(*) FROM runs WHERE experiment_id = " + std::to_string(id) +
-            " AND (controller NOT IN ('alg1', 'alg2') OR coalesce(robot_count, 2) != 2)");
+        options.db, "SELECT count(*) FROM runs WHERE experiment_id = " + std::to_string(id) +
+                        " AND (controller NOT IN ('alg1', 'alg2')" +
+                        (has_robot_count ? " OR coalesce(robot_count, 2) != 2)" : ")"));
     const bool compare = !others.rows.empty() && others.rows[0][0].is_number_integer() &&
                          others.rows[0][0].get<int64_t>() > 0;
     spec_path = compare ? ShippedSpecPath("compare-controllers.toml") : DefaultSpecPath();

@@ -593,7 +593,9 @@ TEST(HeatMap, AnnotatedCellsShowTheirValueInInkThatContrasts) {
   HeatMap map;
   map.xs = {1, 2};
   map.ys = {1, 2};
-  map.z = {0.0, 1.0, 2.0, 3.0};
+  map.z = {0.5, 1.5, 2.5, 3.5};
+  map.z_min = 0.0;
+  map.z_max = 4.0;
   for (const ImageSize& size : kSizes) {
     for (bool annotate : {false, true}) {
       map.annotate = annotate;
@@ -602,8 +604,8 @@ TEST(HeatMap, AnnotatedCellsShowTheirValueInInkThatContrasts) {
       for (size_t k = 0; k < 4; ++k) {
         const double x = map.xs[k % 2], y = map.ys[k / 2];
         const cv::Rect2d cell = Between(f.ToPixel(x - 0.3, y - 0.3), f.ToPixel(x + 0.3, y + 0.3));
-        const Color fill = Viridis(map.z[k] / 3.0);
-        const Color ink = map.z[k] / 3.0 < 0.55 ? kWhite : kBlack;
+        const Color fill = Viridis(map.z[k] / 4.0);
+        const Color ink = map.z[k] / 4.0 < 0.55 ? kWhite : kBlack;
         const int inked = CountColor(c.image(), ink, cell, false, {}, 40);
         if (annotate) {
           EXPECT_GT(inked, 5) << k;

@@ -31,7 +31,7 @@ fs::path Dir() {
 std::string Script(const std::string& shell) {
   const CliResult r = Ladder({"completion", shell});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const std::string path = (Dir() / ("ladder." + shell)).string();
+  std::string path = (Dir() / ("ladder." + shell)).string();
   std::ofstream(path) << r.out;
   return path;
 }
