@@ -128,19 +128,49 @@ std::string ExperimentViewSql(int64_t experiment_id, const std::vector<std::stri
     columns +=
         "json_extract(r.params_json, " + literal(path) + ") AS " + identifier(key) + ",\n         ";
   }
+  // The runs' outcomes; a swept key of the same name (a swept table `controller`, say) takes
+  // the place of such a column, so that no two columns share a name.
+  static const std::vector<std::pair<std::string, std::string>> kOutcomes = {
+      {"controller", "r.controller"},
+      {"world", "r.world"},
+      {"solver", "r.solver"},
+      {"status", "r.status"},
+      {"reached", "r.reached"},
+      {"steps", "r.steps"},
+      {"optimal_time", "r.optimal_time"},
+      {"ratio", "r.ratio"},
+      {"solver_status", "r.solver_status"},
+      {"max_sigma", "r.max_sigma"},
+      {"mean_sigma", "r.mean_sigma"},
+      {"path_length_a", "r.path_length_a"},
+      {"path_length_b", "r.path_length_b"},
+      {"final_error", "(SELECT max(m.final_error) FROM robot_metrics m WHERE m.run_id = r.id)"},
+      {"final_error_a",
+       "(SELECT m.final_error FROM robot_metrics m WHERE m.run_id = r.id AND m.robot = 0)"},
+      {"final_error_b",
+       "(SELECT m.final_error FROM robot_metrics m WHERE m.run_id = r.id AND m.robot = 1)"},
+      {"wall_s", "r.wall_us / 1e6"},
+      {"error", "r.error"},
+      {"L", "r.L"},
+      {"alpha_deg", "r.alpha_deg"},
+      {"beta_deg", "r.beta_deg"},
+      {"robot_count", "r.robot_count"},
+      {"clearance", "r.clearance"},
+      {"collision_step", "r.collision_step"},
+      {"collision_part", "r.collision_part"}};
+  std::vector<std::string> outcomes;
+  for (const auto& [name, expression] : kOutcomes) {
+    if (std::find(swept_keys.begin(), swept_keys.end(), name) != swept_keys.end()) continue;
+    outcomes.push_back(expression + " AS " + identifier(name));
+  }
+  std::string outcome_columns;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    outcome_columns += (k > 0 ? ",\n         " : "") + outcomes[k];
+  }
   const std::string id = std::to_string(experiment_id);
   return "CREATE VIEW experiment_" + id +
          " AS\n  SELECT r.id AS run_id, r.point_index, r.point_key,\n         " + columns +
-         "r.controller, r.world, r.solver, r.status, r.reached, r.steps, r.optimal_time, "
-         "r.ratio, r.solver_status,\n         r.max_sigma, r.mean_sigma, r.path_length_a, "
-         "r.path_length_b,\n         (SELECT max(m.final_error) FROM robot_metrics m WHERE "
-         "m.run_id = r.id) AS final_error,\n         (SELECT m.final_error FROM robot_metrics m "
-         "WHERE m.run_id = r.id AND m.robot = 0) AS final_error_a,\n         (SELECT "
-         "m.final_error FROM robot_metrics m WHERE m.run_id = r.id AND m.robot = 1) AS "
-         "final_error_b,\n         r.wall_us / 1e6 AS wall_s, r.error, r.L, r.alpha_deg, "
-         "r.beta_deg, r.robot_count,\n         r.clearance, r.collision_step, r.collision_part\n"
-         "  FROM runs r WHERE r.experiment_id = " +
-         id;
+         outcome_columns + "\n  FROM runs r WHERE r.experiment_id = " + id;
 }
 
 void BindText(sqlite3_stmt* s, int i, const std::string& v) {

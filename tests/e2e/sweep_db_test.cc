@@ -155,6 +155,13 @@ alpha_deg = 1
             (std::vector<std::string>{"200.0|1.0|alg1|reached|theorem2|1|1",
                                       "200.0|11.0|alg1|reached|theorem2|1|1"}));
   EXPECT_EQ(Query(db_cli, "SELECT count(*) FROM experiment_1"), std::vector<std::string>{"20"});
+  // No two columns share a name: the swept controller table is the column `controller`.
+  EXPECT_EQ(Query(db_cli,
+                  "SELECT count(*) = count(DISTINCT name), sum(name = 'controller'), "
+                  "sum(instr(name, ':') > 0) FROM pragma_table_info('experiment_1')"),
+            std::vector<std::string>{"1|1|0"});
+  EXPECT_EQ(Query(db_cli, "SELECT DISTINCT json_valid(controller) FROM experiment_1"),
+            std::vector<std::string>{"1"});
   // The file's view is the same (but for the wall times).
   const std::string view =
       "SELECT run_id, point_index, point_key, \"controller\", \"instance.L\", "
