@@ -65,24 +65,7 @@ std::string Plugins(const std::vector<std::string>& plugin_path, const std::stri
   {
     const py::gil_scoped_release release;
     const PluginRegistry registry = Scan(plugin_path, default_dir);
-    std::vector<const PluginInfo*> sorted;
-    for (const PluginInfo& p : registry.plugins()) sorted.push_back(&p);
-    std::sort(sorted.begin(), sorted.end(), [](const PluginInfo* a, const PluginInfo* b) {
-      return std::make_pair(a->kind(), a->name()) < std::make_pair(b->kind(), b->name());
-    });
-    Json all = Json::array();
-    for (const PluginInfo* p : sorted) {
-      Json j = PluginJson(*p);
-      Json copies = Json::array();
-      for (const PluginInfo* copy : registry.ShadowedBy(*p)) {
-        copies.push_back({{"path", copy->path},
-                          {"version", EscapeInvalidUtf8(copy->version())},
-                          {"build", PluginBuildJson(*copy)}});
-      }
-      j["shadowed"] = copies;
-      all.push_back(j);
-    }
-    out["plugins"] = all;
+    out["plugins"] = PluginListJson(registry);
     out["searched"] = registry.searched_dirs();
     out["warnings"] = SkippedWarnings(registry);
   }

@@ -161,20 +161,7 @@ int RunPluginsCommand(const GlobalOptions& global, const PluginsOptions& options
     return std::make_pair(a->kind(), a->name()) < std::make_pair(b->kind(), b->name());
   });
   if (options.json) {
-    Json all = Json::array();
-    for (const PluginInfo* p : sorted) {
-      Json j = PluginJson(*p);
-      // Every other copy of the same kind and name, in search-path order; this one wins.
-      Json copies = Json::array();
-      for (const PluginInfo* copy : registry.ShadowedBy(*p)) {
-        copies.push_back({{"path", copy->path},
-                          {"version", PluginText(copy->version())},
-                          {"build", PluginBuildJson(*copy)}});
-      }
-      j["shadowed"] = copies;
-      all.push_back(j);
-    }
-    std::cout << DumpJson(all, 2) << "\n";
+    std::cout << DumpJson(PluginListJson(registry), 2) << "\n";
     return 0;
   }
   if (sorted.empty()) {

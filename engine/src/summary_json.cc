@@ -1,5 +1,6 @@
 #include "summary_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -93,6 +94,28 @@ Json PluginJson(const PluginInfo& info) {
         {"obstacles", (support & LADDER_SCENE_OBSTACLES) != 0},
         {"requires", requirements}}},
       {"params", params}};
+}
+
+Json PluginListJson(const PluginRegistry& registry) {
+  std::vector<const PluginInfo*> sorted;
+  for (const PluginInfo& p : registry.plugins()) sorted.push_back(&p);
+  std::sort(sorted.begin(), sorted.end(), [](const PluginInfo* a, const PluginInfo* b) {
+    return std::make_pair(a->kind(), a->name()) < std::make_pair(b->kind(), b->name());
+  });
+  Json all = Json::array();
+  for (const PluginInfo* p : sorted) {
+    Json j = PluginJson(*p);
+    // Every other copy of the same kind and name, in search-path order; this one wins.
+    Json copies = Json::array();
+    for (const PluginInfo* copy : registry.ShadowedBy(*p)) {
+      copies.push_back({{"path", copy->path},
+                        {"version", PluginText(copy->version())},
+                        {"build", PluginBuildJson(*copy)}});
+    }
+    j["shadowed"] = copies;
+    all.push_back(j);
+  }
+  return all;
 }
 
 Json SingleRunJson(const ExperimentConfig& config, const PointResult& result) {

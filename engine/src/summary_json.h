@@ -25,6 +25,11 @@ nlohmann::ordered_json PluginBuildJson(const PluginInfo& info);
 /// plugin's texts are escaped where they are not UTF-8 (\xNN), so the JSON is always valid.
 nlohmann::ordered_json PluginJson(const PluginInfo& info);
 
+/// Every plugin of `registry`, sorted by kind and name, each as PluginJson plus `shadowed`: the
+/// other copies of the same kind and name in search-path order (path, version, build), which
+/// this one wins over. What `ladder plugins --json` prints.
+nlohmann::ordered_json PluginListJson(const PluginRegistry& registry);
+
 /// The summary of a single run (RunSingle) of `config`: what `ladder run --json` prints.
 nlohmann::ordered_json SingleRunJson(const ExperimentConfig& config, const PointResult& result);
 
