@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdint>
 #include <exception>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -77,73 +78,66 @@ std::vector<std::string> SearchPath(const std::vector<std::string>& plugin_path,
   return PluginRegistry::SearchPath(plugin_path, default_dir);
 }
 
-// Rows of n states of r robots as numpy arrays (n, r, 2) and (n, r).
-struct StateArrays {
-  py::array_t<double> t, positions, ends, sigma;
+// Robot r at one state of a motion.
+struct RobotState {
+  Vec2 position, end;  // the robot and its attachment point
+  double sigma = 0.0;
 };
 
-StateArrays MakeStateArrays(size_t n, size_t robots) {
+// A motion of n states of `robots` robots as a dict of numpy arrays: t (n), positions and ends
+// (n, robots, 2), sigma (n, robots); `time(i)` is state i's time and `robot(i, r)` its robot r.
+template <typename Time, typename Robot>
+py::dict StateArrays(size_t n, size_t robots, Time&& time, Robot&& robot) {
   const auto sn = static_cast<py::ssize_t>(n);
   const auto sr = static_cast<py::ssize_t>(robots);
-  return {py::array_t<double>({sn}), py::array_t<double>({sn, sr, py::ssize_t{2}}),
-          py::array_t<double>({sn, sr, py::ssize_t{2}}), py::array_t<double>({sn, sr})};
+  py::array_t<double> t({sn}), positions({sn, sr, py::ssize_t{2}}), ends({sn, sr, py::ssize_t{2}}),
+      sigma({sn, sr});
+  auto tv = t.mutable_unchecked<1>();
+  auto p = positions.mutable_unchecked<3>();
+  auto e = ends.mutable_unchecked<3>();
+  auto s = sigma.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < sn; ++i) {
+    tv(i) = time(static_cast<size_t>(i));
+    for (py::ssize_t r = 0; r < sr; ++r) {
+      const RobotState state = robot(static_cast<size_t>(i), static_cast<size_t>(r));
+      p(i, r, 0) = state.position.x();
+      p(i, r, 1) = state.position.y();
+      e(i, r, 0) = state.end.x();
+      e(i, r, 1) = state.end.y();
+      s(i, r) = state.sigma;
+    }
+  }
+  py::dict out;
+  out["t"] = t;
+  out["positions"] = positions;
+  out["ends"] = ends;
+  out["sigma"] = sigma;
+  return out;
 }
 
 // The visited states of a recorded run: t, positions, ends (attachment points), sigma; every
 // robot of a scene, robots A and B (0 and 1) of the paper's instance.
 py::dict TrajectoryArrays(const RunRecord& row) {
-  py::dict out;
   if (!row.scene_trajectory.empty()) {
-    const size_t robots = row.scene_trajectory.front().position.size();
-    StateArrays a = MakeStateArrays(row.scene_trajectory.size(), robots);
-    auto t = a.t.mutable_unchecked<1>();
-    auto p = a.positions.mutable_unchecked<3>();
-    auto e = a.ends.mutable_unchecked<3>();
-    auto s = a.sigma.mutable_unchecked<2>();
-    for (size_t i = 0; i < row.scene_trajectory.size(); ++i) {
-      const SceneSample& sample = row.scene_trajectory[i];
-      const auto si = static_cast<py::ssize_t>(i);
-      t(si) = sample.t;
-      for (size_t r = 0; r < robots && r < sample.position.size(); ++r) {
-        const auto sr = static_cast<py::ssize_t>(r);
-        p(si, sr, 0) = sample.position[r].x();
-        p(si, sr, 1) = sample.position[r].y();
-        e(si, sr, 0) = sample.attachment[r].x();
-        e(si, sr, 1) = sample.attachment[r].y();
-        s(si, sr) = sample.sigma[r];
-      }
-    }
-    out["t"] = a.t;
-    out["positions"] = a.positions;
-    out["ends"] = a.ends;
-    out["sigma"] = a.sigma;
-    return out;
+    const std::vector<SceneSample>& states = row.scene_trajectory;
+    return StateArrays(
+        states.size(), states.front().position.size(), [&](size_t i) { return states[i].t; },
+        [&](size_t i, size_t r) {
+          const SceneSample& s = states[i];
+          if (r >= s.position.size()) {
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            return RobotState{Vec2(nan, nan), Vec2(nan, nan), nan};
+          }
+          return RobotState{s.position[r], s.attachment[r], s.sigma[r]};
+        });
   }
-  StateArrays a = MakeStateArrays(row.trajectory.size(), 2);
-  auto t = a.t.mutable_unchecked<1>();
-  auto p = a.positions.mutable_unchecked<3>();
-  auto e = a.ends.mutable_unchecked<3>();
-  auto s = a.sigma.mutable_unchecked<2>();
-  for (size_t i = 0; i < row.trajectory.size(); ++i) {
-    const TrajectorySample& sample = row.trajectory[i];
-    const auto si = static_cast<py::ssize_t>(i);
-    t(si) = sample.t;
-    const Vec2* robots[2] = {&sample.a, &sample.b};
-    const Vec2* ends[2] = {&sample.end_a, &sample.end_b};
-    const double sigmas[2] = {sample.sigma_a, sample.sigma_b};
-    for (py::ssize_t r = 0; r < 2; ++r) {
-      p(si, r, 0) = robots[r]->x();
-      p(si, r, 1) = robots[r]->y();
-      e(si, r, 0) = ends[r]->x();
-      e(si, r, 1) = ends[r]->y();
-      s(si, r) = sigmas[r];
-    }
-  }
-  out["t"] = a.t;
-  out["positions"] = a.positions;
-  out["ends"] = a.ends;
-  out["sigma"] = a.sigma;
-  return out;
+  const std::vector<TrajectorySample>& states = row.trajectory;
+  return StateArrays(
+      states.size(), 2, [&](size_t i) { return states[i].t; },
+      [&](size_t i, size_t r) {
+        const TrajectorySample& s = states[i];
+        return r == 0 ? RobotState{s.a, s.end_a, s.sigma_a} : RobotState{s.b, s.end_b, s.sigma_b};
+      });
 }
 
 // The optimal motion of a recorded run with a solved reference: t and positions (m, 2, 2).

@@ -653,7 +653,8 @@ int RunMigrateCommand(const MigrateOptions& options) {
 int RunReportCommand(const ReportOptions& options) {
   const ladder_reports_module& module = ReportsModule("report");
   const ladder_report_request request{options.db.c_str(), options.out_dir.c_str(),
-                                      options.spec.c_str(), options.experiment_id};
+                                      options.spec.c_str(), options.experiment_ids.data(),
+                                      options.experiment_ids.size()};
   ladder_report_summary s{};
   char error[4096] = {};
   if (const int code = module.write_report(&request, &s, error, sizeof error); code != 0) {
@@ -669,8 +670,14 @@ int RunReportCommand(const ReportOptions& options) {
   } else {
     std::cout << "not checked (the spec sets claims = false)";
   }
-  std::cout << "; experiment " << s.experiment_id << ", "
-            << FormatNumber(std::round(s.seconds * 100) / 100) << " s\n";
+  if (s.experiment_count > 1) {
+    std::vector<std::string> ids;
+    for (const int64_t id : options.experiment_ids) ids.push_back(std::to_string(id));
+    std::cout << "; experiments " << Join(ids, ", ") << " compared";
+  } else {
+    std::cout << "; experiment " << s.experiment_id;
+  }
+  std::cout << ", " << FormatNumber(std::round(s.seconds * 100) / 100) << " s\n";
   return 0;
 }
 

@@ -62,8 +62,8 @@ struct QueryOptions {
 struct ReportOptions {
   std::string db;
   std::string out_dir;
-  std::string spec;           ///< empty: the paper's spec
-  int64_t experiment_id = 0;  ///< 0: the newest experiment in the DB
+  std::string spec;                     ///< empty: the paper's spec
+  std::vector<int64_t> experiment_ids;  ///< empty: the newest experiment; several: compared
 };
 
 struct RenderOptions {
@@ -93,7 +93,7 @@ struct MigrateOptions {
 /// copy of it as it was (docs/results-db.md). Returns the exit code.
 int RunMigrateCommand(const MigrateOptions& options);
 
-/// `ladder report DB -o DIR [--spec FILE] [--experiment ID]`, through the reports module
+/// `ladder report DB -o DIR [--spec FILE] [--experiment ID]...`, through the reports module
 /// (reports_loader.h). Returns the exit code.
 int RunReportCommand(const ReportOptions& options);
 /// `ladder render DB --run ID -o FILE [--optimal]`, through the reports module. Returns the exit

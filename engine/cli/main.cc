@@ -202,8 +202,9 @@ int main(int argc, char** argv) {
       ->add_option("--spec", report_options.spec, "Report spec (default: reports/specs/paper.toml)")
       ->type_name("FILE");
   report
-      ->add_option("--experiment", report_options.experiment_id,
-                   "Experiment to report (default: the newest)")
+      ->add_option("--experiment", report_options.experiment_ids,
+                   "Experiment to report (default: the newest); give it two or more times to "
+                   "compare experiments in every figure")
       ->check(FitsInt64("an experiment id"))
       ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");

@@ -50,12 +50,16 @@ int WriteReport(const ladder_report_request* request, ladder_report_summary* sum
         options.db = Text(request->db);
         options.out_dir = Text(request->out_dir);
         options.spec = Text(request->spec);
-        options.experiment_id = request->experiment_id;
+        if (request->experiment_ids != nullptr) {
+          options.experiment_ids.assign(request->experiment_ids,
+                                        request->experiment_ids + request->experiment_count);
+        }
         const ladder::reports::ReportSummary s = ladder::reports::WriteReport(options);
         *summary = ladder_report_summary{};
         Say(s.index_html, summary->index_html, sizeof summary->index_html);
         Say(s.note, summary->note, sizeof summary->note);
         summary->experiment_id = s.experiment_id;
+        summary->experiment_count = static_cast<int32_t>(s.experiment_ids.size());
         summary->figures = s.figures;
         summary->no_data = s.no_data;
         summary->claims_checked = s.claims_checked ? 1 : 0;

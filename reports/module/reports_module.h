@@ -20,20 +20,22 @@
 extern "C" {
 #endif
 
-#define LADDER_REPORTS_MODULE_VERSION 1u
+#define LADDER_REPORTS_MODULE_VERSION 2u
 #define LADDER_REPORTS_MODULE_ENTRY "ladder_reports_module_entry"
 
-/* `ladder report DB -o DIR [--spec FILE] [--experiment ID]`. */
+/* `ladder report DB -o DIR [--spec FILE] [--experiment ID]...`. */
 typedef struct ladder_report_request {
   const char* db;
   const char* out_dir;
-  const char* spec;      /* "" or NULL: the paper's spec */
-  int64_t experiment_id; /* 0: the newest experiment */
+  const char* spec;              /* "" or NULL: the paper's spec */
+  const int64_t* experiment_ids; /* the experiments to report, compared if two or more */
+  size_t experiment_count;       /* 0: the newest experiment */
 } ladder_report_request;
 
 typedef struct ladder_report_summary {
   char index_html[4096];
-  int64_t experiment_id;
+  int64_t experiment_id;    /* the first (or only) experiment reported */
+  int32_t experiment_count; /* how many were reported */
   int32_t figures;
   int32_t no_data;        /* figures drawn as "no data" */
   int32_t claims_checked; /* 0 when the spec sets claims = false */

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -207,14 +208,35 @@ Spec ReadSpec(const std::string& path) {
   return spec;
 }
 
-// The query with :experiment replaced by the experiment's id.
-std::string Bind(const std::string& query, int64_t experiment) {
-  std::string out = query;
+// The query with `:experiments` replaced by every reported experiment's id, comma-separated (for
+// `experiment_id IN (:experiments)`), and `:experiment` by `experiment`'s.
+std::string Bind(const std::string& query, int64_t experiment, const std::vector<int64_t>& all) {
+  std::vector<std::string> ids;
+  ids.reserve(all.size());
+  for (int64_t id : all) ids.push_back(std::to_string(id));
+  const std::string list = Join(ids, ", ");
+  std::string out;
+  out.reserve(query.size());
   const std::string name = ":experiment";
-  for (size_t at = out.find(name); at != std::string::npos; at = out.find(name, at)) {
-    out.replace(at, name.size(), std::to_string(experiment));
+  size_t from = 0;
+  for (size_t at = query.find(name); at != std::string::npos; at = query.find(name, from)) {
+    out.append(query, from, at - from);
+    const bool plural = at + name.size() < query.size() && query[at + name.size()] == 's';
+    out += plural ? list : std::to_string(experiment);
+    from = at + name.size() + (plural ? 1 : 0);
   }
+  out.append(query, from, std::string::npos);
   return out;
+}
+
+// Whether the query names `:experiment` (not only `:experiments`): it then runs once for each
+// experiment reported, else once for all.
+bool PerExperiment(const std::string& query) {
+  const std::string name = ":experiment";
+  for (size_t at = query.find(name); at != std::string::npos; at = query.find(name, at + 1)) {
+    if (at + name.size() >= query.size() || query[at + name.size()] != 's') return true;
+  }
+  return false;
 }
 
 QueryResult RunQuery(const std::string& db, const std::string& sql, const std::string& where) {
@@ -246,26 +268,60 @@ std::string Text(const Json& v) {
   return v.dump();
 }
 
-Canvas LinesFigure(const FigureSpec& f, const QueryResult& r) {
+// The legend's lines that stand for the experiments compared: a dark grey, apart from every line's
+// colour and from the reference's black.
+constexpr Color kExperimentKeyColor{110, 110, 110};
+
+// A figure's query result for one experiment of a comparison (`label` its tag or "experiment 2"),
+// or its only one (`label` empty).
+struct Part {
+  int64_t experiment = 0;
+  std::string label;
+  const QueryResult* result = nullptr;
+};
+
+// A lines figure: each `series` a line. Comparing experiments, a series keeps its colour in every
+// experiment, the first experiment's lines are solid and the others' dashed, each experiment with
+// a marker of its own; the legend has a row per series (its colour) and one per experiment (its
+// dash and marker). Series of one name only (no series column) take a colour per experiment
+// instead. References that agree in every experiment are drawn once.
+Canvas LinesFigure(const FigureSpec& f, const std::vector<Part>& parts) {
   const std::string need = "lines figure needs columns x and y, and optionally series";
-  const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need);
-  std::optional<size_t> series;
-  for (size_t c = 0; c < r.columns.size(); ++c) {
-    if (r.columns[c] == "series") series = c;
-  }
-  std::vector<Series> all;
-  std::map<std::string, size_t> index;
-  for (const auto& row : r.rows) {
-    const std::string name = series ? Text(row[*series]) : "";
-    auto [it, fresh] = index.try_emplace(name, all.size());
-    if (fresh) {
-      Series s;
-      s.label = name;
-      s.markers = f.markers;
-      all.push_back(s);
+  const bool compare = parts.size() > 1;
+  struct Line {
+    Series s;
+    std::string name;  // the series column's value
+    size_t part = 0;
+  };
+  std::vector<Line> all;
+  std::vector<std::string> names;  // distinct non-reference names, in order of first appearance
+  const auto is_reference = [&](const std::string& name) {
+    return !f.reference.empty() && name == f.reference;
+  };
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const QueryResult& r = *parts[p].result;
+    const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need);
+    std::optional<size_t> series;
+    for (size_t c = 0; c < r.columns.size(); ++c) {
+      if (r.columns[c] == "series") series = c;
     }
-    all[it->second].x.push_back(Number(row[x]));
-    all[it->second].y.push_back(Number(row[y]));
+    std::map<std::string, size_t> index;
+    for (const auto& row : r.rows) {
+      const std::string name = series ? Text(row[*series]) : "";
+      auto [it, fresh] = index.try_emplace(name, all.size());
+      if (fresh) {
+        Line line;
+        line.name = name;
+        line.part = p;
+        line.s.label = name;
+        line.s.markers = f.markers;
+        all.push_back(line);
+        if (!is_reference(name) && std::find(names.begin(), names.end(), name) == names.end())
+          names.push_back(name);
+      }
+      all[it->second].s.x.push_back(Number(row[x]));
+      all[it->second].s.y.push_back(Number(row[y]));
+    }
   }
   LinePlot plot;
   plot.title = f.title;
@@ -273,40 +329,89 @@ Canvas LinesFigure(const FigureSpec& f, const QueryResult& r) {
   plot.y = AxisSpec{f.y_label, f.y_log, f.y_min, f.y_max};
   // The reference series (the optimal time, say) in black, dashed, last; every other line in a
   // colour of its own.
-  const auto is_reference = [&](const Series& s) {
-    return !f.reference.empty() && s.label == f.reference;
-  };
-  const std::vector<Color> colours = DistinctColors(static_cast<size_t>(
-      std::count_if(all.begin(), all.end(), [&](const Series& s) { return !is_reference(s); })));
+  const bool colour_by_part = compare && names.size() == 1 && names[0].empty();
+  const std::vector<Color> colours = DistinctColors(colour_by_part ? parts.size() : names.size());
+  std::vector<Line> references;
   size_t colour = 0;
-  std::optional<Series> reference;
-  for (Series& s : all) {
-    if (is_reference(s)) {
+  for (Line& line : all) {
+    Series& s = line.s;
+    if (is_reference(line.name)) {
       s.color = kBlack;
       s.dashed = true;
       s.markers = false;
       s.line_width_pt = 1.5;
-      reference = s;
+      references.push_back(line);
       continue;
     }
-    s.color = colours[colour];
-    s.marker = PaletteMarker(colour);
-    ++colour;
+    if (!compare) {
+      s.color = colours[colour];
+      s.marker = PaletteMarker(colour);
+      ++colour;
+    } else if (colour_by_part) {
+      s.label = parts[line.part].label;
+      s.color = colours[line.part];
+      s.marker = PaletteMarker(line.part);
+    } else {
+      s.label.clear();  // the legend's rows come below
+      s.color = colours[std::find(names.begin(), names.end(), line.name) - names.begin()];
+      s.marker = PaletteMarker(line.part);
+      s.dashed = line.part > 0;
+    }
     plot.series.push_back(s);
   }
-  if (reference) plot.series.push_back(*reference);
+  if (compare && !colour_by_part) {
+    // The legend: a row per series in its colour, then a row per experiment in its dash and
+    // marker (in grey, apart from the black of the reference).
+    for (size_t k = 0; k < names.size(); ++k) {
+      Series key;
+      key.label = names[k];
+      key.color = colours[k];
+      key.markers = false;
+      plot.series.push_back(key);
+    }
+    for (size_t p = 0; p < parts.size(); ++p) {
+      Series key;
+      key.label = parts[p].label;
+      key.color = kExperimentKeyColor;
+      key.marker = PaletteMarker(p);
+      key.markers = f.markers;
+      key.dashed = p > 0;
+      plot.series.push_back(key);
+    }
+  }
+  const bool same_references =
+      std::all_of(references.begin(), references.end(), [&](const Line& r) {
+        return r.s.x == references.front().s.x && r.s.y == references.front().s.y;
+      });
+  for (Line& r : references) {
+    if (compare && same_references && r.part != references.front().part) continue;
+    if (compare && !same_references) {
+      r.s.label = r.name + ", " + parts[r.part].label;
+      r.s.marker = PaletteMarker(r.part);
+      r.s.markers = f.markers;
+    }
+    plot.series.push_back(r.s);
+  }
   return RenderLinePlot(plot, f.size);
 }
 
-Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
+// The heat map of `data`, its axes (cells, names) and categories laid out from the rows of every
+// part of `layout` (which holds `data`), so that the maps of compared experiments share them.
+HeatMap HeatMapFigure(const FigureSpec& f, const std::vector<Part>& layout,
+                      const QueryResult& data) {
   const std::string need = "heatmap figure needs columns x, y and z";
-  const size_t x = Column(r, "x", f.where, need), y = Column(r, "y", f.where, need),
-               z = Column(r, "z", f.where, need);
+  const size_t x = Column(data, "x", f.where, need), y = Column(data, "y", f.where, need),
+               z = Column(data, "z", f.where, need);
+  // Every row of the layout (the parts' queries are one query, so their columns agree).
+  std::vector<const std::vector<Json>*> rows;
+  for (const Part& p : layout) {
+    for (const auto& row : p.result->rows) rows.push_back(&row);
+  }
   // An axis with a text among its values is one of names, in order of first appearance (a number
   // there is a name too); otherwise its cells are its distinct numbers, ascending.
   const auto named = [&](size_t col) {
-    return std::any_of(r.rows.begin(), r.rows.end(),
-                       [&](const auto& row) { return row[col].is_string(); });
+    return std::any_of(rows.begin(), rows.end(),
+                       [&](const auto* row) { return (*row)[col].is_string(); });
   };
   const bool x_named = named(x), y_named = named(y);
   std::vector<std::string> x_names, y_names;
@@ -324,13 +429,13 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
     return static_cast<double>(std::find(names.begin(), names.end(), name_of(v)) - names.begin());
   };
   std::set<double> xs, ys;
-  for (const auto& row : r.rows) {
-    if (x_named) add_name(x_names, row[x]);
-    if (y_named) add_name(y_names, row[y]);
+  for (const auto* row : rows) {
+    if (x_named) add_name(x_names, (*row)[x]);
+    if (y_named) add_name(y_names, (*row)[y]);
   }
-  for (const auto& row : r.rows) {
-    const double vx = coordinate(row[x], x_named, x_names);
-    const double vy = coordinate(row[y], y_named, y_names);
+  for (const auto* row : rows) {
+    const double vx = coordinate((*row)[x], x_named, x_names);
+    const double vy = coordinate((*row)[y], y_named, y_names);
     if (std::isfinite(vx) && std::isfinite(vy)) {
       xs.insert(vx);
       ys.insert(vy);
@@ -363,8 +468,8 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
     std::set<double> numbers;
     std::vector<std::string> texts;
     bool tie = false;
-    for (const auto& row : r.rows) {
-      const Json& v = row[z];
+    for (const auto* row : rows) {
+      const Json& v = (*row)[z];
       if (v.is_number()) {
         if (std::isfinite(v.get<double>())) numbers.insert(v.get<double>());
       } else if (v.is_string()) {
@@ -389,7 +494,7 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
       map.categories.push_back({kTie, kTieColor});
     }
   }
-  for (const auto& row : r.rows) {
+  for (const auto& row : data.rows) {
     const double vx = coordinate(row[x], x_named, x_names);
     const double vy = coordinate(row[y], y_named, y_names);
     if (!std::isfinite(vx) || !std::isfinite(vy)) continue;
@@ -408,7 +513,7 @@ Canvas HeatMapFigure(const FigureSpec& f, const QueryResult& r) {
     }
     map.z[j * map.xs.size() + i] = value;
   }
-  return RenderHeatMap(map, f.size);
+  return map;
 }
 
 // What is known of one run for drawing it.
@@ -819,50 +924,112 @@ std::string NowUtc() {
   return buffer;
 }
 
+// An experiment reported: its row of the experiments table (id, name, status, created_at,
+// config_sha256, engine_version, runs, tag) and how figures name it: its tag, or "experiment 2".
+struct ReportedExperiment {
+  int64_t id = 0;
+  Json row;
+  std::string label;
+};
+
+// One image of a figure: the figure's only one, or one experiment's of a compared heat map or
+// trajectory.
+struct RenderedImage {
+  std::string file;
+  std::string label;                 // the experiment's label; "" for a figure of one image
+  std::string no_data;               // the reason when drawn as "no data"
+  std::vector<std::string> missing;  // compared lines: the experiments without rows
+};
+
 struct RenderedFigure {
   const FigureSpec* spec;
-  std::string file;
-  std::string no_data;  // the reason when drawn as "no data"
-  std::string csv;      // its data file, the query's rows
+  std::vector<RenderedImage> images;
+  std::string csv;  // its data file, the query's rows
   size_t rows = 0;
+  bool per_experiment = true;  // the query ran once for each experiment (it names :experiment)
 };
 
 // A figure's data: its query's columns and rows as CSV (RFC 4180), cells as `ladder query
-// --format csv` writes them.
-void WriteFigureData(const std::string& path, const QueryResult& r) {
+// --format csv` writes them. Comparing experiments, each part's rows follow one another, each
+// led by its experiment's id in a first column `experiment`.
+void WriteFigureData(const std::string& path, const std::vector<Part>& parts) {
   std::ofstream out(path, std::ios::binary);
+  const bool compare = parts.size() > 1;
   std::vector<std::string> cells;
-  for (const std::string& c : r.columns) cells.push_back(CsvField(c));
+  if (compare) cells.emplace_back("experiment");
+  for (const std::string& c : parts.front().result->columns) cells.push_back(CsvField(c));
   out << Join(cells, ",") << "\n";
-  for (const auto& row : r.rows) {
-    cells.clear();
-    for (const Json& v : row) cells.push_back(CsvField(QueryCellText(v)));
-    out << Join(cells, ",") << "\n";
+  for (const Part& p : parts) {
+    for (const auto& row : p.result->rows) {
+      cells.clear();
+      if (compare) cells.push_back(std::to_string(p.experiment));
+      for (const Json& v : row) cells.push_back(CsvField(QueryCellText(v)));
+      out << Join(cells, ",") << "\n";
+    }
   }
   out.close();
   if (!out) throw InputError("cannot write '" + path + "'; check that the folder is writable");
 }
 
-// The table of the paper's claims with their verdicts.
-void WriteClaims(std::ostream& h, const std::vector<ClaimResult>& claims) {
-  h << "<h2 id=\"claims\">The paper's claims, checked against this DB</h2>\n"
-    << "<table>\n<tr><th>#</th><th>claim</th><th>verdict</th><th>the numbers</th><th>figure</th>"
-       "</tr>\n";
-  for (const ClaimResult& c : claims) {
-    const char* cls = c.verdict == Verdict::kHolds         ? "holds"
-                      : c.verdict == Verdict::kDoesNotHold ? "fails"
-                                                           : "nodatarow";
-    h << "<tr class=\"" << cls << "\"><td>" << c.number << "</td><td>" << HtmlEscape(c.statement)
-      << "</td><td>" << VerdictName(c.verdict) << "</td><td>" << HtmlEscape(c.evidence)
-      << "</td><td><a href=\"#" << HtmlEscape(c.figure) << "\">" << HtmlEscape(c.figure)
+const char* VerdictClass(Verdict v) {
+  return v == Verdict::kHolds ? "holds" : v == Verdict::kDoesNotHold ? "fails" : "nodatarow";
+}
+
+// The table of the paper's claims with their verdicts: for one experiment a verdict and its
+// numbers per claim; comparing experiments, a column per experiment holding both.
+void WriteClaims(std::ostream& h, const std::vector<ReportedExperiment>& experiments,
+                 const std::vector<std::vector<ClaimResult>>& claims) {
+  const bool compare = experiments.size() > 1;
+  h << "<h2 id=\"claims\">The paper's claims, checked against this DB</h2>\n<table>\n<tr><th>#</th>"
+    << "<th>claim</th>";
+  if (compare) {
+    for (const ReportedExperiment& e : experiments) {
+      h << "<th>experiment " << e.id
+        << (Text(e.row["tag"]).empty() ? "" : " (" + HtmlEscape(Text(e.row["tag"])) + ")")
+        << "</th>";
+    }
+  } else {
+    h << "<th>verdict</th><th>the numbers</th>";
+  }
+  h << "<th>figure</th></tr>\n";
+  for (size_t k = 0; k < claims.front().size(); ++k) {
+    const ClaimResult& c = claims.front()[k];
+    if (compare) {
+      h << "<tr><td>" << c.number << "</td><td>" << HtmlEscape(c.statement) << "</td>";
+      for (const auto& of_experiment : claims) {
+        const ClaimResult& e = of_experiment[k];
+        h << "<td class=\"" << VerdictClass(e.verdict) << "\"><b>" << VerdictName(e.verdict)
+          << "</b>: " << HtmlEscape(e.evidence) << "</td>";
+      }
+    } else {
+      h << "<tr class=\"" << VerdictClass(c.verdict) << "\"><td>" << c.number << "</td><td>"
+        << HtmlEscape(c.statement) << "</td><td>" << VerdictName(c.verdict) << "</td><td>"
+        << HtmlEscape(c.evidence) << "</td>";
+    }
+    h << "<td><a href=\"#" << HtmlEscape(c.figure) << "\">" << HtmlEscape(c.figure)
       << "</a></td></tr>\n";
   }
   h << "</table>\n";
 }
 
+// One experiment as the page's header describes it.
+std::string DescribeExperiment(const ReportedExperiment& e) {
+  const Json& x = e.row;
+  std::string out = "experiment " + HtmlEscape(Text(x["id"])) + " (<code>" +
+                    HtmlEscape(Text(x["name"])) + "</code>";
+  if (!Text(x["tag"]).empty()) out += ", tag <code>" + HtmlEscape(Text(x["tag"])) + "</code>";
+  out += ", " + HtmlEscape(Text(x["status"])) + ", created " + HtmlEscape(Text(x["created_at"])) +
+         ", " + HtmlEscape(Text(x["runs"])) + " runs, config SHA-256 <code>" +
+         HtmlEscape(Text(x["config_sha256"]).substr(0, 16)) + "</code>, engine " +
+         HtmlEscape(Text(x["engine_version"])) + ")";
+  return out;
+}
+
 void WriteIndex(const std::string& path, const Spec& spec, const std::string& db,
-                const Json& experiment, const std::vector<RenderedFigure>& figures,
-                const std::vector<ClaimResult>& claims) {
+                const std::vector<ReportedExperiment>& experiments,
+                const std::vector<RenderedFigure>& figures,
+                const std::vector<std::vector<ClaimResult>>& claims) {
+  const bool compare = experiments.size() > 1;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>" << HtmlEscape(spec.title.empty() ? "ladder report" : spec.title) << "</title>\n"
@@ -872,6 +1039,8 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
        ".meta{color:#555;font-size:.9em} .meta code{font-size:.95em}\n"
        ".grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(560px,1fr));gap:1.5em}\n"
        "figure{margin:0} figure img{width:100%;height:auto;border:1px solid #ddd}\n"
+       "figure.wide{grid-column:1/-1} .panels{display:grid;gap:.8em;"
+       "grid-template-columns:repeat(auto-fit,minmax(420px,1fr))}\n"
        "figcaption{font-size:.9em;color:#333;margin-top:.3em}\n"
        ".nodata{color:#a33}\n"
        "table{border-collapse:collapse;font-size:.92em}\n"
@@ -884,41 +1053,74 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
        "</style>\n</head>\n<body>\n";
   h << "<h1>" << HtmlEscape(spec.title.empty() ? "ladder report" : spec.title) << "</h1>\n";
   if (!spec.intro.empty()) h << "<p>" << HtmlEscape(spec.intro) << "</p>\n";
-  h << "<p class=\"meta\">Results DB <code>" << HtmlEscape(db) << "</code>, experiment "
-    << HtmlEscape(Text(experiment["id"])) << " (<code>" << HtmlEscape(Text(experiment["name"]))
-    << "</code>, " << HtmlEscape(Text(experiment["status"])) << ", created "
-    << HtmlEscape(Text(experiment["created_at"])) << ", " << HtmlEscape(Text(experiment["runs"]))
-    << " runs, config SHA-256 <code>" << HtmlEscape(Text(experiment["config_sha256"]).substr(0, 16))
-    << "</code>, engine " << HtmlEscape(Text(experiment["engine_version"]))
-    << "). Report spec <code>" << HtmlEscape(fs::path(spec.path).filename().string())
+  h << "<p class=\"meta\">Results DB <code>" << HtmlEscape(db) << "</code>, ";
+  if (compare) {
+    h << experiments.size() << " experiments compared:</p>\n<ul class=\"meta\">\n";
+    for (const ReportedExperiment& e : experiments) {
+      h << "<li><b>" << HtmlEscape(e.label) << "</b>: " << DescribeExperiment(e) << "</li>\n";
+    }
+    h << "</ul>\n<p class=\"meta\">";
+  } else {
+    h << DescribeExperiment(experiments.front()) << ". ";
+  }
+  h << "Report spec <code>" << HtmlEscape(fs::path(spec.path).filename().string())
     << "</code>, written " << NowUtc() << ".</p>\n";
   // Contents: the claims, then every figure by its title.
   h << "<nav id=\"contents\"><h2>Contents</h2>\n<ol>\n";
   if (spec.claims) h << "<li><a href=\"#claims\">The paper's claims</a></li>\n";
   h << "<li><a href=\"#figures\">Figures</a>\n<ol>\n";
   for (const RenderedFigure& f : figures) {
+    const bool no_data = std::all_of(f.images.begin(), f.images.end(),
+                                     [](const RenderedImage& i) { return !i.no_data.empty(); });
     h << "<li><a href=\"#" << HtmlEscape(f.spec->id) << "\">"
       << HtmlEscape(f.spec->title.empty() ? f.spec->id : f.spec->title) << "</a>"
-      << (f.no_data.empty() ? "" : " <span class=\"nodata\">(no data)</span>") << "</li>\n";
+      << (no_data ? " <span class=\"nodata\">(no data)</span>" : "") << "</li>\n";
   }
   h << "</ol></li>\n</ol></nav>\n";
-  if (spec.claims) WriteClaims(h, claims);
+  if (spec.claims) WriteClaims(h, experiments, claims);
   h << "<h2 id=\"figures\">Figures</h2>\n<div class=\"grid\">\n";
-  const std::string experiment_id = Text(experiment["id"]);
+  std::vector<std::string> ids;
+  for (const ReportedExperiment& e : experiments) ids.push_back(std::to_string(e.id));
   for (const RenderedFigure& f : figures) {
-    h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"><img src=\"" << HtmlEscape(f.file)
-      << "\" alt=\"" << HtmlEscape(f.spec->title) << "\"><figcaption><b>" << HtmlEscape(f.spec->id)
-      << "</b>. " << HtmlEscape(f.spec->caption);
-    if (!f.no_data.empty())
-      h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
+    const bool panels = f.images.size() > 1;
+    h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"" << (panels ? " class=\"wide\"" : "")
+      << ">" << (panels ? "<div class=\"panels\">" : "");
+    for (const RenderedImage& image : f.images) {
+      h << "<img src=\"" << HtmlEscape(image.file) << "\" alt=\""
+        << HtmlEscape(f.spec->title + (image.label.empty() ? "" : ", " + image.label)) << "\">";
+    }
+    h << (panels ? "</div>" : "") << "<figcaption><b>" << HtmlEscape(f.spec->id) << "</b>. "
+      << HtmlEscape(f.spec->caption);
+    if (panels && f.spec->type == "heatmap" && !f.spec->categorical &&
+        (!f.spec->z_min || !f.spec->z_max)) {
+      h << " <i>Compared, the experiments' maps share one colour scale, from the smallest to the "
+           "largest value of them all.</i>";
+    }
+    for (const RenderedImage& image : f.images) {
+      if (!image.missing.empty()) {
+        h << " <span class=\"nodata\">No rows for " << HtmlEscape(Join(image.missing, ", "))
+          << ".</span>";
+      }
+      if (image.no_data.empty()) continue;
+      h << " <span class=\"nodata\">No data" << (image.label.empty() ? "" : " for " + image.label)
+        << ": " << HtmlEscape(image.no_data) << "</span>";
+    }
     // Where its numbers come from: the query's rows as a file, and the query itself.
     h << " <span class=\"data\"><a href=\"" << HtmlEscape(f.csv) << "\">data (" << f.rows
       << (f.rows == 1 ? " row" : " rows") << ", CSV)</a></span>"
-      << "<details><summary>SQL</summary><pre>" << HtmlEscape(f.spec->query)
-      << "</pre><p>with :experiment = " << HtmlEscape(experiment_id)
-      << "; run it with <code>ladder query " << HtmlEscape(db) << " \"...\" --experiment "
-      << HtmlEscape(experiment_id) << "</code></p></details>";
-    h << "</figcaption></figure>\n";
+      << "<details><summary>SQL</summary><pre>" << HtmlEscape(f.spec->query) << "</pre><p>";
+    if (!compare) {
+      h << "with :experiment = " << HtmlEscape(ids.front()) << "; run it with <code>ladder query "
+        << HtmlEscape(db) << " \"...\" --experiment " << HtmlEscape(ids.front()) << "</code>";
+    } else if (f.per_experiment) {
+      h << "run once for each experiment, with :experiment = " << HtmlEscape(Join(ids, ", then "))
+        << " and :experiments = " << HtmlEscape(Join(ids, ", "))
+        << "; run it with <code>ladder query " << HtmlEscape(db)
+        << " \"...\" --experiment ID</code>";
+    } else {
+      h << "run once, with :experiments = " << HtmlEscape(Join(ids, ", "));
+    }
+    h << "</p></details></figcaption></figure>\n";
   }
   // Marks the page once loaded with how many of its images the browser could show (read by the
   // headless-browser test); nothing is fetched from anywhere.
@@ -962,33 +1164,63 @@ std::string DefaultSpecPath() {
 
 ReportSummary WriteReport(const ReportOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  // The experiment: the one asked for, or the newest.
-  const QueryResult experiments = QueryResultsDb(
+  // The experiments: the ones asked for, in that order, or the newest. (The tag came with
+  // schema 4.)
+  const bool has_tag = HasColumn(options.db, "experiments", "tag", options.db);
+  const QueryResult rows = QueryResultsDb(
       options.db,
-      "SELECT e.id, e.name, e.status, e.created_at, e.config_sha256, e.engine_version, "
-      "(SELECT count(*) FROM runs r WHERE r.experiment_id = e.id) AS runs FROM experiments e "
-      "ORDER BY e.id DESC");
-  if (experiments.rows.empty()) {
+      std::string("SELECT e.id, e.name, e.status, e.created_at, e.config_sha256, "
+                  "e.engine_version, (SELECT count(*) FROM runs r WHERE r.experiment_id = e.id) "
+                  "AS runs, ") +
+          (has_tag ? "coalesce(e.tag, '')" : "''") +
+          " AS tag FROM experiments e ORDER BY e.id DESC");
+  if (rows.rows.empty()) {
     throw InputError("the results DB '" + options.db +
                      "' holds no experiment; run a sweep into it "
                      "first (ladder run configs/paper.toml --db " +
                      options.db + ")");
   }
-  Json experiment;
-  for (const auto& row : experiments.rows) {
-    if (options.experiment_id == 0 || row[0].get<int64_t>() == options.experiment_id) {
-      for (size_t c = 0; c < experiments.columns.size(); ++c)
-        experiment[experiments.columns[c]] = row[c];
-      break;
+  const auto experiment = [&](const std::vector<Json>& row) {
+    ReportedExperiment e;
+    e.id = row[0].get<int64_t>();
+    for (size_t c = 0; c < rows.columns.size(); ++c) e.row[rows.columns[c]] = row[c];
+    e.label =
+        Text(e.row["tag"]).empty() ? "experiment " + std::to_string(e.id) : Text(e.row["tag"]);
+    return e;
+  };
+  std::vector<ReportedExperiment> experiments;
+  if (options.experiment_ids.empty()) experiments.push_back(experiment(rows.rows.front()));
+  for (const int64_t wanted : options.experiment_ids) {
+    if (std::any_of(experiments.begin(), experiments.end(),
+                    [&](const ReportedExperiment& e) { return e.id == wanted; })) {
+      throw InputError("experiment " + std::to_string(wanted) +
+                       " is given twice; give each experiment to compare once");
+    }
+    const auto it = std::find_if(rows.rows.begin(), rows.rows.end(), [&](const auto& row) {
+      return row[0].template get<int64_t>() == wanted;
+    });
+    if (it == rows.rows.end()) {
+      throw InputError("the results DB '" + options.db + "' has no experiment " +
+                       std::to_string(wanted) + "; see them with: ladder query " + options.db);
+    }
+    experiments.push_back(experiment(*it));
+  }
+  // Two experiments of one tag are told apart by their ids.
+  for (ReportedExperiment& e : experiments) {
+    if (std::count_if(experiments.begin(), experiments.end(),
+                      [&](const ReportedExperiment& o) {
+                        return Text(o.row["tag"]) == Text(e.row["tag"]);
+                      }) > 1 &&
+        !Text(e.row["tag"]).empty()) {
+      e.label = "experiment " + std::to_string(e.id) + " (" + Text(e.row["tag"]) + ")";
     }
   }
-  if (experiment.is_null()) {
-    throw InputError("the results DB '" + options.db + "' has no experiment " +
-                     std::to_string(options.experiment_id) + "; see them with: ladder query " +
-                     options.db);
-  }
-  const int64_t id = experiment["id"].get<int64_t>();
-  // Without --spec: the paper's report, or, for an experiment of controllers it does not draw
+  const bool compare = experiments.size() > 1;
+  std::vector<int64_t> ids;
+  for (const ReportedExperiment& e : experiments) ids.push_back(e.id);
+  std::vector<std::string> id_texts;
+  for (int64_t id : ids) id_texts.push_back(std::to_string(id));
+  // Without --spec: the paper's report, or, for experiments of controllers it does not draw
   // (anything but ALG1 and ALG2, or scenes of more than two robots), the comparison of them.
   std::string spec_path = options.spec;
   ReportSummary summary;
@@ -999,34 +1231,47 @@ ReportSummary WriteReport(const ReportOptions& options) {
     const bool has_robot_count = !columns.rows.empty() && columns.rows[0][0].is_number_integer() &&
                                  columns.rows[0][0].get<int64_t>() > 0;
     const QueryResult others = QueryResultsDb(
-        options.db, "SELECT count(*) FROM runs WHERE experiment_id = " + std::to_string(id) +
-                        " AND (controller NOT IN ('alg1', 'alg2')" +
+        options.db, "SELECT count(*) FROM runs WHERE experiment_id IN (" + Join(id_texts, ", ") +
+                        ") AND (controller NOT IN ('alg1', 'alg2')" +
                         (has_robot_count ? " OR coalesce(robot_count, 2) != 2)" : ")"));
-    const bool compare = !others.rows.empty() && others.rows[0][0].is_number_integer() &&
-                         others.rows[0][0].get<int64_t>() > 0;
-    spec_path = compare ? ShippedSpecPath("compare-controllers.toml") : DefaultSpecPath();
-    if (compare) {
-      summary.note =
-          "the experiment has controllers the paper's figures do not draw (not ALG1 or ALG2), so "
-          "the report compares them (reports/specs/compare-controllers.toml); give --spec "
-          "reports/specs/paper.toml for the paper's figures";
+    const bool compare_controllers = !others.rows.empty() &&
+                                     others.rows[0][0].is_number_integer() &&
+                                     others.rows[0][0].get<int64_t>() > 0;
+    spec_path =
+        compare_controllers ? ShippedSpecPath("compare-controllers.toml") : DefaultSpecPath();
+    if (compare_controllers) {
+      summary.note = std::string(compare ? "the experiments have" : "the experiment has") +
+                     " controllers the paper's figures do not draw (not ALG1 or ALG2), so "
+                     "the report compares them (reports/specs/compare-controllers.toml); give "
+                     "--spec reports/specs/paper.toml for the paper's figures";
     }
   }
   const Spec spec = ReadSpec(spec_path);
-  // Every query is prepared (and so checked) before anything is drawn or written.
-  std::vector<QueryResult> results;
+  // Every query is prepared (and so checked) before anything is drawn or written: once for each
+  // experiment if it names :experiment, else once.
+  std::vector<std::vector<QueryResult>> results;
+  std::vector<std::vector<Part>> parts;
   for (const FigureSpec& f : spec.figures) {
-    results.push_back(RunQuery(options.db, Bind(f.query, id), f.where));
-    const QueryResult& r = results.back();
-    if (f.type == "trajectory")
-      Column(r, "run_id", f.where, "trajectory figure needs a column run_id");
-    if (f.type == "lines") {
-      Column(r, "x", f.where, "lines figure needs columns x and y, and optionally series");
-      Column(r, "y", f.where, "lines figure needs columns x and y, and optionally series");
+    const bool each = PerExperiment(f.query);
+    std::vector<QueryResult>& of_figure = results.emplace_back();
+    for (size_t e = 0; e < (each ? experiments.size() : 1); ++e) {
+      of_figure.push_back(RunQuery(options.db, Bind(f.query, ids[e], ids), f.where));
+      const QueryResult& r = of_figure.back();
+      if (f.type == "trajectory")
+        Column(r, "run_id", f.where, "trajectory figure needs a column run_id");
+      if (f.type == "lines") {
+        Column(r, "x", f.where, "lines figure needs columns x and y, and optionally series");
+        Column(r, "y", f.where, "lines figure needs columns x and y, and optionally series");
+      }
+      if (f.type == "heatmap") {
+        for (const char* c : {"x", "y", "z"})
+          Column(r, c, f.where, "heatmap figure needs columns x, y and z");
+      }
     }
-    if (f.type == "heatmap") {
-      for (const char* c : {"x", "y", "z"})
-        Column(r, c, f.where, "heatmap figure needs columns x, y and z");
+    std::vector<Part>& p = parts.emplace_back();
+    for (size_t e = 0; e < of_figure.size(); ++e) {
+      p.push_back(
+          Part{each ? ids[e] : 0, each && compare ? experiments[e].label : "", &of_figure[e]});
     }
   }
   std::error_code ec;
@@ -1035,64 +1280,124 @@ ReportSummary WriteReport(const ReportOptions& options) {
     throw InputError("cannot write the report into '" + options.out_dir +
                      "': the folder cannot be created or is not writable; choose another -o");
   }
-  summary.experiment_id = id;
+  summary.experiment_id = ids.front();
+  summary.experiment_ids = ids;
+  const std::string which =
+      compare ? "experiments " + Join(id_texts, ", ") : "experiment " + id_texts.front();
   std::vector<RenderedFigure> rendered;
   for (size_t k = 0; k < spec.figures.size(); ++k) {
     const FigureSpec& f = spec.figures[k];
-    const QueryResult& r = results[k];
-    RenderedFigure out{&f, f.id + ".png", "", f.id + ".csv", r.rows.size()};
-    WriteFigureData((fs::path(options.out_dir) / out.csv).string(), r);
-    std::optional<Canvas> canvas;
-    if (r.rows.empty()) {
-      out.no_data = "the query returned no rows for experiment " + std::to_string(id);
-    } else if (f.type == "lines") {
-      canvas = LinesFigure(f, r);
-    } else if (f.type == "heatmap") {
-      canvas = HeatMapFigure(f, r);
+    const std::vector<Part>& of_figure = parts[k];
+    RenderedFigure out{&f, {}, f.id + ".csv", 0, of_figure.front().experiment != 0};
+    for (const Part& p : of_figure) out.rows += p.result->rows.size();
+    WriteFigureData((fs::path(options.out_dir) / out.csv).string(), of_figure);
+    // The images: one, or for a compared heat map or trajectory one per experiment, each with
+    // what it draws (nullopt: drawn as "no data", the reason in the image's no_data).
+    struct Drawing {
+      RenderedImage image;
+      std::optional<Canvas> canvas;
+      std::optional<HeatMap> map;
+    };
+    std::vector<Drawing> drawings;
+    const auto empty = [](const Part& p) { return p.result->rows.empty(); };
+    if (f.type == "lines" || of_figure.size() == 1) {
+      Drawing& d = drawings.emplace_back();
+      d.image.file = f.id + ".png";
+      if (std::all_of(of_figure.begin(), of_figure.end(), empty)) {
+        d.image.no_data = "the query returned no rows for " + which;
+      } else if (f.type == "lines") {
+        d.canvas = LinesFigure(f, of_figure);
+        for (const Part& p : of_figure) {
+          if (empty(p) && compare) d.image.missing.push_back(p.label);
+        }
+      } else if (f.type == "heatmap") {
+        d.map = HeatMapFigure(f, of_figure, *of_figure.front().result);
+      }
     } else {
-      const Json& cell = r.rows[0][Column(r, "run_id", f.where, "")];
-      if (!cell.is_number_integer()) {
-        out.no_data = "the query's run_id is not a run id";
-      } else {
-        const RunInfo run = ReadRun(options.db, cell.get<int64_t>(), f.where);
-        const std::optional<TrajectoryView> view = RunView(
-            options.db, run, f.source == "optimal", f.overlay_optimal, f.where, &out.no_data);
-        if (view) {
-          TrajectoryView v = *view;
-          v.title = f.title;
-          v.snapshots = f.snapshots;
-          canvas = RenderTrajectory(v, f.size);
+      for (const Part& p : of_figure) {
+        Drawing& d = drawings.emplace_back();
+        d.image.file = f.id + "-e" + std::to_string(p.experiment) + ".png";
+        d.image.label = p.label;
+        if (empty(p)) {
+          d.image.no_data =
+              "the query returned no rows for experiment " + std::to_string(p.experiment);
+        } else if (f.type == "heatmap") {
+          d.map = HeatMapFigure(f, of_figure, *p.result);
+          d.map->title = f.title + ": " + p.label;
         }
       }
     }
-    if (!canvas) {
-      canvas = RenderMessage(f.title, "no data: " + out.no_data, f.size);
-      ++summary.no_data;
+    // Compared heat maps share one colour scale, unless the spec fixes it.
+    if (f.type == "heatmap" && drawings.size() > 1 && !f.categorical) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Drawing& d : drawings) {
+        if (!d.map) continue;
+        const auto [a, b] = HeatMapRange(*d.map);
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+      }
+      for (Drawing& d : drawings) {
+        if (!d.map) continue;
+        if (!f.z_min) d.map->z_min = lo;
+        if (!f.z_max) d.map->z_max = hi;
+        if (!f.z_min || !f.z_max) d.map->z_label += " (shared scale)";
+      }
     }
-    const std::string file = (fs::path(options.out_dir) / out.file).string();
-    try {
-      canvas->WritePng(file);
-    } catch (const std::exception& e) {
-      throw InputError(std::string(e.what()) + "; check that '" + options.out_dir +
-                       "' is writable");
+    for (size_t i = 0; i < drawings.size(); ++i) {
+      Drawing& d = drawings[i];
+      const Part& p = of_figure[std::min(i, of_figure.size() - 1)];
+      if (d.map) d.canvas = RenderHeatMap(*d.map, f.size);
+      if (f.type == "trajectory" && d.image.no_data.empty()) {
+        const Json& cell = p.result->rows[0][Column(*p.result, "run_id", f.where, "")];
+        if (!cell.is_number_integer()) {
+          d.image.no_data = "the query's run_id is not a run id";
+        } else {
+          const RunInfo run = ReadRun(options.db, cell.get<int64_t>(), f.where);
+          const std::optional<TrajectoryView> view = RunView(
+              options.db, run, f.source == "optimal", f.overlay_optimal, f.where, &d.image.no_data);
+          if (view) {
+            TrajectoryView v = *view;
+            v.title = d.image.label.empty() ? f.title : f.title + ": " + d.image.label;
+            v.snapshots = f.snapshots;
+            d.canvas = RenderTrajectory(v, f.size);
+          }
+        }
+      }
+      if (!d.canvas) {
+        d.canvas = RenderMessage(d.image.label.empty() ? f.title : f.title + ": " + d.image.label,
+                                 "no data: " + d.image.no_data, f.size);
+      }
+      if (!d.image.no_data.empty()) ++summary.no_data;
+      const std::string file = (fs::path(options.out_dir) / d.image.file).string();
+      try {
+        d.canvas->WritePng(file);
+      } catch (const std::exception& e) {
+        throw InputError(std::string(e.what()) + "; check that '" + options.out_dir +
+                         "' is writable");
+      }
+      out.images.push_back(d.image);
+      ++summary.figures;
     }
     rendered.push_back(out);
-    ++summary.figures;
   }
-  std::vector<ClaimResult> claims;
+  std::vector<std::vector<ClaimResult>> claims;
   summary.claims_checked = spec.claims;
   try {
-    if (spec.claims) claims = EvaluateClaims(options.db, id);
+    if (spec.claims) {
+      for (int64_t id : ids) claims.push_back(EvaluateClaims(options.db, id));
+    }
   } catch (const std::runtime_error& e) {
     throw InputError(std::string("evaluating the paper's claims: ") + e.what());
   }
-  for (const ClaimResult& c : claims) {
-    if (c.verdict == Verdict::kHolds) ++summary.claims_hold;
-    if (c.verdict == Verdict::kDoesNotHold) ++summary.claims_fail;
-    if (c.verdict == Verdict::kNoData) ++summary.claims_no_data;
+  for (const auto& of_experiment : claims) {
+    for (const ClaimResult& c : of_experiment) {
+      if (c.verdict == Verdict::kHolds) ++summary.claims_hold;
+      if (c.verdict == Verdict::kDoesNotHold) ++summary.claims_fail;
+      if (c.verdict == Verdict::kNoData) ++summary.claims_no_data;
+    }
   }
   summary.index_html = (fs::path(options.out_dir) / "index.html").string();
-  WriteIndex(summary.index_html, spec, options.db, experiment, rendered, claims);
+  WriteIndex(summary.index_html, spec, options.db, experiments, rendered, claims);
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return summary;

@@ -16,16 +16,20 @@ namespace ladder::reports {
 struct ReportOptions {
   std::string db;
   std::string out_dir;
-  std::string spec;           ///< empty: DefaultSpecPath()
-  int64_t experiment_id = 0;  ///< 0: the newest experiment in the DB
+  std::string spec;  ///< empty: DefaultSpecPath()
+  /// Empty: the newest experiment in the DB. Two or more: the report compares them (each figure
+  /// draws every experiment: lines together, heat maps and trajectories side by side).
+  std::vector<int64_t> experiment_ids;
 };
 
 struct ReportSummary {
   std::string index_html;
-  int64_t experiment_id = 0;
-  int figures = 0;
-  int no_data = 0;             ///< figures drawn as "no data"
-  bool claims_checked = true;  ///< false when the spec sets claims = false
+  int64_t experiment_id = 0;            ///< the first (or only) experiment reported
+  std::vector<int64_t> experiment_ids;  ///< every experiment reported, in the order given
+  int figures = 0;                      ///< images drawn (a compared heat map: one per experiment)
+  int no_data = 0;                      ///< of them drawn as "no data"
+  bool claims_checked = true;           ///< false when the spec sets claims = false
+  /// Verdicts summed over the experiments reported.
   int claims_hold = 0, claims_fail = 0, claims_no_data = 0;
   double seconds = 0.0;
   std::string note;  ///< a sentence for the user (the spec chosen for them), or ""

@@ -47,7 +47,9 @@ std::string EmptyExperimentDb(const std::string& name) {
 // 400, alpha = 1, 10, 30, 60, 90, optimal time L. ALG1's N / T* spans 1 to 2.3, ALG2's 1 to 1.2
 // (2 % of ALG1's range); s = 3 and c = 0.5 are the unique best below 90 degrees, where every
 // run takes N = L (a tie).
-std::string PaperLikeDb(const std::string& name) {
+// `slower` > 1 adds a second experiment, "paper-like-slower": the same runs, each taking `slower`
+// times as many steps.
+std::string PaperLikeDb(const std::string& name, double slower = 0.0) {
   std::string path = (Dir() / name).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
   ResultsStore store(path);
@@ -101,6 +103,16 @@ std::string PaperLikeDb(const std::string& name) {
   const int64_t id = store.BeginExperiment(e, {});
   store.InsertRuns(id, runs);
   store.FinishExperiment(id, "done");
+  if (slower > 1.0) {
+    for (RunRecord& r : runs) {
+      r.steps = std::lround(static_cast<double>(r.steps) * slower);
+      r.ratio = static_cast<double>(r.steps) / r.L;
+    }
+    e.name = "paper-like-slower";
+    const int64_t second = store.BeginExperiment(e, {});
+    store.InsertRuns(second, runs);
+    store.FinishExperiment(second, "done");
+  }
   return path;
 }
 
@@ -205,6 +217,137 @@ TEST_F(PaperLikeReport, EachFigureHasItsDataAsCsvItsSqlAndAnEntryInTheContents) 
   EXPECT_NE(html.find("data (" + std::to_string(std::count(fig9.begin(), fig9.end(), '\n') - 1) +
                       " rows, CSV)"),
             std::string::npos);
+}
+
+// Two experiments compared: the paper-like one and the same runs at twice the steps.
+class ComparedReport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ReportOptions options;
+    options.db = PaperLikeDb("compared.db", 2.0);
+    options.out_dir = (Dir() / "compared").string();
+    options.experiment_ids = {1, 2};
+    summary_ = new ReportSummary(WriteReport(options));
+    for (int64_t id : {1, 2}) {
+      options.experiment_ids = {id};
+      options.out_dir = (Dir() / ("compared-alone-" + std::to_string(id))).string();
+      alone_[id - 1] = new ReportSummary(WriteReport(options));
+    }
+  }
+  static void TearDownTestSuite() {
+    for (ReportSummary*& s : {std::ref(summary_), std::ref(alone_[0]), std::ref(alone_[1])}) {
+      delete s;
+      s = nullptr;
+    }
+  }
+  static fs::path Out() { return fs::path(summary_->index_html).parent_path(); }
+  static cv::Mat Image(const std::string& file) { return cv::imread((Out() / file).string()); }
+  static ReportSummary* summary_;
+  static ReportSummary* alone_[2];
+};
+ReportSummary* ComparedReport::summary_ = nullptr;
+ReportSummary* ComparedReport::alone_[2] = {nullptr, nullptr};
+
+// A lines figure draws both experiments in one image; each s keeps its colour in both (the
+// second experiment's lines dashed), and the data file holds both experiments' rows, each led by
+// its experiment's id.
+TEST_F(ComparedReport, LinesOfBothExperimentsShareOneFigureAndEachSeriesItsColour) {
+  EXPECT_EQ(summary_->experiment_ids, (std::vector<int64_t>{1, 2}));
+  const cv::Mat image = Image("fig09-L200.png");
+  ASSERT_FALSE(image.empty());
+  const std::vector<Color> colours = DistinctColors(9);
+  for (size_t i = 0; i < colours.size(); ++i) {
+    EXPECT_GT(CountColor(image, colours[i]), 40) << "the colour of line " << i << " is missing";
+  }
+  EXPECT_FALSE(fs::exists(Out() / "fig09-L200-e1.png"));
+  const std::string csv = testing::ReadWholeFile((Out() / "fig09-L200.csv").string());
+  const std::string one = testing::ReadWholeFile(
+      (fs::path(alone_[0]->index_html).parent_path() / "fig09-L200.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "experiment,series,x,y");
+  const auto lines = [](const std::string& text) {
+    return std::count(text.begin(), text.end(), '\n');
+  };
+  EXPECT_EQ(lines(csv) - 1, 2 * (lines(one) - 1));
+  EXPECT_NE(csv.find("\n1,"), std::string::npos);
+  EXPECT_NE(csv.find("\n2,"), std::string::npos);
+}
+
+// Heat maps and trajectories are drawn once per experiment, side by side, and the heat maps share
+// one colour scale: the slower experiment holds the top of it and the faster the bottom, so the
+// two can be compared cell by cell (each on its own scale, both would span all of viridis).
+TEST_F(ComparedReport, HeatMapsArePanelsPerExperimentOnOneColourScale) {
+  for (const char* id : {"heat-alg1", "heat-alg2"}) {
+    const cv::Mat first = Image(std::string(id) + "-e1.png");
+    const cv::Mat second = Image(std::string(id) + "-e2.png");
+    ASSERT_FALSE(first.empty()) << id;
+    ASSERT_FALSE(second.empty()) << id;
+    EXPECT_FALSE(fs::exists(Out() / (std::string(id) + ".png"))) << id;
+    EXPECT_GT(CountColor(first, Viridis(0.0)), 5000) << id << ": the faster is not at the bottom";
+    EXPECT_LT(CountColor(first, Viridis(1.0)), 1000) << id << ": the faster reaches the top";
+    EXPECT_GT(CountColor(second, Viridis(1.0)), 5000) << id << ": the slower is not on top";
+    EXPECT_LT(CountColor(second, Viridis(0.0)), 1000) << id << ": the slower reaches the bottom";
+  }
+  const std::string html = testing::ReadWholeFile(summary_->index_html);
+  EXPECT_NE(html.find("<img src=\"heat-alg1-e1.png\""), std::string::npos);
+  EXPECT_NE(html.find("<img src=\"heat-alg1-e2.png\""), std::string::npos);
+  // Every image of the page is one the report counted, none of them missing from the folder.
+  int images = 0;
+  for (size_t at = html.find("<img src=\""); at != std::string::npos;
+       at = html.find("<img src=\"", at + 1)) {
+    const size_t from = at + 10;
+    EXPECT_TRUE(fs::is_regular_file(Out() / html.substr(from, html.find('"', from) - from)));
+    ++images;
+  }
+  EXPECT_EQ(images, summary_->figures);
+}
+
+// The claims are checked for each experiment, in a column of its own, and the verdicts add up to
+// those of the two experiments reported alone.
+TEST_F(ComparedReport, ClaimsAreCheckedForEachExperimentInAColumnOfItsOwn) {
+  EXPECT_EQ(summary_->claims_hold, alone_[0]->claims_hold + alone_[1]->claims_hold);
+  EXPECT_EQ(summary_->claims_fail, alone_[0]->claims_fail + alone_[1]->claims_fail);
+  EXPECT_EQ(summary_->claims_no_data, alone_[0]->claims_no_data + alone_[1]->claims_no_data);
+  const std::string html = testing::ReadWholeFile(summary_->index_html);
+  EXPECT_NE(html.find("<th>experiment 1</th><th>experiment 2</th>"), std::string::npos);
+  EXPECT_NE(html.find("2 experiments compared"), std::string::npos);
+  EXPECT_NE(html.find("run once for each experiment, with :experiment = 1, then 2"),
+            std::string::npos);
+}
+
+// A query that names only :experiments runs once, over the list; each experiment's id is given
+// once, and an unknown one is refused before anything is written.
+TEST(CompareExperiments, AnExperimentsQueryRunsOnceAndRepeatedOrUnknownIdsAreRefused) {
+  const std::string spec = testing::WriteTextFile(
+      Dir().string(), "experiments.toml",
+      "claims = false\n[[figure]]\nid = \"runs\"\ntype = \"lines\"\nquery = \"\"\"\n"
+      "SELECT experiment_id AS x, count(*) AS y FROM runs WHERE experiment_id IN (:experiments)\n"
+      "GROUP BY experiment_id ORDER BY x\"\"\"\n");
+  ReportOptions options;
+  options.db = PaperLikeDb("experiments.db", 1.5);
+  options.out_dir = (Dir() / "experiments").string();
+  options.spec = spec;
+  options.experiment_ids = {2, 1};
+  const ReportSummary s = WriteReport(options);
+  EXPECT_EQ(s.figures, 1);
+  EXPECT_EQ(s.experiment_id, 2);
+  const std::string csv = testing::ReadWholeFile((fs::path(options.out_dir) / "runs.csv").string());
+  EXPECT_EQ(csv, "x,y\n1,140\n2,140\n");
+  EXPECT_NE(testing::ReadWholeFile(s.index_html).find("run once, with :experiments = 2, 1"),
+            std::string::npos);
+  for (const std::vector<int64_t>& ids : {std::vector<int64_t>{1, 2, 1}, {1, 3}}) {
+    options.experiment_ids = ids;
+    options.out_dir = (Dir() / "experiments-refused").string();
+    try {
+      WriteReport(options);
+      FAIL() << "experiments " << ids.size() << " were accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_TRUE(m.find("experiment 1 is given twice") != std::string::npos ||
+                  m.find("has no experiment 3") != std::string::npos)
+          << m;
+    }
+    EXPECT_FALSE(fs::exists(options.out_dir));
+  }
 }
 
 TEST(OptimalMotion, OnlyTheoremOneMotionsWithSlackAreOneOfMany) {

@@ -148,6 +148,62 @@ TEST(Report, AHeadlessBrowserShowsEveryImage) {
   EXPECT_NE(r.out.find("data-images-shown=\"21/21\""), std::string::npos) << r.out.substr(0, 2000);
 }
 
+// Two sweeps of the small paper grid, the second with a stiffer spring, compared: every figure
+// draws both (the trajectories side by side), the page lists both, a browser shows every image,
+// and an experiment given twice is refused.
+TEST(Report, TwoExperimentsAreComparedInEveryFigure) {
+  const std::string db = (Dir() / "compared.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix);
+  const std::string config = WriteFile("small-paper-compared.toml", kSmallPaper);
+  ASSERT_EQ(Ladder({"run", config, "--db", db, "-q", "--tag", "k10"}).exit_code, 0);
+  ASSERT_EQ(
+      Ladder({"run", config, "--db", db, "-q", "--tag", "k40", "--set", "world.k=40"}).exit_code,
+      0);
+  const fs::path out = Dir() / "compared";
+  fs::remove_all(out);
+  const CliResult r =
+      Ladder({"report", db, "-o", out.string(), "--experiment", "1", "--experiment", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("; experiments 1, 2 compared, "), std::string::npos) << r.out;
+  for (const char* id : {"fig08", "fig12", "heat-alg1"}) {
+    for (const char* e : {"-e1", "-e2"}) {
+      EXPECT_TRUE(fs::is_regular_file(out / (std::string(id) + e + ".png"))) << id << e;
+    }
+  }
+  EXPECT_TRUE(fs::is_regular_file(out / "fig09-L200.png"));
+  const std::string html = testing::ReadWholeFile((out / "index.html").string());
+  EXPECT_NE(html.find("<li><b>k10</b>: experiment 1 (<code>small-paper</code>, tag <code>k10"),
+            std::string::npos);
+  EXPECT_NE(html.find("<li><b>k40</b>: experiment 2 (<code>small-paper</code>, tag <code>k40"),
+            std::string::npos);
+  const std::smatch figures = [&] {
+    std::smatch m;
+    static const std::regex count(": (\\d+) figures \\(");
+    std::regex_search(r.out, m, count);
+    return m;
+  }();
+  ASSERT_EQ(figures.size(), 2U) << r.out;
+  EXPECT_EQ(ImagesOf(html).size(), std::stoul(figures[1].str()));
+  if (testing::RunProgram("/bin/sh", {"-c", "command -v chromium"}).exit_code == 0) {
+    const CliResult page = testing::RunProgram(
+        "/bin/sh",
+        {"-c",
+         "timeout 120 chromium --headless --no-sandbox --disable-gpu "
+         "--virtual-time-budget=10000 --dump-dom " +
+             testing::ShellQuote("file://" + (out / "index.html").string()) + " 2>/dev/null"});
+    ASSERT_EQ(page.exit_code, 0) << page.err;
+    EXPECT_NE(
+        page.out.find("data-images-shown=\"" + figures[1].str() + "/" + figures[1].str() + "\""),
+        std::string::npos)
+        << page.out.substr(0, 2000);
+  }
+  const CliResult twice = Ladder(
+      {"report", db, "-o", (Dir() / "twice").string(), "--experiment", "2", "--experiment", "2"});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("experiment 2 is given twice"), std::string::npos) << twice.err;
+  EXPECT_FALSE(fs::exists(Dir() / "twice"));
+}
+
 TEST(Report, MissingDataIsSaidAndTheReportStillRenders) {
   const std::string config = WriteFile("alg1-only.toml", R"(name = "alg1-only"
 [world]

@@ -30,6 +30,28 @@ Vec2 RotateDerivative(double theta, const Vec2& q) {
 
 using Clock = std::chrono::steady_clock;
 
+// The sparsity of a Hessian block's lower triangle: its entries (a, b), b <= a < n, at
+// (var(a), var(b)), written from entry `e` on. Returns the entry after them.
+template <typename Var>
+int LowerTriangleStructure(int n, Var&& var, Ipopt::Index* rows, Ipopt::Index* cols, int e) {
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      rows[e] = var(a);
+      cols[e++] = var(b);
+    }
+  }
+  return e;
+}
+
+// The values of an n x n block's lower triangle, in the order LowerTriangleStructure lays out.
+template <int N>
+int LowerTriangleValues(const double (&block)[N][N], Ipopt::Number* values, int e) {
+  for (int a = 0; a < N; ++a) {
+    for (int b = 0; b <= a; ++b) values[e++] = block[a][b];
+  }
+  return e;
+}
+
 // The problem in units where the payload's diameter is 1 and the fastest robot's speed is 1.
 struct Scaled {
   std::vector<Vec2> body;
@@ -203,12 +225,8 @@ class Transcription : public Ipopt::TNLP {
       rows[0] = cols[0] = 0;
       int e = 1;
       for (int k = 0; k < intervals_; ++k) {
-        for (int a = 0; a < 6; ++a) {
-          for (int b = 0; b <= a; ++b) {
-            rows[e] = BlockVar(k, a);
-            cols[e++] = BlockVar(k, b);
-          }
-        }
+        e = LowerTriangleStructure(
+            6, [&](int a) { return BlockVar(k, a); }, rows, cols, e);
       }
       return true;
     }
@@ -233,9 +251,7 @@ class Transcription : public Ipopt::TNLP {
         block[2][2] += 2.0 * l * d.dot(Rotate(th0, p_.body[i]));
         block[5][5] -= 2.0 * l * d.dot(Rotate(th1, p_.body[i]));
       }
-      for (int a = 0; a < 6; ++a) {
-        for (int b = 0; b <= a; ++b) values[e++] = block[a][b];
-      }
+      e = LowerTriangleValues(block, values, e);
     }
     values[0] = tt;
     return true;
@@ -907,12 +923,8 @@ class AccelTranscription : public Ipopt::TNLP {
       rows[0] = cols[0] = 0;
       int e = 1;
       for (int k = 0; k < intervals_; ++k) {
-        for (int a = 0; a < 8; ++a) {
-          for (int b = 0; b <= a; ++b) {
-            rows[e] = Local(k, a);
-            cols[e++] = Local(k, b);
-          }
-        }
+        e = LowerTriangleStructure(
+            8, [&](int a) { return Local(k, a); }, rows, cols, e);
         for (int a = 0; a < 8; ++a) {
           rows[e] = Local(k, a);
           cols[e++] = 0;
@@ -948,9 +960,7 @@ class AccelTranscription : public Ipopt::TNLP {
           add(lambda[AccelRowIndex(k, end, j)]);
         }
       }
-      for (int a = 0; a < 8; ++a) {
-        for (int b = 0; b <= a; ++b) values[e++] = block[a][b];
-      }
+      e = LowerTriangleValues(block, values, e);
       for (double c : cross) values[e++] = c;
     }
     values[0] = tt;
