@@ -1080,6 +1080,7 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
   if (spec.claims) WriteClaims(h, experiments, claims);
   h << "<h2 id=\"figures\">Figures</h2>\n<div class=\"grid\">\n";
   std::vector<std::string> ids;
+  ids.reserve(experiments.size());
   for (const ReportedExperiment& e : experiments) ids.push_back(std::to_string(e.id));
   for (const RenderedFigure& f : figures) {
     const bool panels = f.images.size() > 1;
@@ -1217,9 +1218,13 @@ ReportSummary WriteReport(const ReportOptions& options) {
   }
   const bool compare = experiments.size() > 1;
   std::vector<int64_t> ids;
-  for (const ReportedExperiment& e : experiments) ids.push_back(e.id);
   std::vector<std::string> id_texts;
-  for (int64_t id : ids) id_texts.push_back(std::to_string(id));
+  ids.reserve(experiments.size());
+  id_texts.reserve(experiments.size());
+  for (const ReportedExperiment& e : experiments) {
+    ids.push_back(e.id);
+    id_texts.push_back(std::to_string(e.id));
+  }
   // Without --spec: the paper's report, or, for experiments of controllers it does not draw
   // (anything but ALG1 and ALG2, or scenes of more than two robots), the comparison of them.
   std::string spec_path = options.spec;
