@@ -6,7 +6,8 @@ add_library(ladder_reports STATIC
   src/claims.cc
   src/plot.cc
   src/report.cc
-  src/trajectory_render.cc)
+  src/trajectory_render.cc
+  src/viewer.cc)
 target_include_directories(ladder_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ladder_reports
   PUBLIC ladder_engine OpenCV::core OpenCV::imgproc
@@ -35,7 +36,8 @@ if(LADDER_BUILD_TESTS)
     test/claims_test.cc
     test/plot_test.cc
     test/report_test.cc
-    test/trajectory_render_test.cc)
+    test/trajectory_render_test.cc
+    test/viewer_test.cc)
   target_link_libraries(reports_test PRIVATE ladder_reports ladder_testing OpenCV::imgcodecs
                         SQLite::SQLite3)
   gtest_discover_tests(reports_test)

@@ -1,5 +1,6 @@
 if(LADDER_BUILD_TESTS)
   add_subdirectory(e2e)
+  add_subdirectory(browser)
   add_subdirectory(fuzz)
 endif()
 if(LADDER_BUILD_BENCHMARKS)

@@ -1,11 +1,13 @@
 #include "report.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,7 @@
 #include "text.h"
 #include "toml_document.h"
 #include "trajectory_render.h"
+#include "viewer.h"
 
 namespace ladder::reports {
 namespace {
@@ -825,6 +828,7 @@ struct RenderedFigure {
   std::string no_data;  // the reason when drawn as "no data"
   std::string csv;      // its data file, the query's rows
   size_t rows = 0;
+  std::string viewer{};  // a trajectory figure's interactive viewer (HTML), or ""
 };
 
 // A figure's data: its query's columns and rows as CSV (RFC 4180), cells as `ladder query
@@ -907,8 +911,8 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
   const std::string experiment_id = Text(experiment["id"]);
   for (const RenderedFigure& f : figures) {
     h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"><img src=\"" << HtmlEscape(f.file)
-      << "\" alt=\"" << HtmlEscape(f.spec->title) << "\"><figcaption><b>" << HtmlEscape(f.spec->id)
-      << "</b>. " << HtmlEscape(f.spec->caption);
+      << "\" alt=\"" << HtmlEscape(f.spec->title) << "\">" << f.viewer << "<figcaption><b>"
+      << HtmlEscape(f.spec->id) << "</b>. " << HtmlEscape(f.spec->caption);
     if (!f.no_data.empty())
       h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
     // Where its numbers come from: the query's rows as a file, and the query itself.
@@ -1062,6 +1066,9 @@ ReportSummary WriteReport(const ReportOptions& options) {
           v.title = f.title;
           v.snapshots = f.snapshots;
           canvas = RenderTrajectory(v, f.size);
+          const bool first = std::all_of(rendered.begin(), rendered.end(),
+                                         [](const RenderedFigure& g) { return g.viewer.empty(); });
+          out.viewer = ViewerFigure(v, f.id + "-viewer", first);
         }
       }
     }
@@ -1130,31 +1137,81 @@ void RenderRun(const RenderOptions& options) {
     }
     return;
   }
-  if (ext != ".mp4" && ext != ".avi") {
+  // The animations: WebM (VP8) and MP4 (H.264) play in browsers; Motion-JPEG in an AVI plays in
+  // most desktop players.
+  struct VideoFormat {
+    const char* ext;
+    int api;  // OpenCV's video backend
+    int fourcc;
+    const char* codec;
+    const char* instead;
+  };
+  const VideoFormat formats[] = {
+      {".webm", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('V', 'P', '8', '0'), "VP8 (libvpx)",
+       ".mp4 or .avi"},
+      {".mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "H.264 (libx264)",
+       ".webm or .avi"},
+      {".avi", cv::CAP_ANY, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "Motion-JPEG",
+       ".webm or .mp4"},
+  };
+  const auto format = std::find_if(std::begin(formats), std::end(formats),
+                                   [&](const VideoFormat& f) { return ext == f.ext; });
+  if (format == std::end(formats)) {
     throw InputError("cannot render to '" + options.out +
-                     "': give a file ending in .png (a picture), .mp4 or .avi (an animation)");
+                     "': give a file ending in .png (a picture), .webm, .mp4 or .avi (an "
+                     "animation)");
   }
   if (!(options.fps > 0 && options.fps <= 240) ||
       !(options.seconds > 0 && options.seconds <= 600)) {
     throw InputError("--fps must be in (0, 240] and --seconds in (0, 600]");
   }
-  const ImageSize size{8.0, 6.0, 120.0};
-  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                   : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  cv::VideoWriter writer(options.out, fourcc, options.fps,
-                         cv::Size(size.width_px(), size.height_px()));
-  if (!writer.isOpened()) {
-    throw RuntimeFailure("cannot write the animation '" + options.out + "': OpenCV has no " +
-                         (ext == ".mp4" ? "MPEG-4 ('mp4v')" : "Motion-JPEG") +
-                         " encoder here or the file cannot be created; try " +
-                         (ext == ".mp4" ? ".avi" : ".png") + " instead");
+  // Whether the file can be made at all, apart from whether OpenCV has the codec.
+  if (!std::ofstream(options.out, std::ios::binary | std::ios::app)) {
+    throw RuntimeFailure("cannot write the animation '" + options.out +
+                         "': the file cannot be created; check that the folder is writable");
   }
+  const ImageSize size{8.0, 6.0, 120.0};
+  cv::VideoWriter writer;
+  {
+    // OpenCV's FFmpeg backend tells stderr that the WebM muxer has no table of codec tags ("tag
+    // 0x30385056/'VP80' is not supported with codec id 139 and format 'webm / WebM'") and goes on
+    // without one: nothing for the user, who is told below if the writer does not open.
+    const bool quiet = ext == ".webm";
+    const int saved = quiet ? dup(STDERR_FILENO) : -1;
+    const int null = quiet ? open("/dev/null", O_WRONLY | O_CLOEXEC) : -1;
+    if (saved >= 0 && null >= 0) {
+      std::fflush(stderr);
+      dup2(null, STDERR_FILENO);
+    }
+    writer.open(options.out, format->api, format->fourcc, options.fps,
+                cv::Size(size.width_px(), size.height_px()));
+    if (saved >= 0 && null >= 0) {
+      std::fflush(stderr);
+      dup2(saved, STDERR_FILENO);
+    }
+    if (saved >= 0) close(saved);
+    if (null >= 0) close(null);
+  }
+  if (!writer.isOpened()) {
+    std::error_code removed;
+    if (fs::is_regular_file(options.out, removed) && fs::file_size(options.out, removed) == 0) {
+      fs::remove(options.out, removed);
+    }
+    throw InputError("cannot write the animation '" + options.out + "': OpenCV here has no " +
+                     format->codec + " encoder; write " + format->instead + " instead");
+  }
+  // --seconds at --fps: that many frames, spread evenly over the motion's samples (a sample shown
+  // on several frames when the motion has fewer samples than frames).
   const size_t samples = view->motion.size();
-  const size_t frames = std::max<size_t>(
-      2, std::min<size_t>(samples, static_cast<size_t>(options.fps * options.seconds)));
+  const size_t frames =
+      std::max<size_t>(2, static_cast<size_t>(std::llround(options.fps * options.seconds)));
+  std::optional<size_t> drawn;
+  cv::Mat frame;
   for (size_t k = 0; k < frames; ++k) {
     const size_t i = (samples - 1) * k / (frames - 1);
-    writer.write(RenderTrajectoryFrame(*view, i, size).image());
+    if (drawn != i) frame = RenderTrajectoryFrame(*view, i, size).image().clone();
+    drawn = i;
+    writer.write(frame);
   }
   writer.release();
 }

@@ -52,7 +52,7 @@ ReportSummary WriteReport(const ReportOptions& options);
 struct RenderOptions {
   std::string db;
   int64_t run_id = 0;
-  std::string out;       ///< .png, .mp4 or .avi
+  std::string out;       ///< .png, .webm, .mp4 or .avi
   bool optimal = false;  ///< overlay the reference motion
   double fps = 30.0;
   double seconds = 10.0;  ///< length of an animation (frames spread evenly over the motion)

@@ -90,6 +90,22 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
     EXPECT_EQ(png.rows, 750) << image;
   }
   EXPECT_EQ(html.find("http"), std::string::npos) << "the page must not load anything";
+  // Each of the 8 motion figures has its viewer (tests/browser/test_viewer.py plays them), with
+  // the motion embedded; the viewers' script is in the page once.
+  for (const char* id :
+       {"fig02-L200", "fig02-L400", "fig05", "fig06", "fig08", "fig10", "fig12", "fig13"}) {
+    EXPECT_NE(html.find("<div class=\"ladder-viewer\" id=\"" + std::string(id) + "-viewer\""),
+              std::string::npos)
+        << id;
+  }
+  const auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("class=\"ladder-viewer\""), 8u);
+  EXPECT_EQ(count("<script type=\"application/json\""), 8u);
+  EXPECT_EQ(count("window.ladderViewers = "), 1u);
   // The claims table: ten rows, each with a verdict.
   const std::regex row(R"re(<tr class="(holds|fails|nodatarow)"><td>(\d+)</td>)re");
   std::set<int> claims;
@@ -316,6 +332,27 @@ TEST(Render, APngAndAnAnimationOfARecordedRun) {
   EXPECT_EQ(frames[0].cols, 960);
   EXPECT_EQ(frames[0].rows, 720);
   EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
+  // WebM (VP8) and MP4 (H.264), which browsers play (tests/browser/test_video.py plays them):
+  // fps x seconds frames, also when that is more than the motion's samples (235; the MP4, whose
+  // encoder is the faster).
+  const struct {
+    const char* name;
+    const char* seconds;
+    size_t frames;
+  } videos[] = {{"run.webm", "3", 30}, {"run.mp4", "25", 250}};
+  for (const auto& v : videos) {
+    const std::string video = (Dir() / v.name).string();
+    fs::remove(video);
+    r = Ladder({"render", db, "--run", std::to_string(id), "-o", video, "--seconds", v.seconds,
+                "--fps", "10"});
+    ASSERT_EQ(r.exit_code, 0) << v.name << ": " << r.err;
+    EXPECT_EQ(r.err, "") << v.name;
+    const std::vector<cv::Mat> played = FramesOf(video);
+    EXPECT_EQ(played.size(), v.frames) << v.name;
+    ASSERT_FALSE(played.empty()) << v.name;
+    EXPECT_EQ(played[0].cols, 960) << v.name;
+    EXPECT_EQ(played[0].rows, 720) << v.name;
+  }
 }
 
 // Pixels of `image` within `tolerance` (sum of channel differences) of the RGB colour.
@@ -457,7 +494,7 @@ TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
   const int recorded = RunId(db, "controller = 'alg1' AND L = 400 AND alpha_deg = 45");
   r = Ladder({"render", db, "--run", std::to_string(recorded), "-o", (Dir() / "x.gif").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(".png (a picture), .mp4 or .avi"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(".png (a picture), .webm, .mp4 or .avi"), std::string::npos) << r.err;
   r = Ladder({"render", db, "--run", std::to_string(recorded), "-o",
               (Dir() / "no/such/folder/x.png").string()});
   EXPECT_EQ(r.exit_code, 2);
