@@ -115,10 +115,10 @@ class Video(unittest.TestCase):
                   f"{state['width']} x {state['height']}", flush=True)
 
     def test_more_frames_than_the_motion_has_samples_keep_the_length(self):
-        # The motion at L = 200, alpha = 45 has a few hundred samples; 40 s at 10 fps is more
-        # frames than that, each sample shown on one frame or more.
-        out, _ = self.render("long.webm", 40, 10)
-        self.assertPlays(out, 40, 10)
+        # The motion at L = 200, alpha = 45 has 207 samples; 25 s at 10 fps is more frames than
+        # that, each sample shown on one frame or more.
+        out, _ = self.render("long.webm", 25, 10)
+        self.assertPlays(out, 25, 10)
 
     def test_mp4_is_h264_or_refused_naming_what_to_use(self):
         out, r = self.render("run.mp4", 2, 10, check=False)
@@ -129,9 +129,9 @@ class Video(unittest.TestCase):
             print("  OpenCV here cannot encode H.264; refused as expected", flush=True)
             return
         with open(out, "rb") as f:
-            head = f.read(4096)
-        self.assertIn(b"ftyp", head[:16])
-        self.assertIn(b"avc1", open(out, "rb").read(), "an H.264 ('avc1') track")
+            mp4 = f.read()
+        self.assertIn(b"ftyp", mp4[:16])
+        self.assertIn(b"avc1", mp4, "an H.264 ('avc1') track")
         can = self.driver.execute_script(
             "return document.createElement('video').canPlayType('video/mp4; "
             "codecs=\"avc1.64001f\"')")

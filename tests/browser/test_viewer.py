@@ -278,17 +278,18 @@ class Viewer(unittest.TestCase):
         self.assertEqual(self.state(vid)["index"], count - 1)
         self.assertNoConsoleErrors()
 
-    def rate(self, vid, speed):
-        """The playhead's motion time per second of the page's clock while playing at `speed`."""
+    def rate(self, vid, speed, seconds):
+        """The playhead's motion time per second of the page's clock while playing at `speed`,
+        measured over about `seconds` (well within the motion: 1x plays it in 10 s)."""
         self.driver.execute_script(SCRUB, vid, 0)
         self.set_speed(vid, speed)
         self.button(vid).click()
-        time.sleep(0.2)
+        time.sleep(0.1)
         a = self.state(vid)
-        time.sleep(1.0)
+        time.sleep(seconds)
         b = self.state(vid)
         self.button(vid).click()
-        self.assertTrue(a["playing"] and b["playing"], "still playing after 1.2 s")
+        self.assertTrue(a["playing"] and b["playing"], f"still playing after {seconds} s")
         self.assertEqual(b["speed"], float(speed))
         self.assertGreater(b["index"], a["index"])
         return (b["playhead"] - a["playhead"]) / ((b["now"] - a["now"]) / 1000)
@@ -297,8 +298,8 @@ class Viewer(unittest.TestCase):
         self.open(self.index)
         vid = "run-viewer"
         self.unfold(vid)
-        one = self.rate(vid, "1")
-        four = self.rate(vid, "4")
+        one = self.rate(vid, "1", 1.0)
+        four = self.rate(vid, "4", 0.6)
         nominal = self.state(vid)["rate"]
         print(f"rate at 1x {one:.3f}, at 4x {four:.3f} (nominal {nominal:.3f}) motion time/s",
               flush=True)
