@@ -571,7 +571,7 @@ std::string ViewerHtml(const TrajectoryView& v, const std::string& id) {
                   "\" data-frame=\"0\" data-playing=\"false\">\n<canvas width=\"" +
                   std::to_string(kCanvasWidth) + "\" height=\"" + std::to_string(height) +
                   "\" role=\"img\" aria-label=\"" +
-                  HtmlText(v.title.empty() ? "the motion" : v.title) + ", played\"></canvas>\n";
+                  HtmlText(v.title.empty() ? "the motion" : v.title) + " (animated)\"></canvas>\n";
   h += "<div class=\"lv-controls\"><button type=\"button\" class=\"lv-play\" "
        "aria-pressed=\"false\">Play</button><input type=\"range\" class=\"lv-slider\" min=\"0\" "
        "max=\"" +

@@ -15,7 +15,7 @@ foreach(name IN ITEMS viewer video)
   endif()
   set_tests_properties(browser.${name} PROPERTIES
     SKIP_RETURN_CODE 77
-    ENVIRONMENT "LADDER_CLI=$<TARGET_FILE:ladder>;LADDER_TEST_TMP=${PROJECT_BINARY_DIR}/Testing/browser;PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "LADDER_CLI=$<TARGET_FILE:ladder>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300
     LABELS browser)
 endforeach()

@@ -50,12 +50,15 @@ def ladder(*args, check=True):
     return r
 
 
+_scratch_dirs = []
+
+
 def scratch(name):
-    """A fresh folder for one test file's files, under the build's temporary folder."""
-    root = os.environ.get("LADDER_TEST_TMP") or tempfile.gettempdir()
-    path = os.path.join(root, name)
-    shutil.rmtree(path, ignore_errors=True)
-    os.makedirs(path)
+    """A fresh folder for one test file's files under the test temp folder (TEST_TMPDIR, TMPDIR
+    or /tmp); main() removes it when every test passed, unless LADDER_KEEP_TEST_FILES=1."""
+    root = os.environ.get("TEST_TMPDIR") or tempfile.gettempdir()
+    path = tempfile.mkdtemp(prefix=name + "-", dir=root)
+    _scratch_dirs.append(path)
     return path
 
 
@@ -104,4 +107,9 @@ def main(test_case_module):
     require_browser()
     suite = unittest.defaultTestLoader.loadTestsFromModule(test_case_module)
     result = unittest.TextTestRunner(verbosity=2).run(suite)
+    if result.wasSuccessful() and os.environ.get("LADDER_KEEP_TEST_FILES") != "1":
+        for path in _scratch_dirs:
+            shutil.rmtree(path, ignore_errors=True)
+    elif _scratch_dirs:
+        print(f"the test files are kept in {' '.join(_scratch_dirs)}", flush=True)
     sys.exit(0 if result.wasSuccessful() else 1)
