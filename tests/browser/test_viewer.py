@@ -1,12 +1,12 @@
 """The report page's trajectory viewer in headless chromium (ctest browser.viewer).
 
-A tiny sweep is run with the real CLI and reported with a spec of its own: a recorded run with
-its optimal motion as the ghost, the optimal motion alone, a run of four robots meeting a wall.
-The page is opened from file:// and driven through its controls: Play advances the frames, Pause
-stops them, the slider (dragged by script, and by the keyboard) moves the robots to the motion's
-stored positions at that sample, the speed changes the rate, the readouts follow, the ghost is
-where the optimal motion is at that time, obstacles and the collision are drawn, and the console
-stays free of errors.
+Tiny sweeps are run with the real CLI and reported with specs of the test's own (a recorded run
+with its optimal motion as the ghost, the optimal motion alone, a run of four robots meeting a
+wall) and with the paper spec (its 8 motion figures). The pages are opened from file:// and driven
+through their controls: Play advances the frames, Pause stops them, the slider (set by script, and
+by the keyboard) moves the robots to the motion's stored positions at that sample, the speed
+changes the rate, the readouts follow, the ghost is where the optimal motion is at that time,
+obstacles and the collision are drawn, and the console stays free of errors.
 """
 
 import math
@@ -71,6 +71,26 @@ obstacles = [[[250, -30], [280, -30], [280, 200], [250, 200]]]
 [run]
 record = "all"
 max_steps = 3000
+"""
+
+# The instances of the paper's motion figures on a small grid (as tests/e2e/report_cli_test.cc's
+# small paper sweep): the paper spec draws every figure from it.
+SMALL_PAPER_CONFIG = """name = "viewer-small-paper"
+[world]
+plugin = "ideal_spring"
+[controller]
+plugin = "alg1"
+[solver]
+plugin = "chen_optimal"
+[instance]
+L = 200
+alpha_deg = 1
+[run]
+record = "instance.alpha_deg in [1, 45]"
+[sweep]
+controller = [{ plugin = "alg1", s = 3 }, { plugin = "alg2", s = 3, c = 0.5 }]
+"instance.L" = [200, 400]
+"instance.alpha_deg" = [1, 20, 45, 70]
 """
 
 SCENE_SPEC = """title = "scene viewer test"
@@ -149,6 +169,12 @@ class Viewer(unittest.TestCase):
             cls.optimal = db.execute(
                 "SELECT t, ax, ay, bx, by FROM optimal_trajectories WHERE run_id = ? ORDER BY t",
                 (run_id,)).fetchall()
+        paper_db = os.path.join(cls.dir, "small-paper.db")
+        bh.ladder("run", bh.write(os.path.join(cls.dir, "small-paper.toml"), SMALL_PAPER_CONFIG),
+                  "--db", paper_db, "-q")
+        paper_out = os.path.join(cls.dir, "paper-report")
+        bh.ladder("report", paper_db, "-o", paper_out)
+        cls.paper_index = "file://" + os.path.join(paper_out, "index.html")
         cls.driver = bh.start_browser()
 
     @classmethod
@@ -383,6 +409,27 @@ class Viewer(unittest.TestCase):
         for robot in range(4):
             colour = hex_rgb(data["colors"][robot])
             self.assertGreater(self.driver.execute_script(COUNT_RGB, vid, *colour, 12), 20)
+        self.assertNoConsoleErrors()
+
+    def test_7_the_paper_reports_eight_viewers_all_play(self):
+        self.open(self.paper_index)
+        ids = ["fig02-L200", "fig02-L400", "fig05", "fig06", "fig08", "fig10", "fig12", "fig13"]
+        self.assertEqual(sorted(self.driver.execute_script(
+            "return Object.keys(window.ladderViewers)")), sorted(i + "-viewer" for i in ids))
+        for figure in ids:
+            vid = figure + "-viewer"
+            self.unfold(vid)
+            s = self.state(vid)
+            # Figs. 8, 10, 12 and 13 overlay the optimal motion; Figs. 2, 5 and 6 are it.
+            self.assertEqual(s["ghost"] is not None, figure in ("fig08", "fig10", "fig12", "fig13"),
+                             figure)
+            self.driver.execute_script(SCRUB, vid, s["samples"] // 2)
+            moved = self.state(vid)
+            self.assertEqual(moved["index"], s["samples"] // 2)
+            self.assertNotEqual(moved["robots"], s["robots"], figure)
+        # The PNGs are still all shown (the page's own load check).
+        self.assertEqual(self.driver.execute_script(
+            "return document.body.getAttribute('data-images-shown')"), "21/21")
         self.assertNoConsoleErrors()
 
 
