@@ -1,11 +1,13 @@
 #include "report.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,7 @@
 #include "text.h"
 #include "toml_document.h"
 #include "trajectory_render.h"
+#include "viewer.h"
 
 namespace ladder::reports {
 namespace {
@@ -939,6 +942,7 @@ struct RenderedImage {
   std::string label;                 // the experiment's label; "" for a figure of one image
   std::string no_data;               // the reason when drawn as "no data"
   std::vector<std::string> missing;  // compared lines: the experiments without rows
+  std::string viewer{};              // a trajectory's interactive viewer (HTML), or ""
 };
 
 struct RenderedFigure {
@@ -1087,8 +1091,9 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
     h << "<figure id=\"" << HtmlEscape(f.spec->id) << "\"" << (panels ? " class=\"wide\"" : "")
       << ">" << (panels ? "<div class=\"panels\">" : "");
     for (const RenderedImage& image : f.images) {
-      h << "<img src=\"" << HtmlEscape(image.file) << "\" alt=\""
-        << HtmlEscape(f.spec->title + (image.label.empty() ? "" : ", " + image.label)) << "\">";
+      h << (panels ? "<div>" : "") << "<img src=\"" << HtmlEscape(image.file) << "\" alt=\""
+        << HtmlEscape(f.spec->title + (image.label.empty() ? "" : ", " + image.label)) << "\">"
+        << image.viewer << (panels ? "</div>" : "");
     }
     h << (panels ? "</div>" : "") << "<figcaption><b>" << HtmlEscape(f.spec->id) << "</b>. "
       << HtmlEscape(f.spec->caption);
@@ -1167,7 +1172,10 @@ ReportSummary WriteReport(const ReportOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   // The experiments: the ones asked for, in that order, or the newest. (The tag came with
   // schema 4.)
-  const bool has_tag = HasColumn(options.db, "experiments", "tag", options.db);
+  const bool has_tag =
+      !QueryResultsDb(options.db,
+                      "SELECT 1 FROM pragma_table_info('experiments') WHERE name = 'tag'")
+           .rows.empty();
   const QueryResult rows = QueryResultsDb(
       options.db,
       std::string("SELECT e.id, e.name, e.status, e.created_at, e.config_sha256, "
@@ -1290,6 +1298,7 @@ ReportSummary WriteReport(const ReportOptions& options) {
   const std::string which =
       compare ? "experiments " + Join(id_texts, ", ") : "experiment " + id_texts.front();
   std::vector<RenderedFigure> rendered;
+  bool any_viewer = false;  // the page's first viewer carries the viewers' script
   for (size_t k = 0; k < spec.figures.size(); ++k) {
     const FigureSpec& f = spec.figures[k];
     const std::vector<Part>& of_figure = parts[k];
@@ -1365,6 +1374,9 @@ ReportSummary WriteReport(const ReportOptions& options) {
             v.title = d.image.label.empty() ? f.title : f.title + ": " + d.image.label;
             v.snapshots = f.snapshots;
             d.canvas = RenderTrajectory(v, f.size);
+            d.image.viewer =
+                ViewerFigure(v, fs::path(d.image.file).stem().string() + "-viewer", !any_viewer);
+            any_viewer = true;
           }
         }
       }
@@ -1440,31 +1452,81 @@ void RenderRun(const RenderOptions& options) {
     }
     return;
   }
-  if (ext != ".mp4" && ext != ".avi") {
+  // The animations: WebM (VP8) and MP4 (H.264) play in browsers; Motion-JPEG in an AVI plays in
+  // most desktop players.
+  struct VideoFormat {
+    const char* ext;
+    int api;  // OpenCV's video backend
+    int fourcc;
+    const char* codec;
+    const char* instead;
+  };
+  const VideoFormat formats[] = {
+      {".webm", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('V', 'P', '8', '0'), "VP8 (libvpx)",
+       ".mp4 or .avi"},
+      {".mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "H.264 (libx264)",
+       ".webm or .avi"},
+      {".avi", cv::CAP_ANY, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "Motion-JPEG",
+       ".webm or .mp4"},
+  };
+  const auto format = std::find_if(std::begin(formats), std::end(formats),
+                                   [&](const VideoFormat& f) { return ext == f.ext; });
+  if (format == std::end(formats)) {
     throw InputError("cannot render to '" + options.out +
-                     "': give a file ending in .png (a picture), .mp4 or .avi (an animation)");
+                     "': give a file ending in .png (a picture), .webm, .mp4 or .avi (an "
+                     "animation)");
   }
   if (!(options.fps > 0 && options.fps <= 240) ||
       !(options.seconds > 0 && options.seconds <= 600)) {
     throw InputError("--fps must be in (0, 240] and --seconds in (0, 600]");
   }
-  const ImageSize size{8.0, 6.0, 120.0};
-  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                   : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  cv::VideoWriter writer(options.out, fourcc, options.fps,
-                         cv::Size(size.width_px(), size.height_px()));
-  if (!writer.isOpened()) {
-    throw RuntimeFailure("cannot write the animation '" + options.out + "': OpenCV has no " +
-                         (ext == ".mp4" ? "MPEG-4 ('mp4v')" : "Motion-JPEG") +
-                         " encoder here or the file cannot be created; try " +
-                         (ext == ".mp4" ? ".avi" : ".png") + " instead");
+  // Whether the file can be made at all, apart from whether OpenCV has the codec.
+  if (!std::ofstream(options.out, std::ios::binary | std::ios::app)) {
+    throw RuntimeFailure("cannot write the animation '" + options.out +
+                         "': the file cannot be created; check that the folder is writable");
   }
+  const ImageSize size{8.0, 6.0, 120.0};
+  cv::VideoWriter writer;
+  {
+    // OpenCV's FFmpeg backend tells stderr that the WebM muxer has no table of codec tags ("tag
+    // 0x30385056/'VP80' is not supported with codec id 139 and format 'webm / WebM'") and goes on
+    // without one: nothing for the user, who is told below if the writer does not open.
+    const bool quiet = ext == ".webm";
+    const int saved = quiet ? dup(STDERR_FILENO) : -1;
+    const int null = quiet ? open("/dev/null", O_WRONLY | O_CLOEXEC) : -1;
+    if (saved >= 0 && null >= 0) {
+      std::fflush(stderr);
+      dup2(null, STDERR_FILENO);
+    }
+    writer.open(options.out, format->api, format->fourcc, options.fps,
+                cv::Size(size.width_px(), size.height_px()));
+    if (saved >= 0 && null >= 0) {
+      std::fflush(stderr);
+      dup2(saved, STDERR_FILENO);
+    }
+    if (saved >= 0) close(saved);
+    if (null >= 0) close(null);
+  }
+  if (!writer.isOpened()) {
+    std::error_code removed;
+    if (fs::is_regular_file(options.out, removed) && fs::file_size(options.out, removed) == 0) {
+      fs::remove(options.out, removed);
+    }
+    throw InputError("cannot write the animation '" + options.out + "': OpenCV here has no " +
+                     format->codec + " encoder; write " + format->instead + " instead");
+  }
+  // --seconds at --fps: that many frames, spread evenly over the motion's samples (a sample shown
+  // on several frames when the motion has fewer samples than frames).
   const size_t samples = view->motion.size();
-  const size_t frames = std::max<size_t>(
-      2, std::min<size_t>(samples, static_cast<size_t>(options.fps * options.seconds)));
+  const size_t frames =
+      std::max<size_t>(2, static_cast<size_t>(std::llround(options.fps * options.seconds)));
+  std::optional<size_t> drawn;
+  cv::Mat frame;
   for (size_t k = 0; k < frames; ++k) {
     const size_t i = (samples - 1) * k / (frames - 1);
-    writer.write(RenderTrajectoryFrame(*view, i, size).image());
+    if (drawn != i) frame = RenderTrajectoryFrame(*view, i, size).image().clone();
+    drawn = i;
+    writer.write(frame);
   }
   writer.release();
 }
