@@ -148,27 +148,36 @@ TEST(Completion, ZshCompletesCommandsAndOptionValuesInItsLineEditor) {
   if (!Have("zsh")) GTEST_SKIP() << "zsh is not installed (scripts/deps installs it)";
   const std::string script = Script("zsh");
   ASSERT_EQ(testing::RunProgram("zsh", {"-n", script}).exit_code, 0);
-  const auto typed = [&](const std::string& keys) {
+  // The screen after typing `keys` and two tabs, read until every word of `expected` is on it
+  // (or 15 s have passed: a loaded machine may take seconds to complete).
+  const auto typed = [&](const std::string& keys, const std::vector<std::string>& expected) {
     const std::string driver = (Dir() / "drive.zsh").string();
+    std::string done = "-n $keys";
+    for (const std::string& word : expected) done += " && $out == *\"" + word + "\"*";
     std::ofstream(driver) << "zmodload zsh/zpty\n"
                           << "zpty z zsh -f -i\n"
                           << "zpty -w z 'PS1=\"> \"; autoload -U compinit; compinit -u -D; "
                              "source "
                           << script << "; echo LOADED'\n"
                           << "zpty -r z line '*LOADED*'\n"
+                          << "keys=$'" << keys << "'\n"
                           << "zpty -w -n z $'" << keys << "\\t\\t'\n"
-                          << "sleep 1\n"
-                          << "zpty -w -n z $'\\x03'\n"
                           << "out=\"\"\n"
+                          << "for i in {1..150}; do\n"
+                          << "  while zpty -r -t z chunk; do out+=$chunk; done\n"
+                          << "  [[ " << done << " ]] && break\n"
+                          << "  sleep 0.1\n"
+                          << "done\n"
+                          << "zpty -w -n z $'\\x03'\n"
                           << "while zpty -r -t z chunk; do out+=$chunk; done\n"
                           << "print -r -- $out\n"
                           << "zpty -d z\n";
-    const CliResult r = testing::RunProgram("timeout", {"20", "zsh", "-f", driver});
+    const CliResult r = testing::RunProgram("timeout", {"30", "zsh", "-f", driver});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.out;
   };
-  EXPECT_NE(typed("ladder ru").find("ladder run"), std::string::npos);
-  const std::string formats = typed("ladder query x.db --format ");
+  EXPECT_NE(typed("ladder ru", {"ladder run"}).find("ladder run"), std::string::npos);
+  const std::string formats = typed("ladder query x.db --format ", {"table", "csv", "json"});
   for (const char* f : {"table", "csv", "json"}) {
     EXPECT_NE(formats.find(f), std::string::npos) << formats;
   }
