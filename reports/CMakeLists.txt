@@ -35,6 +35,7 @@ if(LADDER_BUILD_TESTS)
     test/claims_test.cc
     test/plot_test.cc
     test/report_test.cc
+    test/svg_test.cc
     test/trajectory_render_test.cc)
   target_link_libraries(reports_test PRIVATE ladder_reports ladder_testing OpenCV::imgcodecs
                         SQLite::SQLite3)

@@ -69,7 +69,7 @@ struct ReportOptions {
 struct RenderOptions {
   std::string db;
   int64_t run_id = 0;
-  std::string out;       ///< .png, .mp4 or .avi
+  std::string out;       ///< .png, .svg, .mp4 or .avi
   bool optimal = false;  ///< overlay the reference motion
   double fps = 30.0;
   double seconds = 10.0;  ///< length of an animation

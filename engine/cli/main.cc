@@ -209,15 +209,15 @@ int main(int argc, char** argv) {
       ->type_name("ID");
 
   ladder::RenderOptions render_options;
-  CLI::App* render =
-      app.add_subcommand("render", "Draw one run's motion as a PNG, or animate it (.mp4, .avi)");
+  CLI::App* render = app.add_subcommand(
+      "render", "Draw one run's motion as a PNG or an SVG, or animate it (.mp4, .avi)");
   render->add_option("db", render_options.db, "Results DB")->required()->type_name("DB");
   render->add_option("--run", render_options.run_id, "Run id (runs.id)")
       ->required()
       ->check(FitsInt64("a run id"))
       ->check(CLI::Range(int64_t{1}, std::numeric_limits<int64_t>::max()))
       ->type_name("ID");
-  render->add_option("-o,--out", render_options.out, "Output file: .png, .mp4 or .avi")
+  render->add_option("-o,--out", render_options.out, "Output file: .png, .svg, .mp4 or .avi")
       ->required()
       ->type_name("FILE");
   render->add_flag("--optimal", render_options.optimal, "Overlay the reference (optimal) motion");

@@ -46,7 +46,7 @@ typedef struct ladder_report_summary {
 typedef struct ladder_render_request {
   const char* db;
   int64_t run_id;
-  const char* out; /* .png, .mp4 or .avi */
+  const char* out; /* .png, .svg, .mp4 or .avi */
   int32_t optimal; /* overlay the reference motion */
   double fps;
   double seconds;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -40,6 +41,129 @@ int FontThickness(double scale) {
 void PutBigEndian(std::vector<unsigned char>& out, uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8)
     out.push_back(static_cast<unsigned char>(v >> shift));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The SVG side. Coordinates are OpenCV's (a pixel's centre at whole numbers); the document's group
+// shifts them by half a pixel onto SVG's (a pixel spans whole numbers), so both images agree.
+
+// OpenCV's anti-aliased drawing covers a little more than the exact shape: a fill about 0.72 px
+// more on every side, a stroke of t whole pixels (t > 1) t rounded up to even plus that on both
+// sides, a line of one pixel about 1.3 px (measured: the ink summed across long strokes and
+// fills). The SVG takes these widths, so that both images have the same weight.
+constexpr double kAaGrow = 0.72;
+
+double InkWidth(int thickness) {
+  return thickness <= 1 ? 1.3 : thickness + thickness % 2 + 2 * kAaGrow;
+}
+
+constexpr double kSvgCapHeightEm = 0.72;  // cap height of the common sans-serif fonts, in em
+constexpr const char* kSvgFonts = "DejaVu Sans, Verdana, Arial, Helvetica, sans-serif";
+
+// A number with at most `digits` decimals, trailing zeros dropped; non-finite as 0 (the element
+// then lies at the origin, and the document stays valid).
+void Num(std::string& out, double v, int digits = 2) {
+  if (!std::isfinite(v)) v = 0.0;
+  char buf[48];
+  int n = std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  if (n <= 0 || n >= static_cast<int>(sizeof buf)) {
+    out += '0';
+    return;
+  }
+  while (buf[n - 1] == '0') --n;
+  if (buf[n - 1] == '.') --n;
+  if (n == 2 && buf[0] == '-' && buf[1] == '0') {
+    out += '0';
+    return;
+  }
+  out.append(buf, static_cast<size_t>(n));
+}
+
+// ` name="number"`
+void Attr(std::string& out, const char* name, double v) {
+  out += ' ';
+  out += name;
+  out += "=\"";
+  Num(out, v);
+  out += '"';
+}
+
+std::string Hex(Color c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
+  return buf;
+}
+
+// A stroke's attributes: colour, the width the raster's stroke of `thickness` pixels covers, and
+// the dashes of 6 pt with gaps of 4 pt that the raster draws.
+void Stroke(std::string& out, const ImageSize& size, Color color, int thickness, bool dashed) {
+  out += " fill=\"none\" stroke=\"" + Hex(color) + "\"";
+  Attr(out, "stroke-width", InkWidth(thickness));
+  if (dashed) {
+    out += " stroke-dasharray=\"";
+    Num(out, size.Px(6.0));
+    out += ' ';
+    Num(out, size.Px(4.0));
+    out += '"';
+  }
+}
+
+void Points(std::string& out, const std::vector<Vec2>& points) {
+  out += " points=\"";
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (i > 0) out += ' ';
+    Num(out, points[i].x());
+    out += ',';
+    Num(out, points[i].y());
+  }
+  out += '"';
+}
+
+// A filled polygon, grown by the raster's fringe (a round-joined stroke of its colour).
+void PolygonElement(std::string& out, const std::vector<Vec2>& points, Color color) {
+  out += "<polygon";
+  Points(out, points);
+  const std::string hex = Hex(color);
+  out += " fill=\"" + hex + "\" stroke=\"" + hex + "\"";
+  Attr(out, "stroke-width", 2 * kAaGrow);
+  out += "/>\n";
+}
+
+// An SVG rect over the whole pixels `r` (OpenCV coordinates: half a pixel before the first centre).
+void PixelRectElement(std::string& out, const cv::Rect& r, Color color) {
+  out += "<rect";
+  Attr(out, "x", r.x - 0.5);
+  Attr(out, "y", r.y - 0.5);
+  Attr(out, "width", r.width);
+  Attr(out, "height", r.height);
+  out += " fill=\"" + Hex(color) + "\" shape-rendering=\"crispEdges\"/>\n";
+}
+
+// Text as XML character data: the markup characters escaped, and control characters and bytes
+// outside ASCII (which the raster's Hershey fonts do not have) as '?', so that the document stays
+// well-formed whatever the text's bytes.
+std::string XmlText(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u == '&') {
+      out += "&amp;";
+    } else if (u == '<') {
+      out += "&lt;";
+    } else if (u == '>') {
+      out += "&gt;";
+    } else if (u == '"') {
+      out += "&quot;";
+    } else if (u == '\'') {
+      out += "&apos;";
+    } else if (u < 0x20 || u > 0x7e) {
+      out += '?';
+    } else {
+      out += ch;
+    }
+  }
+  return out;
 }
 
 uint32_t GetBigEndian(const std::vector<unsigned char>& in, size_t at) {
@@ -112,6 +236,24 @@ void Canvas::Text(const std::string& text, const Vec2& at, double points, Color 
   if (valign == VAlign::kMiddle) y -= tile.rows / 2.0;
   if (valign == VAlign::kBottom) y -= tile.rows;
   const int left = static_cast<int>(std::lround(x)), top = static_cast<int>(std::lround(y));
+  // The SVG text: its baseline where the tile has it, at the same cap height and width.
+  const Vec2 upright_origin(thickness, s.height + thickness);  // the baseline's start in the tile
+  svg_ += "<text";
+  if (angle_deg == 0.0) {
+    Attr(svg_, "x", left + upright_origin.x());
+    Attr(svg_, "y", top + upright_origin.y());
+  } else {
+    // Turned counter-clockwise with the tile: its column u, row v went to column v, row W - 1 - u.
+    svg_ += " transform=\"translate(";
+    Num(svg_, left + upright_origin.y());
+    svg_ += ' ';
+    Num(svg_, top + (s.width + 2 * thickness - 1) - upright_origin.x());
+    svg_ += ") rotate(-90)\"";
+  }
+  Attr(svg_, "font-size", size_.Px(points) / kSvgCapHeightEm);
+  Attr(svg_, "textLength", s.width);
+  svg_ += " lengthAdjust=\"spacingAndGlyphs\" fill=\"" + Hex(color) + "\">" + XmlText(text) +
+          "</text>\n";
   // Blend the tile's coverage into the image, clipped to it.
   const cv::Rect target =
       cv::Rect(left, top, tile.cols, tile.rows) & cv::Rect(0, 0, image_.cols, image_.rows);
@@ -131,10 +273,27 @@ void Canvas::Text(const std::string& text, const Vec2& at, double points, Color 
 }
 
 void Canvas::Line(const Vec2& a, const Vec2& b, Color color, double width_pt, bool dashed) {
-  Polyline({a, b}, color, width_pt, dashed);
+  DrawPolyline({a, b}, color, width_pt, dashed);
+  svg_ += "<line";
+  Attr(svg_, "x1", a.x());
+  Attr(svg_, "y1", a.y());
+  Attr(svg_, "x2", b.x());
+  Attr(svg_, "y2", b.y());
+  Stroke(svg_, size_, color, Thickness(size_, width_pt), dashed);
+  svg_ += "/>\n";
 }
 
 void Canvas::Polyline(const std::vector<Vec2>& points, Color color, double width_pt, bool dashed) {
+  if (points.size() < 2) return;
+  DrawPolyline(points, color, width_pt, dashed);
+  svg_ += "<polyline";
+  Points(svg_, points);
+  Stroke(svg_, size_, color, Thickness(size_, width_pt), dashed);
+  svg_ += "/>\n";
+}
+
+void Canvas::DrawPolyline(const std::vector<Vec2>& points, Color color, double width_pt,
+                          bool dashed) {
   const int thickness = Thickness(size_, width_pt);
   if (!dashed) {
     for (size_t i = 1; i < points.size(); ++i) {
@@ -166,13 +325,38 @@ void Canvas::Polyline(const std::vector<Vec2>& points, Color color, double width
 
 void Canvas::Circle(const Vec2& center, double radius_px, Color color, double width_pt,
                     bool filled) {
-  cv::circle(image_, Fixed(center), static_cast<int>(std::lround(radius_px * kOne)), color.Bgr(),
-             filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
+  const int thickness = Thickness(size_, width_pt);
+  const long radius = std::lround(radius_px * kOne);
+  cv::circle(image_, Fixed(center), static_cast<int>(radius), color.Bgr(),
+             filled ? cv::FILLED : thickness, cv::LINE_AA, kShift);
+  svg_ += "<circle";
+  Attr(svg_, "cx", center.x());
+  Attr(svg_, "cy", center.y());
+  Attr(svg_, "r", static_cast<double>(radius) / kOne + (filled ? kAaGrow : 0.0));
+  if (filled) {
+    svg_ += " fill=\"" + Hex(color) + "\"";
+  } else {
+    Stroke(svg_, size_, color, thickness, false);
+  }
+  svg_ += "/>\n";
 }
 
 void Canvas::Rect(const cv::Rect2d& r, Color color, double width_pt, bool filled) {
+  const int thickness = Thickness(size_, width_pt);
   cv::rectangle(image_, Fixed(Vec2(r.x, r.y)), Fixed(Vec2(r.x + r.width, r.y + r.height)),
-                color.Bgr(), filled ? cv::FILLED : Thickness(size_, width_pt), cv::LINE_AA, kShift);
+                color.Bgr(), filled ? cv::FILLED : thickness, cv::LINE_AA, kShift);
+  const double grow = filled ? kAaGrow : 0.0;
+  svg_ += "<rect";
+  Attr(svg_, "x", std::min(r.x, r.x + r.width) - grow);
+  Attr(svg_, "y", std::min(r.y, r.y + r.height) - grow);
+  Attr(svg_, "width", std::abs(r.width) + 2 * grow);
+  Attr(svg_, "height", std::abs(r.height) + 2 * grow);
+  if (filled) {
+    svg_ += " fill=\"" + Hex(color) + "\"";
+  } else {
+    Stroke(svg_, size_, color, thickness, false);
+  }
+  svg_ += "/>\n";
 }
 
 void Canvas::FillPolygon(const std::vector<Vec2>& points, Color color) {
@@ -182,18 +366,71 @@ void Canvas::FillPolygon(const std::vector<Vec2>& points, Color color) {
   for (const Vec2& p : points) fixed.push_back(Fixed(p));
   const std::vector<std::vector<cv::Point>> polygons = {fixed};
   cv::fillPoly(image_, polygons, color.Bgr(), cv::LINE_AA, kShift);
+  PolygonElement(svg_, points, color);
 }
 
-void Canvas::Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px) {
+void Canvas::Hatch(const cv::Rect& cell_in, Color fill, Color hatch, double spacing_px) {
+  const cv::Rect cell = cell_in & cv::Rect(0, 0, image_.cols, image_.rows);
+  if (cell.empty()) return;
   cv::Mat roi = image_(cell);
   roi.setTo(fill.Bgr());
+  PixelRectElement(svg_, cell, fill);
   const int spacing = std::max(3, static_cast<int>(std::lround(spacing_px)));
   const int from = cell.x + cell.y, to = from + cell.width + cell.height;
+  // The same diagonals x + y = k in the SVG, cut to the cell's pixels.
+  const double x0 = cell.x - 0.5, x1 = cell.x + cell.width - 0.5;
+  const double y0 = cell.y - 0.5, y1 = cell.y + cell.height - 0.5;
+  std::string d;
   for (int k = (from / spacing) * spacing; k <= to; k += spacing) {
     const int s = k - from;  // x + y = s in the cell's coordinates
     cv::line(roi, cv::Point(s, 0), cv::Point(s - cell.height, cell.height), hatch.Bgr(), 1,
              cv::LINE_AA);
+    const double lo = std::max(x0, k - y1), hi = std::min(x1, k - y0);
+    if (!(lo < hi)) continue;
+    d += 'M';
+    Num(d, lo);
+    d += ' ';
+    Num(d, k - lo);
+    d += 'L';
+    Num(d, hi);
+    d += ' ';
+    Num(d, k - hi);
   }
+  if (d.empty()) return;
+  svg_ += "<path d=\"" + d + "\"";
+  Stroke(svg_, size_, hatch, 1, false);
+  svg_ += "/>\n";
+}
+
+void Canvas::FillPixels(const cv::Rect& pixels, Color color) {
+  const cv::Rect r = pixels & cv::Rect(0, 0, image_.cols, image_.rows);
+  if (r.empty()) return;
+  image_(r).setTo(color.Bgr());
+  PixelRectElement(svg_, r, color);
+}
+
+void Canvas::BeginClip(const cv::Rect& pixels) {
+  clips_.push_back({pixels & cv::Rect(0, 0, image_.cols, image_.rows), image_.clone()});
+  const std::string id = "clip" + std::to_string(++clip_count_);
+  svg_ += "<clipPath id=\"" + id + "\">";
+  const cv::Rect& r = clips_.back().pixels;
+  svg_ += "<rect";
+  Attr(svg_, "x", r.x - 0.5);
+  Attr(svg_, "y", r.y - 0.5);
+  Attr(svg_, "width", r.width);
+  Attr(svg_, "height", r.height);
+  svg_ += "/></clipPath>\n<g clip-path=\"url(#" + id + ")\">\n";
+}
+
+void Canvas::EndClip() {
+  if (clips_.empty()) throw std::logic_error("Canvas::EndClip() without a BeginClip()");
+  Clip clip = std::move(clips_.back());
+  clips_.pop_back();
+  // Keep what was drawn inside; put back what was there before outside.
+  const cv::Mat inside = image_(clip.pixels).clone();
+  clip.before.copyTo(image_);
+  inside.copyTo(image_(clip.pixels));
+  svg_ += "</g>\n";
 }
 
 void Canvas::DrawMarker(const Vec2& at, Marker marker, Color color, double size_pt) {
@@ -218,6 +455,10 @@ void Canvas::DrawMarker(const Vec2& at, Marker marker, Color color, double size_
              Fixed(Vec2(at.x(), at.y() + h * 1.25)), Fixed(Vec2(at.x() - h, at.y()))};
       }
       cv::fillConvexPoly(image_, p, color.Bgr(), cv::LINE_AA, kShift);
+      std::vector<Vec2> corners;
+      corners.reserve(p.size());
+      for (const cv::Point& q : p) corners.emplace_back(q.x / kOne, q.y / kOne);
+      PolygonElement(svg_, corners, color);
       return;
     }
     case Marker::kCross:
@@ -263,6 +504,38 @@ void Canvas::WritePng(const std::string& path) const {
   const std::vector<unsigned char> png = EncodePng(image_, size_.dpi);
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  out.close();
+  if (!out) throw std::runtime_error("cannot write the image '" + path + "'");
+}
+
+std::string Canvas::Svg() const {
+  std::string out;
+  out.reserve(svg_.size() + 1024);
+  out +=
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"";
+  Num(out, image_.cols / size_.dpi, 4);
+  out += "in\" height=\"";
+  Num(out, image_.rows / size_.dpi, 4);
+  out += "in\" viewBox=\"0 0 " + std::to_string(image_.cols) + " " + std::to_string(image_.rows) +
+         "\" xml:space=\"preserve\">\n";
+  out += "<rect id=\"background\" x=\"0\" y=\"0\" width=\"" + std::to_string(image_.cols) +
+         "\" height=\"" + std::to_string(image_.rows) + "\" fill=\"#ffffff\"/>\n";
+  out +=
+      "<g transform=\"translate(0.5 0.5)\" stroke-linecap=\"round\" "
+      "stroke-linejoin=\"round\" font-family=\"";
+  out += kSvgFonts;
+  out += "\">\n";
+  out += svg_;
+  for (size_t i = 0; i < clips_.size(); ++i) out += "</g>\n";  // clips still open
+  out += "</g>\n</svg>\n";
+  return out;
+}
+
+void Canvas::WriteSvg(const std::string& path) const {
+  const std::string svg = Svg();
+  std::ofstream out(path, std::ios::binary);
+  out.write(svg.data(), static_cast<std::streamsize>(svg.size()));
   out.close();
   if (!out) throw std::runtime_error("cannot write the image '" + path + "'");
 }

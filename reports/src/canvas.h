@@ -1,7 +1,9 @@
 // The drawing basics every report image shares: an image sized from inches and DPI, text at a
-// size in points, the colour-blind-safe palette, markers, and PNG output that records the DPI.
-// Built on OpenCV (core, imgproc, imgcodecs); everything anti-aliased. Points are ladder::Vec2 in
-// pixels; OpenCV's points are made only inside the drawing calls (canvas.cc).
+// size in points, the colour-blind-safe palette, markers, and two outputs from the same drawing
+// calls: a PNG that records the DPI and an SVG (vector) of the same size. The raster is drawn
+// with OpenCV (core, imgproc, imgcodecs), everything anti-aliased; each call also records its
+// primitive as one SVG element. Points are ladder::Vec2 in pixels; OpenCV's points are made only
+// inside the drawing calls (canvas.cc).
 #ifndef LADDER_REPORTS_CANVAS_H_
 #define LADDER_REPORTS_CANVAS_H_
 
@@ -51,16 +53,21 @@ struct ImageSize {
 enum class Align { kLeft, kCenter, kRight };
 enum class VAlign { kTop, kMiddle, kBottom };
 
-/// An image being drawn: white background, sizes in points converted with the DPI.
+/// An image being drawn: white background, sizes in points converted with the DPI. Every drawing
+/// call draws into the raster image and appends the same primitive to the SVG document, so the
+/// PNG and the SVG show the same figure; the image is read-only from outside, so nothing is drawn
+/// into one of them alone.
 class Canvas {
  public:
   explicit Canvas(const ImageSize& size);
 
   const ImageSize& size() const { return size_; }
-  cv::Mat& image() { return image_; }
+  /// The raster image (BGR, 8 bits a channel).
   const cv::Mat& image() const { return image_; }
 
-  /// Text of height `points` (cap height), anchored at `at` (pixels) as aligned.
+  /// Text of height `points` (cap height), anchored at `at` (pixels) as aligned; `angle_deg` 0 or
+  /// 90 (reading upwards). In the SVG: a sans-serif font of the same cap height, stretched to the
+  /// raster text's width, so the layout measured with TextSize() holds for both.
   void Text(const std::string& text, const Vec2& at, double points, Color color,
             Align align = Align::kLeft, VAlign valign = VAlign::kBottom, double angle_deg = 0.0);
   /// Width and height in pixels that Text() would use.
@@ -76,13 +83,35 @@ class Canvas {
   /// Fills the whole pixels `cell` with `fill` and draws thin `hatch` diagonals x + y = k *
   /// spacing across it (image coordinates, so that neighbouring cells' hatching joins up).
   void Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px);
+  /// Fills the whole pixels `pixels` (clipped to the image) with `color`, exactly, without
+  /// anti-aliasing: heat-map cells and colour bars.
+  void FillPixels(const cv::Rect& pixels, Color color);
+  /// What is drawn from here to the matching EndClip() shows only inside the whole pixels
+  /// `pixels`; clips nest. @throws std::logic_error from EndClip() without a BeginClip().
+  void BeginClip(const cv::Rect& pixels);
+  void EndClip();
 
   /// Writes a PNG that records the DPI (pHYs chunk). @throws std::runtime_error naming the file.
   void WritePng(const std::string& path) const;
+  /// The SVG document of everything drawn: width and height in inches (the image's pixels at its
+  /// DPI, so it prints at the PNG's size), a viewBox in pixels, one element per primitive.
+  std::string Svg() const;
+  /// Writes Svg() to `path`. @throws std::runtime_error naming the file.
+  void WriteSvg(const std::string& path) const;
 
  private:
+  struct Clip {
+    cv::Rect pixels;
+    cv::Mat before;  // the image when the clip began: restored outside `pixels` at its end
+  };
+  // The raster side of Line() and Polyline().
+  void DrawPolyline(const std::vector<Vec2>& points, Color color, double width_pt, bool dashed);
+
   ImageSize size_;
   cv::Mat image_;
+  std::string svg_;  // the SVG elements drawn so far, in order
+  std::vector<Clip> clips_;
+  int clip_count_ = 0;  // names each clip path of the SVG
 };
 
 /// PNG bytes of `image` with a pHYs chunk for `dpi`. @throws std::runtime_error

@@ -1148,11 +1148,10 @@ void DrawCategoryLegend(Canvas& c, const HeatMap& map, const HeatLayout& l) {
 
 void DrawColorBar(Canvas& c, const HeatLayout& l) {
   const ImageSize& s = c.size();
-  cv::Mat& image = c.image();
-  const cv::Rect bar = PixelRect(l.frame.color_bar, image);
+  const cv::Rect bar = PixelRect(l.frame.color_bar, c.image());
   for (int row = bar.y; row < bar.y + bar.height; ++row) {
     const double t = (bar.y + bar.height - row - 0.5) / std::max(1, bar.height);
-    image(cv::Rect(bar.x, row, bar.width, 1)).setTo(Viridis(t).Bgr());
+    c.FillPixels(cv::Rect(bar.x, row, bar.width, 1), Viridis(t));
   }
   c.Rect(l.frame.color_bar, kAxis, kFrameWidthPt, false);
   const double tick = s.Px(kTickLenPt), gap = s.Px(kGapPt);
@@ -1226,13 +1225,10 @@ Canvas RenderLinePlot(const LinePlot& plot, const ImageSize& size) {
   const PlotFrame& f = l.frame;
   DrawGrid(c, f, l.axes);
   // Series are clipped segment by segment; what their stroke width puts past the frame is cut off
-  // by restoring the image outside the area.
-  const cv::Mat before = c.image().clone();
+  // by the canvas's clip to the area.
+  c.BeginClip(PixelRect(f.area, c.image()));
   for (size_t i = 0; i < plot.series.size(); ++i) DrawSeries(c, f, plot.series[i], i);
-  const cv::Rect inner = PixelRect(f.area, c.image());
-  const cv::Mat drawn = c.image()(inner).clone();
-  before.copyTo(c.image());
-  drawn.copyTo(c.image()(inner));
+  c.EndClip();
   DrawAxes(c, f, l.axes);
   DrawLegend(c, plot, l.legend, f.legend);
   return c;
@@ -1268,8 +1264,7 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
   Canvas c(size);
   const HeatLayout l = DoLayoutHeatMap(map, c, size);
   const PlotFrame& f = l.frame;
-  cv::Mat& image = c.image();
-  const cv::Rect inner = PixelRect(f.area, image);
+  const cv::Rect inner = PixelRect(f.area, c.image());
   const std::vector<double> x_edges = CellEdges(map.xs), y_edges = CellEdges(map.ys);
   const bool categorical = !map.categories.empty();
   const auto px = [&](double x) {
@@ -1290,9 +1285,9 @@ Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size) {
       if (std::isnan(z) || (categorical && !known_category)) {
         c.Hatch(cell, kMissingFill, kMissingHatch, c.size().Px(4.0));
       } else if (categorical) {
-        image(cell).setTo(map.categories[static_cast<size_t>(z)].color.Bgr());
+        c.FillPixels(cell, map.categories[static_cast<size_t>(z)].color);
       } else {
-        image(cell).setTo(Viridis((z - l.z_lo) / (l.z_hi - l.z_lo)).Bgr());
+        c.FillPixels(cell, Viridis((z - l.z_lo) / (l.z_hi - l.z_lo)));
       }
     }
   }

@@ -913,7 +913,8 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
       h << " <span class=\"nodata\">No data: " << HtmlEscape(f.no_data) << "</span>";
     // Where its numbers come from: the query's rows as a file, and the query itself.
     h << " <span class=\"data\"><a href=\"" << HtmlEscape(f.csv) << "\">data (" << f.rows
-      << (f.rows == 1 ? " row" : " rows") << ", CSV)</a></span>"
+      << (f.rows == 1 ? " row" : " rows") << ", CSV)</a>, <a href=\""
+      << HtmlEscape(fs::path(f.file).replace_extension(".svg").string()) << "\">SVG</a></span>"
       << "<details><summary>SQL</summary><pre>" << HtmlEscape(f.spec->query)
       << "</pre><p>with :experiment = " << HtmlEscape(experiment_id)
       << "; run it with <code>ladder query " << HtmlEscape(db) << " \"...\" --experiment "
@@ -1069,9 +1070,10 @@ ReportSummary WriteReport(const ReportOptions& options) {
       canvas = RenderMessage(f.title, "no data: " + out.no_data, f.size);
       ++summary.no_data;
     }
-    const std::string file = (fs::path(options.out_dir) / out.file).string();
+    const fs::path file = fs::path(options.out_dir) / out.file;
     try {
-      canvas->WritePng(file);
+      canvas->WritePng(file.string());
+      canvas->WriteSvg(fs::path(file).replace_extension(".svg").string());  // the same drawing
     } catch (const std::exception& e) {
       throw InputError(std::string(e.what()) + "; check that '" + options.out_dir +
                        "' is writable");
@@ -1122,9 +1124,14 @@ void RenderRun(const RenderOptions& options) {
     throw InputError("cannot write '" + options.out + "': the folder '" + parent.string() +
                      "' does not exist");
   }
-  if (ext == ".png") {
+  if (ext == ".png" || ext == ".svg") {
     try {
-      RenderTrajectory(*view, ImageSize{8.0, 6.0, 150.0}).WritePng(options.out);
+      const Canvas picture = RenderTrajectory(*view, ImageSize{8.0, 6.0, 150.0});
+      if (ext == ".png") {
+        picture.WritePng(options.out);
+      } else {
+        picture.WriteSvg(options.out);
+      }
     } catch (const std::runtime_error& e) {
       throw InputError(std::string(e.what()) + "; check that the folder is writable");
     }
@@ -1132,7 +1139,8 @@ void RenderRun(const RenderOptions& options) {
   }
   if (ext != ".mp4" && ext != ".avi") {
     throw InputError("cannot render to '" + options.out +
-                     "': give a file ending in .png (a picture), .mp4 or .avi (an animation)");
+                     "': give a file ending in .png or .svg (a picture), .mp4 or .avi (an "
+                     "animation)");
   }
   if (!(options.fps > 0 && options.fps <= 240) ||
       !(options.seconds > 0 && options.seconds <= 600)) {

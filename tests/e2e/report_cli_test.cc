@@ -14,6 +14,7 @@
 #include "cli_runner.h"
 #include "report_html.h"
 #include "sqlite_rows.h"
+#include "svg_xml.h"
 
 namespace ladder {
 namespace {
@@ -129,6 +130,54 @@ TEST(Report, ThePaperSpecWritesEveryFigureAndTheClaimsTable) {
   }
 }
 
+// Every figure is also an SVG beside its PNG, drawn by the same calls at the same size, and its
+// caption links it next to its data.
+TEST(Report, EveryFigureIsAlsoAnSvgThatItsCaptionLinks) {
+  const fs::path out = Dir() / "svg";
+  fs::remove_all(out);
+  const CliResult r = Ladder({"report", SmallPaperDb(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = testing::ReadWholeFile((out / "index.html").string());
+  const std::vector<std::string> images = ImagesOf(html);
+  ASSERT_EQ(images.size(), 21u);
+  std::vector<std::string> svgs;
+  for (const std::string& image : images) {
+    const std::string svg = fs::path(image).replace_extension(".svg").string();
+    EXPECT_TRUE(fs::is_regular_file(out / svg)) << svg;
+    svgs.push_back((out / svg).string());
+    // In the figure's caption, after the link to its data.
+    const std::string id = fs::path(image).stem().string();
+    const size_t figure = html.find("<figure id=\"" + id + "\"");
+    ASSERT_NE(figure, std::string::npos) << id;
+    const std::string block = html.substr(figure, html.find("</figure>", figure) - figure);
+    const size_t data = block.find(".csv\">data (");
+    const size_t link = block.find("<a href=\"" + svg + "\">SVG</a>");
+    EXPECT_NE(link, std::string::npos) << block;
+    EXPECT_LT(data, link) << block;
+  }
+  if (!testing::HavePython()) GTEST_SKIP() << testing::kPython << " is needed to parse the SVGs";
+  const std::vector<testing::SvgDocument> docs = testing::ParseSvgFiles(svgs);
+  ASSERT_EQ(docs.size(), svgs.size());
+  for (size_t i = 0; i < docs.size(); ++i) {
+    EXPECT_EQ(docs[i].error, "") << svgs[i];
+    ASSERT_FALSE(docs[i].elements.empty()) << svgs[i];
+    const testing::SvgElement& root = docs[i].elements.front();
+    EXPECT_EQ(root.tag, "svg") << svgs[i];
+    EXPECT_EQ(root.attrs.at("width"), "8in") << svgs[i];  // the spec's 8 x 5 in at 150 dpi
+    EXPECT_EQ(root.attrs.at("height"), "5in") << svgs[i];
+    EXPECT_EQ(root.attrs.at("viewBox"), "0 0 1200 750") << svgs[i];
+    EXPECT_GE(docs[i].All("text").size(), 3u) << svgs[i] << ": title and axes at least";
+  }
+  // The heat map's cells are in it, and a motion's paths.
+  const auto doc = [&](const std::string& id) {
+    const auto it = std::find(images.begin(), images.end(), id + ".png");
+    return it == images.end() ? testing::SvgDocument{"missing", {}}
+                              : docs[static_cast<size_t>(it - images.begin())];
+  };
+  EXPECT_GT(doc("heat-alg1").All("rect").size(), 16u);
+  EXPECT_GE(doc("fig13").All("polyline").size(), 4u);  // both robots, run and optimal motion
+}
+
 // The page as a browser shows it: Debian's chromium, headless, loads index.html from the disk and
 // the page's own load handler counts the images it could show.
 TEST(Report, AHeadlessBrowserShowsEveryImage) {
@@ -173,9 +222,25 @@ alpha_deg = 30
   const std::string html = testing::ReadWholeFile((out / "index.html").string());
   EXPECT_NE(html.find("No data: "), std::string::npos);
   EXPECT_NE(html.find("no data"), std::string::npos);
+  std::vector<std::string> svgs;
   for (const std::string& image : ImagesOf(html)) {
     EXPECT_FALSE(cv::imread((out / image).string()).empty()) << image;
+    // Its SVG too, linked, saying the same.
+    const std::string svg = fs::path(image).replace_extension(".svg").string();
+    EXPECT_NE(html.find("<a href=\"" + svg + "\">SVG</a>"), std::string::npos) << svg;
+    svgs.push_back((out / svg).string());
   }
+  if (!testing::HavePython()) GTEST_SKIP() << testing::kPython << " is needed to parse the SVGs";
+  int saying_no_data = 0;
+  for (const testing::SvgDocument& doc : testing::ParseSvgFiles(svgs)) {
+    EXPECT_EQ(doc.error, "");
+    bool says = false;
+    for (const testing::SvgElement& t : doc.All("text")) {
+      says = says || t.text.find("no data") != std::string::npos;
+    }
+    saying_no_data += says;
+  }
+  EXPECT_EQ(saying_no_data, 18);
 }
 
 // Without --spec, an experiment of controllers the paper's figures do not draw gets the
@@ -318,6 +383,34 @@ TEST(Render, APngAndAnAnimationOfARecordedRun) {
   EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);
 }
 
+TEST(Render, AnSvgOfARecordedRun) {
+  const std::string db = SmallPaperDb();
+  const int id = RunId(db, "controller = 'alg2' AND L = 200 AND alpha_deg = 1");
+  const std::string svg = (Dir() / "run.svg").string();
+  fs::remove(svg);
+  const CliResult r = Ladder({"render", db, "--run", std::to_string(id), "-o", svg, "--optimal"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(svg));
+  if (!testing::HavePython()) GTEST_SKIP() << testing::kPython << " is needed to parse the SVG";
+  const testing::SvgDocument doc = testing::ParseSvgFiles({svg}).front();
+  ASSERT_EQ(doc.error, "");
+  const testing::SvgElement& root = doc.elements.front();
+  EXPECT_EQ(root.attrs.at("width"), "8in");  // the PNG's 8 x 6 in at 150 dpi
+  EXPECT_EQ(root.attrs.at("height"), "6in");
+  EXPECT_EQ(root.attrs.at("viewBox"), "0 0 1200 900");
+  bool title = false;
+  for (const testing::SvgElement& t : doc.All("text")) {
+    title = title || t.text == "run " + std::to_string(id);
+  }
+  EXPECT_TRUE(title);
+  // Both robots' paths, and the optimal motion's, dashed.
+  int dashed = 0;
+  for (const testing::SvgElement& p : doc.All("polyline"))
+    dashed += p.attrs.count("stroke-dasharray");
+  EXPECT_EQ(dashed, 2);
+  EXPECT_GE(doc.All("polyline").size(), 4u);
+}
+
 // Pixels of `image` within `tolerance` (sum of channel differences) of the RGB colour.
 int CountRgb(const cv::Mat& image, int r, int g, int b, int tolerance = 12) {
   int n = 0;
@@ -457,7 +550,7 @@ TEST(Render, UnknownRunsUnrecordedRunsAndBadFilesAreRefused) {
   const int recorded = RunId(db, "controller = 'alg1' AND L = 400 AND alpha_deg = 45");
   r = Ladder({"render", db, "--run", std::to_string(recorded), "-o", (Dir() / "x.gif").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(".png (a picture), .mp4 or .avi"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(".png or .svg (a picture), .mp4 or .avi"), std::string::npos) << r.err;
   r = Ladder({"render", db, "--run", std::to_string(recorded), "-o",
               (Dir() / "no/such/folder/x.png").string()});
   EXPECT_EQ(r.exit_code, 2);
