@@ -190,6 +190,20 @@ Color PaletteColor(size_t i) {
   return Palette()[i % Palette().size()];
 }
 
+Color Interpolate(const std::vector<Color>& stops, double t) {
+  if (stops.size() < 2) throw std::invalid_argument("interpolating needs two colours at least");
+  if (std::isnan(t)) t = 0.0;
+  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(stops.size() - 1);
+  const size_t i = std::min(stops.size() - 2, static_cast<size_t>(t));
+  const double u = t - static_cast<double>(i);
+  const auto mix = [u](uint8_t a, uint8_t b) {
+    return static_cast<uint8_t>(std::lround(a + (static_cast<double>(b) - a) * u));
+  };
+  const Color& a = stops[i];
+  const Color& b = stops[i + 1];
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+}
+
 Marker PaletteMarker(size_t i) {
   static constexpr Marker kOrder[] = {Marker::kCircle, Marker::kSquare, Marker::kTriangle,
                                       Marker::kDiamond, Marker::kCross};
@@ -409,9 +423,35 @@ void Canvas::FillPixels(const cv::Rect& pixels, Color color) {
   PixelRectElement(svg_, r, color);
 }
 
+void Canvas::FillGradient(const cv::Rect& pixels, const std::vector<Color>& stops) {
+  if (stops.size() < 2) throw std::invalid_argument("a gradient needs two colours at least");
+  const cv::Rect r = pixels & cv::Rect(0, 0, image_.cols, image_.rows);
+  if (r.empty()) return;
+  const int bottom = pixels.y + pixels.height;
+  for (int row = r.y; row < r.y + r.height; ++row) {
+    const double t = (bottom - row - 0.5) / pixels.height;
+    image_(cv::Rect(r.x, row, r.width, 1)).setTo(Interpolate(stops, t).Bgr());
+  }
+  // The gradient over the whole of `pixels`, bottom to top (the viewBox cuts what is outside).
+  const std::string id = "gradient" + std::to_string(++ids_);
+  svg_ += "<linearGradient id=\"" + id + "\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
+  for (size_t i = 0; i < stops.size(); ++i) {
+    svg_ += "<stop";
+    Attr(svg_, "offset", static_cast<double>(i) / static_cast<double>(stops.size() - 1));
+    svg_ += " stop-color=\"" + Hex(stops[i]) + "\"/>";
+  }
+  svg_ += "</linearGradient>\n";
+  svg_ += "<rect";
+  Attr(svg_, "x", pixels.x - 0.5);
+  Attr(svg_, "y", pixels.y - 0.5);
+  Attr(svg_, "width", pixels.width);
+  Attr(svg_, "height", pixels.height);
+  svg_ += " fill=\"url(#" + id + ")\"/>\n";
+}
+
 void Canvas::BeginClip(const cv::Rect& pixels) {
   clips_.push_back({pixels & cv::Rect(0, 0, image_.cols, image_.rows), image_.clone()});
-  const std::string id = "clip" + std::to_string(++clip_count_);
+  const std::string id = "clip" + std::to_string(++ids_);
   svg_ += "<clipPath id=\"" + id + "\">";
   const cv::Rect& r = clips_.back().pixels;
   svg_ += "<rect";

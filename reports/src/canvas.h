@@ -34,6 +34,10 @@ inline constexpr Color kAxis{60, 60, 60};
 const std::vector<Color>& Palette();
 Color PaletteColor(size_t i);
 
+/// The colour at t in [0, 1] (clamped; NaN as 0) of `stops` spread evenly over [0, 1], linearly
+/// interpolated in RGB and rounded (as an SVG gradient interpolates). At least two stops.
+Color Interpolate(const std::vector<Color>& stops, double t);
+
 enum class Marker { kNone, kCircle, kSquare, kTriangle, kDiamond, kCross };
 /// The marker of series i (cycles through the five shapes), so that lines differ by shape as well
 /// as by colour.
@@ -86,6 +90,10 @@ class Canvas {
   /// Fills the whole pixels `pixels` (clipped to the image) with `color`, exactly, without
   /// anti-aliasing: heat-map cells and colour bars.
   void FillPixels(const cv::Rect& pixels, Color color);
+  /// Fills the whole pixels `pixels` (clipped to the image) with the colours `stops` from the
+  /// bottom row (first) to the top (last), each row the Interpolate() of its centre: a colour bar.
+  /// In the SVG, one rect with a linear gradient of the stops.
+  void FillGradient(const cv::Rect& pixels, const std::vector<Color>& stops);
   /// What is drawn from here to the matching EndClip() shows only inside the whole pixels
   /// `pixels`; clips nest. @throws std::logic_error from EndClip() without a BeginClip().
   void BeginClip(const cv::Rect& pixels);
@@ -111,7 +119,7 @@ class Canvas {
   cv::Mat image_;
   std::string svg_;  // the SVG elements drawn so far, in order
   std::vector<Clip> clips_;
-  int clip_count_ = 0;  // names each clip path of the SVG
+  int ids_ = 0;  // the SVG ids given out (clip paths, gradients)
 };
 
 /// PNG bytes of `image` with a pHYs chunk for `dpi`. @throws std::runtime_error

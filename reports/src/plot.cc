@@ -1148,11 +1148,7 @@ void DrawCategoryLegend(Canvas& c, const HeatMap& map, const HeatLayout& l) {
 
 void DrawColorBar(Canvas& c, const HeatLayout& l) {
   const ImageSize& s = c.size();
-  const cv::Rect bar = PixelRect(l.frame.color_bar, c.image());
-  for (int row = bar.y; row < bar.y + bar.height; ++row) {
-    const double t = (bar.y + bar.height - row - 0.5) / std::max(1, bar.height);
-    c.FillPixels(cv::Rect(bar.x, row, bar.width, 1), Viridis(t));
-  }
+  c.FillGradient(PixelRect(l.frame.color_bar, c.image()), ViridisStops());
   c.Rect(l.frame.color_bar, kAxis, kFrameWidthPt, false);
   const double tick = s.Px(kTickLenPt), gap = s.Px(kGapPt);
   const double right = l.frame.color_bar.x + l.frame.color_bar.width;
@@ -1345,28 +1341,16 @@ std::vector<Color> DistinctColors(size_t n) {
   return colors;
 }
 
-Color Viridis(double t) {
+const std::vector<Color>& ViridisStops() {
   // matplotlib's viridis at t = 0, 1/9, ..., 1.
-  static constexpr std::array<Color, 10> kStops = {{{68, 1, 84},
-                                                    {72, 40, 120},
-                                                    {62, 73, 137},
-                                                    {49, 104, 142},
-                                                    {38, 130, 142},
-                                                    {31, 158, 137},
-                                                    {53, 183, 121},
-                                                    {110, 206, 88},
-                                                    {181, 222, 43},
-                                                    {253, 231, 37}}};
-  if (std::isnan(t)) t = 0.0;
-  t = std::clamp(t, 0.0, 1.0) * (kStops.size() - 1);
-  const size_t i = std::min(kStops.size() - 2, static_cast<size_t>(t));
-  const double u = t - static_cast<double>(i);
-  const auto mix = [u](uint8_t a, uint8_t b) {
-    return static_cast<uint8_t>(std::lround(a + (static_cast<double>(b) - a) * u));
-  };
-  const Color& a = kStops[i];
-  const Color& b = kStops[i + 1];
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+  static const std::vector<Color> kStops = {
+      {68, 1, 84},    {72, 40, 120},  {62, 73, 137},  {49, 104, 142}, {38, 130, 142},
+      {31, 158, 137}, {53, 183, 121}, {110, 206, 88}, {181, 222, 43}, {253, 231, 37}};
+  return kStops;
+}
+
+Color Viridis(double t) {
+  return Interpolate(ViridisStops(), t);
 }
 
 Canvas RenderMessage(const std::string& title, const std::string& message, const ImageSize& size) {

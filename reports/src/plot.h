@@ -134,8 +134,10 @@ PlotFrame LayoutHeatMap(const HeatMap& map, const ImageSize& size);
 Canvas RenderHeatMap(const HeatMap& map, const ImageSize& size);
 
 /// t in [0, 1] (clamped) -> matplotlib's viridis: perceptually uniform, colour-blind safe,
-/// lightness increasing. Interpolated linearly between ten control points.
+/// lightness increasing. Interpolated linearly between ten control points (ViridisStops()).
 Color Viridis(double t);
+/// Viridis's ten control points, at t = 0, 1/9, ..., 1.
+const std::vector<Color>& ViridisStops();
 
 /// A figure whose data is missing: title and a centred message (e.g. "no data: no runs of alg1
 /// with L = 200") in the same frame as a line plot.

@@ -107,15 +107,18 @@ TEST(CanvasSvg, EveryDrawingCallIsAnElementOfItsKind) {
   c.Text("", {50, 50}, 9, kBlack);  // nothing
   for (int i = 0; i < 3; ++i) c.FillPixels(cv::Rect(100, 100 + i, 50, 1), blue);
   c.Hatch(cv::Rect(200, 100, 40, 30), kGrid, kAxis, 6.0);
+  c.FillGradient(cv::Rect(10, 200, 20, 80), {kBlack, blue, kWhite});
   const SvgDocument doc = Parse(c, "kinds");
   EXPECT_EQ(Drawn(doc, "line").size(), 3u);
   EXPECT_EQ(Drawn(doc, "polyline").size(), 4u);
   EXPECT_EQ(Drawn(doc, "circle").size(), 5u);
   EXPECT_EQ(Drawn(doc, "polygon").size(), 2u);
   EXPECT_EQ(Drawn(doc, "text").size(), 7u);
-  // Six Rect(), three FillPixels() and the hatch's fill; its diagonals are one path.
-  EXPECT_EQ(Drawn(doc, "rect").size(), 6u + 3u + 1u);
+  // Six Rect(), three FillPixels(), the hatch's fill and the gradient's; the hatch's diagonals
+  // are one path.
+  EXPECT_EQ(Drawn(doc, "rect").size(), 6u + 3u + 1u + 1u);
   EXPECT_EQ(Drawn(doc, "path").size(), 1u);
+  EXPECT_EQ(Drawn(doc, "linearGradient").size(), 1u);
   // Markers are made of the same primitives: circle, square, triangle, diamond, cross.
   Canvas m(ImageSize{4.0, 3.0, 100.0});
   for (Marker k : {Marker::kCircle, Marker::kSquare, Marker::kTriangle, Marker::kDiamond,
@@ -253,6 +256,38 @@ TEST(CanvasSvg, RotatedTextTurnsWithTheRaster) {
                std::invalid_argument);
 }
 
+// A gradient: each raster row the colour at its centre, the SVG's stops the same colours from the
+// bottom up, over the same pixels.
+TEST(CanvasSvg, AGradientRunsFromTheBottomUpInBoth) {
+  REQUIRE_PYTHON();
+  Canvas c(ImageSize{4.0, 3.0, 100.0});
+  const std::vector<Color> stops = {{0, 0, 0}, {200, 0, 100}, {255, 255, 255}};
+  const cv::Rect bar(50, 20, 10, 200);
+  c.FillGradient(bar, stops);
+  const auto bgr = [](Color k) { return cv::Vec3b(k.b, k.g, k.r); };
+  EXPECT_EQ(c.image().at<cv::Vec3b>(219, 55), bgr(Interpolate(stops, 0.5 / 200)));
+  EXPECT_EQ(c.image().at<cv::Vec3b>(120, 55), bgr(Interpolate(stops, 99.5 / 200)));
+  EXPECT_EQ(c.image().at<cv::Vec3b>(20, 55), bgr(Interpolate(stops, 199.5 / 200)));
+  EXPECT_EQ(Interpolate(stops, 0.5), stops[1]);
+  EXPECT_EQ(Interpolate(stops, 0.25), (Color{100, 0, 50}));
+  EXPECT_EQ(c.image().at<cv::Vec3b>(19, 55), cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(c.image().at<cv::Vec3b>(220, 55), cv::Vec3b(255, 255, 255));
+  const SvgDocument doc = Parse(c, "gradient");
+  const SvgElement gradient = doc.All("linearGradient").at(0);
+  EXPECT_EQ(gradient.attrs.at("y1"), "1");  // from the bottom
+  EXPECT_EQ(gradient.attrs.at("y2"), "0");
+  const std::vector<SvgElement> stop = doc.All("stop");
+  ASSERT_EQ(stop.size(), 3u);
+  EXPECT_EQ(stop[0].attrs.at("stop-color"), "#000000");
+  EXPECT_EQ(stop[1].attrs.at("stop-color"), "#c80064");
+  EXPECT_EQ(Number(stop[1], "offset"), 0.5);
+  const SvgElement rect = Drawn(doc, "rect").at(0);
+  EXPECT_EQ(rect.attrs.at("fill"), "url(#" + gradient.attrs.at("id") + ")");
+  EXPECT_EQ(Number(rect, "y") + 0.5, 20);
+  EXPECT_EQ(Number(rect, "height"), 200);
+  EXPECT_THROW(c.FillGradient(bar, {kBlack}), std::invalid_argument);
+}
+
 TEST(CanvasSvg, ClipsKeepDrawingInsideInBoth) {
   REQUIRE_PYTHON();
   Canvas c(ImageSize{4.0, 3.0, 100.0});
@@ -312,19 +347,30 @@ TEST(PlotSvg, HeatMapCellsAreRectsOfTheirColour) {
     ++crisp;
     ++fills[r.attrs.at("fill")];
   }
-  const int bar_rows = static_cast<int>(std::lround(f.color_bar.height));
-  EXPECT_NEAR(crisp, 240 + bar_rows, 1);  // 239 cells, one hatched cell's fill, the bar's rows
+  EXPECT_EQ(crisp, 240);  // 239 cells and the hatched cell's fill
   EXPECT_EQ(Drawn(doc, "path").size(), 1u);
+  // The colour bar: one rect of viridis's stops, where the raster has it.
+  const std::vector<SvgElement> gradients = doc.All("linearGradient");
+  ASSERT_EQ(gradients.size(), 1u);
+  EXPECT_EQ(doc.All("stop").size(), ViridisStops().size());
+  int bars = 0;
+  for (const SvgElement& r : Drawn(doc, "rect")) {
+    if (r.attrs.at("fill") != "url(#" + gradients[0].attrs.at("id") + ")") continue;
+    ++bars;
+    EXPECT_NEAR(Number(r, "x") + 0.5, f.color_bar.x, 1);
+    EXPECT_NEAR(Number(r, "height"), f.color_bar.height, 1);
+  }
+  EXPECT_EQ(bars, 1);
   // The cell of z = 100: in the raster and in the SVG in the same colour.
   const Color hundred = Viridis(100.0 / 239.0);
-  const Vec2 at = f.ToPixel(100 % 30, 100 / 30);
+  const Vec2 at = f.ToPixel(map.xs[100 % 30], map.ys[100 / 30]);  // z = iy * 30 + ix
   const cv::Vec3b pixel =
       c.image().at<cv::Vec3b>(static_cast<int>(at.y()), static_cast<int>(at.x()));
   EXPECT_EQ(pixel, cv::Vec3b(hundred.b, hundred.g, hundred.r));
   char hex[8];
   std::snprintf(hex, sizeof hex, "#%02x%02x%02x", hundred.r, hundred.g, hundred.b);
   EXPECT_GE(fills[hex], 1) << hex;
-  EXPECT_LT(c.Svg().size(), 200'000u) << "a few hundred cells make a small file";
+  EXPECT_LT(c.Svg().size(), 60'000u) << "a few hundred cells make a small file";
 }
 
 // A line plot's series are drawn inside the plot area's clip, in the SVG as in the PNG.

@@ -168,13 +168,20 @@ TEST(Report, EveryFigureIsAlsoAnSvgThatItsCaptionLinks) {
     EXPECT_EQ(root.attrs.at("viewBox"), "0 0 1200 750") << svgs[i];
     EXPECT_GE(docs[i].All("text").size(), 3u) << svgs[i] << ": title and axes at least";
   }
-  // The heat map's cells are in it, and a motion's paths.
+  // The heat map's cells are in it, one whole-pixel rect per row of its data, and a motion's
+  // paths.
   const auto doc = [&](const std::string& id) {
     const auto it = std::find(images.begin(), images.end(), id + ".png");
     return it == images.end() ? testing::SvgDocument{"missing", {}}
                               : docs[static_cast<size_t>(it - images.begin())];
   };
-  EXPECT_GT(doc("heat-alg1").All("rect").size(), 16u);
+  const std::string cells = testing::ReadWholeFile((out / "heat-alg1.csv").string());
+  int crisp = 0;
+  for (const testing::SvgElement& e : doc("heat-alg1").All("rect")) {
+    crisp += e.attrs.count("shape-rendering");
+  }
+  EXPECT_EQ(crisp, std::count(cells.begin(), cells.end(), '\n') - 1);
+  EXPECT_EQ(doc("heat-alg1").All("linearGradient").size(), 1u);  // its colour bar
   EXPECT_GE(doc("fig13").All("polyline").size(), 4u);  // both robots, run and optimal motion
 }
 
