@@ -88,7 +88,7 @@ class Canvas {
   /// spacing across it (image coordinates, so that neighbouring cells' hatching joins up).
   void Hatch(const cv::Rect& cell, Color fill, Color hatch, double spacing_px);
   /// Fills the whole pixels `pixels` (clipped to the image) with `color`, exactly, without
-  /// anti-aliasing: heat-map cells and colour bars.
+  /// anti-aliasing: heat-map cells.
   void FillPixels(const cv::Rect& pixels, Color color);
   /// Fills the whole pixels `pixels` (clipped to the image) with the colours `stops` from the
   /// bottom row (first) to the top (last), each row the Interpolate() of its centre: a colour bar.
