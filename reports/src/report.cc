@@ -1108,12 +1108,22 @@ void WriteIndex(const std::string& path, const Spec& spec, const std::string& db
           << ".</span>";
       }
       if (image.no_data.empty()) continue;
-      h << " <span class=\"nodata\">No data" << (image.label.empty() ? "" : " for " + image.label)
-        << ": " << HtmlEscape(image.no_data) << "</span>";
+      h << " <span class=\"nodata\">No data"
+        << (image.label.empty() ? "" : " for " + HtmlEscape(image.label)) << ": "
+        << HtmlEscape(image.no_data) << "</span>";
     }
     // Where its numbers come from: the query's rows as a file, and the query itself.
     h << " <span class=\"data\"><a href=\"" << HtmlEscape(f.csv) << "\">data (" << f.rows
-      << (f.rows == 1 ? " row" : " rows") << ", CSV)</a></span>"
+      << (f.rows == 1 ? " row" : " rows") << ", CSV)</a>, ";
+    // Each image also as vectors (a compared figure's panels each by its experiment).
+    for (size_t i = 0; i < f.images.size(); ++i) {
+      const RenderedImage& image = f.images[i];
+      h << (i == 0 ? "" : ", ") << "<a href=\""
+        << HtmlEscape(fs::path(image.file).replace_extension(".svg").string()) << "\">"
+        << (f.images.size() == 1 ? std::string("SVG") : "SVG of " + HtmlEscape(image.label))
+        << "</a>";
+    }
+    h << "</span>"
       << "<details><summary>SQL</summary><pre>" << HtmlEscape(f.spec->query) << "</pre><p>";
     if (!compare) {
       h << "with :experiment = " << HtmlEscape(ids.front()) << "; run it with <code>ladder query "
@@ -1388,6 +1398,7 @@ ReportSummary WriteReport(const ReportOptions& options) {
       const std::string file = (fs::path(options.out_dir) / d.image.file).string();
       try {
         d.canvas->WritePng(file);
+        d.canvas->WriteSvg(fs::path(file).replace_extension(".svg").string());  // the same drawing
       } catch (const std::exception& e) {
         throw InputError(std::string(e.what()) + "; check that '" + options.out_dir +
                          "' is writable");
@@ -1444,9 +1455,14 @@ void RenderRun(const RenderOptions& options) {
     throw InputError("cannot write '" + options.out + "': the folder '" + parent.string() +
                      "' does not exist");
   }
-  if (ext == ".png") {
+  if (ext == ".png" || ext == ".svg") {
     try {
-      RenderTrajectory(*view, ImageSize{8.0, 6.0, 150.0}).WritePng(options.out);
+      const Canvas picture = RenderTrajectory(*view, ImageSize{8.0, 6.0, 150.0});
+      if (ext == ".png") {
+        picture.WritePng(options.out);
+      } else {
+        picture.WriteSvg(options.out);
+      }
     } catch (const std::runtime_error& e) {
       throw InputError(std::string(e.what()) + "; check that the folder is writable");
     }
@@ -1473,7 +1489,7 @@ void RenderRun(const RenderOptions& options) {
                                    [&](const VideoFormat& f) { return ext == f.ext; });
   if (format == std::end(formats)) {
     throw InputError("cannot render to '" + options.out +
-                     "': give a file ending in .png (a picture), .webm, .mp4 or .avi (an "
+                     "': give a file ending in .png or .svg (a picture), .webm, .mp4 or .avi (an "
                      "animation)");
   }
   if (!(options.fps > 0 && options.fps <= 240) ||
