@@ -88,6 +88,15 @@ void Attr(std::string& out, const char* name, double v) {
   out += '"';
 }
 
+// x, y, width and height of the whole pixels `pixels` (OpenCV coordinates: half a pixel before the
+// first centre).
+void PixelRectAttrs(std::string& out, const cv::Rect& pixels) {
+  Attr(out, "x", pixels.x - 0.5);
+  Attr(out, "y", pixels.y - 0.5);
+  Attr(out, "width", pixels.width);
+  Attr(out, "height", pixels.height);
+}
+
 std::string Hex(Color c) {
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
@@ -132,10 +141,7 @@ void PolygonElement(std::string& out, const std::vector<Vec2>& points, Color col
 // An SVG rect over the whole pixels `r` (OpenCV coordinates: half a pixel before the first centre).
 void PixelRectElement(std::string& out, const cv::Rect& r, Color color) {
   out += "<rect";
-  Attr(out, "x", r.x - 0.5);
-  Attr(out, "y", r.y - 0.5);
-  Attr(out, "width", r.width);
-  Attr(out, "height", r.height);
+  PixelRectAttrs(out, r);
   out += " fill=\"" + Hex(color) + "\" shape-rendering=\"crispEdges\"/>\n";
 }
 
@@ -442,10 +448,7 @@ void Canvas::FillGradient(const cv::Rect& pixels, const std::vector<Color>& stop
   }
   svg_ += "</linearGradient>\n";
   svg_ += "<rect";
-  Attr(svg_, "x", pixels.x - 0.5);
-  Attr(svg_, "y", pixels.y - 0.5);
-  Attr(svg_, "width", pixels.width);
-  Attr(svg_, "height", pixels.height);
+  PixelRectAttrs(svg_, pixels);
   svg_ += " fill=\"url(#" + id + ")\"/>\n";
 }
 
@@ -453,12 +456,8 @@ void Canvas::BeginClip(const cv::Rect& pixels) {
   clips_.push_back({pixels & cv::Rect(0, 0, image_.cols, image_.rows), image_.clone()});
   const std::string id = "clip" + std::to_string(++ids_);
   svg_ += "<clipPath id=\"" + id + "\">";
-  const cv::Rect& r = clips_.back().pixels;
   svg_ += "<rect";
-  Attr(svg_, "x", r.x - 0.5);
-  Attr(svg_, "y", r.y - 0.5);
-  Attr(svg_, "width", r.width);
-  Attr(svg_, "height", r.height);
+  PixelRectAttrs(svg_, clips_.back().pixels);
   svg_ += "/></clipPath>\n<g clip-path=\"url(#" + id + ")\">\n";
 }
 

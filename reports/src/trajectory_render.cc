@@ -38,20 +38,6 @@ void CheckMotion(const Motion& m, const char* what) {
   }
 }
 
-void CheckView(const TrajectoryView& v) {
-  CheckMotion(v.motion, "the motion");
-  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
-  const size_t n = v.motion.robot_count();
-  if (v.goals.size() != n || v.robot_radii.size() != n) {
-    throw std::invalid_argument("the view has " + std::to_string(v.goals.size()) + " goals and " +
-                                std::to_string(v.robot_radii.size()) + " radii for " +
-                                std::to_string(n) + " robots");
-  }
-  if (v.overlay && v.overlay->robot_count() != n) {
-    throw std::invalid_argument("the overlay has another number of robots than the motion");
-  }
-}
-
 // Where the payload's point i is at sample k: the world's attachment point, else the robot.
 const Vec2& End(const Motion& m, size_t i, size_t k) {
   return m.attachments.empty() ? m.robots[i][k] : m.attachments[i][k];
@@ -406,6 +392,20 @@ void DrawScene(Canvas& c, const TrajectoryView& v, const Layout& layout, size_t 
 
 }  // namespace
 
+void CheckTrajectoryView(const TrajectoryView& v) {
+  CheckMotion(v.motion, "the motion");
+  if (v.overlay) CheckMotion(*v.overlay, "the overlay");
+  const size_t n = v.motion.robot_count();
+  if (v.goals.size() != n || v.robot_radii.size() != n) {
+    throw std::invalid_argument("the view has " + std::to_string(v.goals.size()) + " goals and " +
+                                std::to_string(v.robot_radii.size()) + " radii for " +
+                                std::to_string(n) + " robots");
+  }
+  if (v.overlay && v.overlay->robot_count() != n) {
+    throw std::invalid_argument("the overlay has another number of robots than the motion");
+  }
+}
+
 Color RobotColor(size_t robot) {
   // The palette's colours, then the same colours darker (a robot's neighbours in the second round
   // stay apart from the first round's), and so on.
@@ -418,7 +418,7 @@ Color RobotColor(size_t robot) {
 }
 
 Canvas RenderTrajectory(const TrajectoryView& v, const ImageSize& size) {
-  CheckView(v);
+  CheckTrajectoryView(v);
   Canvas c(size);
   const Layout layout = MakeLayout(v, size, c);
   DrawHeader(c, v);
@@ -428,7 +428,7 @@ Canvas RenderTrajectory(const TrajectoryView& v, const ImageSize& size) {
 }
 
 Canvas RenderTrajectoryFrame(const TrajectoryView& v, size_t index, const ImageSize& size) {
-  CheckView(v);
+  CheckTrajectoryView(v);
   Canvas c(size);
   const size_t i = std::min(index, v.motion.size() - 1);
   const Layout layout = MakeLayout(v, size, c);

@@ -43,6 +43,12 @@ struct TrajectoryView {
   int snapshots = 12;  ///< payload positions drawn, evenly spaced in time (first and last included)
 };
 
+/// Checks that `view` can be drawn: its motion (and overlay) non-empty, of two robots or more,
+/// every column as long as the times, one goal and one radius per robot, the overlay of as many
+/// robots.
+/// @throws std::invalid_argument saying what is wrong
+void CheckTrajectoryView(const TrajectoryView& view);
+
 /// The whole motion. @throws std::invalid_argument for an empty motion, fewer than two robots,
 /// or mismatched lengths (of the columns, the goals or the radii).
 Canvas RenderTrajectory(const TrajectoryView& view, const ImageSize& size);

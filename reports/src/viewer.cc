@@ -192,31 +192,7 @@ void Check(const TrajectoryView& v, const std::string& id) {
           std::string::npos) {
     throw std::invalid_argument("a viewer's id is letters, digits, '-' and '_', not '" + id + "'");
   }
-  const auto check = [](const Motion& m, const char* what) {
-    if (m.size() == 0) throw std::invalid_argument(std::string(what) + " has no samples");
-    if (m.robot_count() < 2) {
-      throw std::invalid_argument(std::string(what) + " has fewer than 2 robots");
-    }
-    const auto same = [&](const auto& columns) {
-      return std::all_of(columns.begin(), columns.end(),
-                         [&](const auto& c) { return c.size() == m.size(); });
-    };
-    if (!same(m.robots) || (!m.attachments.empty() && m.attachments.size() != m.robot_count()) ||
-        !same(m.attachments) || (!m.sigma.empty() && m.sigma.size() != m.robot_count()) ||
-        !same(m.sigma)) {
-      throw std::invalid_argument(std::string(what) + ": its columns have different lengths");
-    }
-  };
-  check(v.motion, "the motion");
-  if (v.overlay) {
-    check(*v.overlay, "the overlay");
-    if (v.overlay->robot_count() != v.motion.robot_count()) {
-      throw std::invalid_argument("the overlay has another number of robots than the motion");
-    }
-  }
-  if (v.goals.size() != v.motion.robot_count() || v.robot_radii.size() != v.motion.robot_count()) {
-    throw std::invalid_argument("the view needs one goal and one radius per robot");
-  }
+  CheckTrajectoryView(v);
 }
 
 const char* const kStyle =
