@@ -257,16 +257,37 @@ bool HasLadderTables(sqlite3* db) {
 }  // namespace
 
 std::vector<std::string> SweptKeysOfPointKey(const std::string& point_key) {
+  // The parts are "key=value", joined by "; ". A value is a TOML value's text: a "; " inside a
+  // string ("...", with escapes, or '...') or inside an array or inline table does not end it.
   std::vector<std::string> keys;
-  if (point_key.empty()) return keys;
-  size_t begin = 0;
-  while (begin < point_key.size()) {
-    const size_t end = std::min(point_key.find("; ", begin), point_key.size());
+  size_t begin = 0, depth = 0;
+  char quote = 0;  // the open string's quote character, or 0
+  const auto add = [&](size_t end) {
     const std::string part = point_key.substr(begin, end - begin);
     const size_t eq = part.find('=');
     if (eq != std::string::npos && eq > 0) keys.push_back(part.substr(0, eq));
-    begin = end + 2;
+  };
+  for (size_t i = 0; i < point_key.size(); ++i) {
+    const char c = point_key[i];
+    if (quote != 0) {
+      if (quote == '"' && c == '\\') {
+        ++i;  // an escaped character, a quote among them
+      } else if (c == quote) {
+        quote = 0;
+      }
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    } else if (c == ';' && depth == 0 && i + 1 < point_key.size() && point_key[i + 1] == ' ') {
+      add(i);
+      begin = i + 2;
+      ++i;
+    }
   }
+  if (begin < point_key.size()) add(point_key.size());
   return keys;
 }
 

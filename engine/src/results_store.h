@@ -178,8 +178,9 @@ struct RunRecord {
       solver_status;  ///< the reference's status (SolutionStatusName, or "failed"); "": none
 };
 
-/// The swept keys of a point key (key=value; key=value; ...), in order. A value holding "; "
-/// (a text that has it) would cut a part short: for stored DBs, where nothing else tells them.
+/// The swept keys of a point key (key=value; key=value; ..., as SweepPlan::PointKey writes it), in
+/// order; a "; " inside a value's string, array or inline table is part of the value. For stored
+/// DBs, where nothing else tells the swept keys.
 std::vector<std::string> SweptKeysOfPointKey(const std::string& point_key);
 
 /// An open results DB. Non-copyable; closes the file on destruction.

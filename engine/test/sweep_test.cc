@@ -6,6 +6,7 @@
 
 #include "error.h"
 #include "plugin_harness.h"
+#include "results_store.h"
 
 namespace ladder {
 namespace {
@@ -119,6 +120,26 @@ TEST(SweepPlan, ListOfTablesReplacesTheWholeSectionPerPoint) {
   EXPECT_EQ(c0.controller.values.numbers[0], 0.5);
   const ExperimentConfig c1 = ParseConfig(kBase, "s.toml", plan.Overrides(1), Fixtures());
   EXPECT_EQ(c1.controller.plugin->name(), "throws_in_compute");
+}
+
+// A stored point key gives back the plan's swept keys, in order, whatever their values hold:
+// "; " and "=" in strings (with escaped quotes), arrays and inline tables.
+TEST(SweepPlan, ThePointKeyGivesBackTheSweptKeysWhateverTheirValuesHold) {
+  const SweepPlan plan = Plan(
+      "\"scene.file\" = [\"a; b=c.toml\", 'd; e.toml', \"q\\\"; x=y.toml\"]\n"
+      "controller = [{ plugin = \"go_to_goal\", note = \"x; y=z\" }, { plugin = \"go_to_goal\" }]\n"
+      "\"scene.obstacles\" = [[], [[[0, 0], [1, 0], [0, 1]]]]\n"
+      "\"instance.L\" = [200, 400]\n");
+  ASSERT_EQ(plan.size(), 24u);
+  std::vector<std::string> keys;  // the axes' keys, in the plan's order
+  for (const auto& axis : plan.axes()) keys.push_back(axis.key);
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()),
+            (std::set<std::string>{"scene.file", "controller", "scene.obstacles", "instance.L"}));
+  for (uint64_t i = 0; i < plan.size(); ++i) {
+    EXPECT_EQ(SweptKeysOfPointKey(plan.PointKey(i)), keys) << plan.PointKey(i);
+  }
+  EXPECT_TRUE(SweptKeysOfPointKey("").empty());
+  EXPECT_EQ(SweptKeysOfPointKey("instance.L=200"), std::vector<std::string>{"instance.L"});
 }
 
 TEST(SweepPlan, TooManyPointsAreRefusedWithTheLimit) {
