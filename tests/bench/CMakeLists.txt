@@ -9,6 +9,14 @@ if(LADDER_BUILD_TESTS)
            COMMAND step_loop_bench --benchmark_min_time=0.01 --benchmark_filter=Paper)
 endif()
 
+# The collision check of one state of a scene (docs/performance.md).
+add_executable(scene_collision_bench scene_collision_bench.cc)
+target_link_libraries(scene_collision_bench PRIVATE ladder_engine benchmark::benchmark)
+if(LADDER_BUILD_TESTS)
+  add_test(NAME scene_collision_bench_smoke
+           COMMAND scene_collision_bench --benchmark_min_time=0.01)
+endif()
+
 add_executable(slow_down_bench slow_down_bench.cc)
 target_link_libraries(slow_down_bench PRIVATE ladder_sdk benchmark::benchmark)
 target_include_directories(slow_down_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/controllers/alg1)

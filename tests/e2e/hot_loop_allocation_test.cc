@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
 #include "instance.h"
 #include "plugin_harness.h"
+#include "scene_model.h"
 #include "simulation.h"
 
 namespace {
@@ -53,6 +55,43 @@ TEST(HotLoop, AllocationsDoNotGrowWithTheNumberOfSteps) {
     EXPECT_GE(short_run, 3) << controller;
     EXPECT_LT(short_run, 20) << controller;
   }
+}
+
+// A run of a scene with obstacles and bounds checks every state for collisions and measures its
+// clearance: that too allocates nothing per step. Three robots carry a triangle along x, past a
+// wall of two obstacles beside the way, inside bounds.
+long AllocationsOfSceneRun(const PluginRegistry& registry, double distance) {
+  const PluginInfo& w = registry.Require(LADDER_KIND_WORLD, "ideal_spring");
+  const PluginInfo& c = registry.Require(LADDER_KIND_CONTROLLER, "goal_seeker");
+  const std::vector<double> wv = testing::ParamVector(w), cv = testing::ParamVector(c);
+  SceneSpec spec;
+  spec.given = true;
+  spec.payload = {Vec2(0, 0), Vec2(100, 0), Vec2(50, 80)};
+  spec.has_start_pose = spec.has_goal_pose = true;
+  spec.start_pose = Pose{Vec2(0, 0), 0.0};
+  spec.goal_pose = Pose{Vec2(distance, 0), 0.3};
+  spec.obstacles = {{Vec2(-200, 300), Vec2(4000, 300), Vec2(4000, 340), Vec2(-200, 340)},
+                    {Vec2(-200, -300), Vec2(4000, -300), Vec2(4000, -260), Vec2(-200, -260)}};
+  spec.has_bounds = true;
+  spec.bounds_min = Vec2(-500, -500);
+  spec.bounds_max = Vec2(4500, 500);
+  const Scene scene = BuildScene(spec, nullptr, 1.0);
+  const long before = g_allocations.load();
+  const RunMetrics m = SimulateScene(w, wv, c, cv, scene, SimulationOptions{});
+  const long after = g_allocations.load();
+  EXPECT_EQ(m.status, RunStatus::kReached) << m.error;
+  EXPECT_GT(m.steps, distance - 1);
+  EXPECT_TRUE(std::isfinite(m.clearance));
+  return after - before;
+}
+
+TEST(HotLoop, ASceneRunsCollisionChecksAllocateNothingPerStep) {
+  PluginRegistry registry;
+  registry.Scan({LADDER_PLUGIN_DIR});
+  const long short_run = AllocationsOfSceneRun(registry, 200);
+  const long long_run = AllocationsOfSceneRun(registry, 3000);
+  EXPECT_EQ(short_run, long_run);
+  EXPECT_GE(short_run, 1);
 }
 
 }  // namespace
