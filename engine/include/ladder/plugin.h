@@ -407,7 +407,7 @@ inline void WriteSolution(const Solution& s, ladder_solution* out) {
   out->b_is_robot_b = s.b_is_robot_b ? 1 : 0;
   out->counterclockwise = s.counterclockwise ? 1 : 0;
   WriteError(out->message, sizeof(out->message), s.message.c_str());
-  if (out->struct_size >= sizeof(ladder_solution)) {  // a host of ABI 1.6 or later
+  if (out->struct_size >= LADDER_SOLUTION_SIZE_V1_6) {  // a host of ABI 1.6 or later
     out->lower_bound = s.lower_bound;
     out->iterations = s.iterations;
     out->mesh_intervals = s.mesh_intervals;
@@ -546,7 +546,9 @@ struct SolverAdapter {
           throw std::invalid_argument("host's ladder_solution is smaller than ABI 1.4's");
         }
         const SceneTrajectorySink sink(out->scene_sink, out->scene_sink_context, out->sample_dt);
-        WriteSolution(static_cast<T*>(self)->Solve(SceneView(*scene), sink), out);
+        const bool has_query = out->struct_size >= LADDER_SOLUTION_SIZE_V1_6 + sizeof(void*);
+        const SceneView view(*scene, has_query ? out->pose_query : nullptr);
+        WriteSolution(static_cast<T*>(self)->Solve(view, sink), out);
       });
     } else {
       return LADDER_ERROR;

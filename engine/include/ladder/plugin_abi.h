@@ -32,7 +32,7 @@ extern "C" {
 
 /* A host accepts a plugin only if its abi_major equals the host's. Minor versions only append. */
 #define LADDER_ABI_MAJOR 1u
-#define LADDER_ABI_MINOR 6u
+#define LADDER_ABI_MINOR 7u
 #define LADDER_ENTRY_SYMBOL "ladder_plugin_entry"
 
 /* Bits of ladder_plugin.build_flags (ABI 1.2). A plugin compiled without optimisation runs its
@@ -189,6 +189,23 @@ typedef struct ladder_scene_query {
   double (*ray)(void* context, ladder_vec2 origin, ladder_vec2 direction, double max_distance);
 } ladder_scene_query;
 
+/* ABI 1.7: the host's collision geometry for whole poses of the payload, each robot centred on its
+ * attachment point (a rigid carry, as a reference motion or a controller's guidance poses it). The
+ * answers are the engine's own check (docs/scenes.md, "Collisions"), so a plugin plans with exactly
+ * the geometry its runs are judged by. Every call is cheap (no allocation) and may be made from the
+ * thread that received the query only, for as long as the call (the solve, the run) lasts. */
+typedef struct ladder_pose_query {
+  uint32_t struct_size; /* sizeof(ladder_pose_query) as the host compiled it */
+  void* context;        /* pass back unchanged */
+  /* The first part that collides with an obstacle or the bounds when the payload is at `pose`:
+   * -1 when the state is free (contact within the scene's tolerance is free), i in
+   * [0, robot_count) for robot i's disc, robot_count for the payload. */
+  int32_t (*collision)(void* context, ladder_pose pose);
+  /* That state's clearance: the smallest distance between any robot disc or the payload and any
+   * obstacle or bound; 0 in contact or collision, +infinity in the empty plane. */
+  double (*clearance)(void* context, ladder_pose pose);
+} ladder_pose_query;
+
 /* What robot `self`'s controller sees at one step of a scene. Every array has robot_count entries
  * and lives only for the call. */
 typedef struct ladder_scene_observation {
@@ -205,6 +222,8 @@ typedef struct ladder_scene_observation {
   ladder_pose payload;             /* the payload's current pose */
   const ladder_scene* scene;       /* the whole scene: attachment points, obstacles, bounds */
   const ladder_scene_query* query; /* distance and ray queries to the obstacles */
+  /* ABI 1.7: whole-pose collision checks; read only when struct_size covers it (NULL: none). */
+  const ladder_pose_query* pose_query;
 } ladder_scene_observation;
 
 /* What a world reports after reset and every step of a scene. The host owns the arrays (robot_count
@@ -265,6 +284,9 @@ typedef struct ladder_solution {
   double lower_bound;     /* a time no motion can beat, as the solver proved it (NaN: none) */
   int32_t iterations;     /* the solver's iterations, summed over its solves (-1: not given) */
   int32_t mesh_intervals; /* intervals of the solver's final mesh (-1: not given) */
+  /* ABI 1.7, for solver_solve_scene: whole-pose collision checks of the scene (NULL: none, or the
+   * empty plane). Read only when struct_size covers it. */
+  const ladder_pose_query* pose_query;
 } ladder_solution;
 
 /* The size of a ladder_solution before ABI 1.4 added scene_sink: what a host of 1.0 to 1.3 gives.
@@ -274,6 +296,12 @@ typedef struct ladder_solution {
 /* The size of a ladder_solution before ABI 1.6 added lower_bound: what a host of 1.4 or 1.5
  * gives. */
 #define LADDER_SOLUTION_SIZE_V1_4 ((uint32_t)offsetof(ladder_solution, lower_bound))
+
+/* The size of a ladder_solution before ABI 1.7 added pose_query: what a host of 1.6 gives. */
+#define LADDER_SOLUTION_SIZE_V1_6 ((uint32_t)offsetof(ladder_solution, pose_query))
+
+/* The size of a ladder_scene_observation before ABI 1.7 added pose_query. */
+#define LADDER_SCENE_OBSERVATION_SIZE_V1_4 ((uint32_t)offsetof(ladder_scene_observation, pose_query))
 
 /* The table every plugin returns. Fields marked (required) must be non-NULL; the kind-specific
  * block of the plugin's own kind is required, the others must be NULL. */
@@ -358,7 +386,7 @@ typedef struct ladder_plugin {
   /* --- ABI 1.5: what a plugin needs of a scene --- */
   /* LADDER_REQUIRES_* bits (0: nothing beyond what every scene has). */
   uint32_t scene_requires;
-  /* ABI 1.6+ fields go here, and only here. */
+  /* ABI 1.7+ fields go here, and only here. */
 } ladder_plugin;
 
 /* The smallest table a host of ABI 1.0 accepts: everything up to and including solver_solve. */

@@ -16,6 +16,8 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -108,10 +110,12 @@ inline RobotSpec FromC(const ladder_robot_spec& r) {
   return RobotSpec{r.max_speed, r.max_accel, r.radius};
 }
 
-/// A read-only view of the scene a plugin receives (ladder_scene); valid for the run.
+/// A read-only view of the scene a plugin receives (ladder_scene); valid for the run. With the
+/// host's pose query (ABI 1.7) it also answers whole-pose collision checks.
 class SceneView {
  public:
-  explicit SceneView(const ladder_scene& scene) : c_(&scene) {}
+  explicit SceneView(const ladder_scene& scene, const ladder_pose_query* pose_query = nullptr)
+      : c_(&scene), pose_query_(pose_query) {}
   size_t robot_count() const { return c_->robot_count; }
   Vec2 attachment(size_t i) const { return ToVec2(c_->attachment[i]); }
   RobotSpec robot(size_t i) const { return FromC(c_->robots[i]); }
@@ -135,8 +139,35 @@ class SceneView {
   Vec2 bounds_max() const { return ToVec2(c_->bounds_max); }
   const ladder_scene& c() const { return *c_; }
 
+  /// Whether the host answers pose queries: ABI 1.7 hosts do for solvers and controllers of a
+  /// scene; older hosts do not.
+  bool has_pose_query() const { return pose_query_ != nullptr; }
+  /// The first part that collides when the payload is at `pose` with every robot centred on its
+  /// attachment point: robot i (i < robot_count()), the payload (robot_count()), or nothing when
+  /// the state is free. The host's own check (docs/scenes.md, "Collisions").
+  /// @throws std::logic_error when the host answers no pose queries (has_pose_query()).
+  std::optional<size_t> PoseCollision(const Pose& pose) const {
+    const int32_t part = RequirePoseQuery().collision(pose_query_->context, ToC(pose));
+    if (part < 0) return std::nullopt;
+    return static_cast<size_t>(part);
+  }
+  /// That state's clearance: the smallest distance from any robot disc or the payload to any
+  /// obstacle or bound (0 in contact or collision, +infinity in the empty plane).
+  /// @throws std::logic_error when the host answers no pose queries.
+  double PoseClearance(const Pose& pose) const {
+    return RequirePoseQuery().clearance(pose_query_->context, ToC(pose));
+  }
+
  private:
+  const ladder_pose_query& RequirePoseQuery() const {
+    if (pose_query_ == nullptr) {
+      throw std::logic_error("this host answers no pose queries (they need ladder ABI 1.7)");
+    }
+    return *pose_query_;
+  }
+
   const ladder_scene* c_;
+  const ladder_pose_query* pose_query_;
 };
 
 /// What robot self()'s controller sees at one step of a scene (ladder_scene_observation).
@@ -153,7 +184,11 @@ class SceneObservation {
   Vec2 spring() const { return ToVec2(c_->spring); }
   Vec2 force() const { return ToVec2(c_->force); }
   Pose payload() const { return FromC(c_->payload); }
-  SceneView scene() const { return SceneView(*c_->scene); }
+  /// The whole scene, with the host's pose query when it gives one (ABI 1.7).
+  SceneView scene() const {
+    const bool covered = c_->struct_size >= LADDER_SCENE_OBSERVATION_SIZE_V1_4 + sizeof(void*);
+    return SceneView(*c_->scene, covered ? c_->pose_query : nullptr);
+  }
   /// Signed distance from `p` to the nearest obstacle or bound (+infinity when there is none).
   double Distance(const Vec2& p) const { return c_->query->distance(c_->query->context, ToC(p)); }
   /// How far along `direction` from `origin` the first obstacle edge or bound is, or
