@@ -1,0 +1,147 @@
+// The `guided` controller (README.md): every robot plans the same path of payload poses from the
+// scene's start to its goal round the obstacles (guided_planner.h) at its first step, then, each
+// step and on its own, finds where the payload is along it and carries its attachment point
+// towards the pose a look-ahead further on, at the speed that brings every attachment point there
+// together, plus a pull towards its attachment point that keeps its spring small.
+#ifndef LADDER_GUIDED_CONTROLLER_H_
+#define LADDER_GUIDED_CONTROLLER_H_
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "guided_planner.h"
+#include "ladder/plugin.h"
+
+namespace ladder::guided {
+
+class GuidedController {
+ public:
+  static constexpr const char* kName = "guided";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "any scene: every robot plans the same obstacle-free path of payload poses (A* on an "
+      "(x, y, theta) lattice with the host's pose query, shortcut) and follows it alone";
+  static constexpr ParamSpec kParams[] = {
+      DoubleParam("grid_step", 0.1, 0.01, 10.0,
+                  "x, y step of the planning lattice, in payload diameters"),
+      IntParam("angles", 64, 4, 1024, "theta directions of the planning lattice"),
+      DoubleParam("margin", 0.1, 0.0, 10.0,
+                  "clearance every checked pose of the path keeps, in payload diameters"),
+      DoubleParam("look_ahead", 0.1, 0.001, 100.0,
+                  "how far ahead of the payload's place on the path it is steered to, in payload "
+                  "diameters moved by the farthest-moving attachment point"),
+      IntParam("max_nodes", 200000, 1, 100000000,
+               "the most lattice nodes the search expands before it gives up"),
+      DoubleParam("spring_gain", 0.5, 0.0, 100.0,
+                  "pull towards the own attachment point: gain * spring (per time unit)")};
+  static constexpr uint32_t kSceneSupport =
+      LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
+
+  explicit GuidedController(const ParamValues& params)
+      : grid_step_(params.Double("grid_step")),
+        angles_(static_cast<int>(params.Int("angles"))),
+        margin_(params.Double("margin")),
+        look_ahead_(params.Double("look_ahead")),
+        max_nodes_(params.Int("max_nodes")),
+        spring_gain_(params.Double("spring_gain")) {}
+
+  Vec2 Compute(const SceneObservation& o) {
+    if (!planned_) Prepare(o.scene());
+    const size_t self = o.self();
+    const CentredPose now = FromHostPose(centroid_, o.payload());
+    const double ell = carrier_.reference_length;
+    double fastest = 0.0;
+    for (double v : carrier_.max_speed) fastest = std::max(fastest, v);
+    progress_ =
+        path_.Project(now, progress_, 2.0 * look_ahead_ * ell + 2.0 * fastest * o.scene().dt());
+    const CentredPose target = path_.Ahead(progress_, look_ahead_ * ell);
+    // The rigid motion from now to target: every attachment point's velocity is the centre's
+    // translation plus the rotation term, scaled so that all arrive together, the slowest robot
+    // (in time) at its max speed, and none in less than one step.
+    const Vec2 shift = target.centre - now.centre;
+    const double turn = WrapAngle(target.theta - now.theta);
+    double tau = o.scene().dt();
+    Vec2 own = Vec2::Zero();
+    for (size_t i = 0; i < carrier_.attachment.size(); ++i) {
+      const Vec2 arm = PointAt(arms_, now, i) - now.centre;
+      const Vec2 u = shift + turn * Vec2(-arm.y(), arm.x());
+      tau = std::max(tau, u.norm() / carrier_.max_speed[i]);
+      if (i == self) own = u;
+    }
+    Vec2 command = own / tau + spring_gain_ * o.spring();
+    const double v = carrier_.max_speed[self];
+    const double speed = command.norm();
+    if (speed > v) command *= v / speed;
+    return command;
+  }
+
+  /// The plan every robot computes at its first step (for tests).
+  const Plan& plan() const { return plan_; }
+  const GuidedPath& path() const { return path_; }
+
+ private:
+  void Prepare(const SceneView& scene) {
+    const size_t n = scene.robot_count();
+    carrier_.attachment.clear();
+    carrier_.max_speed.clear();
+    carrier_.radius.clear();
+    for (size_t i = 0; i < n; ++i) {
+      carrier_.attachment.push_back(scene.attachment(i));
+      carrier_.max_speed.push_back(scene.robot(i).max_speed);
+      carrier_.radius.push_back(scene.robot(i).radius);
+    }
+    carrier_.reference_length = scene.reference_length();
+    centroid_ = Centroid(carrier_);
+    arms_.clear();
+    for (const Vec2& q : carrier_.attachment) arms_.emplace_back(q - centroid_);
+    if (scene.obstacle_count() == 0 && !scene.has_bounds()) {
+      plan_ = StraightPlan(carrier_, scene.start_pose(), scene.goal_pose());
+    } else {
+      if (!scene.has_pose_query()) {
+        throw std::runtime_error(
+            "controller 'guided' plans round the scene's obstacles and bounds with the host's "
+            "pose query, which needs a ladder of plugin ABI 1.7 or later that fills it; this host "
+            "answers no pose queries");
+      }
+      const double ell = carrier_.reference_length;
+      PlannerOptions options;
+      options.grid_step = grid_step_ * ell;
+      options.angles = angles_;
+      options.margin = margin_ * ell;
+      options.max_nodes = max_nodes_;
+      const Box box = SearchBox(scene);
+      // A scene far larger than the payload: at most 1000 lattice steps along either side.
+      const Vec2 size = box.max - box.min;
+      options.grid_step = std::max(options.grid_step, std::max(size.x(), size.y()) / 1000.0);
+      PoseGeometry geometry{[&scene](const Pose& p) { return scene.PoseCollision(p).has_value(); },
+                            [&scene](const Pose& p) { return scene.PoseClearance(p); }};
+      plan_ = PlanPath(carrier_, geometry, options, box, scene.start_pose(), scene.goal_pose());
+      if (!plan_.found)
+        throw std::runtime_error("controller 'guided' found no path: " + plan_.message);
+    }
+    path_ = GuidedPath(carrier_, plan_.waypoints);
+    progress_ = 0;
+    planned_ = true;
+  }
+
+  double grid_step_;
+  int angles_;
+  double margin_;
+  double look_ahead_;
+  long long max_nodes_;
+  double spring_gain_;
+
+  bool planned_ = false;
+  Carrier carrier_;
+  Vec2 centroid_ = Vec2::Zero();
+  std::vector<Vec2> arms_;
+  Plan plan_;
+  GuidedPath path_;
+  size_t progress_ = 0;
+};
+
+}  // namespace ladder::guided
+
+#endif  // LADDER_GUIDED_CONTROLLER_H_
