@@ -30,8 +30,8 @@ class GuidedController {
       DoubleParam("margin", 0.1, 0.0, 10.0,
                   "clearance every checked pose of the path keeps, in payload diameters"),
       DoubleParam("look_ahead", 0.1, 0.001, 100.0,
-                  "how far ahead of the payload's place on the path it is steered to, in payload "
-                  "diameters moved by the farthest-moving attachment point"),
+                  "how far along the path ahead of the payload's place it steers to, in payload "
+                  "diameters"),
       IntParam("max_nodes", 200000, 1, 100000000,
                "the most lattice nodes the search expands before it gives up"),
       DoubleParam("spring_gain", 0.5, 0.0, 100.0,

@@ -434,9 +434,9 @@ GuidedPath::GuidedPath(const Carrier& carrier, const std::vector<CentredPose>& w
 }
 
 size_t GuidedPath::Project(const CentredPose& pose, size_t from, double window) const {
-  std::vector<Vec2> here;
-  here.reserve(arms_.size());
-  for (size_t i = 0; i < arms_.size(); ++i) here.push_back(PointAt(arms_, pose, i));
+  std::vector<Vec2>& here = here_;
+  here.resize(arms_.size());
+  for (size_t i = 0; i < arms_.size(); ++i) here[i] = PointAt(arms_, pose, i);
   size_t best = from;
   double best_distance = std::numeric_limits<double>::infinity();
   for (size_t k = from; k < samples_.size() && u_[k] <= u_[from] + window; ++k) {

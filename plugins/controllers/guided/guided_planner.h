@@ -105,7 +105,8 @@ class GuidedPath {
   CentredPose Ahead(size_t index, double distance) const;
 
  private:
-  std::vector<Vec2> arms_;  // q_i - centroid
+  std::vector<Vec2> arms_;          // q_i - centroid
+  mutable std::vector<Vec2> here_;  // Project's scratch: no allocation per step
   std::vector<CentredPose> samples_;
   std::vector<double> u_;
 };

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -232,14 +232,20 @@ TEST(GuidedPlanner, TrianglePastAWallIsFree) {
   ExpectFreeAlong(s, plan, o.margin);
 }
 
+// The same bits, not only equal values (-0.0 and 0.0 differ here).
+bool SameBits(double a, double b) {
+  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+}
+
 bool BitIdentical(const Plan& a, const Plan& b) {
   if (a.waypoints.size() != b.waypoints.size() || a.expanded != b.expanded) return false;
   for (size_t i = 0; i < a.waypoints.size(); ++i) {
-    const std::array<double, 3> x{a.waypoints[i].centre.x(), a.waypoints[i].centre.y(),
-                                  a.waypoints[i].theta};
-    const std::array<double, 3> y{b.waypoints[i].centre.x(), b.waypoints[i].centre.y(),
-                                  b.waypoints[i].theta};
-    if (std::memcmp(x.data(), y.data(), sizeof(x)) != 0) return false;
+    const CentredPose& p = a.waypoints[i];
+    const CentredPose& q = b.waypoints[i];
+    if (!SameBits(p.centre.x(), q.centre.x()) || !SameBits(p.centre.y(), q.centre.y()) ||
+        !SameBits(p.theta, q.theta)) {
+      return false;
+    }
   }
   return true;
 }
@@ -305,6 +311,7 @@ struct FakeHost {
     }
     for (const auto& o : s.obstacles) {
       std::vector<ladder_vec2> v;
+      v.reserve(o.size());
       for (const Vec2& p : o) v.push_back(ToC(p));
       vertices.push_back(v);
     }
