@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "guided_controller.h"
@@ -220,6 +221,20 @@ TEST(GuidedPlanner, CornerPathStartsAtStartEndsAtGoalAndIsFreeAtFineSubsampling)
   EXPECT_TRUE(s.Collides(Pose{Vec2(-75, 175), kPi / 4}));
 }
 
+TEST(GuidedPlanner, CornerIsFoundOnOtherLattices) {
+  const FakeScene s = Corner();
+  for (const auto& [step, angles, margin] :
+       {std::tuple{20.0, 32, 10.0}, std::tuple{5.0, 64, 5.0}, std::tuple{10.0, 128, 15.0}}) {
+    PlannerOptions o = Options(s);
+    o.grid_step = step;
+    o.angles = angles;
+    o.margin = margin;
+    const Plan plan = PlanOf(s, o);
+    ASSERT_TRUE(plan.found) << step << " " << angles << " " << margin << ": " << plan.message;
+    ExpectFreeAlong(s, plan, margin);
+  }
+}
+
 TEST(GuidedPlanner, TrianglePastAWallIsFree) {
   const FakeScene s = TrianglePastAWall();
   const PlannerOptions o = Options(s);
@@ -427,7 +442,9 @@ TEST(GuidedController, EveryRobotPlansTheSamePathWhateverItsIndexAndState) {
   EXPECT_TRUE(BitIdentical(plans[0], plans[2]));
 }
 
-// A kinematic world: every robot moves by its command; the payload is the robots' rigid fit.
+// The ideal-spring world of docs/model.md section 10 (k = 10, strain form): the payload is the
+// robots' rigid fit, robot i moves by w_i = u_i + k x_i / l_ref, all slowed together by
+// f = max(1, max_i |w_i| / v_i).
 struct Outcome {
   bool reached = false;
   bool collided = false;
@@ -451,13 +468,18 @@ Outcome Simulate(const FakeScene& s, FakeHost& host, int max_steps) {
       out.steps = t;
       return out;
     }
-    std::vector<Vec2> next = at;
+    const Pose fit = RigidFit(
+        n, [&](size_t i) { return s.carrier.attachment[i]; }, [&](size_t i) { return at[i]; });
+    std::vector<Vec2> w(n);
+    double f = 1.0;
     for (size_t i = 0; i < n; ++i) {
       const Vec2 u = host.Compute(robots[i], i, at, t);
       EXPECT_LE(u.norm(), s.carrier.max_speed[i] * (1 + 1e-12));
-      next[i] = at[i] + u;
+      const Vec2 x = Place(fit, s.carrier.attachment[i]) - at[i];
+      w[i] = u + 10.0 * x / s.carrier.reference_length;
+      f = std::max(f, w[i].norm() / s.carrier.max_speed[i]);
     }
-    at = next;
+    for (size_t i = 0; i < n; ++i) at[i] += w[i] / f;
     const Pose payload = RigidFit(
         n, [&](size_t i) { return s.carrier.attachment[i]; }, [&](size_t i) { return at[i]; });
     if (s.obstacles.empty() && !s.has_bounds) continue;
