@@ -37,3 +37,13 @@ foreach(module core imgproc imgcodecs videoio)
     IMPORTED_LOCATION ${LADDER_OPENCV_${module}_LIBRARY}
     INTERFACE_INCLUDE_DIRECTORIES ${LADDER_OPENCV_INCLUDE_DIR})
 endforeach()
+
+# OMPL (Debian's libompl-dev), for the ompl_planner solver. Its pkg-config file carries -std=c++14
+# and a bad -L entry, so its CMake package is used; it links only with Boost's serialization,
+# filesystem and system libraries installed beside it (scripts/deps installs them).
+find_package(ompl REQUIRED PATHS /usr/share/ompl/cmake)
+if(NOT OMPL_INCLUDE_DIRS OR NOT OMPL_LIBRARIES)
+  message(FATAL_ERROR "OMPL's CMake package gave no include directories or libraries: run "
+                      "scripts/deps (apt-get install libompl-dev libboost-serialization-dev "
+                      "libboost-filesystem-dev libboost-system-dev)")
+endif()

@@ -52,6 +52,7 @@ add_library(ladder_engine STATIC
   src/results_merge.cc
   src/results_query.cc
   src/results_store.cc
+  src/pose_query.cc
   src/scene_model.cc
   src/scene_geometry.cc
   src/sha256.cc

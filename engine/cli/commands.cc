@@ -448,7 +448,162 @@ void RequireFinite(const std::string& flag, double value, bool positive) {
 
 }  // namespace
 
+namespace {
+
+// `ladder solve CONFIG`: the config's problem (its scene, or the paper's instance) solved by its
+// [solver], as a run of it would solve it.
+int RunSolveConfig(const GlobalOptions& global, const SolveOptions& options) {
+  if (!options.instance_flags.empty()) {
+    std::string flags;
+    for (const std::string& f : options.instance_flags) flags += (flags.empty() ? "" : ", ") + f;
+    throw InputError(flags + " describe" + (options.instance_flags.size() == 1 ? "s" : "") +
+                     " an instance or its solver, and " + options.config_path +
+                     " already poses one; with a config, change it with --set (e.g. --set "
+                     "instance.L=200, --set solver.plugin=NAME, --set solver.KEY=VALUE)");
+  }
+  if (!std::isfinite(options.trajectory_dt) || options.trajectory_dt < 0.0) {
+    throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) +
+                     " is not allowed; give a finite number >= 0 (0: no trajectory)");
+  }
+  const PluginRegistry registry = ScanPlugins(global, /*warn=*/false);
+  const std::string text = ReadConfigText(options.config_path);
+  const SweepPlan plan = SweepPlan::Parse(text, options.config_path, SweepPlan::kDefaultMaxPoints,
+                                          options.overrides, {});
+  // A swept key given by --set is fixed: the point of those values is the problem.
+  std::string unset;
+  for (const auto& axis : plan.axes()) {
+    const bool fixed = std::any_of(
+        options.overrides.begin(), options.overrides.end(),
+        [&](const std::string& o) { return Trim(o.substr(0, o.find('='))) == axis.key; });
+    if (!fixed) unset += (unset.empty() ? "" : ", ") + axis.key;
+  }
+  if (!unset.empty()) {
+    throw InputError(options.config_path + " sweeps " + unset +
+                     "; solve takes one problem: fix each swept key with --set KEY=VALUE, or "
+                     "solve every point with ladder run CONFIG --db FILE");
+  }
+  const ExperimentConfig config =
+      ParseConfig(text, options.config_path, options.overrides, registry);
+  if (!config.solver) {
+    throw InputError(options.config_path +
+                     " has no [solver]; add one, or give --set solver.plugin=NAME (ladder plugins "
+                     "lists the solvers and the scenes each handles)");
+  }
+  WarnAboutPluginsUsed(registry, {config.solver->plugin});
+  const PointProblem problem = BuildProblem(config);
+  const Scene& scene = problem.scene;
+  ReferenceResult r = SolveProblemReference(config, problem, 0.0);
+  if (options.trajectory_dt > 0.0 && r.ok) {
+    const double samples = r.optimal_time / options.trajectory_dt;
+    if (!(samples <= static_cast<double>(kMaxReferenceSamples))) {
+      const double suggested = std::pow(
+          10.0, std::ceil(std::log10(r.optimal_time / static_cast<double>(kMaxReferenceSamples))));
+      throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) + " would give " +
+                       FormatNumber(std::floor(samples)) + " samples of the motion (time " +
+                       FormatNumber(r.optimal_time) + "), more than the limit of " +
+                       std::to_string(kMaxReferenceSamples) + "; give --trajectory-dt " +
+                       FormatNumber(suggested) + " or larger");
+    }
+    r = SolveProblemReference(config, problem, options.trajectory_dt);
+  }
+  // The bound every motion obeys: each robot at most at its speed, straight to its goal.
+  double chord_bound = 0.0;
+  for (size_t i = 0; i < scene.robot_count(); ++i) {
+    chord_bound =
+        std::max(chord_bound, (scene.goal[i] - scene.start[i]).norm() / scene.robots[i].max_speed);
+  }
+  const double lower_bound =
+      std::isfinite(r.lower_bound) ? std::max(r.lower_bound, chord_bound) : chord_bound;
+  // Every robot's samples, whichever function of the solver gave them.
+  std::vector<SceneReferenceSample> samples = std::move(r.scene_trajectory);
+  for (const ReferenceSample& s : r.trajectory) samples.push_back({s.t, {s.a, s.b}});
+
+  Json out;
+  out["config"] = config.name;
+  out["solver"] = config.solver->plugin->name();
+  out["status"] = SolutionStatusName(r.status);
+  out["optimal_time"] = r.ok ? Number(r.optimal_time) : Json(nullptr);
+  out["lower_bound"] = lower_bound;
+  out["message"] = r.message;
+  out["iterations"] = r.iterations >= 0 ? Json(r.iterations) : Json(nullptr);
+  out["mesh_intervals"] = r.mesh_intervals >= 0 ? Json(r.mesh_intervals) : Json(nullptr);
+  out["robot_count"] = scene.robot_count();
+  out["obstacle_count"] = scene.obstacles.size();
+  out["reference_length"] = scene.reference_length;
+  out["scene_sha256"] = SceneSha256(scene);
+  if (scene.robot_count() == 2) {
+    const PaperFrame frame =
+        problem.instance ? DescribeForRecord(config.instance, *problem.instance)
+                         : DescribeInstance(Instance{scene.start[0], scene.start[1], scene.goal[0],
+                                                     scene.goal[1], scene.reference_length,
+                                                     scene.robots[0].radius,
+                                                     scene.robots[0].max_speed, scene.dt});
+    out["L"] = frame.L;
+    out["alpha_deg"] = frame.alpha_deg;
+    out["beta_deg"] = frame.beta_deg;
+  }
+  out["params"] = config.ResolvedJson();
+  if (options.trajectory_dt > 0.0) {
+    Json columns = Json::array({"t"});
+    for (size_t i = 0; i < scene.robot_count(); ++i) {
+      columns.push_back("x" + std::to_string(i));
+      columns.push_back("y" + std::to_string(i));
+    }
+    Json rows = Json::array();
+    for (const SceneReferenceSample& s : samples) {
+      Json row = Json::array({s.t});
+      for (const Vec2& p : s.positions) {
+        row.push_back(p.x());
+        row.push_back(p.y());
+      }
+      rows.push_back(std::move(row));
+    }
+    out["trajectory_columns"] = columns;
+    out["trajectory"] = rows;
+  }
+  if (options.json) {
+    std::cout << out.dump() << "\n";
+  } else {
+    auto row = [](const std::string& key, const std::string& value) {
+      std::cout << std::left << std::setw(15) << key << value << "\n";
+    };
+    row("config", config.name + " (" + config.source_path + ")");
+    row("solver", std::string(config.solver->plugin->name()) + ParamSummary(config.solver->params));
+    row("scene", std::to_string(scene.robot_count()) + " robots, " +
+                     std::to_string(scene.obstacles.size()) + " obstacle" +
+                     (scene.obstacles.size() == 1 ? "" : "s") +
+                     (scene.has_bounds ? ", bounds" : ""));
+    row("status", SolutionStatusName(r.status));
+    row("optimal_time", r.ok ? FormatNumber(r.optimal_time) : "none");
+    row("lower_bound", FormatNumber(lower_bound));
+    if (r.iterations >= 0) row("iterations", std::to_string(r.iterations));
+    if (r.mesh_intervals >= 0) row("mesh_intervals", std::to_string(r.mesh_intervals));
+    row("message", r.message);
+    for (const SceneReferenceSample& s : samples) {
+      std::cout << "sample " << FormatNumber(s.t);
+      for (const Vec2& p : s.positions) {
+        std::cout << " " << FormatNumber(p.x()) << " " << FormatNumber(p.y());
+      }
+      std::cout << "\n";
+    }
+  }
+  if (!r.ok) {
+    std::cerr << "ladder: the solver gave no optimal time: " << r.message << "\n";
+    return static_cast<int>(ExitCode::kRuntimeFailure);
+  }
+  return 0;
+}
+
+}  // namespace
+
 int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
+  if (!options.config_path.empty()) return RunSolveConfig(global, options);
+  if (!options.overrides.empty()) {
+    throw InputError(
+        "--set overrides a config's key, and no config was given; write ladder "
+        "solve CONFIG --set KEY=VALUE, or describe the instance with the flags "
+        "(--L X --alpha-deg A, or the four points)");
+  }
   const bool family = options.L.has_value() || options.alpha_deg.has_value();
   const bool any_point = options.a_start || options.b_start || options.a_goal || options.b_goal;
   if (family == any_point) {

@@ -40,6 +40,9 @@ struct RunOptions {
 };
 
 struct SolveOptions {
+  std::string config_path;             ///< non-empty: solve this config's scene with its [solver]
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, with a config
+  std::vector<std::string> instance_flags;  ///< the instance and solver flags given (by name)
   std::string solver = "chen_optimal";
   std::vector<std::string> solver_params;  ///< KEY=VALUE for the solver's own parameters
   std::optional<double> L, alpha_deg;

@@ -120,6 +120,16 @@ int main(int argc, char** argv) {
   ladder::SolveOptions solve_options;
   CLI::App* solve = app.add_subcommand(
       "solve", "Optimal time of one instance from a solver plugin (default: chen_optimal)");
+  solve
+      ->add_option("config", solve_options.config_path,
+                   "Config file (TOML): solve its scene with its [solver], instead of the "
+                   "instance flags")
+      ->type_name("CONFIG");
+  solve
+      ->add_option("--set", solve_options.overrides,
+                   "With CONFIG: override a config key, e.g. --set scene.width_a=120")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
   solve->add_option("--L", solve_options.L, "Paper family: distance robot B travels")
       ->type_name("X");
   solve->add_option("--alpha-deg", solve_options.alpha_deg, "Paper family: alpha in degrees")
@@ -258,7 +268,14 @@ int main(int argc, char** argv) {
     if (run->parsed()) return ladder::RunRunCommand(global, run_options);
     if (keys->parsed()) return ladder::RunKeysCommand(keys_options);
     if (new_plugin->parsed()) return ladder::RunNewPluginCommand(global, new_plugin_options);
-    if (solve->parsed()) return ladder::RunSolveCommand(global, solve_options);
+    if (solve->parsed()) {
+      for (const char* flag : {"--L", "--alpha-deg", "--a-start", "--b-start", "--a-goal",
+                               "--b-goal", "--ladder-length", "--max-speed", "--max-speed-a",
+                               "--max-speed-b", "--solver", "--param"}) {
+        if (solve->count(flag) > 0) solve_options.instance_flags.emplace_back(flag);
+      }
+      return ladder::RunSolveCommand(global, solve_options);
+    }
     if (query->parsed()) return ladder::RunQueryCommand(query_options);
     if (merge->parsed()) return ladder::RunMergeCommand(merge_options);
     if (migrate->parsed()) return ladder::RunMigrateCommand(migrate_options);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "pose_query.h"
 #include "scene_model.h"
 #include "simulation.h"
 
@@ -87,8 +88,10 @@ ReferenceResult SolveSceneReference(const PluginInfo& solver, const ParamArgumen
                                     const Scene& scene, double sample_dt) {
   PluginObject object(solver, values);
   const SceneC c_scene(scene);
+  PoseQuery pose_query(scene);
   ladder_solution solution{};
   solution.struct_size = sizeof solution;
+  solution.pose_query = pose_query.c();
   solution.optimal_time = std::nan("");
   solution.lower_bound = std::nan("");
   solution.iterations = -1;

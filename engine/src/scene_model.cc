@@ -400,32 +400,42 @@ double SceneRay(const Scene& scene, const Vec2& origin, const Vec2& direction,
   return best;
 }
 
-std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec2>& positions,
-                                       const std::vector<Vec2>& attachment) {
+std::optional<CollisionIndex> FindCollisionIndex(const Scene& scene,
+                                                 const std::vector<Vec2>& positions,
+                                                 const std::vector<Vec2>& attachment) {
   const double tolerance = scene.contact_tolerance;
   const size_t n = scene.robot_count();
   for (size_t i = 0; i < n; ++i) {
     const double r = scene.robots[i].radius;
     if (scene.has_bounds && BoundsDistance(scene, positions[i]) < r - tolerance) {
-      return Collision{i, "the workspace bounds"};
+      return CollisionIndex{i, -1};
     }
     for (size_t k = 0; k < scene.obstacles.size(); ++k) {
       if (DiscOverlaps(positions[i], r, scene.obstacles[k], tolerance)) {
-        return Collision{i, "obstacle " + std::to_string(k)};
+        return CollisionIndex{i, static_cast<int64_t>(k)};
       }
     }
   }
   if (scene.has_bounds) {
     for (const Vec2& q : attachment) {
-      if (BoundsDistance(scene, q) < -tolerance) return Collision{n, "the workspace bounds"};
+      if (BoundsDistance(scene, q) < -tolerance) return CollisionIndex{n, -1};
     }
   }
   for (size_t k = 0; k < scene.obstacles.size(); ++k) {
     if (PayloadMeets(attachment, scene.obstacles[k], tolerance)) {
-      return Collision{n, "obstacle " + std::to_string(k)};
+      return CollisionIndex{n, static_cast<int64_t>(k)};
     }
   }
   return std::nullopt;
+}
+
+std::optional<Collision> FindCollision(const Scene& scene, const std::vector<Vec2>& positions,
+                                       const std::vector<Vec2>& attachment) {
+  const std::optional<CollisionIndex> found = FindCollisionIndex(scene, positions, attachment);
+  if (!found) return std::nullopt;
+  return Collision{found->part, found->obstacle < 0
+                                    ? std::string("the workspace bounds")
+                                    : "obstacle " + std::to_string(found->obstacle)};
 }
 
 double Clearance(const Scene& scene, const std::vector<Vec2>& positions,

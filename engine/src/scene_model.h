@@ -121,6 +121,16 @@ struct Collision {
   std::string with;
 };
 
+/// What FindCollision finds, without the text: the part (robot i < n, or the payload n) and the
+/// obstacle it meets (its index, or -1 for the workspace bounds). Allocates nothing.
+struct CollisionIndex {
+  size_t part = 0;
+  int64_t obstacle = -1;
+};
+std::optional<CollisionIndex> FindCollisionIndex(const Scene& scene,
+                                                 const std::vector<Vec2>& positions,
+                                                 const std::vector<Vec2>& attachment);
+
 /// The first part of the state (robots in order, then the payload) that overlaps an obstacle's
 /// interior or leaves the bounds by more than the scene's contact tolerance: a robot disc of radius
 /// r_i about positions[i]; the payload, the segment (n = 2) or the polygon (n >= 3) through

@@ -10,6 +10,7 @@
 
 #include "error.h"
 #include "instance.h"
+#include "pose_query.h"
 #include "text.h"
 
 namespace ladder {
@@ -373,6 +374,7 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
 
   const SceneC c_scene(scene);
   const ladder_scene_query query{const_cast<Scene*>(&scene), &QueryDistance, &QueryRay};
+  PoseQuery pose_query(scene);
   std::vector<ladder_vec2> position(n), attachment(n), spring(n), force(n), commands(n);
   ladder_scene_state state{};
   state.struct_size = sizeof state;
@@ -422,6 +424,7 @@ RunMetrics SimulateScene(const PluginInfo& world_info, const ParamArguments& wor
   obs.robots = c_scene.c().robots;
   obs.scene = &c_scene.c();
   obs.query = &query;
+  obs.pose_query = pose_query.c();
   const double tolerance2 = options.tolerance * options.tolerance;
   const double sigma_scale = 100.0 / scene.reference_length;
   double sigma_sum = 0.0;

@@ -188,6 +188,23 @@ Instance InstanceOfTwo(const Scene& scene) {
                   scene.dt};
 }
 
+}  // namespace
+
+ReferenceResult SolveProblemReference(const ExperimentConfig& config, const PointProblem& problem,
+                                      double sample_dt) {
+  const PluginInfo& solver = *config.solver->plugin;
+  const ParamArguments& values = config.solver->values;
+  if (problem.paper) return SolveReference(solver, values, *problem.instance, sample_dt);
+  const Scene& scene = problem.scene;
+  if (scene.Needs() == 0 && solver.RunsPaperInstanceDirectly()) {
+    return SolveReference(solver, values,
+                          problem.instance ? *problem.instance : InstanceOfTwo(scene), sample_dt);
+  }
+  return SolveSceneReference(solver, values, scene, sample_dt);
+}
+
+namespace {
+
 // A run of a scene (SimulateScene) into the row: the paper's columns hold robots 0 and 1, L,
 // alpha_deg and beta_deg the paper's frame of a two-robot scene (NULL for more robots).
 void RunScenePoint(const ExperimentConfig& config, const PointProblem& problem, bool record,

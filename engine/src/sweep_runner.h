@@ -133,6 +133,14 @@ struct PointProblem {
 /// with where ([instance] or [scene] in the file).
 PointProblem BuildProblem(const ExperimentConfig& config);
 
+/// The reference of a resolved config's problem from its [solver] (which it must have), as a run
+/// of it solves it: the paper's instance through the solver's paper function where the run goes
+/// through the paper's functions or the scene is the paper's and the solver has them, else
+/// through its scene function. With sample_dt > 0 the motion is sampled too (into trajectory or
+/// scene_trajectory).
+ReferenceResult SolveProblemReference(const ExperimentConfig& config, const PointProblem& problem,
+                                      double sample_dt);
+
 /// The part of a point after its config is resolved and its instance built: paper frame,
 /// reference solve (if [solver]; sampled into row.optimal when `record`), simulation (recorded
 /// into row.trajectory when `record`) and ratio. Fills every field of the row but point_index,

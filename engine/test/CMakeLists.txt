@@ -80,6 +80,7 @@ add_executable(engine_test
   experiment_test.cc
   instance_test.cc
   plugin_registry_test.cc
+  pose_query_test.cc
   record_filter_test.cc
   scene_config_test.cc
   scene_geometry_test.cc

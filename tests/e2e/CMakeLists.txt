@@ -273,3 +273,13 @@ target_compile_definitions(slurm_cluster_test PRIVATE LADDER_CLI="$<TARGET_FILE:
 add_dependencies(slurm_cluster_test ladder ladder_plugin_alg1 ladder_plugin_alg2 ladder_plugin_alg3
                  ladder_plugin_ideal_spring ladder_plugin_chen_optimal)
 gtest_discover_tests(slurm_cluster_test TEST_PREFIX "slurm." PROPERTIES TIMEOUT 300 LABELS slurm)
+
+# The ompl_planner reference through the CLI (docs/obstacles.md): ladder solve CONFIG round a
+# corner below and above the bound, the motion's freedom and speeds, seeds at any thread count.
+add_executable(obstacles_cli_test obstacles_cli_test.cc)
+target_link_libraries(obstacles_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
+target_compile_definitions(obstacles_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+add_dependencies(obstacles_cli_test ladder ladder_plugin_goal_seeker ladder_plugin_ideal_spring
+                 ladder_plugin_ompl_planner ladder_plugin_collocation)
+gtest_discover_tests(obstacles_cli_test PROPERTIES TIMEOUT 300)

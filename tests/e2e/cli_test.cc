@@ -64,7 +64,7 @@ void ExpectBadInput(const CliResult& r, const std::string& pattern) {
 TEST(Cli, VersionNamesEngineAndAbi) {
   const CliResult r = Ladder({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^ladder \d+\.\d+\.\d+ \(plugin ABI 1\.6\))")))
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^ladder \d+\.\d+\.\d+ \(plugin ABI 1\.7\))")))
       << r.out;
 }
 

@@ -93,7 +93,7 @@ TEST(PluginSdk, EveryCommandOfThePluginGuideWorksAsWritten) {
   }
   EXPECT_NE(r.out.find("100% tests passed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("my_controller.so: a usable ladder plugin"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("ABI          1.6"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ABI          1.7"), std::string::npos) << r.out;
   // The scaffold builds Release when no build type is given.
   EXPECT_NE(r.out.find("  build        optimised, assertions off (NDEBUG)\n"), std::string::npos)
       << r.out;
@@ -235,7 +235,7 @@ TEST(PluginProvenance, AnUnoptimisedPluginIsShownAndWarnedAboutOnce) {
   const CliResult json = testing::RunProgram(LADDER_CLI, {"plugins", "--check", slow, "--json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  EXPECT_EQ(j["abi"], "1.6");
+  EXPECT_EQ(j["abi"], "1.7");
   EXPECT_EQ(j["build"]["summary"], "not optimised");
   EXPECT_EQ(j["build"]["optimised"], false);
   EXPECT_EQ(j["build"]["ndebug"], false);
@@ -492,7 +492,7 @@ TEST(PluginSdk, PluginsCheckSaysWhatALibraryIsOrWhyItIsNotAPlugin) {
   const nlohmann::json j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["name"], "text_param");
   EXPECT_EQ(j["kind"], "controller");
-  EXPECT_EQ(j["abi"], "1.6");
+  EXPECT_EQ(j["abi"], "1.7");
   EXPECT_EQ(j["entry_point"], "ladder_plugin_entry");
   EXPECT_EQ(j["params"][1]["type"], "string");
   EXPECT_EQ(j["params"][1]["default"], "direct");

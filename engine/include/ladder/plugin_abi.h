@@ -301,7 +301,8 @@ typedef struct ladder_solution {
 #define LADDER_SOLUTION_SIZE_V1_6 ((uint32_t)offsetof(ladder_solution, pose_query))
 
 /* The size of a ladder_scene_observation before ABI 1.7 added pose_query. */
-#define LADDER_SCENE_OBSERVATION_SIZE_V1_4 ((uint32_t)offsetof(ladder_scene_observation, pose_query))
+#define LADDER_SCENE_OBSERVATION_SIZE_V1_4 \
+  ((uint32_t)offsetof(ladder_scene_observation, pose_query))
 
 /* The table every plugin returns. Fields marked (required) must be non-NULL; the kind-specific
  * block of the plugin's own kind is required, the others must be NULL. */

@@ -1,0 +1,43 @@
+#include "pose_query.h"
+
+#include <cmath>
+#include <cstdint>
+
+namespace ladder {
+
+PoseQuery::PoseQuery(const Scene& scene) : scene_(scene), placed_(scene.robot_count()) {
+  c_.struct_size = sizeof(ladder_pose_query);
+  c_.context = this;
+  c_.collision = [](void* context, ladder_pose pose) -> int32_t {
+    const std::optional<size_t> part = static_cast<PoseQuery*>(context)->Collision(FromC(pose));
+    return part ? static_cast<int32_t>(*part) : -1;
+  };
+  c_.clearance = [](void* context, ladder_pose pose) {
+    return static_cast<PoseQuery*>(context)->Clearance(FromC(pose));
+  };
+}
+
+void PoseQuery::Place(const Pose& pose) {
+  for (size_t i = 0; i < placed_.size(); ++i)
+    placed_[i] = ladder::Place(pose, scene_.attachment[i]);
+}
+
+std::optional<size_t> PoseQuery::Collision(const Pose& pose) {
+  // A pose that is not a number is no state at all: it collides (as the payload), so a planner
+  // can never call it free.
+  if (!std::isfinite(pose.position.x()) || !std::isfinite(pose.position.y()) ||
+      !std::isfinite(pose.theta)) {
+    return scene_.robot_count();
+  }
+  Place(pose);
+  const std::optional<CollisionIndex> hit = FindCollisionIndex(scene_, placed_, placed_);
+  if (!hit) return std::nullopt;
+  return hit->part;
+}
+
+double PoseQuery::Clearance(const Pose& pose) {
+  if (Collision(pose)) return 0.0;
+  return ClearanceOfFreeState(scene_, placed_, placed_);
+}
+
+}  // namespace ladder

@@ -1,0 +1,202 @@
+// The ompl_planner reference through the real CLI (docs/obstacles.md): `ladder solve CONFIG` of a
+// ladder round a corridor's corner, below and above the ladder-round-a-corner bound; its motion
+// free of the walls and within the robots' speeds; the same plan for the same seed whatever the
+// threads of a sweep; and the solve command's errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+#include "ladder/scene.h"
+#include "sqlite_rows.h"
+
+namespace ladder {
+namespace {
+
+using testing::CliResult;
+using Json = nlohmann::json;
+
+CliResult Ladder(const std::vector<std::string>& args) {
+  return testing::RunProgram(LADDER_CLI, args, "");
+}
+
+// The corner of widths a and b: leg A along x (y in [0, a]), leg B along y (x in [0, b]), the
+// block x < 0, y > a between them. A segment of length l with robots of radius 0, from leg A to
+// leg B; it can turn the corner exactly when l <= (a^(2/3) + b^(2/3))^(3/2).
+struct Corner {
+  double a, b, l;
+  double la() const { return l + b + 10; }
+  double lb() const { return l + a + 10; }
+  std::string Toml(const std::string& extra = "") const {
+    std::ostringstream t;
+    t.precision(17);
+    t << "name = \"corner\"\n[world]\nplugin = \"ideal_spring\"\n[controller]\nplugin = "
+         "\"goal_seeker\"\n[solver]\nplugin = \"ompl_planner\"\nmax_seconds = 600\n"
+      << extra << "[scene]\npayload = [[" << -l / 2 << ", 0], [" << l / 2 << ", 0]]\n"
+      << "robot_radius = 0\nstart = [" << -la() + l / 2 + 1 << ", " << a / 2 << ", 0]\n"
+      << "goal = [" << b / 2 << ", " << a + lb() - l / 2 - 1 << ", 90]\n"
+      << "bounds = [[" << -la() << ", 0], [" << b << ", " << a + lb() << "]]\n"
+      << "obstacles = [[[" << -la() << ", " << a << "], [0, " << a << "], [0, " << a + lb()
+      << "], [" << -la() << ", " << a + lb() << "]]]\n"
+      << "[run]\nmax_steps = 3000\n";
+    return t.str();
+  }
+  // Whether the segment p-q is inside the corridor (contact allowed, to rounding).
+  bool Free(const Vec2& p, const Vec2& q) const {
+    const double e = 1e-7;
+    for (const Vec2& v : {p, q}) {
+      if (v.x() < -la() - e || v.x() > b + e || v.y() < -e || v.y() > a + lb() + e) return false;
+      if (v.x() < -e && v.y() > a + e) return false;
+    }
+    const Vec2 d = q - p;
+    if (d.x() == 0.0) return true;
+    const double u = -p.x() / d.x();
+    return u <= 0.0 || u >= 1.0 || p.y() + u * d.y() <= a + e;
+  }
+};
+
+double Bound(double a, double b) {
+  return std::pow(std::cbrt(a * a) + std::cbrt(b * b), 1.5);
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ObstaclesCli, ALadderBelowTheBoundIsCarriedRoundTheCornerFreeAndWithinItsSpeeds) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles");
+  const Corner corner{100, 60, 0.9 * Bound(100, 60)};
+  const std::string config = Write(dir, "corner.toml", corner.Toml());
+  const CliResult r = Ladder({"solve", config, "--json", "--trajectory-dt", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["solver"], "ompl_planner");
+  EXPECT_EQ(j["status"], "local") << j["message"];
+  EXPECT_EQ(j["message"].get<std::string>().rfind("solved: RRT*", 0), 0U) << j["message"];
+  EXPECT_EQ(j["robot_count"], 2);
+  EXPECT_EQ(j["obstacle_count"], 1);
+  EXPECT_EQ(j["iterations"], 100000);
+  const double time = j["optimal_time"].get<double>();
+  EXPECT_GE(time, j["lower_bound"].get<double>());
+  const Json& samples = j["trajectory"];
+  ASSERT_GT(samples.size(), 100U);
+  EXPECT_EQ(j["trajectory_columns"], Json::array({"t", "x0", "y0", "x1", "y1"}));
+  EXPECT_EQ(samples.back()[0].get<double>(), time);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const Json& s = samples[k];
+    const Vec2 p(s[1].get<double>(), s[2].get<double>()), q(s[3].get<double>(), s[4].get<double>());
+    ASSERT_TRUE(corner.Free(p, q)) << "sample " << k << ": " << s.dump();
+    EXPECT_NEAR((q - p).norm(), corner.l, 1e-9 * corner.l) << "sample " << k;
+    if (k > 0) {
+      const Json& before = samples[k - 1];
+      const double dt = s[0].get<double>() - before[0].get<double>();
+      for (int robot = 0; robot < 2; ++robot) {
+        const Vec2 was(before[1 + 2 * robot].get<double>(), before[2 + 2 * robot].get<double>());
+        const Vec2 now(s[1 + 2 * robot].get<double>(), s[2 + 2 * robot].get<double>());
+        EXPECT_LE((now - was).norm(), dt * (1 + 1e-9) + 1e-9) << "robot " << robot << " at " << k;
+      }
+    }
+  }
+  // The motion ends at the goal: robot 0 at (b/2, a + lb - 1 - l), robot 1 l above it.
+  EXPECT_NEAR(samples.back()[1].get<double>(), corner.b / 2, 1e-6);
+  EXPECT_NEAR(samples.back()[4].get<double>(), corner.a + corner.lb() - 1, 1e-6);
+}
+
+TEST(ObstaclesCli, ALadderAboveTheBoundHasNoTime) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-above");
+  const Corner corner{100, 60, 1.05 * Bound(100, 60)};
+  const std::string config = Write(dir, "corner.toml", corner.Toml("max_iterations = 20000\n"));
+  // As for any solve without a time: the answer on stdout, exit code 1 and the reason on stderr.
+  const CliResult r = Ladder({"solve", config, "--json"});
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("ladder: the solver gave no optimal time: "), std::string::npos) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["status"], "unsolved");
+  EXPECT_TRUE(j["optimal_time"].is_null());
+  const std::string message = j["message"];
+  EXPECT_TRUE(message.rfind("approximate: ", 0) == 0 ||
+              message.rfind("none within budget: ", 0) == 0)
+      << message;
+  // The text form says the same.
+  const CliResult text = Ladder({"solve", config});
+  ASSERT_EQ(text.exit_code, 1) << text.err;
+  EXPECT_NE(text.out.find("optimal_time   none"), std::string::npos) << text.out;
+}
+
+// A sweep of seeds stores each seed's own plan, the same in one thread and in two, and the runs'
+// rows keep the planner's time and status.
+TEST(ObstaclesCli, TheSameSeedGivesTheSameStoredTimeAtAnyThreadCount) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-seeds");
+  const Corner corner{80, 80, 0.8 * Bound(80, 80)};
+  const std::string config =
+      Write(dir, "corner.toml",
+            corner.Toml("max_iterations = 5000\n") + "[sweep]\n\"solver.seed\" = [1, 2, 3, 4]\n");
+  std::vector<std::vector<std::string>> stored;
+  for (const char* threads : {"1", "2"}) {
+    const std::string db = dir + "/t" + threads + ".db";
+    const CliResult r = Ladder({"run", config, "--db", db, "--threads", threads, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    stored.push_back(testing::QueryRows(
+        db,
+        "SELECT json_extract(params_json, '$.solver.seed'), solver_status, printf('%.17g', "
+        "optimal_time) FROM runs ORDER BY point_index"));
+  }
+  ASSERT_EQ(stored[0].size(), 4U);
+  EXPECT_EQ(stored[0], stored[1]);
+  for (const std::string& row : stored[0]) EXPECT_NE(row.find("|local|"), std::string::npos) << row;
+  EXPECT_NE(stored[0][0].substr(stored[0][0].rfind('|')),
+            stored[0][1].substr(stored[0][1].rfind('|')));
+}
+
+TEST(ObstaclesCli, SolvingAConfigRefusesInstanceFlagsSweepsAndAMissingSolver) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-errors");
+  const Corner corner{100, 100, 100};
+  const std::string config = Write(dir, "corner.toml", corner.Toml());
+  CliResult r = Ladder({"solve", config, "--L", "200", "--solver", "chen_optimal"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--L, --solver describe an instance or its solver"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--set solver.plugin=NAME"), std::string::npos) << r.err;
+
+  r = Ladder({"solve", "--set", "solver.seed=2", "--L", "200", "--alpha-deg", "10"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--set overrides a config's key, and no config was given"),
+            std::string::npos)
+      << r.err;
+
+  const std::string swept =
+      Write(dir, "swept.toml", corner.Toml() + "[sweep]\n\"solver.seed\" = [1, 2]\n");
+  r = Ladder({"solve", swept});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sweeps solver.seed; solve takes one problem"), std::string::npos) << r.err;
+  // Fixing the swept key solves the point.
+  r = Ladder({"solve", swept, "--set", "solver.seed=2", "--set", "solver.max_iterations=500"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+
+  std::string text = corner.Toml();
+  text.erase(text.find("[solver]"), text.find("[scene]") - text.find("[solver]"));
+  const std::string no_solver = Write(dir, "no-solver.toml", text);
+  r = Ladder({"solve", no_solver});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has no [solver]; add one, or give --set solver.plugin=NAME"),
+            std::string::npos)
+      << r.err;
+  // A solver that cannot handle obstacles is refused with the reason.
+  r = Ladder({"solve", no_solver, "--set", "solver.plugin=collocation"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("obstacles"), std::string::npos) << r.err;
+  // A bad parameter of the planner names it and its range.
+  r = Ladder({"solve", config, "--set", "solver.max_iterations=0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("max_iterations"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace ladder
