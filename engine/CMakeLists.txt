@@ -54,6 +54,7 @@ add_library(ladder_engine STATIC
   src/results_store.cc
   src/scene_model.cc
   src/scene_geometry.cc
+  src/scene_templates.cc
   src/sha256.cc
   src/summary_json.cc
   src/simulation.cc

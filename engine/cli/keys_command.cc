@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "config.h"
+#include "scene_templates.h"
 #include "text.h"
 
 namespace ladder {
@@ -97,18 +98,39 @@ std::string AllowedText(const EngineKey& key) {
   return "text";
 }
 
+// A scene template's key (scene_templates.h) as a key of [scene], with the template that declares
+// it (null for the engine's own keys).
+struct ListedKey {
+  EngineKey key;
+  const char* template_name = nullptr;
+};
+
+std::vector<ListedKey> ListedKeys() {
+  std::vector<ListedKey> out;
+  for (const EngineKey& key : EngineKeys()) out.push_back({key});
+  for (const SceneTemplate& t : SceneTemplates()) {
+    for (const ParamSpec& p : t.keys) out.push_back({EngineKey{"scene", p}, t.name});
+  }
+  return out;
+}
+
 }  // namespace
 
 int RunKeysCommand(const KeysOptions& options) {
-  const std::vector<EngineKey>& keys = EngineKeys();
+  const std::vector<ListedKey> listed = ListedKeys();
   if (options.json) {
     Json out = Json::array();
-    for (const EngineKey& key : keys) out.push_back(KeyJson(key));
+    for (const ListedKey& k : listed) {
+      Json one = KeyJson(k.key);
+      one["template"] = k.template_name != nullptr ? Json(k.template_name) : Json(nullptr);
+      out.push_back(std::move(one));
+    }
     std::cout << out.dump() << "\n";
     return 0;
   }
   std::vector<std::vector<std::string>> rows = {{"KEY", "TYPE", "DEFAULT", "RANGE", "DESCRIPTION"}};
-  for (const EngineKey& key : keys) {
+  for (const ListedKey& k : listed) {
+    const EngineKey& key = k.key;
     std::string doc = key.param.spec.doc;
     if (!key.has_default()) doc += " (absent: " + std::string(key.absent) + ")";
     rows.push_back({key.DottedName(), key.TypeName(), DefaultText(key), AllowedText(key), doc});

@@ -24,6 +24,7 @@
 
 #include "error.h"
 #include "scene_geometry.h"
+#include "scene_templates.h"
 #include "sha256.h"
 #include "text.h"
 #include "toml_document.h"
@@ -136,6 +137,20 @@ const Declarations& EngineTable(const std::string& table) {
     return out;
   }();
   return tables.at(table);
+}
+
+// The declarations of a scene template's keys (scene_templates.h); made once for each template.
+const Declarations& TemplateTable(const SceneTemplate& t) {
+  static const std::map<std::string, Declarations> tables = [] {
+    std::map<std::string, Declarations> out;
+    for (const SceneTemplate& each : SceneTemplates()) {
+      std::vector<Declared> list;
+      for (const ParamSpec& key : each.keys) list.push_back(Declared{key.spec});
+      out.emplace(each.name, Declarations(std::move(list)));
+    }
+    return out;
+  }();
+  return tables.at(t.name);
 }
 
 // Edits (insertions, deletions, substitutions, swaps of two neighbours: gian, gain) that turn `a`
@@ -671,9 +686,8 @@ class ConfigReader {
         *outs[i] = p.point;
       }
     } else {
-      Fail("instance", node,
-           "[instance] describes no instance: give L and alpha_deg (the paper's family) or "
-           "a_start, b_start, a_goal, b_goal");
+      // Refused by CheckInstanceOrScene unless a [scene] template places the ladder.
+      spec.placed = false;
     }
     return spec;
   }
@@ -681,7 +695,27 @@ class ConfigReader {
   // Refuses a config without [instance] whose [scene] gives no payload (the old message: the
   // paper's instance is what most configs give), and one with both.
   void CheckInstanceOrScene(const toml::table& root, bool has_instance,
-                            const SceneSpec& scene) const {
+                            const InstanceSpec& instance, const SceneSpec& scene) const {
+    if (!has_instance && !scene.has_payload() && scene.has_template()) {
+      Fail("scene", root.get("scene"),
+           "[scene] template = \"" + scene.template_name +
+               "\" needs a payload to place: give payload = [[x, y], ...] (or polygon_sides and "
+               "polygon_radius) in [scene], or an [instance] of the paper's ladder "
+               "(ladder_length, robot_radius, max_speed, without L and alpha_deg)");
+    }
+    if (has_instance && !instance.placed && !scene.has_template()) {
+      Fail("instance", root.get("instance"),
+           "[instance] describes no instance: give L and alpha_deg (the paper's family) or "
+           "a_start, b_start, a_goal, b_goal");
+    }
+    if (has_instance && instance.placed && scene.has_template()) {
+      Fail("instance", root.get("instance"),
+           "[instance] places the ladder (L and alpha_deg, or the explicit points), but [scene] "
+           "template = \"" +
+               scene.template_name +
+               "\" places it too; remove them from [instance] (the template gives the start and "
+               "goal; scene.start and scene.goal override them)");
+    }
     if (!has_instance && !scene.has_payload()) {
       Fail("instance", nullptr,
            "missing [instance]: give L and alpha_deg (the paper's family) or the explicit points "
@@ -695,6 +729,56 @@ class ConfigReader {
     }
   }
 
+  // scene.template and its keys (scene_templates.h) into `spec` and `json`: an unknown template is
+  // refused with the list of templates, a key of another template (or one without template) with
+  // the template that declares it, a value with the words of a plugin parameter's checks.
+  void SceneTemplateKeys(const toml::table& table, const Value* name, SceneSpec* spec,
+                         nlohmann::ordered_json* json) const {
+    const SceneTemplate* chosen = nullptr;
+    if (name != nullptr) {
+      chosen = FindSceneTemplate(name->text);
+      if (chosen == nullptr) {
+        std::vector<std::string> names;
+        for (const SceneTemplate& t : SceneTemplates()) names.emplace_back(t.name);
+        Fail("scene.template", name->node,
+             "scene.template = \"" + Printable(name->text) +
+                 "\" is not a template of the scene library; the templates are: " +
+                 SceneTemplateNames() + DidYouMean(name->text, names));
+      }
+    }
+    for (auto&& [k, v] : table) {
+      const std::string key(k.str());
+      if (!Contains(SceneTemplateKeyNames(), key)) continue;
+      bool own = false;
+      if (chosen != nullptr) {
+        for (const ParamSpec& p : chosen->keys) own = own || key == p.spec.name;
+      }
+      if (own) continue;
+      const std::string owners = SceneTemplatesDeclaring(key);
+      const bool several = owners.find(" and ") != std::string::npos;
+      throw InputError(KeyWhere("scene." + key, k, v) + ": scene." + key +
+                       " is a key of the scene template" + (several ? "s " : " ") + owners + ", " +
+                       (chosen == nullptr
+                            ? std::string("but [scene] gives no template; give template = \"") +
+                                  owners.substr(0, owners.find(' ')) + "\" or remove " + key
+                            : std::string("not of template \"") + chosen->name +
+                                  "\"; remove it (the keys of \"" + chosen->name +
+                                  "\" are: " + Join(TemplateTable(*chosen).names, ", ") + ")"));
+    }
+    if (chosen == nullptr) return;
+    std::vector<std::string> others = EngineTable("scene").names;
+    others.insert(others.end(), SceneTemplateKeyNames().begin(), SceneTemplateKeyNames().end());
+    const ResolvedTable keys =
+        Resolve(Declarer{"scene", std::string("scene template '") + chosen->name + "'", false},
+                table, TemplateTable(*chosen), others);
+    spec->template_name = chosen->name;
+    for (const Value& v : keys.values) {
+      spec->template_numbers.push_back(v.number);
+      spec->template_integers.push_back(v.integer);
+    }
+    for (auto&& [key, value] : keys.json.items()) (*json)[key] = value;
+  }
+
   // [scene], and its values as params into `json`: the keys of the config's [scene] over those of
   // its scene file. Checks what one key can say alone: a payload of at least two distinct points
   // (a simple polygon for three or more), simple obstacles, bounds with min below max.
@@ -705,10 +789,14 @@ class ConfigReader {
     spec.given = true;
     spec.location = Where("scene", node);
     const toml::table& table = Table("scene", *node);
-    const ResolvedTable resolved = ResolveEngineTable("scene", table);
+    // The keys of the scene templates pass here, and are checked against their template's
+    // declarations below.
+    const ResolvedTable resolved = Resolve(Declarer{"scene", "[scene]", false}, table,
+                                           EngineTable("scene"), SceneTemplateKeyNames());
     *json = resolved.json;
     auto value = [&](const char* key) -> const Value& { return resolved.At(key); };
     auto given = [&](const char* key) { return value(key).node != nullptr; };
+    SceneTemplateKeys(table, given("template") ? &value("template") : nullptr, &spec, json);
 
     // The scene file: its obstacles and bounds, unless the config's [scene] gives them.
     std::optional<ResolvedTable> from_file;
@@ -808,10 +896,12 @@ class ConfigReader {
     }
     spec.start_points = value("start_points").points;
     spec.goal_points = value("goal_points").points;
-    const bool robots_keys = given("start") || given("goal") || given("start_points") ||
-                             given("goal_points") || given("max_speeds") || given("robot_radii") ||
-                             given("max_accels") || given("max_speed") || given("robot_radius") ||
-                             given("max_accel");
+    // With a template, [instance]'s ladder takes start and goal poses (or points) of [scene].
+    const bool poses =
+        given("start") || given("goal") || given("start_points") || given("goal_points");
+    const bool robots_keys = (poses && !spec.has_template()) || given("max_speeds") ||
+                             given("robot_radii") || given("max_accels") || given("max_speed") ||
+                             given("robot_radius") || given("max_accel");
     if (!spec.has_payload() && robots_keys) {
       Fail("scene", node,
            "[scene] gives robots' starts, goals or capabilities but no payload; give payload = "
@@ -1094,7 +1184,7 @@ ExperimentConfig ConfigDocument::Resolve(const PluginRegistry& registry,
   config.instance = reader.Instance(root, &config.instance_params, &config.has_instance);
   config.instance_location = reader.Where("instance", root.get("instance"));
   config.scene = reader.Scene(root, &config.scene_params);
-  reader.CheckInstanceOrScene(root, config.has_instance, config.scene);
+  reader.CheckInstanceOrScene(root, config.has_instance, config.instance, config.scene);
   config.run = reader.Run(root, &config.run_params);
   if (const toml::node* n = doc.sweep.get("sweep")) {
     reader.Table("sweep", *n);
@@ -1333,6 +1423,10 @@ ExperimentConfig PointResolver::Resolve(const std::vector<std::string>& sweep_po
   const ResolvedSection& scene = *sections[4];
   // [instance] or a [scene] payload, not both: else the whole document says which is wrong.
   if (instance.has_instance == scene.scene.has_payload()) return whole();
+  // An [instance] that places the ladder with a template, or one that does not without.
+  if (instance.has_instance && instance.instance.placed == scene.scene.has_template()) {
+    return whole();
+  }
   config.has_instance = instance.has_instance;
   config.instance = instance.instance;
   config.instance_params = instance.params;
@@ -1493,6 +1587,12 @@ const std::vector<EngineKey>& EngineKeys() {
       {"instance", DoubleParam("b_goal", 0.0, -kInfinity, kInfinity, "robot B's goal [x, y]"),
        "give L and alpha_deg instead", Shape::kPoint},
       // [scene] (docs/scenes.md): the general instance, or obstacles for the paper's.
+      {"scene",
+       StringParam("template", "",
+                   "a template of the scene library (docs/scenes.md): corridor-corner, doorway, "
+                   "two-rooms, random-polygons, maze; it makes the obstacles, bounds, start and "
+                   "goal from its own keys (ladder keys lists them)"),
+       "no template"},
       {"scene",
        StringParam("file", "",
                    "a scene file (TOML) whose obstacles and bounds the scene uses unless [scene] "

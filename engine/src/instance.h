@@ -23,8 +23,11 @@ struct InstanceSpec {
   double speed_b() const { return max_speed_b.value_or(max_speed); }
   bool unequal_speeds() const { return speed_a() != speed_b(); }
   bool paper_family = true;  ///< true: L and alpha_deg; false: the four explicit points
-  double L = 0.0;            ///< |BB'| of the family
-  double alpha_deg = 0.0;    ///< alpha of the family, degrees; beta = 180 - alpha
+  /// false: [instance] gives neither the family nor the points, only the ladder and the robots,
+  /// which a [scene] template places (docs/scenes.md, "The scene library").
+  bool placed = true;
+  double L = 0.0;          ///< |BB'| of the family
+  double alpha_deg = 0.0;  ///< alpha of the family, degrees; beta = 180 - alpha
   Vec2 a_start = Vec2::Zero();
   Vec2 b_start = Vec2::Zero();
   Vec2 a_goal = Vec2::Zero();

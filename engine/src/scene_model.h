@@ -53,8 +53,14 @@ struct SceneSpec {
   std::string file;         ///< the scene file, as the config names it ("" for none)
   std::string file_sha256;  ///< its SHA-256 (hex) as read
   std::string location;     ///< "file:line:column" of [scene], for messages
+  /// scene.template (docs/scenes.md, "The scene library"): the template's name ("" for none) and
+  /// its keys' values in its declaration order (an int key's exact value in template_integers).
+  std::string template_name;
+  std::vector<double> template_numbers;
+  std::vector<int64_t> template_integers;
 
   bool has_payload() const { return !payload.empty(); }
+  bool has_template() const { return !template_name.empty(); }
 };
 
 /// The relative tolerance of the rigidity check of start and goal points: each point may be this

@@ -361,7 +361,8 @@ SweepCheck ValidateSweep(const SweepPlan& plan, const ConfigDocument& document,
   auto parse = [&](const std::vector<std::string>& point, const std::string& label) {
     try {
       ExperimentConfig c = resolver.Resolve(point);
-      if (c.has_instance) BuildInstance(c.instance, c.run.dt);  // its message as it always was
+      if (c.has_instance && c.instance.placed)
+        BuildInstance(c.instance, c.run.dt);  // its message as it always was
       BuildProblem(c);
       // Only a run that may exceed the cap needs its filter evaluated; a malformed filter is
       // reported below, once, for the whole file.

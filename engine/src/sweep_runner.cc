@@ -28,6 +28,7 @@
 #include "interrupt.h"
 #include "record_filter.h"
 #include "reference.h"
+#include "scene_templates.h"
 #include "sha256.h"
 #include "simulation.h"
 #include "text.h"
@@ -111,7 +112,9 @@ ReferenceResult ReferenceCache::Solve(const PluginInfo& solver, const ParamArgum
 
 PointProblem BuildProblem(const ExperimentConfig& config) {
   PointProblem problem;
-  if (config.has_instance) {
+  // With a [scene] template, [instance] gives only the ladder and the robots, which the template
+  // places (docs/scenes.md, "The scene library"): the point is then a scene of its own.
+  if (config.has_instance && config.instance.placed) {
     try {
       problem.instance = BuildInstance(config.instance, config.run.dt);
     } catch (const InputError& e) {
@@ -121,7 +124,11 @@ PointProblem BuildProblem(const ExperimentConfig& config) {
   const std::string& where = config.scene.location;
   try {
     problem.scene =
-        BuildScene(config.scene, problem.instance ? &*problem.instance : nullptr, config.run.dt);
+        config.scene.has_template()
+            ? BuildTemplateScene(config.scene, config.has_instance ? &config.instance : nullptr,
+                                 config.run.dt)
+            : BuildScene(config.scene, problem.instance ? &*problem.instance : nullptr,
+                         config.run.dt);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }

@@ -83,6 +83,7 @@ add_executable(engine_test
   record_filter_test.cc
   scene_config_test.cc
   scene_geometry_test.cc
+  scene_templates_test.cc
   scene_test.cc
   sha256_test.cc
   sweep_runner_test.cc

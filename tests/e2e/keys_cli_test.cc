@@ -40,6 +40,22 @@ std::string SceneConfig() {
                                 "obstacles = [[[150, 200], [250, 200], [200, 300]]]\n");
 }
 
+// A config of the paper's ladder for a scene template (docs/scenes.md, "The scene library"): its
+// [instance] gives the ladder and the robots, --set scene.template the template.
+std::string TemplateConfig() {
+  return testing::WriteTextFile(testing::ScratchDir(::testing::TempDir(), "ladder-keys"), "t.toml",
+                                "name = \"t\"\n[world]\nplugin = \"ideal_spring\"\n"
+                                "[controller]\nplugin = \"goal_seeker\"\n[instance]\n"
+                                "ladder_length = 100\n[scene]\n");
+}
+
+// The --set of a template key's template ("scene.template=maze"), or "" for an engine key.
+std::string TemplateSet(const Json& key) {
+  return key["template"].is_null()
+             ? ""
+             : "scene.template=\"" + key["template"].get<std::string>() + "\"";
+}
+
 Json Keys() {
   const CliResult r = Ladder({"keys", "--json"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -58,7 +74,7 @@ TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
   std::vector<std::string> names;
   for (const Json& k : keys) {
     for (const char* field :
-         {"key", "table", "name", "type", "default", "doc", "absent", "in_params"}) {
+         {"key", "table", "name", "type", "default", "doc", "absent", "in_params", "template"}) {
       EXPECT_TRUE(k.contains(field)) << k.dump() << " has no " << field;
     }
     const std::string type = k["type"];
@@ -102,10 +118,20 @@ TEST(KeysCli, JsonListsEveryEngineKeyWithItsDeclaration) {
                                "scene.max_accels",
                                "scene.obstacles",
                                "scene.bounds",
-                               "scene.contact_tolerance"}) {
+                               "scene.contact_tolerance",
+                               "scene.template",
+                               "scene.width_a",
+                               "scene.door_width",
+                               "scene.corridor_width",
+                               "scene.seed",
+                               "scene.cell_size"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
-  EXPECT_EQ(names.size(), 37u);
+  // The engine's 38, and the 23 keys of the scene templates.
+  EXPECT_EQ(names.size(), 61u);
+  int of_templates = 0;
+  for (const Json& k : keys) of_templates += k["template"].is_null() ? 0 : 1;
+  EXPECT_EQ(of_templates, 23);
   const auto at = std::find(names.begin(), names.end(), "run.max_steps");
   ASSERT_NE(at, names.end());
   const Json& steps = keys[static_cast<size_t>(at - names.begin())];
@@ -157,7 +183,7 @@ TEST(KeysCli, TheUserGuideTablesAreTheList) {
     EXPECT_NE(guide.find(row), std::string::npos) << "docs/user-guide.md has no row " << row;
     ++rows;
   }
-  EXPECT_EQ(rows, 31);
+  EXPECT_EQ(rows, 55);
 }
 
 // [scene]'s keys of the robots (max_speed, ...) are set on a scene config: on the paper's
@@ -168,6 +194,7 @@ TEST(KeysCli, EveryKeyAtItsListedDefaultIsAccepted) {
     std::vector<std::string> all = {"run", config, "--dry-run"};
     for (const Json& key : Keys()) {
       if (key["default"].is_null() || (key["table"] == "scene") != scene) continue;
+      if (!key["template"].is_null()) continue;  // below
       const std::string set = SetArgument(key, key["default"]);
       const CliResult one = Ladder({"run", config, "--dry-run", "--set", set});
       EXPECT_EQ(one.exit_code, 0) << set << ": " << one.err;
@@ -178,6 +205,18 @@ TEST(KeysCli, EveryKeyAtItsListedDefaultIsAccepted) {
     const CliResult together = Ladder(all);
     EXPECT_EQ(together.exit_code, 0) << together.err;
   }
+  // A template's keys, each with its template.
+  const std::string config = TemplateConfig();
+  int checked = 0;
+  for (const Json& key : Keys()) {
+    if (key["template"].is_null()) continue;
+    const std::string set = SetArgument(key, key["default"]);
+    const CliResult one =
+        Ladder({"run", config, "--dry-run", "--set", TemplateSet(key), "--set", set});
+    EXPECT_EQ(one.exit_code, 0) << set << ": " << one.err;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 23);
 }
 
 // Just below a finite minimum and just above a finite maximum (an int's bound beyond int64 cannot
@@ -205,7 +244,8 @@ std::vector<Json> OutsideValues(const Json& key) {
 }
 
 TEST(KeysCli, AValueOutsideAListedRangeIsRefusedQuotingTheRange) {
-  const std::string config = Config();
+  const std::string paper = Config();
+  const std::string templated = TemplateConfig();
   int checked = 0;
   for (const Json& key : Keys()) {
     if (!key.contains("range")) continue;
@@ -214,7 +254,13 @@ TEST(KeysCli, AValueOutsideAListedRangeIsRefusedQuotingTheRange) {
         "declares " + key["name"].get<std::string>() + " (" + key["type"].get<std::string>();
     for (const Json& value : OutsideValues(key)) {
       const std::string set = SetArgument(key, value);
-      const CliResult r = Ladder({"run", config, "--dry-run", "--set", set});
+      std::vector<std::string> args = {"run", key["template"].is_null() ? paper : templated,
+                                       "--dry-run", "--set", set};
+      if (!key["template"].is_null()) {
+        args.emplace_back("--set");
+        args.push_back(TemplateSet(key));
+      }
+      const CliResult r = Ladder(args);
       EXPECT_EQ(r.exit_code, 2) << set << ": " << r.err;
       EXPECT_EQ(r.out, "") << set;
       EXPECT_EQ(r.err.rfind("ladder: error: --set " + name + ": " + name + " = ", 0), 0u)

@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include <csignal>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -37,20 +38,43 @@ std::string Dir(const std::string& name) {
   return testing::ScratchDir(::testing::TempDir(), "ladder-scene-db-" + name);
 }
 
+// The configs of the scene library (docs/scenes.md, "The scene library") run goal_seeker, which
+// ignores obstacles: their runs end reached or, where the straight way meets a wall, collision,
+// and never time out or fail.
 TEST(SceneCli, EveryShippedExampleSceneRuns) {
   const std::string dir = Dir("examples");
+  const std::vector<std::string> library = {"corridor-corner", "doorway", "two-rooms",
+                                            "random-polygons", "maze"};
   int configs = 0;
+  int templates = 0;
   for (const auto& entry : fs::directory_iterator(kSource + "/configs/scenes")) {
     if (entry.path().extension() != ".toml") continue;
-    const std::string db = (fs::path(dir) / (entry.path().stem().string() + ".db")).string();
+    const std::string stem = entry.path().stem().string();
+    const std::string db = (fs::path(dir) / (stem + ".db")).string();
     const CliResult r = Ladder({"run", entry.path().string(), "--db", db, "--quiet", "--json"});
     ASSERT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["error"], 0) << entry.path();
-    EXPECT_GT(j["reached"].get<int>(), 0) << entry.path();
+    if (std::find(library.begin(), library.end(), stem) != library.end()) {
+      EXPECT_EQ(j["timeout"], 0) << entry.path();
+      EXPECT_GT(j["points"].get<int>(), 0) << entry.path();
+      EXPECT_EQ(j["reached"].get<int>() + j["collision"].get<int>(), j["points"].get<int>())
+          << entry.path() << ": " << r.out;
+      // The rows name the template, and hold the scene it made.
+      const std::vector<std::string> rows =
+          testing::QueryRows(db,
+                             "SELECT json_extract(params_json, '$.scene.template') || '|' || "
+                             "length(scene_sha256) FROM runs");
+      ASSERT_FALSE(rows.empty()) << entry.path();
+      for (const std::string& row : rows) EXPECT_EQ(row, stem + "|64") << entry.path();
+      ++templates;
+    } else {
+      EXPECT_GT(j["reached"].get<int>(), 0) << entry.path();
+    }
     ++configs;
   }
-  EXPECT_EQ(configs, 4);
+  EXPECT_EQ(configs, 9);
+  EXPECT_EQ(templates, 5);
 }
 
 TEST(SceneCli, OneSceneRunPrintsEveryRobot) {

@@ -38,7 +38,7 @@ inline void CheckConfig(const ExperimentConfig& c) {
   FUZZ_CHECK(c.run.tolerance > 0 && c.run.dt > 0 && c.run.max_points >= 1);
   FUZZ_CHECK(c.run.max_steps >= 0);
   FUZZ_NO_THROW("ResolvedJson().dump()", (void)c.ResolvedJson().dump());
-  if (c.has_instance) {
+  if (c.has_instance && c.instance.placed) {
     FUZZ_ONLY_INPUT_ERROR("BuildInstance", (void)BuildInstance(c.instance, c.run.dt));
   }
   // The scene (docs/scenes.md), its checks and the plugins' refusals: InputError or a problem.
