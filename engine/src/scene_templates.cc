@@ -139,7 +139,7 @@ SceneTemplateOutput TwoRooms(const SceneTemplateInput& in) {
   const double r = in.robot_radius;
   const Extent along_x = ExtentAt(in.payload, 0.0);
   const double room_w = OrDerived(in.numbers[0], 1.5 * (d + 2.0 * r));
-  const double room_h = OrDerived(in.numbers[1], 1.5 * (d + 2.0 * r));
+  const double room_h = OrDerived(in.numbers[1], 2.0 * (d + 2.0 * r));
   const double length = OrDerived(in.numbers[2], d);
   const double corridor = OrDerived(in.numbers[3], along_x.height() + 2.0 * r + 0.2 * d);
   if (!(corridor < room_h)) {
@@ -198,7 +198,8 @@ SceneTemplateOutput RandomPolygons(const SceneTemplateInput& in) {
                                   "; give smaller polygons or a larger field");
   }
   const Extent along_x = ExtentAt(in.payload, 0.0);
-  const double margin = 0.05 * d;
+  const double margin = 0.05 * d;  // from the bounds
+  const double clear = 0.25 * d;   // from the polygons
   SceneTemplateOutput out;
   out.bounds_min = Vec2::Zero();
   out.bounds_max = Vec2(width, height);
@@ -225,7 +226,7 @@ SceneTemplateOutput RandomPolygons(const SceneTemplateInput& in) {
       polygon.push_back(centre + radius * Vec2(std::cos(angle), std::sin(angle)));
     }
     const Scene probe = ProbeScene(in, polygon);
-    if (Clearance(probe, start, start) < margin || Clearance(probe, goal, goal) < margin) continue;
+    if (Clearance(probe, start, start) < clear || Clearance(probe, goal, goal) < clear) continue;
     out.obstacles.push_back(std::move(polygon));
   }
   if (static_cast<int64_t>(out.obstacles.size()) < count) {
@@ -350,7 +351,7 @@ const std::vector<SceneTemplate>& SceneTemplates() {
        {DoubleParam("room_width", 0.0, 0.0, kMax,
                     "two-rooms: each room's width (0: derived, 1.5 (diameter + 2 r))"),
         DoubleParam("room_height", 0.0, 0.0, kMax,
-                    "two-rooms: each room's height (0: derived, 1.5 (diameter + 2 r))"),
+                    "two-rooms: each room's height (0: derived, 2 (diameter + 2 r))"),
         DoubleParam("corridor_length", 0.0, 0.0, kMax,
                     "two-rooms: the corridor's length between the rooms (0: derived, the "
                     "diameter)"),

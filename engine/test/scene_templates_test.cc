@@ -290,7 +290,7 @@ TEST_F(SceneTemplatesTest, ASeedGivesTheSameSceneOnEveryRunAndEveryPlatform) {
   }
   // The hashes of two seeds, pinned: a change of the generators or of the RNG's use shows here.
   EXPECT_EQ(SceneSha256(Build(Config(Payloads()[0], "random-polygons", "seed = 7\n"))),
-            "8a72d7c8bbdc85f37cefaf97ddae128a2024af4104dbc8c307d7ae3f41a80fda");
+            "27f4943d2c44ede67bcf8977a5f8495e488f56815e7ba132cf26d9d65ef133f9");
   EXPECT_EQ(SceneSha256(Build(Config(Payloads()[0], "maze", "seed = 1\n"))),
             "92a766655338d179c88a8d9fb3a8867e992c606a7602aecaf3546b1598016eed");
 }
