@@ -17,8 +17,9 @@ namespace ladder {
 namespace {
 
 constexpr double kPi = 3.141592653589793238462643383279502884;
-// 2^53: the largest seed, every integer up to it a double holds exactly.
-constexpr long long kMaxSeed = 9007199254740992LL;
+// 2^53 - 1: the largest seed; a double holds every integer up to it exactly, and the next one
+// above (2^53) too, so that a seed beyond the range is refused.
+constexpr long long kMaxSeed = 9007199254740991LL;
 
 // The payload's extent, turned by theta: its attachment points' bounding box.
 struct Extent {

@@ -176,7 +176,8 @@ add_executable(keys_cli_test keys_cli_test.cc)
 target_link_libraries(keys_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(keys_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(keys_cli_test ladder ladder_plugin_alg2 ladder_plugin_ideal_spring)
+add_dependencies(keys_cli_test ladder ladder_plugin_alg2 ladder_plugin_ideal_spring
+                 ladder_plugin_goal_seeker)
 gtest_discover_tests(keys_cli_test)
 
 # Plugins as users built them against the ABI 1.3 SDK (tests/e2e/fixtures/abi_1_3/README.md): the

@@ -77,6 +77,68 @@ TEST(SceneCli, EveryShippedExampleSceneRuns) {
   EXPECT_EQ(templates, 5);
 }
 
+// A template's keys through the real CLI (docs/scenes.md, "The scene library"): set with --set,
+// swept by [sweep] and by --sweep, each point its own scene; refused out of range with exit code 2
+// and where the value came from.
+TEST(SceneCli, ATemplatesKeysAreSetAndSweptLikeAnyKey) {
+  const std::string corner = kSource + "/configs/scenes/corridor-corner.toml";
+  const CliResult one = Ladder({"run", corner, "--set", "scene.width_a=120", "--json"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const nlohmann::json j = nlohmann::json::parse(one.out);
+  EXPECT_EQ(j["params"]["scene"]["template"], "corridor-corner");
+  EXPECT_EQ(j["params"]["scene"]["width_a"], 120.0);
+  EXPECT_EQ(j["params"]["scene"]["length_a"], 0.0);  // derived, and in the params as given
+  EXPECT_TRUE(j["status"] == "collision" || j["status"] == "reached") << j["status"];
+  EXPECT_EQ(j["robots"].size(), 2u);
+
+  const CliResult bad = Ladder({"run", corner, "--set", "scene.width_a=0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.out, "");
+  EXPECT_EQ(bad.err.rfind("ladder: error: --set scene.width_a: scene.width_a = 0 is out of range; "
+                          "scene template 'corridor-corner' declares width_a (double, default "
+                          "100, range [1e-100, 1e+100])",
+                          0),
+            0u)
+      << bad.err;
+  const CliResult unknown = Ladder({"run", corner, "--set", "scene.template=hallway"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("the templates are: corridor-corner, doorway, two-rooms, "
+                             "random-polygons, maze"),
+            std::string::npos)
+      << unknown.err;
+
+  // [sweep] over scene.width_a: one scene (hash) a point, the key in each row's params_json.
+  const std::string dir = Dir("template-sweep");
+  const std::string text = testing::ReadWholeFile(corner);
+  const std::string config = testing::WriteTextFile(
+      dir, "corner.toml", text + "\n[sweep]\n\"scene.width_a\" = [60, 100, 140]\n");
+  const std::string db = (fs::path(dir) / "sweep.db").string();
+  const CliResult swept = Ladder({"run", config, "--db", db, "--quiet", "--json"});
+  ASSERT_EQ(swept.exit_code, 0) << swept.err;
+  EXPECT_EQ(nlohmann::json::parse(swept.out)["points"], 3);
+  EXPECT_EQ(testing::QueryRows(db,
+                               "SELECT json_extract(params_json, '$.scene.width_a'), "
+                               "count(DISTINCT scene_sha256) FROM runs GROUP BY 1 ORDER BY 1"),
+            (std::vector<std::string>{"60.0|1", "100.0|1", "140.0|1"}));
+  EXPECT_EQ(testing::QueryRows(db, "SELECT count(DISTINCT scene_sha256) FROM runs"),
+            std::vector<std::string>{"3"});
+  // --sweep, and a value out of range refused where its axis is.
+  const std::string db2 = (fs::path(dir) / "cli-sweep.db").string();
+  const CliResult cli = Ladder(
+      {"run", corner, "--db", db2, "--quiet", "--json", "--sweep", "scene.width_a=50:150:25"});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_EQ(nlohmann::json::parse(cli.out)["points"], 5);
+  const std::string out_of_range =
+      testing::WriteTextFile(dir, "bad.toml", text + "\n[sweep]\n\"scene.width_a\" = [100, -1]\n");
+  const CliResult refused = Ladder({"run", out_of_range, "--dry-run"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find(out_of_range + ":"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("scene.width_a = -1 is out of range; scene template "
+                             "'corridor-corner' declares width_a"),
+            std::string::npos)
+      << refused.err;
+}
+
 TEST(SceneCli, OneSceneRunPrintsEveryRobot) {
   const CliResult r = Ladder({"run", kSource + "/configs/scenes/triangle.toml", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
