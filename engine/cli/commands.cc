@@ -364,10 +364,14 @@ int RunRunCommand(const GlobalOptions& global, const RunOptions& options) {
                                 ParamSummary(config.controller_b->params));
       }
       row("world", std::string(config.world.plugin->name()) + ParamSummary(config.world.params));
-      if (result.scene && !config.has_instance) {
-        row("scene", std::to_string(result.scene->robot_count) + " robots, " +
-                         std::to_string(result.scene->obstacle_count) + " obstacle" +
-                         (result.scene->obstacle_count == 1 ? "" : "s"));
+      // A scene template places [instance]'s ladder: the point is a scene of its own.
+      if (result.scene && (!config.has_instance || config.scene.has_template())) {
+        row("scene",
+            std::to_string(result.scene->robot_count) + " robots, " +
+                std::to_string(result.scene->obstacle_count) + " obstacle" +
+                (result.scene->obstacle_count == 1 ? "" : "s") +
+                (config.scene.has_template() ? " (template " + config.scene.template_name + ")"
+                                             : std::string()));
       } else {
         row("instance", "L=" + FormatNumber(r.L) + " alpha_deg=" + FormatNumber(r.alpha_deg) +
                             " beta_deg=" + FormatNumber(r.beta_deg));
