@@ -224,7 +224,7 @@ SceneTemplateOutput RandomPolygons(const SceneTemplateInput& in) {
     std::vector<Vec2> polygon;
     for (int i = 0; i < sides; ++i) {
       const double angle = phase + (i + 0.1 + 0.8 * unit()) * 2.0 * kPi / sides;
-      polygon.push_back(centre + radius * Vec2(std::cos(angle), std::sin(angle)));
+      polygon.emplace_back(centre + radius * Vec2(std::cos(angle), std::sin(angle)));
     }
     const Scene probe = ProbeScene(in, polygon);
     if (Clearance(probe, start, start) < clear || Clearance(probe, goal, goal) < clear) continue;

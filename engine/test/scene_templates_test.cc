@@ -204,8 +204,10 @@ TEST_F(SceneTemplatesTest, TheCornersGeometryIsTheDocumentedOne) {
 // phi is that bound, at tan(phi) = (a / b)^(1/3); checked with the engine's collision test on the
 // built scene, without a planner.
 TEST_F(SceneTemplatesTest, TheCornerAgreesWithTheTheoremOfTheLongestSegmentThatTurnsIt) {
-  for (const auto& [a, b] : std::vector<std::pair<double, double>>{
+  for (const auto& widths : std::vector<std::pair<double, double>>{
            {100, 100}, {60, 140}, {150, 40}, {1, 1}, {30, 30.5}}) {
+    const double a = widths.first;
+    const double b = widths.second;
     const double bound = std::pow(std::pow(a, 2.0 / 3) + std::pow(b, 2.0 / 3), 1.5);
     const double critical = std::atan(std::cbrt(a / b));
     auto scene_of = [&](double l) {
