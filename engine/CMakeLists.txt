@@ -52,8 +52,10 @@ add_library(ladder_engine STATIC
   src/results_merge.cc
   src/results_query.cc
   src/results_store.cc
+  src/pose_query.cc
   src/scene_model.cc
   src/scene_geometry.cc
+  src/scene_templates.cc
   src/sha256.cc
   src/summary_json.cc
   src/simulation.cc

@@ -53,8 +53,14 @@ struct SceneSpec {
   std::string file;         ///< the scene file, as the config names it ("" for none)
   std::string file_sha256;  ///< its SHA-256 (hex) as read
   std::string location;     ///< "file:line:column" of [scene], for messages
+  /// scene.template (docs/scenes.md, "The scene library"): the template's name ("" for none) and
+  /// its keys' values in its declaration order (an int key's exact value in template_integers).
+  std::string template_name;
+  std::vector<double> template_numbers;
+  std::vector<int64_t> template_integers;
 
   bool has_payload() const { return !payload.empty(); }
+  bool has_template() const { return !template_name.empty(); }
 };
 
 /// The relative tolerance of the rigidity check of start and goal points: each point may be this
@@ -120,6 +126,16 @@ struct Collision {
   size_t part = 0;
   std::string with;
 };
+
+/// What FindCollision finds, without the text: the part (robot i < n, or the payload n) and the
+/// obstacle it meets (its index, or -1 for the workspace bounds). Allocates nothing.
+struct CollisionIndex {
+  size_t part = 0;
+  int64_t obstacle = -1;
+};
+std::optional<CollisionIndex> FindCollisionIndex(const Scene& scene,
+                                                 const std::vector<Vec2>& positions,
+                                                 const std::vector<Vec2>& attachment);
 
 /// The first part of the state (robots in order, then the payload) that overlaps an obstacle's
 /// interior or leaves the bounds by more than the scene's contact tolerance: a robot disc of radius
