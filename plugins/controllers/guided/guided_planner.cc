@@ -108,12 +108,12 @@ class Search {
     const std::vector<uint64_t> start_nodes = NodesNear(start_);
     if (start_nodes.empty()) {
       plan.message = "no lattice node near the start keeps the clearance margin " +
-                     Number(options_.margin) + " (lower guided.margin or guided.grid_step)";
+                     Number(options_.margin) + " (lower controller.margin or controller.grid_step)";
       return plan;
     }
     if (goal_nodes_.empty()) {
       plan.message = "no lattice node near the goal keeps the clearance margin " +
-                     Number(options_.margin) + " (lower guided.margin or guided.grid_step)";
+                     Number(options_.margin) + " (lower controller.margin or controller.grid_step)";
       return plan;
     }
     while (!open.empty()) {
@@ -134,8 +134,8 @@ class Search {
       ++expanded_;
       if (expanded_ > options_.max_nodes) {
         plan.message = "the search expanded " + std::to_string(options_.max_nodes) +
-                       " lattice nodes (guided.max_nodes) without reaching the goal; raise "
-                       "guided.max_nodes or guided.grid_step";
+                       " lattice nodes (controller.max_nodes) without reaching the goal; raise "
+                       "controller.max_nodes or controller.grid_step";
         plan.expanded = expanded_;
         return plan;
       }
@@ -147,8 +147,8 @@ class Search {
                    " angles) keeps the clearance margin " + Number(options_.margin) +
                    " (every one of " + std::to_string(expanded_) +
                    " reachable nodes was expanded); the goal is walled off, or the passages are "
-                   "narrower than the lattice and the margin allow (lower guided.margin or "
-                   "guided.grid_step)";
+                   "narrower than the lattice and the margin allow (lower controller.margin or "
+                   "controller.grid_step)";
     return plan;
   }
 

@@ -1,7 +1,7 @@
 // The guided controller in whole runs of the real `ladder` CLI (configs/scenes/guided): the ladder
 // round a corridor corner, where goal_seeker collides, and three unequal robots carrying a
-// triangle through the gap of a wall. They need a host that fills the pose query (ABI 1.7); until
-// the host does, each test skips, saying so.
+// triangle through the gap of a wall, and the scene library's corner. They need a host that fills
+// the pose query (ABI 1.7); on one that fills none, each test skips, saying so.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -54,6 +54,20 @@ TEST(GuidedCli, LadderRoundTheCornerReachesWhereGoalSeekerCollides) {
   EXPECT_GT(g["clearance"].get<double>(), 0.0);
   EXPECT_LT(g["steps"].get<int>(), 5000);
   const nlohmann::json s = RunLadder(kCorner, {"--set", "controller.plugin=goal_seeker"});
+  EXPECT_EQ(s["status"], "collision") << s.dump();
+}
+
+// The scene library's corner (configs/scenes/corridor-corner.toml, [scene] template =
+// "corridor-corner", widths 100/100) with robots of radius 5: the same outcome.
+TEST(GuidedCli, TheSceneLibrarysCornerTemplateToo) {
+  const std::string config = kSource + "/configs/scenes/corridor-corner.toml";
+  const nlohmann::json g =
+      RunLadder(config, {"--set", "instance.robot_radius=5", "--set", "controller.plugin=guided"});
+  SKIP_WITHOUT_POSE_QUERY(g);
+  EXPECT_EQ(g["status"], "reached") << g.dump();
+  EXPECT_GT(g["clearance"].get<double>(), 0.0);
+  const nlohmann::json s = RunLadder(config, {"--set", "instance.robot_radius=5"});
+  EXPECT_EQ(s["controller"], "goal_seeker");
   EXPECT_EQ(s["status"], "collision") << s.dump();
 }
 

@@ -309,7 +309,7 @@ TEST(GuidedPlanner, NodeCapFailsClearly) {
   const Plan plan = PlanOf(s, o);
   EXPECT_FALSE(plan.found);
   EXPECT_GT(plan.expanded, 50);
-  EXPECT_NE(plan.message.find("guided.max_nodes"), std::string::npos) << plan.message;
+  EXPECT_NE(plan.message.find("controller.max_nodes"), std::string::npos) << plan.message;
 }
 
 // ---- The controller class, fed C structs as a host of ABI 1.7 fills them, the pose query
