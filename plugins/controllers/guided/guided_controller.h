@@ -48,58 +48,54 @@ class GuidedController {
         spring_gain_(params.Double("spring_gain")) {}
 
   Vec2 Compute(const SceneObservation& o) {
-    if (!planned_) Prepare(o.scene());
-    const size_t self = o.self();
-    const CentredPose now = FromHostPose(centroid_, o.payload());
-    const double ell = carrier_.reference_length;
-    double fastest = 0.0;
-    for (double v : carrier_.max_speed) fastest = std::max(fastest, v);
-    progress_ =
-        path_.Project(now, progress_, 2.0 * look_ahead_ * ell + 2.0 * fastest * o.scene().dt());
-    const CentredPose target = path_.Ahead(progress_, look_ahead_ * ell);
-    // The rigid motion from now to target: every attachment point's velocity is the centre's
-    // translation plus the rotation term, scaled so that all arrive together, the slowest robot
-    // (in time) at its max speed, and none in less than one step.
-    const Vec2 shift = target.centre - now.centre;
-    const double turn = WrapAngle(target.theta - now.theta);
-    double tau = o.scene().dt();
-    Vec2 own = Vec2::Zero();
-    for (size_t i = 0; i < carrier_.attachment.size(); ++i) {
-      const Vec2 arm = PointAt(arms_, now, i) - now.centre;
-      const Vec2 u = shift + turn * Vec2(-arm.y(), arm.x());
-      tau = std::max(tau, u.norm() / carrier_.max_speed[i]);
-      if (i == self) own = u;
+    if (!planned_) {
+      const SceneView scene = o.scene();
+      SceneFacts facts;
+      for (size_t i = 0; i < scene.robot_count(); ++i) {
+        facts.carrier.attachment.push_back(scene.attachment(i));
+        facts.carrier.max_speed.push_back(scene.robot(i).max_speed);
+        facts.carrier.radius.push_back(scene.robot(i).radius);
+      }
+      facts.carrier.reference_length = scene.reference_length();
+      facts.start = scene.start_pose();
+      facts.goal = scene.goal_pose();
+      facts.free_plane = scene.obstacle_count() == 0 && !scene.has_bounds();
+      facts.box = SearchBox(scene);
+      facts.dt = scene.dt();
+      if (scene.has_pose_query()) {
+        const PoseGeometry geometry{
+            [&scene](const Pose& p) { return scene.PoseCollision(p).has_value(); },
+            [&scene](const Pose& p) { return scene.PoseClearance(p); }};
+        Prepare(facts, &geometry);
+      } else {
+        Prepare(facts, nullptr);
+      }
     }
-    Vec2 command = own / tau + spring_gain_ * o.spring();
-    const double v = carrier_.max_speed[self];
-    const double speed = command.norm();
-    if (speed > v) command *= v / speed;
-    return command;
+    return Follow(o.self(), o.payload(), o.spring());
   }
 
-  /// The plan every robot computes at its first step (for tests).
-  const Plan& plan() const { return plan_; }
-  const GuidedPath& path() const { return path_; }
+  /// What the plan is made of: the scene as every robot knows it.
+  struct SceneFacts {
+    Carrier carrier;
+    Pose start, goal;
+    bool free_plane = true;  ///< neither obstacles nor bounds
+    Box box;                 ///< the search box (SearchBox)
+    double dt = 1.0;
+  };
 
- private:
-  void Prepare(const SceneView& scene) {
-    const size_t n = scene.robot_count();
-    carrier_.attachment.clear();
-    carrier_.max_speed.clear();
-    carrier_.radius.clear();
-    for (size_t i = 0; i < n; ++i) {
-      carrier_.attachment.push_back(scene.attachment(i));
-      carrier_.max_speed.push_back(scene.robot(i).max_speed);
-      carrier_.radius.push_back(scene.robot(i).radius);
-    }
-    carrier_.reference_length = scene.reference_length();
+  /// The first step's plan, from the scene's start pose; `geometry` is the host's pose query, or
+  /// null when the host answers none. @throws std::runtime_error when the scene has obstacles or
+  /// bounds and there is no pose query, or when no path is found.
+  void Prepare(const SceneFacts& facts, const PoseGeometry* geometry) {
+    carrier_ = facts.carrier;
+    dt_ = facts.dt;
     centroid_ = Centroid(carrier_);
     arms_.clear();
     for (const Vec2& q : carrier_.attachment) arms_.emplace_back(q - centroid_);
-    if (scene.obstacle_count() == 0 && !scene.has_bounds()) {
-      plan_ = StraightPlan(carrier_, scene.start_pose(), scene.goal_pose());
+    if (facts.free_plane) {
+      plan_ = StraightPlan(carrier_, facts.start, facts.goal);
     } else {
-      if (!scene.has_pose_query()) {
+      if (geometry == nullptr) {
         throw std::runtime_error(
             "controller 'guided' plans round the scene's obstacles and bounds with the host's "
             "pose query, which needs a ladder of plugin ABI 1.7 or later that fills it; this host "
@@ -111,21 +107,53 @@ class GuidedController {
       options.angles = angles_;
       options.margin = margin_ * ell;
       options.max_nodes = max_nodes_;
-      const Box box = SearchBox(scene);
       // A scene far larger than the payload: at most 1000 lattice steps along either side.
-      const Vec2 size = box.max - box.min;
+      const Vec2 size = facts.box.max - facts.box.min;
       options.grid_step = std::max(options.grid_step, std::max(size.x(), size.y()) / 1000.0);
-      PoseGeometry geometry{[&scene](const Pose& p) { return scene.PoseCollision(p).has_value(); },
-                            [&scene](const Pose& p) { return scene.PoseClearance(p); }};
-      plan_ = PlanPath(carrier_, geometry, options, box, scene.start_pose(), scene.goal_pose());
-      if (!plan_.found)
+      plan_ = PlanPath(carrier_, *geometry, options, facts.box, facts.start, facts.goal);
+      if (!plan_.found) {
         throw std::runtime_error("controller 'guided' found no path: " + plan_.message);
+      }
     }
     path_ = GuidedPath(carrier_, plan_.waypoints);
     progress_ = 0;
     planned_ = true;
   }
 
+  /// One step of robot `self` after Prepare: the payload at `payload`, its own spring `spring`.
+  Vec2 Follow(size_t self, const Pose& payload, const Vec2& spring) {
+    const CentredPose now = FromHostPose(centroid_, payload);
+    const double ell = carrier_.reference_length;
+    double fastest = 0.0;
+    for (double v : carrier_.max_speed) fastest = std::max(fastest, v);
+    progress_ = path_.Project(now, progress_, 2.0 * look_ahead_ * ell + 2.0 * fastest * dt_);
+    const CentredPose target = path_.Ahead(progress_, look_ahead_ * ell);
+    // The rigid motion from now to target: every attachment point's velocity is the centre's
+    // translation plus the rotation term, scaled so that all arrive together, the slowest robot
+    // (in time) at its max speed, and none in less than one step.
+    const Vec2 shift = target.centre - now.centre;
+    const double turn = WrapAngle(target.theta - now.theta);
+    double tau = dt_;
+    Vec2 own = Vec2::Zero();
+    for (size_t i = 0; i < carrier_.attachment.size(); ++i) {
+      const Vec2 arm = PointAt(arms_, now, i) - now.centre;
+      const Vec2 u = shift + turn * Vec2(-arm.y(), arm.x());
+      tau = std::max(tau, u.norm() / carrier_.max_speed[i]);
+      if (i == self) own = u;
+    }
+    Vec2 command = own / tau + spring_gain_ * spring;
+    const double v = carrier_.max_speed[self];
+    const double speed = command.norm();
+    if (speed > v) command *= v / speed;
+    return command;
+  }
+
+  bool planned() const { return planned_; }
+  /// The plan every robot computes at its first step (for tests).
+  const Plan& plan() const { return plan_; }
+  const GuidedPath& path() const { return path_; }
+
+ private:
   double grid_step_;
   int angles_;
   double margin_;
@@ -135,6 +163,7 @@ class GuidedController {
 
   bool planned_ = false;
   Carrier carrier_;
+  double dt_ = 1.0;
   Vec2 centroid_ = Vec2::Zero();
   std::vector<Vec2> arms_;
   Plan plan_;

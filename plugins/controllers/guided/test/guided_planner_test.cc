@@ -312,96 +312,35 @@ TEST(GuidedPlanner, NodeCapFailsClearly) {
   EXPECT_NE(plan.message.find("controller.max_nodes"), std::string::npos) << plan.message;
 }
 
-// ---- The controller class, fed C structs as a host of ABI 1.7 fills them, the pose query
-// answered by the fake geometry.
+// ---- The controller class, given the scene as a host's view gives it and the fake geometry as
+// its pose query.
 
 struct FakeHost {
-  explicit FakeHost(const FakeScene& s, bool pose_query = true) : scene(s) {
-    const size_t n = s.carrier.attachment.size();
-    for (size_t i = 0; i < n; ++i) {
-      attachment.push_back(ToC(s.carrier.attachment[i]));
-      robots.push_back(ladder_robot_spec{s.carrier.max_speed[i], HUGE_VAL, s.carrier.radius[i]});
-      start.push_back(ToC(Place(s.start, s.carrier.attachment[i])));
-      goal.push_back(ToC(Place(s.goal, s.carrier.attachment[i])));
-    }
-    for (const auto& o : s.obstacles) {
-      std::vector<ladder_vec2> v;
-      v.reserve(o.size());
-      for (const Vec2& p : o) v.push_back(ToC(p));
-      vertices.push_back(v);
-    }
-    for (const auto& v : vertices) {
-      polygons.push_back(ladder_polygon{v.data(), static_cast<uint32_t>(v.size())});
-    }
-    c.struct_size = sizeof(ladder_scene);
-    c.robot_count = static_cast<uint32_t>(n);
-    c.attachment = attachment.data();
-    c.robots = robots.data();
-    c.start = start.data();
-    c.goal = goal.data();
-    c.start_pose = ToC(s.start);
-    c.goal_pose = ToC(s.goal);
-    c.reference_length = s.carrier.reference_length;
-    c.obstacles = polygons.empty() ? nullptr : polygons.data();
-    c.obstacle_count = static_cast<uint32_t>(polygons.size());
-    c.has_bounds = s.has_bounds ? 1 : 0;
-    c.bounds_min = ToC(s.bounds.min);
-    c.bounds_max = ToC(s.bounds.max);
-    c.dt = 1.0;
-    query.context = nullptr;
-    query.distance = [](void*, ladder_vec2) { return HUGE_VAL; };
-    query.ray = [](void*, ladder_vec2, ladder_vec2, double max) { return max; };
-    poses.struct_size = sizeof(ladder_pose_query);
-    poses.context = const_cast<FakeScene*>(&scene);
-    poses.collision = [](void* ctx, ladder_pose p) -> int32_t {
-      return static_cast<FakeScene*>(ctx)->Collides(FromC(p)) ? 0 : -1;
-    };
-    poses.clearance = [](void* ctx, ladder_pose p) {
-      return static_cast<FakeScene*>(ctx)->Clearance(FromC(p));
-    };
-    has_pose_query = pose_query;
+  explicit FakeHost(const FakeScene& s, bool pose_query = true)
+      : scene(s), geometry(s.Geometry()), has_pose_query(pose_query) {
+    facts.carrier = s.carrier;
+    facts.start = s.start;
+    facts.goal = s.goal;
+    facts.free_plane = s.obstacles.empty() && !s.has_bounds;
+    facts.box = s.bounds;
+    facts.dt = 1.0;
   }
 
-  // Robot `self`'s observation with the robots at `positions` (the payload their rigid fit).
-  Vec2 Compute(GuidedController& controller, size_t self, const std::vector<Vec2>& positions,
-               int64_t step) {
-    const size_t n = positions.size();
+  // Robot `self`'s command with the robots at `positions` (the payload their rigid fit), as
+  // GuidedController::Compute makes it from a host's observation.
+  Vec2 Compute(GuidedController& controller, size_t self, const std::vector<Vec2>& positions) {
+    if (!controller.planned()) controller.Prepare(facts, has_pose_query ? &geometry : nullptr);
     const Pose payload = RigidFit(
-        n, [&](size_t i) { return scene.carrier.attachment[i]; },
+        positions.size(), [&](size_t i) { return scene.carrier.attachment[i]; },
         [&](size_t i) { return positions[i]; });
-    std::vector<ladder_vec2> pos, att;
-    for (size_t i = 0; i < n; ++i) {
-      pos.push_back(ToC(positions[i]));
-      att.push_back(ToC(Place(payload, scene.carrier.attachment[i])));
-    }
-    ladder_scene_observation o{};
-    o.struct_size =
-        has_pose_query ? sizeof(ladder_scene_observation) : LADDER_SCENE_OBSERVATION_SIZE_V1_4;
-    o.self = static_cast<uint32_t>(self);
-    o.robot_count = static_cast<uint32_t>(n);
-    o.step = step;
-    o.position = pos.data();
-    o.attachment = att.data();
-    o.goal = goal.data();
-    o.robots = robots.data();
-    o.spring = ToC(ToVec2(att[self]) - positions[self]);
-    o.force = ladder_vec2{0, 0};
-    o.payload = ToC(payload);
-    o.scene = &c;
-    o.query = &query;
-    o.pose_query = has_pose_query ? &poses : nullptr;
-    return controller.Compute(SceneObservation(o));
+    const Vec2 spring = Place(payload, scene.carrier.attachment[self]) - positions[self];
+    return controller.Follow(self, payload, spring);
   }
 
   const FakeScene& scene;
-  std::vector<ladder_vec2> attachment, start, goal;
-  std::vector<ladder_robot_spec> robots;
-  std::vector<std::vector<ladder_vec2>> vertices;
-  std::vector<ladder_polygon> polygons;
-  ladder_scene c{};
-  ladder_scene_query query{};
-  ladder_pose_query poses{};
-  bool has_pose_query = true;
+  PoseGeometry geometry;
+  bool has_pose_query;
+  GuidedController::SceneFacts facts;
 };
 
 std::vector<double> Defaults() {
@@ -434,7 +373,7 @@ TEST(GuidedController, EveryRobotPlansTheSamePathWhateverItsIndexAndState) {
     if (self == 2) {
       for (Vec2& p : at) p += Vec2(3, -2);
     }
-    host.Compute(c, self, at, self == 2 ? 7 : 0);
+    host.Compute(c, self, at);
     plans.push_back(c.plan());
   }
   ASSERT_TRUE(plans[0].found);
@@ -473,7 +412,7 @@ Outcome Simulate(const FakeScene& s, FakeHost& host, int max_steps) {
     std::vector<Vec2> w(n);
     double f = 1.0;
     for (size_t i = 0; i < n; ++i) {
-      const Vec2 u = host.Compute(robots[i], i, at, t);
+      const Vec2 u = host.Compute(robots[i], i, at);
       EXPECT_LE(u.norm(), s.carrier.max_speed[i] * (1 + 1e-12));
       const Vec2 x = Place(fit, s.carrier.attachment[i]) - at[i];
       w[i] = u + 10.0 * x / s.carrier.reference_length;
@@ -520,7 +459,7 @@ TEST(GuidedController, InTheEmptyPlaneGoesStraightWithoutAPoseQuery) {
   FakeHost host(s, /*pose_query=*/false);
   GuidedController c = MakeController();
   // A pure translation: both robots head straight along +x at full speed, as goal_seeker does.
-  const Vec2 u = host.Compute(c, 0, StartPositions(s), 0);
+  const Vec2 u = host.Compute(c, 0, StartPositions(s));
   EXPECT_NEAR(u.x(), 1.0, 1e-12);
   EXPECT_NEAR(u.y(), 0.0, 1e-12);
   EXPECT_TRUE(c.plan().straight);
@@ -540,7 +479,7 @@ TEST(GuidedController, WithoutThePoseQueryRefusesASceneWithObstacles) {
   FakeHost host(s, /*pose_query=*/false);
   GuidedController c = MakeController();
   try {
-    host.Compute(c, 0, StartPositions(s), 0);
+    host.Compute(c, 0, StartPositions(s));
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("ABI 1.7"), std::string::npos) << e.what();
@@ -553,7 +492,7 @@ TEST(GuidedController, WalledOffGoalIsAnError) {
   FakeHost host(s);
   GuidedController c = MakeController();
   try {
-    host.Compute(c, 0, StartPositions(s), 0);
+    host.Compute(c, 0, StartPositions(s));
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("found no path"), std::string::npos) << e.what();
