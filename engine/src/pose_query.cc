@@ -18,8 +18,12 @@ PoseQuery::PoseQuery(const Scene& scene) : scene_(scene), placed_(scene.robot_co
 }
 
 void PoseQuery::Place(const Pose& pose) {
-  for (size_t i = 0; i < placed_.size(); ++i)
-    placed_[i] = ladder::Place(pose, scene_.attachment[i]);
+  // ladder::Place's arithmetic, the cosine and sine once for every point.
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (size_t i = 0; i < placed_.size(); ++i) {
+    const Vec2& q = scene_.attachment[i];
+    placed_[i] = pose.position + Vec2(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+  }
 }
 
 std::optional<size_t> PoseQuery::Collision(const Pose& pose) {

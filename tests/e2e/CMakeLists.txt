@@ -284,3 +284,10 @@ target_compile_definitions(obstacles_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:
 add_dependencies(obstacles_cli_test ladder ladder_plugin_goal_seeker ladder_plugin_ideal_spring
                  ladder_plugin_ompl_planner ladder_plugin_collocation)
 gtest_discover_tests(obstacles_cli_test PROPERTIES TIMEOUT 300)
+
+# The ladder-round-a-corner theorem against ompl_planner on a small grid of widths and lengths
+# (docs/obstacles.md, "The theory check"); the full grid is scripts/corner-theory --grid full.
+add_test(NAME theory.corner
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/corner-theory --grid small
+                 --ladder $<TARGET_FILE:ladder>)
+set_tests_properties(theory.corner PROPERTIES TIMEOUT 900)

@@ -86,17 +86,24 @@ struct Carry {
   double Clearance(const Pose& centred) const {
     return problem->clearance(frame.ToProblem(centred));
   }
+  // max_i |P_i(b) - P_i(a)| / v_i, with P_i(b) - P_i(a) = dx + (R(b) - R(a)) q_i: one cosine
+  // and sine per pose, whatever the robots.
   double Chord(const Pose& a, const Pose& b) const {
+    const double ca = std::cos(a.theta), sa = std::sin(a.theta);
+    const double cb = std::cos(b.theta), sb = std::sin(b.theta);
+    const double dc = cb - ca, ds = sb - sa;
+    const Vec2 dx = b.position - a.position;
     double worst = 0.0;
     for (size_t i = 0; i < frame.body.size(); ++i) {
-      const Vec2 d = Place(b, frame.body[i]) - Place(a, frame.body[i]);
+      const Vec2& q = frame.body[i];
+      const Vec2 d = dx + Vec2(dc * q.x() - ds * q.y(), ds * q.x() + dc * q.y());
       worst = std::max(worst, d.norm() / problem->speed[i]);
     }
     return worst;
   }
-  // max_i |dP_i/du| / v_i on the straight step from a to b (u in [0, 1]) at pose `at`.
-  double Rate(const Vec2& dx, double dtheta, double theta) const {
-    const double c = std::cos(theta), s = std::sin(theta);
+  // max_i |dP_i/du| / v_i on the straight step (dx, dtheta) where the payload's angle has cosine c
+  // and sine s.
+  double Rate(const Vec2& dx, double dtheta, double c, double s) const {
     double worst = 0.0;
     for (size_t i = 0; i < frame.body.size(); ++i) {
       const Vec2& q = frame.body[i];
@@ -106,14 +113,20 @@ struct Carry {
     return worst;
   }
   // RRT*'s cost of a step: the midpoint rule for the integral of max_i |dP_i/du| / v_i, with a
-  // point per 0.05 rad of turn.
+  // point per 0.25 rad of turn, the angles' cosines and sines by rotation from the first.
   double StepCost(const Pose& a, const Pose& b) const {
     const Vec2 dx = b.position - a.position;
     const double dtheta = Turn(a.theta, b.theta);
-    const int points = 1 + static_cast<int>(std::ceil(std::abs(dtheta) / 0.05));
+    const int points = 1 + static_cast<int>(std::abs(dtheta) / 0.25);
+    const double h = dtheta / points;
+    double c = std::cos(a.theta + 0.5 * h), s = std::sin(a.theta + 0.5 * h);
+    const double ch = std::cos(h), sh = std::sin(h);
     double sum = 0.0;
     for (int k = 0; k < points; ++k) {
-      sum += Rate(dx, dtheta, a.theta + (k + 0.5) / points * dtheta);
+      sum += Rate(dx, dtheta, c, s);
+      const double next_c = c * ch - s * sh;
+      s = s * ch + c * sh;
+      c = next_c;
     }
     return sum / points;
   }

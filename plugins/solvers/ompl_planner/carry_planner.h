@@ -28,15 +28,15 @@ struct Problem {
 };
 
 struct Options {
-  int64_t max_iterations =
-      100000;                ///< RRT*'s iterations: the budget that makes a plan reproducible
-  double max_seconds = 2.0;  ///< the wall-clock guard on top of it
-  uint64_t seed = 1;         ///< seeds every random draw of the plan
-  double resolution = 1e-3;  ///< of l_ref: the finest step of a motion's collision check
-  double range = 0.2;        ///< of l_ref: the longest edge RRT* adds, in the slowest robot's
-                             ///< time to move that far
-  double goal_bias = 0.05;   ///< RRT*'s share of samples drawn at the goal
-  bool shortcut = true;      ///< shorten the found path by direct connections between poses
+  /// RRT*'s iterations: the budget that makes a plan reproducible.
+  int64_t max_iterations = 20000;
+  double max_seconds = 10.0;  ///< the wall-clock guard on top of it
+  uint64_t seed = 1;          ///< seeds every random draw of the plan
+  double resolution = 1e-3;   ///< of l_ref: the finest step of a motion's collision check
+  double range = 0.2;         ///< of l_ref: the longest edge RRT* adds, in the slowest robot's
+                              ///< time to move that far
+  double goal_bias = 0.05;    ///< RRT*'s share of samples drawn at the goal
+  bool shortcut = true;       ///< shorten the found path by direct connections between poses
 };
 
 enum class Status { kSolved, kApproximate, kNone };
