@@ -9,6 +9,7 @@
 
 #include "instance.h"
 #include "plugin_harness.h"
+#include "pose_query.h"
 #include "scene_model.h"
 #include "simulation.h"
 
@@ -92,6 +93,43 @@ TEST(HotLoop, ASceneRunsCollisionChecksAllocateNothingPerStep) {
   const long long_run = AllocationsOfSceneRun(registry, 3000);
   EXPECT_EQ(short_run, long_run);
   EXPECT_GE(short_run, 1);
+}
+
+// The host's whole-pose queries (ABI 1.7), which a planner calls hundreds of thousands of times a
+// plan, allocate nothing: colliding poses (whose part the run loop's check names in text) and free
+// ones, checked and measured, 10 times or 10000 times, make the same number of allocations.
+long AllocationsOfPoseQueries(int count) {
+  SceneSpec spec;
+  spec.given = true;
+  spec.payload = {Vec2(0, 0), Vec2(100, 0), Vec2(50, 80)};
+  spec.has_start_pose = spec.has_goal_pose = true;
+  spec.start_pose = Pose{Vec2(0, 0), 0.0};
+  spec.goal_pose = Pose{Vec2(400, 0), 0.3};
+  spec.obstacles = {{Vec2(150, 150), Vec2(250, 150), Vec2(200, 220)}};
+  spec.has_bounds = true;
+  spec.bounds_min = Vec2(-300, -300);
+  spec.bounds_max = Vec2(800, 400);
+  const Scene scene = BuildScene(spec, nullptr, 1.0);
+  const long before = g_allocations.load();
+  PoseQuery query(scene);
+  const ladder_pose_query* c = query.c();
+  double sum = 0.0;
+  int colliding = 0;
+  for (int k = 0; k < count; ++k) {
+    // Along a line through the obstacle and out of the bounds.
+    const ladder_pose pose{-400.0 + 1200.0 * k / count, 120.0, 0.001 * k};
+    colliding += c->collision(c->context, pose) >= 0 ? 1 : 0;
+    sum += c->clearance(c->context, pose);
+  }
+  const long after = g_allocations.load();
+  EXPECT_GT(colliding, count / 10);
+  EXPECT_LT(colliding, count);
+  EXPECT_TRUE(std::isfinite(sum));
+  return after - before;
+}
+
+TEST(HotLoop, PoseQueriesAllocateNothingPerQuery) {
+  EXPECT_EQ(AllocationsOfPoseQueries(10), AllocationsOfPoseQueries(10000));
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ struct Frame {
     for (const Vec2& p : q) centroid += p;
     centroid /= static_cast<double>(q.size());
     for (const Vec2& p : q) {
-      body.push_back(p - centroid);
+      body.emplace_back(p - centroid);
       reach = std::max(reach, body.back().norm());
     }
   }
