@@ -82,7 +82,7 @@ TEST(ObstaclesCli, ALadderBelowTheBoundIsCarriedRoundTheCornerFreeAndWithinItsSp
   EXPECT_EQ(j["message"].get<std::string>().rfind("solved: RRT*", 0), 0U) << j["message"];
   EXPECT_EQ(j["robot_count"], 2);
   EXPECT_EQ(j["obstacle_count"], 1);
-  EXPECT_EQ(j["iterations"], 20000);  // the default budget
+  EXPECT_EQ(j["iterations"], 8000);  // the default budget
   const double time = j["optimal_time"].get<double>();
   EXPECT_GE(time, j["lower_bound"].get<double>());
   const Json& samples = j["trajectory"];

@@ -29,7 +29,7 @@ struct Problem {
 
 struct Options {
   /// RRT*'s iterations: the budget that makes a plan reproducible.
-  int64_t max_iterations = 20000;
+  int64_t max_iterations = 8000;
   double max_seconds = 10.0;  ///< the wall-clock guard on top of it
   uint64_t seed = 1;          ///< seeds every random draw of the plan
   double resolution = 1e-3;   ///< of l_ref: the finest step of a motion's collision check
