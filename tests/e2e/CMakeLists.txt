@@ -280,9 +280,11 @@ gtest_discover_tests(slurm_cluster_test TEST_PREFIX "slurm." PROPERTIES TIMEOUT 
 add_executable(obstacles_cli_test obstacles_cli_test.cc)
 target_link_libraries(obstacles_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
                       SQLite::SQLite3)
-target_compile_definitions(obstacles_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>")
+target_compile_definitions(obstacles_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:ladder>"
+                           LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(obstacles_cli_test ladder ladder_plugin_goal_seeker ladder_plugin_ideal_spring
-                 ladder_plugin_ompl_planner ladder_plugin_collocation)
+                 ladder_plugin_ompl_planner ladder_plugin_collocation ladder_plugin_alg1
+                 ladder_plugin_alg2 ladder_plugin_alg3)
 gtest_discover_tests(obstacles_cli_test PROPERTIES TIMEOUT 300)
 
 # The ladder-round-a-corner theorem against ompl_planner on a small grid of widths and lengths

@@ -4,6 +4,7 @@
 // threads of a sweep; and the solve command's errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -196,6 +197,53 @@ TEST(ObstaclesCli, SolvingAConfigRefusesInstanceFlagsSweepsAndAMissingSolver) {
   r = Ladder({"solve", config, "--set", "solver.max_iterations=0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("max_iterations"), std::string::npos) << r.err;
+}
+
+// The paper's controllers run among obstacles with their laws unchanged (they ignore the map): on
+// the scene library's corner each meets the wall, and the run says so; an obstacle that no run
+// comes near changes none of their numbers beyond rounding (the run then goes through the scene
+// functions, the obstacle-free one through the paper's).
+TEST(ObstaclesCli, ThePapersControllersRunAmongObstaclesAndTheirCollisionsAreMeasured) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-algs");
+  const std::string free_config = Write(dir, "free.toml",
+                                        "name = \"free\"\n[world]\nplugin = \"ideal_spring\"\n"
+                                        "[controller]\nplugin = \"alg2\"\n"
+                                        "[instance]\nL = 400\nalpha_deg = 45\n");
+  const std::string far_config =
+      Write(dir, "far.toml",
+            "name = \"far\"\n[world]\nplugin = \"ideal_spring\"\n[controller]\nplugin = "
+            "\"alg2\"\n[instance]\nL = 400\nalpha_deg = 45\n[scene]\nobstacles = "
+            "[[[5000, 5000], [5100, 5000], [5050, 5100]]]\n");
+  for (const char* controller : {"alg1", "alg2", "alg3"}) {
+    SCOPED_TRACE(controller);
+    const std::string set = std::string("controller.plugin=") + controller;
+    const CliResult corner =
+        Ladder({"run", std::string(LADDER_SOURCE_DIR) + "/configs/scenes/corridor-corner.toml",
+                "--set", set, "--set", "solver.max_iterations=200", "--json"});
+    ASSERT_EQ(corner.exit_code, 0) << corner.err;
+    const Json c = Json::parse(corner.out);
+    EXPECT_EQ(c["status"], "collision") << corner.out;
+    EXPECT_NE(c["error"].get<std::string>().find("met obstacle 0"), std::string::npos)
+        << corner.out;
+
+    const CliResult free = Ladder({"run", free_config, "--set", set, "--json"});
+    const CliResult far = Ladder({"run", far_config, "--set", set, "--json"});
+    ASSERT_EQ(free.exit_code, 0) << free.err;
+    ASSERT_EQ(far.exit_code, 0) << far.err;
+    const Json a = Json::parse(free.out), b = Json::parse(far.out);
+    EXPECT_EQ(a["status"], "reached");
+    // The scene functions place the payload by the rigid fit of its points (docs/model.md §10),
+    // the paper's world by its own law: the same motion, to rounding.
+    EXPECT_EQ(a["status"], b["status"]);
+    EXPECT_EQ(a["steps"], b["steps"]);
+    for (const char* key : {"max_sigma", "mean_sigma", "path_length_a", "path_length_b",
+                            "final_error_a", "final_error_b"}) {
+      const double x = a[key].get<double>(), y = b[key].get<double>();
+      EXPECT_NEAR(x, y, 1e-12 * std::max(1.0, std::abs(x))) << key;
+    }
+    EXPECT_TRUE(!a.contains("clearance") || a.at("clearance").is_null());
+    EXPECT_GT(b["clearance"].get<double>(), 4000.0);
+  }
 }
 
 }  // namespace

@@ -15,7 +15,9 @@ class Alg1Controller {
       "s", 3.0, 0.0, 100.0, "exponent of the slow-down (d_R/d_Q)^s of the robot nearer its goal")};
 
   // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
-  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+  // Among obstacles too: the law ignores them, as the paper's does, so that its collisions are
+  // measured (docs/obstacles.md).
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit Alg1Controller(const ParamValues& params) : slow_down_(params.Double("s")) {}
 

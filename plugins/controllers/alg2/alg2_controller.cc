@@ -34,7 +34,9 @@ class Alg2Controller {
                   "rotation gain: |r_R| = c * |remaining rotation in radians| (speed units)")};
 
   // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
-  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+  // Among obstacles too: the law ignores them, as the paper's does, so that its collisions are
+  // measured (docs/obstacles.md).
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit Alg2Controller(const ParamValues& params)
       : slow_down_(params.Double("s")), c_(params.Double("c")) {}

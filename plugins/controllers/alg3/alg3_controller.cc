@@ -88,8 +88,9 @@ class Alg3Controller {
         c_(params.Double("c")) {}
 
   // Two robots of any speeds (docs/capabilities.md): the pair moves as two robots of the slower
-  // one's speed, so that at equal speeds the law is the paper pair's, bit for bit.
-  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS;
+  // one's speed, so that at equal speeds the law is the paper pair's, bit for bit. Among
+  // obstacles too: the law ignores them, so that its collisions are measured (docs/obstacles.md).
+  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   Vec2 Compute(const SceneObservation& s) const {
     const size_t self = s.self(), other = 1 - self;
