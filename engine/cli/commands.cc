@@ -454,6 +454,20 @@ void RequireFinite(const std::string& flag, double value, bool positive) {
 
 namespace {
 
+// --trajectory-dt `dt` of a motion of `time`: at most kMaxReferenceSamples samples, else an
+// InputError saying the smallest power of ten that is enough.
+void RequireFewEnoughSamples(double time, double dt) {
+  const double samples = time / dt;
+  if (samples <= static_cast<double>(kMaxReferenceSamples)) return;
+  const double suggested =
+      std::pow(10.0, std::ceil(std::log10(time / static_cast<double>(kMaxReferenceSamples))));
+  throw InputError("--trajectory-dt " + FormatNumber(dt) + " would give " +
+                   FormatNumber(std::floor(samples)) + " samples of the optimal motion (time " +
+                   FormatNumber(time) + "), more than the limit of " +
+                   std::to_string(kMaxReferenceSamples) + "; give --trajectory-dt " +
+                   FormatNumber(suggested) + " or larger");
+}
+
 // `ladder solve CONFIG`: the config's problem (its scene, or the paper's instance) solved by its
 // [solver], as a run of it would solve it.
 int RunSolveConfig(const GlobalOptions& global, const SolveOptions& options) {
@@ -498,16 +512,7 @@ int RunSolveConfig(const GlobalOptions& global, const SolveOptions& options) {
   const Scene& scene = problem.scene;
   ReferenceResult r = SolveProblemReference(config, problem, 0.0);
   if (options.trajectory_dt > 0.0 && r.ok) {
-    const double samples = r.optimal_time / options.trajectory_dt;
-    if (!(samples <= static_cast<double>(kMaxReferenceSamples))) {
-      const double suggested = std::pow(
-          10.0, std::ceil(std::log10(r.optimal_time / static_cast<double>(kMaxReferenceSamples))));
-      throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) + " would give " +
-                       FormatNumber(std::floor(samples)) + " samples of the motion (time " +
-                       FormatNumber(r.optimal_time) + "), more than the limit of " +
-                       std::to_string(kMaxReferenceSamples) + "; give --trajectory-dt " +
-                       FormatNumber(suggested) + " or larger");
-    }
+    RequireFewEnoughSamples(r.optimal_time, options.trajectory_dt);
     r = SolveProblemReference(config, problem, options.trajectory_dt);
   }
   // The bound every motion obeys: each robot at most at its speed, straight to its goal.
@@ -676,17 +681,7 @@ int RunSolveCommand(const GlobalOptions& global, const SolveOptions& options) {
   if (options.trajectory_dt > 0.0 && r.ok) {
     // Solved first without samples: a tiny dt would otherwise run for minutes and print
     // hundreds of millions of samples.
-    constexpr int64_t kMaxSamples = kMaxReferenceSamples;
-    const double samples = r.optimal_time / options.trajectory_dt;
-    if (!(samples <= static_cast<double>(kMaxSamples))) {
-      const double suggested =
-          std::pow(10.0, std::ceil(std::log10(r.optimal_time / static_cast<double>(kMaxSamples))));
-      throw InputError("--trajectory-dt " + FormatNumber(options.trajectory_dt) + " would give " +
-                       FormatNumber(std::floor(samples)) + " samples of the optimal motion (time " +
-                       FormatNumber(r.optimal_time) + "), more than the limit of " +
-                       std::to_string(kMaxSamples) + "; give --trajectory-dt " +
-                       FormatNumber(suggested) + " or larger");
-    }
+    RequireFewEnoughSamples(r.optimal_time, options.trajectory_dt);
     r = solve(options.trajectory_dt);
   }
   // The family is reported with its own parameters; explicit points in the paper's frame.

@@ -193,6 +193,11 @@ TEST(ObstaclesCli, SolvingAConfigRefusesInstanceFlagsSweepsAndAMissingSolver) {
   r = Ladder({"solve", no_solver, "--set", "solver.plugin=collocation"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("obstacles"), std::string::npos) << r.err;
+  // A sampling step that would give more samples than the limit is refused after the solve,
+  // before any sample is made, as for an instance.
+  r = Ladder({"solve", config, "--trajectory-dt", "1e-9"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--trajectory-dt 1e-09 would give"), std::string::npos) << r.err;
   // A bad parameter of the planner names it and its range.
   r = Ladder({"solve", config, "--set", "solver.max_iterations=0"});
   EXPECT_EQ(r.exit_code, 2);
