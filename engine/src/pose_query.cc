@@ -33,13 +33,17 @@ std::optional<size_t> PoseQuery::Collision(const Pose& pose) {
       !std::isfinite(pose.theta)) {
     return scene_.robot_count();
   }
+  if (has_last_ && pose.position == last_.position && pose.theta == last_.theta) return last_hit_;
   Place(pose);
   const std::optional<CollisionIndex> hit = FindCollisionIndex(scene_, placed_, placed_);
-  if (!hit) return std::nullopt;
-  return hit->part;
+  has_last_ = true;
+  last_ = pose;
+  last_hit_ = hit ? std::optional<size_t>(hit->part) : std::nullopt;
+  return last_hit_;
 }
 
 double PoseQuery::Clearance(const Pose& pose) {
+  // Collision leaves placed_ at `pose` (placed there now, or by the call it remembers).
   if (Collision(pose)) return 0.0;
   return ClearanceOfFreeState(scene_, placed_, placed_);
 }

@@ -34,6 +34,11 @@ class PoseQuery {
 
   const Scene& scene_;
   std::vector<Vec2> placed_;
+  // The last pose checked and its answer: a planner asks for a pose's collision and then its
+  // clearance, and the clearance needs that check again.
+  bool has_last_ = false;
+  Pose last_;
+  std::optional<size_t> last_hit_;
   ladder_pose_query c_{};
 };
 

@@ -65,6 +65,33 @@ TEST(PoseQuery, AnswersWhatTheRunLoopsCheckAnswersAtEveryPose) {
   EXPECT_GT(free, 400);
 }
 
+// The query remembers its last pose (a planner asks for a pose's collision, then its clearance):
+// whatever was asked before, in whatever order, each answer is the fresh one.
+TEST(PoseQuery, AnswersDoNotDependOnWhatWasAskedBefore) {
+  const Scene scene = Walls();
+  PoseQuery query(scene);
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> x(-120, 420), y(-120, 220), theta(-4, 4);
+  std::vector<Pose> poses;
+  poses.reserve(300);
+  for (int k = 0; k < 300; ++k) poses.push_back(Pose{Vec2(x(random), y(random)), theta(random)});
+  for (size_t k = 0; k + 1 < poses.size(); ++k) {
+    const Pose& a = poses[k];
+    const Pose& b = poses[k + 1];
+    PoseQuery fresh_a(scene), fresh_b(scene);
+    const std::optional<size_t> hit_a = fresh_a.Collision(a);
+    const double clear_b = fresh_b.Clearance(b);
+    // a, then b, then a's clearance, then b's collision, then a's again.
+    EXPECT_EQ(query.Collision(a), hit_a);
+    EXPECT_EQ(query.Clearance(b), clear_b);
+    PoseQuery again_a(scene);
+    EXPECT_EQ(query.Clearance(a), again_a.Clearance(a));
+    PoseQuery again_b(scene);
+    EXPECT_EQ(query.Collision(b), again_b.Collision(b));
+    EXPECT_EQ(query.Collision(a), hit_a);
+  }
+}
+
 TEST(PoseQuery, APoseThatIsNotANumberCollidesAsThePayload) {
   const Scene scene = Walls();
   PoseQuery query(scene);
