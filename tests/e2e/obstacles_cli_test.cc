@@ -202,6 +202,10 @@ TEST(ObstaclesCli, SolvingAConfigRefusesInstanceFlagsSweepsAndAMissingSolver) {
   r = Ladder({"solve", config, "--set", "solver.max_iterations=0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("max_iterations"), std::string::npos) << r.err;
+  // The cap that bounds a plan's memory.
+  r = Ladder({"solve", config, "--set", "solver.max_iterations=2000001"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("2000000"), std::string::npos) << r.err;
 }
 
 // The paper's controllers run among obstacles with their laws unchanged (they ignore the map): on

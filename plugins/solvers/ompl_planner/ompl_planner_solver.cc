@@ -35,8 +35,9 @@ class OmplPlannerSolver {
   static constexpr uint32_t kSceneSupport =
       LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
   static constexpr ParamSpec kParams[] = {
-      IntParam("max_iterations", 8000, 10, 100000000,
-               "RRT*'s iterations: the budget that makes a plan reproducible for its seed"),
+      IntParam("max_iterations", 8000, 10, 2000000,
+               "RRT*'s iterations: the budget that makes a plan reproducible for its seed (each "
+               "adds at most one node, about 0.3 kB: the cap bounds a plan's memory)"),
       DoubleParam("max_seconds", 10.0, 0.001, 86400.0,
                   "wall-clock guard: a plan stopped by it says so, and is not reproducible"),
       IntParam("seed", 1, 0, 4294967295LL, "seeds every random draw of the plan"),
