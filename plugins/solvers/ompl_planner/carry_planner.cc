@@ -290,6 +290,70 @@ std::vector<Pose> Shortcut(const Carry& carry, std::vector<Pose> path) {
   return out;
 }
 
+// A place on a path: in step k (from path[k] to path[k + 1]) at fraction u.
+struct PathPlace {
+  size_t step;
+  double u;
+};
+
+// Partial shortcuts (a place inside one step to a place inside a later one, both drawn by
+// their share of the path's time), each kept when its direct step is free and quicker than the
+// path between by more than 1e-12 relatively: the path tightens round the obstacles it passes,
+// in its own homotopy class. Deterministic for a seed; `rounds` draws.
+std::vector<Pose> Tighten(const Carry& carry, std::vector<Pose> path, int64_t rounds,
+                          uint64_t seed) {
+  std::mt19937_64 engine(seed ^ 0xD1B54A32D192ED03ULL);
+  const auto unit = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
+  std::vector<double> cost;  // cost[k]: step k's
+  const auto recost = [&] {
+    cost.resize(path.size() - 1);
+    for (size_t k = 0; k + 1 < path.size(); ++k) cost[k] = carry.StepCost(path[k], path[k + 1]);
+  };
+  // The place at time share t of the path.
+  const auto at = [&](double t) {
+    double total = 0.0;
+    for (double c : cost) total += c;
+    double left = t * total;
+    for (size_t k = 0; k < cost.size(); ++k) {
+      if (left <= cost[k] || k + 1 == cost.size()) {
+        return PathPlace{k, cost[k] > 0.0 ? std::clamp(left / cost[k], 0.0, 1.0) : 0.0};
+      }
+      left -= cost[k];
+    }
+    return PathPlace{0, 0.0};
+  };
+  recost();
+  for (int64_t r = 0; r < rounds && path.size() >= 2; ++r) {
+    double t1 = unit(), t2 = unit();
+    if (t1 > t2) std::swap(t1, t2);
+    const PathPlace a = at(t1), b = at(t2);
+    if (a.step == b.step) continue;
+    const Pose pa = Between(path[a.step], path[a.step + 1], a.u);
+    const Pose pb = Between(path[b.step], path[b.step + 1], b.u);
+    // The path's time from pa to pb: the rest of step a, the steps between, the start of step b.
+    double between = carry.StepCost(pa, path[a.step + 1]) + carry.StepCost(path[b.step], pb);
+    for (size_t k = a.step + 1; k < b.step; ++k) between += cost[k];
+    const double direct = carry.StepCost(pa, pb);
+    double last = 0.0;
+    if (!(direct < between * (1.0 - 1e-12)) || !carry.StepFree(pa, pb, &last)) continue;
+    std::vector<Pose> next(path.begin(), path.begin() + static_cast<ptrdiff_t>(a.step) + 1);
+    next.push_back(pa);
+    next.push_back(pb);
+    next.insert(next.end(), path.begin() + static_cast<ptrdiff_t>(b.step) + 1, path.end());
+    path = std::move(next);
+    recost();
+  }
+  // Places drawn at a pose's own place repeat it: drop steps of no length.
+  std::vector<Pose> out = {path.front()};
+  for (size_t k = 1; k < path.size(); ++k) {
+    const Pose& p = path[k];
+    if (k + 1 == path.size() || p.position != out.back().position || p.theta != out.back().theta) {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
 std::vector<Pose> Unwrapped(std::vector<Pose> path) {
   for (size_t k = 1; k < path.size(); ++k) {
     path[k].theta = path[k - 1].theta + Turn(path[k - 1].theta, path[k].theta);
@@ -468,6 +532,11 @@ Result Plan(const Problem& problem, const Options& options) {
     // The last pose is the goal as given (RRT* reaches it within `exact`).
     centred.back() = goal;
     if (options.shortcut) centred = Shortcut(carry, centred);
+    result.shortcut_time = PathTime(carry, centred);
+    if (options.tighten > 0) {
+      centred = Tighten(carry, centred, options.tighten, options.seed);
+      if (options.shortcut) centred = Shortcut(carry, centred);
+    }
     centred = Unwrapped(centred);
     for (const Pose& p : centred) result.path.push_back(carry.frame.ToProblem(p));
     result.time = Motion(carry.frame.body, problem.speed, centred).duration();
@@ -485,7 +554,8 @@ Result Plan(const Problem& problem, const Options& options) {
   switch (result.status) {
     case Status::kSolved:
       why << "; the path of " << result.path.size() << " poses takes " << result.time
-          << " (RRT*'s own path " << result.planner_time << ")";
+          << " (RRT*'s own path " << result.planner_time << ", after the shortcut "
+          << result.shortcut_time << ")";
       break;
     case Status::kApproximate:
       why << "; no path reached the goal: the closest state is " << result.goal_gap

@@ -37,6 +37,9 @@ struct Options {
                               ///< time to move that far
   double goal_bias = 0.05;    ///< RRT*'s share of samples drawn at the goal
   bool shortcut = true;       ///< shorten the found path by direct connections between poses
+  /// Partial shortcuts drawn (from the seed) after the shortcut: tighten the path round the
+  /// obstacles it passes. 0: none.
+  int64_t tighten = 5000;
 };
 
 enum class Status { kSolved, kApproximate, kNone };
@@ -53,6 +56,7 @@ struct Result {
   bool stopped_by_clock = false;  ///< max_seconds ran out before max_iterations
   double goal_gap = 0.0;      ///< approximate: the closest state's distance to the goal, in time
   double planner_time = 0.0;  ///< RRT*'s own cost of the path, before the shortcuts
+  double shortcut_time = 0.0; ///< its cost after the greedy shortcut, before tightening
   std::string message;        ///< one sentence: what was found, with what effort
 };
 

@@ -49,7 +49,10 @@ class OmplPlannerSolver {
                   "payload diameters"),
       DoubleParam("goal_bias", 0.05, 0.0, 1.0, "RRT*'s share of samples drawn at the goal"),
       BoolParam("shortcut", true,
-                "shorten the found path by direct free steps between its poses (deterministic)")};
+                "shorten the found path by direct free steps between its poses (deterministic)"),
+      IntParam("tighten", 5000, 0, 1000000,
+               "partial shortcuts drawn from the seed after the shortcut, between places inside "
+               "the path's steps: they tighten it round the obstacles it passes (0: none)")};
 
   explicit OmplPlannerSolver(const ParamValues& params) {
     options_.max_iterations = params.Int("max_iterations");
@@ -59,6 +62,7 @@ class OmplPlannerSolver {
     options_.range = params.Double("range");
     options_.goal_bias = params.Double("goal_bias");
     options_.shortcut = params.Bool("shortcut");
+    options_.tighten = params.Int("tighten");
   }
 
   Solution Solve(const SceneView& scene, const SceneTrajectorySink& sink) const {

@@ -146,6 +146,28 @@ TEST(CarryPlanner, ThePathIsFreeAtEveryFineStepAndItsTimeIsNoLessThanTheChordBou
   EXPECT_GE(r.time, ChordTime(p.body, p.speed, p.start, p.goal));
 }
 
+// Tightening starts from the same RRT* path (its draws are its own) and keeps a partial shortcut
+// only when it is quicker, so it never makes the path slower; round the corner, where RRT*'s
+// path keeps away from the inner corner, it makes it quicker. (The path above, tightened by
+// default, is checked free at every fine step.)
+TEST(CarryPlanner, TighteningNeverSlowsThePathAndShortensItRoundTheCorner) {
+  const double length = 0.8 * Bound(100, 100);
+  const Problem p = CornerProblem(CornerFor(100, 100, length), length);
+  Options options;
+  options.max_iterations = 5000;
+  options.max_seconds = 600.0;
+  options.tighten = 0;
+  const Result plain = Plan(p, options);
+  options.tighten = 5000;
+  const Result tight = Plan(p, options);
+  ASSERT_EQ(plain.status, Status::kSolved) << plain.message;
+  ASSERT_EQ(tight.status, Status::kSolved) << tight.message;
+  EXPECT_EQ(tight.planner_time, plain.planner_time);
+  EXPECT_EQ(tight.shortcut_time, plain.shortcut_time);
+  EXPECT_LT(tight.time, 0.999 * plain.time) << plain.message << "\n" << tight.message;
+  EXPECT_GE(tight.time, ChordTime(p.body, p.speed, p.start, p.goal));
+}
+
 TEST(CarryPlanner, InTheEmptyPlaneAPureTranslationTakesItsChordTime) {
   Problem p;
   p.body = {Vec2(0, 0), Vec2(100, 0), Vec2(50, 80)};
