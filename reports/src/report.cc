@@ -39,10 +39,10 @@ using Json = nlohmann::ordered_json;
 
 const std::vector<std::string> kFigureTypes = {"lines", "heatmap", "trajectory"};
 const std::vector<std::string> kFigureKeys = {
-    "id",       "title",     "caption", "type",        "query",   "x_label",         "y_label",
-    "x_log",    "y_log",     "x_min",   "x_max",       "y_min",   "y_max",           "reference",
-    "markers",  "z_label",   "z_min",   "z_max",       "source",  "overlay_optimal", "snapshots",
-    "width_in", "height_in", "dpi",     "categorical", "annotate"};
+    "id",       "title",     "caption", "type",        "query",    "x_label",         "y_label",
+    "x_log",    "y_log",     "x_min",   "x_max",       "y_min",    "y_max",           "reference",
+    "markers",  "z_label",   "z_min",   "z_max",       "source",   "overlay_optimal", "snapshots",
+    "width_in", "height_in", "dpi",     "categorical", "annotate", "categories"};
 // The category of a categorical heat map drawn in the tie colour.
 const char* const kTie = "tie";
 const std::vector<std::string> kTopKeys = {"title",    "intro",     "figure", "claims",
@@ -55,6 +55,8 @@ struct FigureSpec {
   bool x_log = false, y_log = false, markers = true, overlay_optimal = false;
   bool categorical = false;  ///< heatmap: z values are categories, "tie" drawn in kTieColor
   bool annotate = false;     ///< heatmap of numbers: every cell shows its value
+  /// categorical heatmap: the categories' order (legend and colours), before any others found
+  std::vector<std::string> categories;
   std::optional<double> x_min, x_max, y_min, y_max, z_min, z_max;
   int snapshots = 12;
   ImageSize size;
@@ -192,6 +194,28 @@ Spec ReadSpec(const std::string& path) {
       SpecError(f.where,
                 "annotate shows the numbers of a map of numbers; a categorical map's "
                 "legend already names its cells: drop one of the two");
+    }
+    if (const toml::node* n = t->get("categories")) {
+      const toml::array* list = n->as_array();
+      if (list == nullptr || list->empty()) {
+        SpecError(f.where, "'categories' must be a non-empty list of strings");
+      }
+      if (!f.categorical) {
+        SpecError(f.where,
+                  "'categories' orders the categories of a categorical map; add categorical = "
+                  "true or drop it");
+      }
+      for (const toml::node& item : *list) {
+        if (!item.is_string()) SpecError(f.where, "'categories' must be a list of strings");
+        const std::string name = item.as_string()->get();
+        if (name == kTie) {
+          SpecError(f.where, "'categories' cannot list \"tie\": it is always drawn last, in grey");
+        }
+        if (std::find(f.categories.begin(), f.categories.end(), name) != f.categories.end()) {
+          SpecError(f.where, "'categories' lists \"" + name + "\" twice");
+        }
+        f.categories.push_back(name);
+      }
     }
     f.x_min = NumberKey(*t, "x_min", f.where);
     f.x_max = NumberKey(*t, "x_max", f.where);
@@ -464,8 +488,10 @@ HeatMap HeatMapFigure(const FigureSpec& f, const std::vector<Part>& layout,
   map.z_label = f.z_label;
   map.z_min = f.z_min;
   map.z_max = f.z_max;
-  // A categorical map: the distinct z values, numbers ascending, then texts in order of first
-  // appearance, "tie" last in its own grey; each cell holds its category's index.
+  // A categorical map: the spec's `categories` in their order, then the other distinct z values,
+  // numbers ascending, then texts in order of first appearance, "tie" last in its own grey; each
+  // cell holds its category's index. A listed category keeps its colour (its place in the list)
+  // whether or not the data has it, and is in the legend only when it does.
   std::map<std::string, size_t> category;
   if (f.categorical) {
     std::set<double> numbers;
@@ -483,12 +509,17 @@ HeatMap HeatMapFigure(const FigureSpec& f, const std::vector<Part>& layout,
         }
       }
     }
-    std::vector<std::string> labels;
-    labels.reserve(numbers.size() + texts.size());
-    for (double v : numbers) labels.push_back(FormatTickLabel(v));
-    labels.insert(labels.end(), texts.begin(), texts.end());
+    std::vector<std::string> found;
+    found.reserve(numbers.size() + texts.size());
+    for (double v : numbers) found.push_back(FormatTickLabel(v));
+    found.insert(found.end(), texts.begin(), texts.end());
+    std::vector<std::string> labels = f.categories;
+    for (const std::string& label : found) {
+      if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+    }
     const std::vector<Color> colours = DistinctColors(labels.size());
     for (size_t k = 0; k < labels.size(); ++k) {
+      if (std::find(found.begin(), found.end(), labels[k]) == found.end()) continue;
       category.try_emplace(labels[k], map.categories.size());
       map.categories.push_back({labels[k], colours[k]});
     }

@@ -131,6 +131,24 @@ int CountColor(const cv::Mat& image, Color color, int tolerance = 2) {
   return n;
 }
 
+// The mean pixel position (x, y) of a colour in an image, or (-1, -1) when it is absent.
+std::pair<double, double> ColorCentre(const cv::Mat& image, Color color) {
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - color.r) <= 2 && std::abs(p[1] - color.g) <= 2 &&
+          std::abs(p[0] - color.b) <= 2) {
+        sx += x;
+        sy += y;
+        ++n;
+      }
+    }
+  }
+  return {n > 0 ? sx / n : -1.0, n > 0 ? sy / n : -1.0};
+}
+
 class PaperLikeReport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -434,28 +452,82 @@ TEST(ReportSpec, TextInAHeatMapsXOrYNamesItsCellsInOrderOfFirstAppearance) {
   EXPECT_EQ(summary.no_data, 0);
   const cv::Mat image = cv::imread((fs::path(options.out_dir) / "named.png").string());
   ASSERT_FALSE(image.empty());
-  const auto centre = [](const cv::Mat& part, Color color) {
-    double sx = 0, sy = 0;
-    int n = 0;
-    for (int y = 0; y < part.rows; ++y) {
-      for (int x = 0; x < part.cols; ++x) {
-        const cv::Vec3b& p = part.at<cv::Vec3b>(y, x);
-        if (std::abs(p[2] - color.r) <= 2 && std::abs(p[1] - color.g) <= 2 &&
-            std::abs(p[0] - color.b) <= 2) {
-          sx += x;
-          sy += y;
-          ++n;
-        }
-      }
-    }
-    return std::pair(n > 0 ? sx / n : -1.0, n > 0 ? sy / n : -1.0);
-  };
-  const auto [low_x, low_y] = centre(image, Viridis(0.0));
-  const auto [high_x, high_y] = centre(image, Viridis(1.0));
+  const auto [low_x, low_y] = ColorCentre(image, Viridis(0.0));
+  const auto [high_x, high_y] = ColorCentre(image, Viridis(1.0));
   ASSERT_GE(low_x, 0.0);
   ASSERT_GE(high_x, 0.0);
   EXPECT_LT(low_x, high_x) << "'later' appears first, so it is the left column";
   EXPECT_GT(low_y, high_y) << "'low' appears first, so it is the bottom row";
+}
+
+// `categories` fixes the categories' colours by their place in its list, whatever order the query
+// returns them in: 'a' is in the left cell and 'b' in the right one; without the key 'a' comes
+// first and takes the palette's first colour, with categories = ["b", "a"] 'b' takes it. A listed
+// category the data lacks keeps its colour's place ("unused" before them shifts both).
+TEST(ReportSpec, CategoriesFixTheColoursOfACategoricalMap) {
+  const auto draw = [](const std::string& name, const std::string& categories) {
+    const std::string spec = testing::WriteTextFile(
+        Dir().string(), name + ".toml",
+        "[[figure]]\nid = \"c\"\ntype = \"heatmap\"\ncategorical = true\n" + categories +
+            "query = \"SELECT 'one' AS x, 1 AS y, 'a' AS z UNION ALL SELECT 'two', 1, 'b'\"\n");
+    ReportOptions options;
+    options.db = EmptyExperimentDb(name + ".db");
+    options.out_dir = (Dir() / name).string();
+    options.spec = spec;
+    WriteReport(options);
+    const cv::Mat image = cv::imread((fs::path(options.out_dir) / "c.png").string());
+    EXPECT_FALSE(image.empty());
+    return std::pair(ColorCentre(image, PaletteColor(0)).first,
+                     ColorCentre(image, PaletteColor(1)).first);
+  };
+  const auto [plain_first, plain_second] = draw("categories-plain", "");
+  ASSERT_GE(plain_first, 0.0);
+  ASSERT_GE(plain_second, 0.0);
+  EXPECT_LT(plain_first, plain_second) << "'a', first returned, takes the first colour";
+  const auto [listed_first, listed_second] =
+      draw("categories-listed", "categories = [\"b\", \"a\"]\n");
+  ASSERT_GE(listed_first, 0.0);
+  ASSERT_GE(listed_second, 0.0);
+  EXPECT_GT(listed_first, listed_second) << "'b', listed first, takes the first colour";
+  const auto [unused_first, unused_second] =
+      draw("categories-unused", "categories = [\"unused\", \"a\", \"b\"]\n");
+  EXPECT_LT(unused_first, 0.0) << "the absent category's colour is drawn";
+  ASSERT_GE(unused_second, 0.0);
+  EXPECT_GT(
+      ColorCentre(cv::imread((Dir() / "categories-unused" / "c.png").string()), PaletteColor(2))
+          .first,
+      unused_second)
+      << "'b' is third in the list, so it takes the third colour";
+}
+
+TEST(ReportSpec, BadCategoriesAreRefusedWithWhatIsWrong) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"categorical = true\ncategories = []\n", "non-empty list of strings"},
+      {"categorical = true\ncategories = [\"a\", 2]\n", "list of strings"},
+      {"categorical = true\ncategories = \"a\"\n", "non-empty list of strings"},
+      {"categorical = true\ncategories = [\"a\", \"a\"]\n", "lists \"a\" twice"},
+      {"categorical = true\ncategories = [\"tie\"]\n", "cannot list \"tie\""},
+      {"categories = [\"a\"]\n", "add categorical = true"},
+  };
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const std::string name = "bad-categories-" + std::to_string(k);
+    const std::string spec =
+        testing::WriteTextFile(Dir().string(), name + ".toml",
+                               "[[figure]]\nid = \"c\"\ntype = \"heatmap\"\n" + cases[k].first +
+                                   "query = \"SELECT 1 AS x, 1 AS y, 'a' AS z\"\n");
+    ReportOptions options;
+    options.db = EmptyExperimentDb(name + ".db");
+    options.out_dir = (Dir() / name).string();
+    options.spec = spec;
+    try {
+      WriteReport(options);
+      ADD_FAILURE() << cases[k].first << " was accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(name + ".toml:1:1: figure 'c'"), std::string::npos) << m;
+      EXPECT_NE(m.find(cases[k].second), std::string::npos) << m;
+    }
+  }
 }
 
 TEST(ReportSpec, AnnotatingACategoricalMapIsRefused) {

@@ -276,7 +276,8 @@ add_dependencies(slurm_cluster_test ladder ladder_plugin_alg1 ladder_plugin_alg2
 gtest_discover_tests(slurm_cluster_test TEST_PREFIX "slurm." PROPERTIES TIMEOUT 300 LABELS slurm)
 
 # The ompl_planner reference through the CLI (docs/obstacles.md): ladder solve CONFIG round a
-# corner below and above the bound, the motion's freedom and speeds, seeds at any thread count.
+# corner below and above the bound, the motion's freedom and speeds, seeds at any thread count;
+# the obstacles experiment and its report on a smaller sweep.
 add_executable(obstacles_cli_test obstacles_cli_test.cc)
 target_link_libraries(obstacles_cli_test PRIVATE ladder_testing nlohmann_json::nlohmann_json
                       SQLite::SQLite3)
@@ -284,7 +285,7 @@ target_compile_definitions(obstacles_cli_test PRIVATE LADDER_CLI="$<TARGET_FILE:
                            LADDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(obstacles_cli_test ladder ladder_plugin_goal_seeker ladder_plugin_ideal_spring
                  ladder_plugin_ompl_planner ladder_plugin_collocation ladder_plugin_alg1
-                 ladder_plugin_alg2 ladder_plugin_alg3)
+                 ladder_plugin_alg2 ladder_plugin_alg3 ladder_plugin_guided)
 gtest_discover_tests(obstacles_cli_test PROPERTIES TIMEOUT 300)
 
 # The ladder-round-a-corner theorem against ompl_planner on a small grid of widths and lengths

@@ -255,5 +255,55 @@ TEST(ObstaclesCli, ThePapersControllersRunAmongObstaclesAndTheirCollisionsAreMea
   }
 }
 
+// configs/obstacles.toml and reports/specs/obstacles.toml on a smaller sweep (docs/obstacles.md,
+// "The experiment"): three scenes of the library, four controllers, the planner at 3000
+// iterations. The reference passes every scene; guided reaches every goal without a collision
+// where goal_seeker, ALG2 and ALG3 meet an obstacle; the rows are the same at one thread and at
+// two; and the report draws every figure (the two of the maze, not in this sweep, say no data).
+TEST(ObstaclesCli, TheExperimentAndItsReportRunAndRepeatAtAnyThreadCount) {
+  const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-experiment");
+  const std::string config = std::string(LADDER_SOURCE_DIR) + "/configs/obstacles.toml";
+  std::vector<std::vector<std::string>> stored;
+  for (const char* threads : {"1", "2"}) {
+    const std::string db = dir + "/t" + threads + ".db";
+    const CliResult r = Ladder(
+        {"run", config, "--db", db, "--threads", threads, "--quiet", "--set",
+         "solver.max_iterations=3000", "--sweep",
+         "scene={template=\"corridor-corner\", width_a=100, width_b=100},{template=\"doorway\", "
+         "door_width=30},{template=\"random-polygons\", seed=2}",
+         "--sweep",
+         "controller={plugin=\"goal_seeker\"},{plugin=\"guided\"},{plugin=\"alg2\"},{plugin="
+         "\"alg3\"}"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    stored.push_back(testing::QueryRows(
+        db,
+        "SELECT controller, json_extract(params_json, '$.scene.template'), status, steps, "
+        "solver_status, printf('%.17g|%.17g|%.17g|%.17g', optimal_time, ratio, clearance, "
+        "max_sigma), collision_step FROM runs ORDER BY point_index"));
+  }
+  ASSERT_EQ(stored[0].size(), 12U);
+  EXPECT_EQ(stored[0], stored[1]);
+  for (const std::string& row : stored[0]) {
+    SCOPED_TRACE(row);
+    EXPECT_NE(row.find("|local|"), std::string::npos) << "the reference passes every scene";
+    if (row.rfind("guided|", 0) == 0) {
+      EXPECT_NE(row.find("|reached|"), std::string::npos);
+    } else {
+      EXPECT_NE(row.find("|collision|"), std::string::npos);
+    }
+  }
+  const CliResult report =
+      Ladder({"report", dir + "/t1.db", "-o", dir + "/report", "--spec",
+              std::string(LADDER_SOURCE_DIR) + "/reports/specs/obstacles.toml"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.out.find("12 figures (2 without data)"), std::string::npos) << report.out;
+  const std::string dir_report = dir + "/report/";
+  for (const char* id : {"outcome", "success-rate", "ratio", "clearance", "collision-progress",
+                         "motion-alg2-corner", "motion-guided-door"}) {
+    std::ifstream png(dir_report + id + ".png", std::ios::binary);
+    EXPECT_TRUE(png.good()) << id;
+  }
+}
+
 }  // namespace
 }  // namespace ladder

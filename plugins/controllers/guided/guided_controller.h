@@ -10,6 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "guided_planner.h"
 #include "ladder/plugin.h"
@@ -29,6 +30,9 @@ class GuidedController {
       IntParam("angles", 64, 4, 1024, "theta directions of the planning lattice"),
       DoubleParam("margin", 0.1, 0.0, 10.0,
                   "clearance every checked pose of the path keeps, in payload diameters"),
+      DoubleParam("min_margin", 0.025, 0.001, 10.0,
+                  "where no path keeps margin, it is halved and the search repeated, down to "
+                  "this least margin (in payload diameters; at least margin: no retry)"),
       DoubleParam("look_ahead", 0.1, 0.001, 100.0,
                   "how far along the path ahead of the payload's place it steers to, in payload "
                   "diameters"),
@@ -43,6 +47,7 @@ class GuidedController {
       : grid_step_(params.Double("grid_step")),
         angles_(static_cast<int>(params.Int("angles"))),
         margin_(params.Double("margin")),
+        min_margin_(params.Double("min_margin")),
         look_ahead_(params.Double("look_ahead")),
         max_nodes_(params.Int("max_nodes")),
         spring_gain_(params.Double("spring_gain")) {}
@@ -105,16 +110,30 @@ class GuidedController {
       PlannerOptions options;
       options.grid_step = grid_step_ * ell;
       options.angles = angles_;
-      options.margin = margin_ * ell;
       options.max_nodes = max_nodes_;
       // A scene far larger than the payload: at most 1000 lattice steps along either side.
       const Vec2 size = facts.box.max - facts.box.min;
       options.grid_step = std::max(options.grid_step, std::max(size.x(), size.y()) / 1000.0);
-      plan_ = PlanPath(carrier_, *geometry, options, facts.box, facts.start, facts.goal);
+      const std::vector<double> margins = Margins(margin_, min_margin_);
+      for (double m : margins) {
+        options.margin = m * ell;
+        plan_ = PlanPath(carrier_, *geometry, options, facts.box, facts.start, facts.goal);
+        margin_used_ = m;
+        if (plan_.found) break;
+      }
       if (!plan_.found) {
-        throw std::runtime_error("controller 'guided' found no path: " + plan_.message);
+        std::string tried;
+        for (double m : margins) tried += (tried.empty() ? "" : ", ") + ShortNumber(m);
+        throw std::runtime_error("controller 'guided' found no path: " + plan_.message +
+                                 "; margins tried, in " + "payload diameters: " + tried +
+                                 (margins.size() > 1
+                                      ? " (controller.margin halved down to controller.min_margin)"
+                                      : " (lower controller.min_margin to let it retry)"));
       }
     }
+    // The follower cuts the path's corners by about half its look-ahead: within the margin the
+    // path keeps.
+    look_ = margin_used_ > 0.0 ? std::min(look_ahead_, 2.0 * margin_used_) : look_ahead_;
     path_ = GuidedPath(carrier_, plan_.waypoints);
     progress_ = 0;
     planned_ = true;
@@ -126,8 +145,8 @@ class GuidedController {
     const double ell = carrier_.reference_length;
     double fastest = 0.0;
     for (double v : carrier_.max_speed) fastest = std::max(fastest, v);
-    progress_ = path_.Project(now, progress_, 2.0 * look_ahead_ * ell + 2.0 * fastest * dt_);
-    const CentredPose target = path_.Ahead(progress_, look_ahead_ * ell);
+    progress_ = path_.Project(now, progress_, 2.0 * look_ * ell + 2.0 * fastest * dt_);
+    const CentredPose target = path_.Ahead(progress_, look_ * ell);
     // The rigid motion from now to target: every attachment point's velocity is the centre's
     // translation plus the rotation term, scaled so that all arrive together, the slowest robot
     // (in time) at its max speed, and none in less than one step.
@@ -148,7 +167,18 @@ class GuidedController {
     return command;
   }
 
+  /// The margins the search tries in turn (payload diameters): `margin`, then halved while above
+  /// `least`, the last try at `least` itself; only `margin` when it is at most `least`.
+  static std::vector<double> Margins(double margin, double least) {
+    std::vector<double> out = {margin};
+    while (out.back() > least) out.push_back(std::max(least, out.back() / 2.0));
+    return out;
+  }
+
   bool planned() const { return planned_; }
+  /// The margin the plan keeps (payload diameters) and the look-ahead the following uses.
+  double margin_used() const { return margin_used_; }
+  double look_ahead_used() const { return look_; }
   /// The plan every robot computes at its first step (for tests).
   const Plan& plan() const { return plan_; }
   const GuidedPath& path() const { return path_; }
@@ -157,11 +187,14 @@ class GuidedController {
   double grid_step_;
   int angles_;
   double margin_;
+  double min_margin_;
   double look_ahead_;
   long long max_nodes_;
   double spring_gain_;
 
   bool planned_ = false;
+  double margin_used_ = 0.0;
+  double look_ = 0.0;
   Carrier carrier_;
   double dt_ = 1.0;
   Vec2 centroid_ = Vec2::Zero();

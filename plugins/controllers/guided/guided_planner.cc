@@ -36,12 +36,6 @@ CentredPose Lerp(const CentredPose& a, const CentredPose& b, double t) {
   return CentredPose{a.centre + t * (b.centre - a.centre), a.theta + t * (b.theta - a.theta)};
 }
 
-std::string Number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
 // One record of the search: a lattice node, or the start (index 0) or the goal (index 1).
 struct Record {
   double g = std::numeric_limits<double>::infinity();
@@ -108,12 +102,14 @@ class Search {
     const std::vector<uint64_t> start_nodes = NodesNear(start_);
     if (start_nodes.empty()) {
       plan.message = "no lattice node near the start keeps the clearance margin " +
-                     Number(options_.margin) + " (lower controller.margin or controller.grid_step)";
+                     ShortNumber(options_.margin) +
+                     " (lower controller.margin or controller.grid_step)";
       return plan;
     }
     if (goal_nodes_.empty()) {
       plan.message = "no lattice node near the goal keeps the clearance margin " +
-                     Number(options_.margin) + " (lower controller.margin or controller.grid_step)";
+                     ShortNumber(options_.margin) +
+                     " (lower controller.margin or controller.grid_step)";
       return plan;
     }
     while (!open.empty()) {
@@ -143,8 +139,8 @@ class Search {
     }
     plan.expanded = expanded_;
     plan.message = "the goal cannot be reached from the start: no motion on the lattice (step " +
-                   Number(step_) + ", " + std::to_string(options_.angles) +
-                   " angles) keeps the clearance margin " + Number(options_.margin) +
+                   ShortNumber(step_) + ", " + std::to_string(options_.angles) +
+                   " angles) keeps the clearance margin " + ShortNumber(options_.margin) +
                    " (every one of " + std::to_string(expanded_) +
                    " reachable nodes was expanded); the goal is walled off, or the passages are "
                    "narrower than the lattice and the margin allow (lower controller.margin or "

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,13 @@ struct Plan {
   long long expanded = 0;
   bool straight = false;  ///< the straight motion from start to goal was free
 };
+
+/// x as a message shows it (a stream's default: 6 significant digits).
+inline std::string ShortNumber(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
 
 /// theta wrapped into (-pi, pi].
 double WrapAngle(double theta);

@@ -54,10 +54,10 @@ struct Result {
   int64_t iterations = 0;  ///< RRT*'s iterations
   double seconds = 0.0;    ///< wall-clock time of the plan
   bool stopped_by_clock = false;  ///< max_seconds ran out before max_iterations
-  double goal_gap = 0.0;      ///< approximate: the closest state's distance to the goal, in time
-  double planner_time = 0.0;  ///< RRT*'s own cost of the path, before the shortcuts
-  double shortcut_time = 0.0; ///< its cost after the greedy shortcut, before tightening
-  std::string message;        ///< one sentence: what was found, with what effort
+  double goal_gap = 0.0;       ///< approximate: the closest state's distance to the goal, in time
+  double planner_time = 0.0;   ///< RRT*'s own cost of the path, before the shortcuts
+  double shortcut_time = 0.0;  ///< its cost after the greedy shortcut, before tightening
+  std::string message;         ///< one sentence: what was found, with what effort
 };
 
 /// Plans the payload's path from start to goal. Deterministic for a given seed when

@@ -356,6 +356,20 @@ GuidedController MakeController() {
                                       values.data()));
 }
 
+// The controller with some parameters changed from their defaults.
+GuidedController MakeControllerWith(const std::vector<std::pair<std::string, double>>& changed) {
+  std::vector<double> values = Defaults();
+  for (const auto& [name, value] : changed) {
+    for (size_t k = 0; k < std::size(GuidedController::kParams); ++k) {
+      if (name == GuidedController::kParams[k].spec.name) values[k] = value;
+    }
+  }
+  // The controller reads its parameters when it is made.
+  return GuidedController(ParamValues(GuidedController::kParams,
+                                      static_cast<uint32_t>(std::size(GuidedController::kParams)),
+                                      values.data()));
+}
+
 std::vector<Vec2> StartPositions(const FakeScene& s) {
   std::vector<Vec2> p;
   for (const Vec2& q : s.carrier.attachment) p.push_back(Place(s.start, q));
@@ -497,6 +511,56 @@ TEST(GuidedController, WalledOffGoalIsAnError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("found no path"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace ladder::guided
+
+namespace ladder::guided {
+namespace {
+
+TEST(GuidedController, MarginsAreHalvedDownToTheLeast) {
+  EXPECT_EQ(GuidedController::Margins(0.1, 0.025), (std::vector<double>{0.1, 0.05, 0.025}));
+  EXPECT_EQ(GuidedController::Margins(0.1, 0.03), (std::vector<double>{0.1, 0.05, 0.03}));
+  EXPECT_EQ(GuidedController::Margins(0.02, 0.025), (std::vector<double>{0.02}));
+  EXPECT_EQ(GuidedController::Margins(0.0, 0.025), (std::vector<double>{0.0}));
+  EXPECT_EQ(GuidedController::Margins(0.1, 0.1), (std::vector<double>{0.1}));
+}
+
+// No path round the corner keeps 30 (0.3 of the ladder) from the walls: without a retry the
+// controller fails, saying which margin it tried; with one it plans at a smaller margin, and
+// its look-ahead shrinks to twice that margin (the follower's corner cutting stays within it).
+TEST(GuidedController, WhereNoPathKeepsTheMarginItRetriesWithHalfOfIt) {
+  const FakeScene s = Corner();
+  FakeHost host(s);
+  GuidedController strict = MakeControllerWith({{"margin", 0.3}, {"min_margin", 0.3}});
+  try {
+    host.Compute(strict, 0, StartPositions(s));
+    FAIL() << "a path keeps 0.3";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("margins tried, in payload diameters: 0.3 (lower controller.min_margin"),
+              std::string::npos)
+        << m;
+  }
+  GuidedController retrying = MakeControllerWith({{"margin", 0.3}, {"min_margin", 0.01}});
+  host.Compute(retrying, 0, StartPositions(s));
+  ASSERT_TRUE(retrying.plan().found);
+  const std::vector<double> tried = GuidedController::Margins(0.3, 0.01);
+  EXPECT_LT(retrying.margin_used(), 0.3);
+  EXPECT_NE(std::find(tried.begin(), tried.end(), retrying.margin_used()), tried.end());
+  EXPECT_EQ(retrying.look_ahead_used(), std::min(0.1, 2.0 * retrying.margin_used()));
+  // The path keeps that margin at fine sub-sampling, to half of it between samples.
+  const GuidedPath& path = retrying.path();
+  for (size_t k = 0; k < path.size(); ++k) {
+    const Pose host_pose = ToHostPose(Centroid(s.carrier), path.sample(k));
+    EXPECT_GE(s.Clearance(host_pose), 0.5 * retrying.margin_used() * 100.0) << "sample " << k;
+  }
+  // The defaults plan this corner at their first margin, with the look-ahead as given.
+  GuidedController plain = MakeController();
+  host.Compute(plain, 0, StartPositions(s));
+  EXPECT_EQ(plain.margin_used(), 0.1);
+  EXPECT_EQ(plain.look_ahead_used(), 0.1);
 }
 
 }  // namespace
