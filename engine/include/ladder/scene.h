@@ -20,6 +20,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ladder/plugin_abi.h"
@@ -138,6 +139,28 @@ class SceneView {
   Vec2 bounds_min() const { return ToVec2(c_->bounds_min); }
   Vec2 bounds_max() const { return ToVec2(c_->bounds_max); }
   const ladder_scene& c() const { return *c_; }
+
+  /// Where a planner looks for the payload: the workspace bounds, or without them the box round
+  /// every robot's start and goal and every obstacle's vertices, grown on every side by the
+  /// payload's diameter (reference_length()). {min corner, max corner}.
+  std::pair<Vec2, Vec2> PlanningBox() const {
+    if (has_bounds()) return {bounds_min(), bounds_max()};
+    Vec2 lo = start(0), hi = start(0);
+    const auto add = [&](const Vec2& v) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    };
+    for (size_t i = 0; i < robot_count(); ++i) {
+      add(start(i));
+      add(goal(i));
+    }
+    for (size_t k = 0; k < obstacle_count(); ++k) {
+      const ladder_polygon& p = c_->obstacles[k];
+      for (uint32_t j = 0; j < p.vertex_count; ++j) add(ToVec2(p.vertices[j]));
+    }
+    const Vec2 pad = Vec2::Constant(reference_length());
+    return {lo - pad, hi + pad};
+  }
 
   /// Whether the host answers pose queries: ABI 1.7 hosts do for solvers and controllers of a
   /// scene; older hosts do not.

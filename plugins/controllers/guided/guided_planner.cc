@@ -368,21 +368,8 @@ CentredPose FromHostPose(const Vec2& centroid, const Pose& pose) {
 }
 
 Box SearchBox(const SceneView& scene) {
-  if (scene.has_bounds()) return Box{scene.bounds_min(), scene.bounds_max()};
-  Vec2 lo = scene.start(0), hi = scene.start(0);
-  auto grow = [&](const Vec2& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  };
-  for (size_t i = 0; i < scene.robot_count(); ++i) {
-    grow(scene.start(i));
-    grow(scene.goal(i));
-  }
-  for (size_t k = 0; k < scene.obstacle_count(); ++k) {
-    for (const Vec2& v : scene.obstacle(k)) grow(v);
-  }
-  const Vec2 pad = Vec2::Constant(scene.reference_length());
-  return Box{lo - pad, hi + pad};
+  const auto [lo, hi] = scene.PlanningBox();
+  return Box{lo, hi};
 }
 
 Plan PlanPath(const Carrier& carrier, const PoseGeometry& geometry, const PlannerOptions& options,

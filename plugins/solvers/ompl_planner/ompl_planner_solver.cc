@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "carry_planner.h"
@@ -120,26 +121,7 @@ class OmplPlannerSolver {
   // Where the payload's centroid may be: the workspace bounds, or the box around the start, the
   // goal and the obstacles grown by the payload's diameter.
   static void SetBox(const SceneView& scene, Problem& p) {
-    if (scene.has_bounds()) {
-      p.box_min = scene.bounds_min();
-      p.box_max = scene.bounds_max();
-      return;
-    }
-    Vec2 lo = scene.start(0), hi = scene.start(0);
-    const auto add = [&](const Vec2& v) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    };
-    for (size_t i = 0; i < scene.robot_count(); ++i) {
-      add(scene.start(i));
-      add(scene.goal(i));
-    }
-    for (size_t k = 0; k < scene.obstacle_count(); ++k) {
-      for (const Vec2& v : scene.obstacle(k)) add(v);
-    }
-    const double grow = scene.reference_length();
-    p.box_min = lo - Vec2(grow, grow);
-    p.box_max = hi + Vec2(grow, grow);
+    std::tie(p.box_min, p.box_max) = scene.PlanningBox();
   }
 
   Options options_;

@@ -76,15 +76,20 @@ Corner CornerFor(double a, double b, double length) {
   return Corner{a, b, length + b + 10.0, length + a + 10.0};
 }
 
+// A budget of `iterations` that the clock never cuts short.
+Options Budget(int64_t iterations) {
+  Options options;
+  options.max_iterations = iterations;
+  options.max_seconds = 600.0;
+  return options;
+}
+
 TEST(CarryPlanner, ASegmentTurnsTheCornerBelowTheBoundAndNeverAboveIt) {
   for (const auto& [a, b] : {std::pair{100.0, 100.0}, std::pair{60.0, 140.0}}) {
     for (double share : {0.8, 0.95, 1.05}) {
       const double length = share * Bound(a, b);
       const Corner corner = CornerFor(a, b, length);
-      Options options;
-      options.max_iterations = 60000;
-      options.max_seconds = 600.0;
-      const Result r = Plan(CornerProblem(corner, length), options);
+      const Result r = Plan(CornerProblem(corner, length), Budget(60000));
       SCOPED_TRACE("a " + std::to_string(a) + " b " + std::to_string(b) + " share " +
                    std::to_string(share) + ": " + r.message);
       if (share < 1.0) {
@@ -100,9 +105,7 @@ TEST(CarryPlanner, ASegmentTurnsTheCornerBelowTheBoundAndNeverAboveIt) {
 TEST(CarryPlanner, TheSamePlanForTheSameSeedAndAnotherForAnother) {
   const double length = 0.8 * Bound(100, 100);
   const Problem p = CornerProblem(CornerFor(100, 100, length), length);
-  Options options;
-  options.max_iterations = 5000;
-  options.max_seconds = 600.0;
+  Options options = Budget(5000);
   const Result first = Plan(p, options);
   const Result again = Plan(p, options);
   ASSERT_EQ(first.status, Status::kSolved) << first.message;
@@ -121,9 +124,7 @@ TEST(CarryPlanner, TheSamePlanForTheSameSeedAndAnotherForAnother) {
 TEST(CarryPlanner, ThePathIsFreeAtEveryFineStepAndItsTimeIsNoLessThanTheChordBound) {
   const double length = 0.9 * Bound(100, 100);
   const Problem p = CornerProblem(CornerFor(100, 100, length), length);
-  Options options;
-  options.max_iterations = 10000;
-  options.max_seconds = 600.0;
+  Options options = Budget(10000);
   const Result r = Plan(p, options);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
   EXPECT_EQ(r.path.front().position, p.start.position);
@@ -153,9 +154,7 @@ TEST(CarryPlanner, ThePathIsFreeAtEveryFineStepAndItsTimeIsNoLessThanTheChordBou
 TEST(CarryPlanner, TighteningNeverSlowsThePathAndShortensItRoundTheCorner) {
   const double length = 0.8 * Bound(100, 100);
   const Problem p = CornerProblem(CornerFor(100, 100, length), length);
-  Options options;
-  options.max_iterations = 5000;
-  options.max_seconds = 600.0;
+  Options options = Budget(5000);
   options.tighten = 0;
   const Result plain = Plan(p, options);
   options.tighten = 5000;
