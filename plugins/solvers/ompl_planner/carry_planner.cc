@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -300,8 +301,8 @@ struct PathPlace {
 // their share of the path's time), each kept when its direct step is free and quicker than the
 // path between by more than 1e-12 relatively: the path tightens round the obstacles it passes,
 // in its own homotopy class. Deterministic for a seed; `rounds` draws.
-std::vector<Pose> Tighten(const Carry& carry, std::vector<Pose> path, int64_t rounds,
-                          uint64_t seed) {
+std::vector<Pose> Tighten(const Carry& carry, std::vector<Pose> path, int64_t rounds, uint64_t seed,
+                          const std::function<bool()>& out_of_time) {
   std::mt19937_64 engine(seed ^ 0xD1B54A32D192ED03ULL);
   const auto unit = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
   std::vector<double> cost;  // cost[k]: step k's
@@ -324,6 +325,7 @@ std::vector<Pose> Tighten(const Carry& carry, std::vector<Pose> path, int64_t ro
   };
   recost();
   for (int64_t r = 0; r < rounds && path.size() >= 2; ++r) {
+    if (r % 256 == 0 && out_of_time()) break;
     double t1 = unit(), t2 = unit();
     if (t1 > t2) std::swap(t1, t2);
     const PathPlace a = at(t1), b = at(t2);
@@ -517,6 +519,7 @@ Result Plan(const Problem& problem, const Options& options) {
   result.iterations = planner->numIterations();
 
   std::vector<Pose> centred;
+  bool tightening_cut = false;  // max_seconds ran out while tightening
   if (status == ob::PlannerStatus::EXACT_SOLUTION ||
       status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     const auto& path = static_cast<const og::PathGeometric&>(*pdef->getSolutionPath());
@@ -534,7 +537,11 @@ Result Plan(const Problem& problem, const Options& options) {
     if (options.shortcut) centred = Shortcut(carry, centred);
     result.shortcut_time = PathTime(carry, centred);
     if (options.tighten > 0) {
-      centred = Tighten(carry, centred, options.tighten, options.seed);
+      centred = Tighten(carry, centred, options.tighten, options.seed, [&] {
+        if (elapsed() <= options.max_seconds) return false;
+        result.stopped_by_clock = tightening_cut = true;
+        return true;
+      });
       if (options.shortcut) centred = Shortcut(carry, centred);
     }
     centred = Unwrapped(centred);
@@ -547,7 +554,10 @@ Result Plan(const Problem& problem, const Options& options) {
   }
   result.seconds = elapsed();
   why << Seconds(result.seconds);
-  if (result.stopped_by_clock) {
+  if (tightening_cut) {
+    why << ", tightening stopped by max_seconds = " << options.max_seconds << " before its "
+        << options.tighten << " draws (not reproducible)";
+  } else if (result.stopped_by_clock) {
     why << ", stopped by max_seconds = " << options.max_seconds
         << " before max_iterations = " << options.max_iterations << " (not reproducible)";
   }

@@ -39,8 +39,10 @@ class OmplPlannerSolver {
       IntParam("max_iterations", 8000, 10, 2000000,
                "RRT*'s iterations: the budget that makes a plan reproducible for its seed (each "
                "adds at most one node, about 0.3 kB: the cap bounds a plan's memory)"),
-      DoubleParam("max_seconds", 10.0, 0.001, 86400.0,
-                  "wall-clock guard: a plan stopped by it says so, and is not reproducible"),
+      DoubleParam(
+          "max_seconds", 10.0, 0.001, 86400.0,
+          "wall-clock guard over RRT* and the tightening: a plan stopped by it says so, and is not "
+          "reproducible"),
       IntParam("seed", 1, 0, 4294967295LL, "seeds every random draw of the plan"),
       DoubleParam("resolution", 1e-3, 1e-6, 0.1,
                   "the finest step of a motion's collision check, in payload diameters (steps "
