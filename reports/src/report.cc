@@ -1401,6 +1401,11 @@ ReportSummary WriteReport(const ReportOptions& options) {
     for (size_t i = 0; i < drawings.size(); ++i) {
       Drawing& d = drawings[i];
       const Part& p = of_figure[std::min(i, of_figure.size() - 1)];
+      // Rows whose every x or y is NULL (or not a number on an axis of numbers) make no cell.
+      if (d.map && (d.map->xs.empty() || d.map->ys.empty())) {
+        d.map.reset();
+        d.image.no_data = "no row has both an x and a y (NULL or not a number)";
+      }
       if (d.map) d.canvas = RenderHeatMap(*d.map, f.size);
       if (f.type == "trajectory" && d.image.no_data.empty()) {
         const Json& cell = p.result->rows[0][Column(*p.result, "run_id", f.where, "")];

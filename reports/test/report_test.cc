@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -437,6 +438,31 @@ TEST(ReportSpec, ImageSizesOutOfRangeAreRefusedWithTheirPlace) {
 // A query whose x or y holds text makes that axis one of names, in order of first appearance:
 // here x is 'later' then 'earlier' and y 'low' then 'high', so the smallest value (later, low)
 // is the bottom-left cell and the largest (earlier, high) the top-right one.
+// Rows that place no cell (every x or y NULL) draw "no data" with the reason, not an empty frame
+// that reads as a map of nothing; one row with both still draws the map.
+TEST(ReportSpec, AHeatMapWhoseRowsPlaceNoCellSaysNoData) {
+  const auto draw = [](const std::string& name, const std::string& query) {
+    const std::string spec = testing::WriteTextFile(
+        Dir().string(), name + ".toml",
+        "[[figure]]\nid = \"m\"\ntype = \"heatmap\"\nquery = \"" + query + "\"\n");
+    ReportOptions options;
+    options.db = EmptyExperimentDb(name + ".db");
+    options.out_dir = (Dir() / name).string();
+    options.spec = spec;
+    return WriteReport(options);
+  };
+  const ReportSummary none =
+      draw("null-cells", "SELECT NULL AS x, 1 AS y, 2.0 AS z UNION ALL SELECT 'a', NULL, 3.0");
+  EXPECT_EQ(none.figures, 1);
+  EXPECT_EQ(none.no_data, 1);
+  std::ifstream page(Dir() / "null-cells" / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("no row has both an x and a y"), std::string::npos);
+  const ReportSummary one =
+      draw("one-cell", "SELECT NULL AS x, 1 AS y, 2.0 AS z UNION ALL SELECT 'a', 'b', 3.0");
+  EXPECT_EQ(one.no_data, 0);
+}
+
 TEST(ReportSpec, TextInAHeatMapsXOrYNamesItsCellsInOrderOfFirstAppearance) {
   const std::string spec = testing::WriteTextFile(
       Dir().string(), "named.toml",
