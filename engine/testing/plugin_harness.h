@@ -170,6 +170,51 @@ class ControllerUnderTest {
     }
     return ToVec2(out);
   }
+  /// Robot `self`'s command in a scene of n = positions.size() robots through the scene function
+  /// (ABI 1.4): the robots at `positions`, their goals and speeds, the payload's attachment points
+  /// the start positions (the laws of ALG1 and ALG2 read positions and goals only), no spring or
+  /// force. @throws std::runtime_error as ComputeScene.
+  Vec2 ComputeSceneOf(size_t self, const std::vector<Vec2>& positions,
+                      const std::vector<Vec2>& goals, const std::vector<double>& speeds,
+                      double reference_length, double dt) {
+    if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
+        info_.table->controller_compute_scene == nullptr) {
+      throw std::runtime_error("the controller has no scene function");
+    }
+    const size_t n = positions.size();
+    std::vector<ladder_vec2> position(n), goal(n);
+    std::vector<ladder_robot_spec> robots(n);
+    for (size_t i = 0; i < n; ++i) {
+      position[i] = ToC(positions[i]);
+      goal[i] = ToC(goals[i]);
+      robots[i] = ladder_robot_spec{speeds[i], HUGE_VAL, 0.0};
+    }
+    ladder_scene scene{};
+    scene.struct_size = sizeof scene;
+    scene.robot_count = static_cast<uint32_t>(n);
+    scene.attachment = position.data();
+    scene.robots = robots.data();
+    scene.start = position.data();
+    scene.goal = goal.data();
+    scene.reference_length = reference_length;
+    scene.dt = dt;
+    ladder_scene_observation o{};
+    o.struct_size = sizeof o;
+    o.self = static_cast<uint32_t>(self);
+    o.robot_count = static_cast<uint32_t>(n);
+    o.position = position.data();
+    o.attachment = position.data();
+    o.goal = goal.data();
+    o.robots = robots.data();
+    o.scene = &scene;
+    ladder_vec2 out{};
+    char error[512] = "";
+    if (info_.table->controller_compute_scene(object_.get(), &o, &out, error, sizeof error) !=
+        LADDER_OK) {
+      throw std::runtime_error(error);
+    }
+    return ToVec2(out);
+  }
   /// Both robots' commands for one state through the scene function: robot self's from
   /// `observation`, the other's from the same state as the other robot sees it. `away`: both
   /// robots are more than four steps from their goals (no arrival rule shortens a command).

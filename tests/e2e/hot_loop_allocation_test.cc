@@ -60,10 +60,12 @@ TEST(HotLoop, AllocationsDoNotGrowWithTheNumberOfSteps) {
 
 // A run of a scene with obstacles and bounds checks every state for collisions and measures its
 // clearance: that too allocates nothing per step. Three robots carry a triangle along x, past a
-// wall of two obstacles beside the way, inside bounds.
-long AllocationsOfSceneRun(const PluginRegistry& registry, double distance) {
+// wall of two obstacles beside the way, inside bounds; with goal_seeker, and with ALG1 and ALG2
+// of n robots, whose scratch is sized at the first step.
+long AllocationsOfSceneRun(const PluginRegistry& registry, double distance,
+                           const char* controller) {
   const PluginInfo& w = registry.Require(LADDER_KIND_WORLD, "ideal_spring");
-  const PluginInfo& c = registry.Require(LADDER_KIND_CONTROLLER, "goal_seeker");
+  const PluginInfo& c = registry.Require(LADDER_KIND_CONTROLLER, controller);
   const std::vector<double> wv = testing::ParamVector(w), cv = testing::ParamVector(c);
   SceneSpec spec;
   spec.given = true;
@@ -89,10 +91,12 @@ long AllocationsOfSceneRun(const PluginRegistry& registry, double distance) {
 TEST(HotLoop, ASceneRunsCollisionChecksAllocateNothingPerStep) {
   PluginRegistry registry;
   registry.Scan({LADDER_PLUGIN_DIR});
-  const long short_run = AllocationsOfSceneRun(registry, 200);
-  const long long_run = AllocationsOfSceneRun(registry, 3000);
-  EXPECT_EQ(short_run, long_run);
-  EXPECT_GE(short_run, 1);
+  for (const char* controller : {"goal_seeker", "alg1", "alg2"}) {
+    const long short_run = AllocationsOfSceneRun(registry, 200, controller);
+    const long long_run = AllocationsOfSceneRun(registry, 3000, controller);
+    EXPECT_EQ(short_run, long_run) << controller;
+    EXPECT_GE(short_run, 1) << controller;
+  }
 }
 
 // The host's whole-pose queries (ABI 1.7), which a planner calls hundreds of thousands of times a

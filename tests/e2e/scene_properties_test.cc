@@ -1,9 +1,9 @@
-// Properties of runs of scenes with the real plugins (ideal_spring's scene functions, goal_seeker)
-// on random scenes of n = 2 ... 8 robots (docs/scenes.md): the payload stays rigid, a rigid motion
-// of the whole scene changes N by at most one step, relabelling the robots changes nothing, and a
-// run ends in collision exactly when an exact geometric check of this test's own (clipping against
-// convex obstacles) finds an overlap on its recorded states. And the paper's instance as a scene
-// of two robots agrees with the paper's path.
+// Properties of runs of scenes with the real plugins (ideal_spring's scene functions; goal_seeker,
+// and ALG1 and ALG2 of n robots) on random scenes of n = 2 ... 8 robots (docs/scenes.md): the
+// payload stays rigid, a rigid motion of the whole scene changes N by at most one step, relabelling
+// the robots changes nothing, and a run ends in collision exactly when an exact geometric check of
+// this test's own (clipping against convex obstacles) finds an overlap on its recorded states. And
+// the paper's instance as a scene of two robots agrees with the paper's path.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,66 +94,78 @@ Scene Relabelled(const Scene& s, size_t k) {
   return out;
 }
 
+// The controllers of any number of robots these properties are checked for.
+const char* const kControllers[] = {"goal_seeker", "alg1", "alg2"};
+
 TEST(SceneProperties, ThePayloadStaysRigid) {
-  std::mt19937 rng(5);
-  for (size_t n = 2; n <= 8; ++n) {
-    for (int k = 0; k < 4; ++k) {
-      const Scene scene = RandomScene(rng, n);
-      std::vector<SceneSample> states;
-      const RunMetrics m = RunScene(scene, &states);
-      ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
-      ASSERT_EQ(states.size(), static_cast<size_t>(m.steps + 1));
-      double worst = 0.0;
-      for (const SceneSample& s : states) {
-        for (size_t i = 0; i < n; ++i) {
-          for (size_t j = i + 1; j < n; ++j) {
-            const double now = (s.attachment[i] - s.attachment[j]).norm();
-            const double body = (scene.attachment[i] - scene.attachment[j]).norm();
-            worst = std::max(worst, std::abs(now - body) / scene.reference_length);
+  for (const char* controller : kControllers) {
+    SCOPED_TRACE(controller);
+    std::mt19937 rng(5);
+    for (size_t n = 2; n <= 8; ++n) {
+      for (int k = 0; k < 4; ++k) {
+        const Scene scene = RandomScene(rng, n);
+        std::vector<SceneSample> states;
+        const RunMetrics m = RunScene(scene, &states, controller);
+        ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
+        ASSERT_EQ(states.size(), static_cast<size_t>(m.steps + 1));
+        double worst = 0.0;
+        for (const SceneSample& s : states) {
+          for (size_t i = 0; i < n; ++i) {
+            for (size_t j = i + 1; j < n; ++j) {
+              const double now = (s.attachment[i] - s.attachment[j]).norm();
+              const double body = (scene.attachment[i] - scene.attachment[j]).norm();
+              worst = std::max(worst, std::abs(now - body) / scene.reference_length);
+            }
           }
         }
+        EXPECT_LE(worst, 1e-9) << "n = " << n;
       }
-      EXPECT_LE(worst, 1e-9) << "n = " << n;
     }
   }
 }
 
 TEST(SceneProperties, ARigidMotionOfTheWholeSceneChangesNByAtMostOneStep) {
-  std::mt19937 rng(6);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  int runs = 0;
-  for (size_t n = 2; n <= 8; ++n) {
-    for (int k = 0; k < 6; ++k) {
-      const Scene scene = RandomScene(rng, n);
-      const RunMetrics m = RunScene(scene);
-      ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
-      const Scene moved = Moved(scene, 2 * kPi * u(rng), Vec2(1000 * u(rng), -500 * u(rng)));
-      const RunMetrics mm = RunScene(moved);
-      EXPECT_EQ(mm.status, RunStatus::kReached) << mm.error;
-      EXPECT_LE(std::abs(mm.steps - m.steps), 1) << "n = " << n;
-      EXPECT_NEAR(mm.max_sigma, m.max_sigma, 1e-6 * (1 + m.max_sigma)) << "n = " << n;
-      ++runs;
+  for (const char* controller : kControllers) {
+    SCOPED_TRACE(controller);
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int runs = 0;
+    for (size_t n = 2; n <= 8; ++n) {
+      for (int k = 0; k < 6; ++k) {
+        const Scene scene = RandomScene(rng, n);
+        const RunMetrics m = RunScene(scene, nullptr, controller);
+        ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
+        const Scene moved = Moved(scene, 2 * kPi * u(rng), Vec2(1000 * u(rng), -500 * u(rng)));
+        const RunMetrics mm = RunScene(moved, nullptr, controller);
+        EXPECT_EQ(mm.status, RunStatus::kReached) << mm.error;
+        EXPECT_LE(std::abs(mm.steps - m.steps), 1) << "n = " << n;
+        EXPECT_NEAR(mm.max_sigma, m.max_sigma, 1e-6 * (1 + m.max_sigma)) << "n = " << n;
+        ++runs;
+      }
     }
+    EXPECT_EQ(runs, 42);
   }
-  EXPECT_EQ(runs, 42);
 }
 
 TEST(SceneProperties, RelabellingTheRobotsChangesNothing) {
-  std::mt19937 rng(7);
-  for (size_t n = 2; n <= 8; ++n) {
-    for (int k = 0; k < 4; ++k) {
-      const Scene scene = RandomScene(rng, n);
-      const RunMetrics m = RunScene(scene);
-      ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
-      for (size_t shift = 1; shift < n; ++shift) {
-        const RunMetrics r = RunScene(Relabelled(scene, shift));
-        EXPECT_EQ(r.status, m.status);
-        EXPECT_EQ(r.steps, m.steps) << "n = " << n << ", shift " << shift;
-        EXPECT_NEAR(r.max_sigma, m.max_sigma, 1e-9 * (1 + m.max_sigma));
-        for (size_t i = 0; i < n; ++i) {
-          const size_t j = (i + shift) % n;
-          EXPECT_NEAR(r.path_length[j], m.path_length[i], 1e-9 * (1 + m.path_length[i]));
-          EXPECT_NEAR(r.final_error[j], m.final_error[i], 1e-9);
+  for (const char* controller : kControllers) {
+    SCOPED_TRACE(controller);
+    std::mt19937 rng(7);
+    for (size_t n = 2; n <= 8; ++n) {
+      for (int k = 0; k < 4; ++k) {
+        const Scene scene = RandomScene(rng, n);
+        const RunMetrics m = RunScene(scene, nullptr, controller);
+        ASSERT_EQ(m.status, RunStatus::kReached) << m.error;
+        for (size_t shift = 1; shift < n; ++shift) {
+          const RunMetrics r = RunScene(Relabelled(scene, shift), nullptr, controller);
+          EXPECT_EQ(r.status, m.status);
+          EXPECT_EQ(r.steps, m.steps) << "n = " << n << ", shift " << shift;
+          EXPECT_NEAR(r.max_sigma, m.max_sigma, 1e-9 * (1 + m.max_sigma));
+          for (size_t i = 0; i < n; ++i) {
+            const size_t j = (i + shift) % n;
+            EXPECT_NEAR(r.path_length[j], m.path_length[i], 1e-9 * (1 + m.path_length[i]));
+            EXPECT_NEAR(r.final_error[j], m.final_error[i], 1e-9);
+          }
         }
       }
     }

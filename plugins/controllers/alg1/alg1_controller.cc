@@ -14,19 +14,18 @@ class Alg1Controller {
   static constexpr ParamSpec kParams[] = {DoubleParam(
       "s", 3.0, 0.0, 100.0, "exponent of the slow-down (d_R/d_Q)^s of the robot nearer its goal")};
 
-  // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
-  // Among obstacles too: the law ignores them, as the paper's does, so that its collisions are
-  // measured (docs/obstacles.md).
-  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
+  // Any number of robots (docs/model.md section 12), of any speeds (docs/capabilities.md); the
+  // paper's pair runs through Compute below. Among obstacles too: the law ignores them, as the
+  // paper's does, so that its collisions are measured (docs/obstacles.md).
+  static constexpr uint32_t kSceneSupport =
+      LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit Alg1Controller(const ParamValues& params) : slow_down_(params.Double("s")) {}
 
   Vec2 Compute(const Observation& o) const { return Law(o, o.max_speed, o.max_speed); }
 
-  Vec2 Compute(const SceneObservation& s) const {
-    const PairObservation p = PairOf(s);
-    return Law(p.o, p.v_self, p.v_other);
-  }
+  // n robots: the lagging other's law; at n = 2 the two-robot law bit for bit (SceneCommand).
+  Vec2 Compute(const SceneObservation& s) const { return SceneCommand(s, slow_down_); }
 
  private:
   Vec2 Law(const Observation& o, double v_self, double v_other) const {

@@ -4,6 +4,7 @@
 #define LADDER_PLUGINS_ALG1_LAW_H_
 
 #include <cmath>
+#include <cstddef>
 
 #include "ladder/plugin.h"
 
@@ -64,6 +65,34 @@ inline Vec2 Velocity(const Vec2& to_goal, double d_r, double d_q, double v_r, do
   return to_goal * (*speed / d_r);
 }
 
+/// The robot ALG1 of n robots compares robot `self` with (docs/model.md section 12; the project's
+/// generalisation): the other robot with the longest time to its goal, d_j / v_j (the lowest
+/// index among equals), so that robot `self` slows exactly when it would arrive before every
+/// other. At n = 2 it is the partner.
+struct Lagging {
+  size_t index = 0;
+  double distance = 0.0;  ///< |g_j - p_j|
+  double speed = 0.0;     ///< v_j
+};
+
+/// The robot Lagging describes, among robots 0 .. n - 1 but `self` (self = n leaves none out),
+/// from their distances to goal and speeds (`distance(j)`, `speed(j)`).
+template <typename Distance, typename Speed>
+Lagging LaggingOther(size_t n, size_t self, const Distance& distance, const Speed& speed) {
+  Lagging out;
+  bool found = false;
+  for (size_t j = 0; j < n; ++j) {
+    if (j == self) continue;
+    const double d = distance(j), v = speed(j);
+    // Compared as d / v against d* / v*, each side one correctly rounded quotient.
+    if (!found || d / v > out.distance / out.speed) {
+      out = Lagging{j, d, v};
+      found = true;
+    }
+  }
+  return out;
+}
+
 /// A scene of two robots seen as the paper's observation by robot self() (its max_speed is the
 /// robot's own), with both robots' speeds: how ALG1, ALG2 and ALG3 run robots of different
 /// capabilities.
@@ -99,6 +128,22 @@ inline Vec2 ApplyArrivalRule(const Vec2& out, double d_r, double dt) {
   const double step2 = out.squaredNorm() * (dt * dt);
   if (step2 > d_r * d_r) return out * (d_r / std::sqrt(step2));
   return out;
+}
+
+/// ALG1's command for robot s.self() of a scene of any n >= 2 robots: the two-robot law of
+/// Velocity against the lagging other (LaggingOther), then the arrival rule. At n = 2 the same
+/// operations as the two-robot law on PairOf's observation, so bit for bit the same command.
+inline Vec2 SceneCommand(const SceneObservation& s, const SlowDown& slow_down) {
+  const size_t self = s.self();
+  const Vec2 to_goal = s.goal(self) - s.position(self);
+  const double d_self = to_goal.norm();
+  const Lagging other = LaggingOther(
+      s.robot_count(), self, [&](size_t j) { return (s.goal(j) - s.position(j)).norm(); },
+      [&](size_t j) { return s.robot(j).max_speed; });
+  double speed = 0.0;
+  const Vec2 out = Velocity(to_goal, d_self, other.distance, s.robot(self).max_speed, other.speed,
+                            slow_down, &speed);
+  return ApplyArrivalRule(out, d_self, s.scene().dt());
 }
 
 }  // namespace ladder::alg1

@@ -1,12 +1,15 @@
 // ALG2 of Asahiro et al. (paper section 3): ALG1's vectors for both robots plus auxiliary
 // vectors perpendicular to the ladder that rotate it towards its goal orientation, scaled so the
 // faster robot moves at v. With c = 0 it is exactly ALG1 (bit for bit). Memoryless; each robot
-// computes both robots' ALG1 vectors from its own observation, with no shared state.
+// computes both robots' ALG1 vectors from its own observation, with no shared state. For more
+// than two robots, the project's generalisation in alg2_law.h (docs/model.md section 12).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "alg1_law.h"
+#include "alg2_law.h"
 #include "ladder/plugin.h"
 
 namespace ladder::alg2 {
@@ -14,7 +17,7 @@ namespace ladder::alg2 {
 /// Rotation still needed, Delta = wrap(angle(g_R - g_Q) - angle(p_R - p_Q)) in (-pi, pi], in
 /// radians (docs/model.md section 5: the paper's beta - alpha). Identical for both robots, because
 /// negating both vectors leaves their cross and dot products unchanged.
-inline double RemainingRotation(const Vec2& ladder, const Vec2& goal_ladder) {
+inline double PairRemainingRotation(const Vec2& ladder, const Vec2& goal_ladder) {
   const double cross = ladder.x() * goal_ladder.y() - ladder.y() * goal_ladder.x();
   const double dot = ladder.dot(goal_ladder);
   const double delta = std::atan2(cross, dot);
@@ -33,19 +36,35 @@ class Alg2Controller {
       DoubleParam("c", 0.5, 0.0, 100.0,
                   "rotation gain: |r_R| = c * |remaining rotation in radians| (speed units)")};
 
-  // Two robots of any speeds (docs/capabilities.md); the paper's pair runs through Compute below.
-  // Among obstacles too: the law ignores them, as the paper's does, so that its collisions are
-  // measured (docs/obstacles.md).
-  static constexpr uint32_t kSceneSupport = LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
+  // Any number of robots (docs/model.md section 12), of any speeds (docs/capabilities.md); the
+  // paper's pair runs through Compute below. Among obstacles too: the law ignores them, as the
+  // paper's does, so that its collisions are measured (docs/obstacles.md).
+  static constexpr uint32_t kSceneSupport =
+      LADDER_SCENE_MANY_ROBOTS | LADDER_SCENE_UNEQUAL_ROBOTS | LADDER_SCENE_OBSTACLES;
 
   explicit Alg2Controller(const ParamValues& params)
       : slow_down_(params.Double("s")), c_(params.Double("c")) {}
 
   Vec2 Compute(const Observation& o) const { return Law(o, o.max_speed, o.max_speed); }
 
+  // Two robots: the paper's law (as generalised to two speeds), bit for bit as before. More: the
+  // law of n robots (alg2_law.h), which reduces to it at n = 2 to rounding.
   Vec2 Compute(const SceneObservation& s) const {
-    const alg1::PairObservation p = alg1::PairOf(s);
-    return Law(p.o, p.v_self, p.v_other);
+    const size_t n = s.robot_count();
+    if (n == 2) {
+      const alg1::PairObservation p = alg1::PairOf(s);
+      return Law(p.o, p.v_self, p.v_other);
+    }
+    position_.resize(n);
+    goal_.resize(n);
+    speed_.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+      position_[j] = s.position(j);
+      goal_[j] = s.goal(j);
+      speed_[j] = s.robot(j).max_speed;
+    }
+    return Command(s.self(), position_.data(), goal_.data(), speed_.data(), n, s.scene().dt(),
+                   slow_down_, c_, scratch_);
   }
 
  private:
@@ -64,7 +83,7 @@ class Alg2Controller {
         alg1::Velocity(to_goal_other, d_other, d_self, v_o, v_s, slow_down_, &speed_other);
     const Vec2 ladder = o.self_position - o.other_position;
     const double gain =
-        c_ == 0.0 ? 0.0 : c_ * RemainingRotation(ladder, o.self_goal - o.other_goal);
+        c_ == 0.0 ? 0.0 : c_ * PairRemainingRotation(ladder, o.self_goal - o.other_goal);
     const double length = ladder.norm();
     const Vec2 normal =
         length > 0.0 ? Vec2(Vec2(-ladder.y(), ladder.x()) / length) : Vec2(Vec2::Zero());
@@ -89,6 +108,10 @@ class Alg2Controller {
 
   alg1::SlowDown slow_down_;
   double c_;
+  // The state of n robots and the law's scratch, reused every step (no allocation in the loop).
+  mutable std::vector<Vec2> position_, goal_;
+  mutable std::vector<double> speed_;
+  mutable Scratch scratch_;
 };
 
 }  // namespace ladder::alg2

@@ -1,9 +1,11 @@
 // ALG1 through its built library and the real C ABI (docs/model.md section 4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "plugin_harness.h"
 
@@ -135,6 +137,112 @@ TEST(Alg1SlowDown, AgreesWithStdPowToRounding) {
   }
   EXPECT_EQ(alg1::SlowDown(0.0)(0.0), 1.0);  // x^0 = 1, as std::pow
   EXPECT_EQ(alg1::SlowDown(3.0)(0.0), 0.0);
+}
+
+}  // namespace
+}  // namespace ladder
+
+namespace ladder {
+namespace {
+
+// Random robots for the n-robot law: positions in a box, goals within 800, speeds 0.5 to 2
+// (all equal when `equal`).
+struct Robots {
+  std::vector<Vec2> position, goal;
+  std::vector<double> speed;
+};
+Robots RandomRobots(std::mt19937& rng, size_t n, bool equal) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Robots r;
+  const double v = 0.5 + 1.5 * u(rng);
+  for (size_t i = 0; i < n; ++i) {
+    r.position.emplace_back(400 * u(rng) - 200, 400 * u(rng) - 200);
+    r.goal.push_back(r.position.back() + Vec2(1600 * u(rng) - 800, 1600 * u(rng) - 800));
+    r.speed.push_back(equal ? v : 0.5 + 1.5 * u(rng));
+  }
+  return r;
+}
+
+// Two robots through the scene function are the two-robot law (Velocity against the partner,
+// then the arrival rule) bit for bit, at any speeds: the n-robot law changes no pair's command.
+TEST(Alg1Controller, TwoRobotsOfTheSceneFunctionAreThePairLawBitForBit) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  const alg1::SlowDown slow_down(3.0);
+  std::mt19937 rng(31);
+  for (int k = 0; k < 2000; ++k) {
+    const Robots r = RandomRobots(rng, 2, k % 2 == 0);
+    for (size_t self = 0; self < 2; ++self) {
+      const size_t other = 1 - self;
+      const Vec2 to_goal = r.goal[self] - r.position[self];
+      double speed = 0.0;
+      const Vec2 pair = alg1::ApplyArrivalRule(
+          alg1::Velocity(to_goal, to_goal.norm(), (r.goal[other] - r.position[other]).norm(),
+                         r.speed[self], r.speed[other], slow_down, &speed),
+          to_goal.norm(), 1.0);
+      const Vec2 scene = c.ComputeSceneOf(self, r.position, r.goal, r.speed, 100, 1.0);
+      ASSERT_EQ(scene.x(), pair.x());
+      ASSERT_EQ(scene.y(), pair.y());
+    }
+  }
+}
+
+// n robots (docs/model.md section 12): the robot with the longest time to goal, d / v, moves at
+// its full speed; every other slows by its time over that longest time, to the power s; each
+// heads straight for its own goal.
+TEST(Alg1Controller, AmongNRobotsTheLaggingOneMovesAtFullSpeedAndTheOthersSlow) {
+  for (double s : {0.0, 1.0, 3.0}) {
+    ControllerUnderTest c(LADDER_PLUGIN_FILE, {{"s", s}});
+    std::mt19937 rng(32);
+    for (size_t n = 3; n <= 8; ++n) {
+      for (int k = 0; k < 20; ++k) {
+        const Robots r = RandomRobots(rng, n, k % 2 == 0);
+        double longest = 0.0;
+        for (size_t j = 0; j < n; ++j) {
+          longest = std::max(longest, (r.goal[j] - r.position[j]).norm() / r.speed[j]);
+        }
+        for (size_t i = 0; i < n; ++i) {
+          const Vec2 to_goal = r.goal[i] - r.position[i];
+          const double t = to_goal.norm() / r.speed[i];
+          double others = 0.0;
+          for (size_t j = 0; j < n; ++j) {
+            if (j != i) others = std::max(others, (r.goal[j] - r.position[j]).norm() / r.speed[j]);
+          }
+          const double expected = t >= others ? r.speed[i] : r.speed[i] * std::pow(t / others, s);
+          const Vec2 out = c.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+          EXPECT_NEAR(out.norm(), expected, 1e-12 * r.speed[i]) << "n " << n << " robot " << i;
+          EXPECT_NEAR(out.normalized().dot(to_goal.normalized()), 1.0, 1e-12);
+          if (t == longest) {
+            EXPECT_NEAR(out.norm(), r.speed[i], 1e-15 * r.speed[i]);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Relabelling the robots relabels their commands, bit for bit: a robot's command depends on the
+// others only through the longest of their times.
+TEST(Alg1Controller, RelabellingNRobotsRelabelsTheirCommandsBitForBit) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  std::mt19937 rng(33);
+  for (size_t n = 3; n <= 8; ++n) {
+    const Robots r = RandomRobots(rng, n, false);
+    for (size_t shift = 1; shift < n; ++shift) {
+      Robots moved = r;
+      for (size_t i = 0; i < n; ++i) {
+        moved.position[(i + shift) % n] = r.position[i];
+        moved.goal[(i + shift) % n] = r.goal[i];
+        moved.speed[(i + shift) % n] = r.speed[i];
+      }
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 a = c.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+        const Vec2 b =
+            c.ComputeSceneOf((i + shift) % n, moved.position, moved.goal, moved.speed, 100, 1.0);
+        ASSERT_EQ(a.x(), b.x());
+        ASSERT_EQ(a.y(), b.y());
+      }
+    }
+  }
 }
 
 }  // namespace

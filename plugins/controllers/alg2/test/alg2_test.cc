@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "plugin_harness.h"
 
@@ -135,6 +136,157 @@ TEST(Alg2Controller, RobotsOfDifferentSpeedsEachStayWithinTheirOwnSpeed) {
     }
   }
   EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+}  // namespace ladder
+
+#include "alg2_law.h"
+
+namespace ladder {
+namespace {
+
+// n robots on a random convex polygon (on a circle, in order) at a random pose, with a random
+// goal pose (a rigid image), speeds 0.5 to 2 (all equal when `equal`).
+struct Robots {
+  std::vector<Vec2> position, goal;
+  std::vector<double> speed;
+};
+Robots RandomPolygon(std::mt19937& rng, size_t n, bool equal) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double radius = 30 + 70 * u(rng), turn = 2 * std::numbers::pi * u(rng) - std::numbers::pi;
+  const Vec2 at(400 * u(rng) - 200, 400 * u(rng) - 200);
+  const Vec2 to = at + Vec2(1600 * u(rng) - 800, 1600 * u(rng) - 800);
+  const double theta = 2 * std::numbers::pi * u(rng);
+  const double v = 0.5 + 1.5 * u(rng);
+  Robots r;
+  for (size_t i = 0; i < n; ++i) {
+    const double a =
+        2 * std::numbers::pi * (static_cast<double>(i) + 0.4 * u(rng)) / static_cast<double>(n);
+    r.position.push_back(at + radius * Vec2(std::cos(theta + a), std::sin(theta + a)));
+    r.goal.push_back(to + radius * Vec2(std::cos(theta + turn + a), std::sin(theta + turn + a)));
+    r.speed.push_back(equal ? v : 0.5 + 1.5 * u(rng));
+  }
+  return r;
+}
+
+Vec2 Rotated(double angle, const Vec2& p) {
+  return Vec2(std::cos(angle) * p.x() - std::sin(angle) * p.y(),
+              std::sin(angle) * p.x() + std::cos(angle) * p.y());
+}
+
+// At two robots the n-robot law is the paper's ALG2 (as the plugin runs it for a pair) to
+// rounding: its remaining rotation is the angle between the ladder and its goal, and its rotation
+// terms perp(p_j - c) / rho are the pair's unit normals.
+TEST(Alg2Controller, TheNRobotLawAtTwoRobotsIsThePairLawToRounding) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  const alg1::SlowDown slow_down(3.0);
+  alg2::Scratch scratch;
+  std::mt19937 rng(41);
+  for (int k = 0; k < 2000; ++k) {
+    const Robots r = RandomPolygon(rng, 2, k % 2 == 0);
+    for (size_t self = 0; self < 2; ++self) {
+      const Vec2 pair = c.ComputeSceneOf(self, r.position, r.goal, r.speed, 100, 1.0);
+      const Vec2 law = alg2::Command(self, r.position.data(), r.goal.data(), r.speed.data(), 2, 1.0,
+                                     slow_down, 0.5, scratch);
+      ASSERT_NEAR(law.x(), pair.x(), 1e-12) << k;
+      ASSERT_NEAR(law.y(), pair.y(), 1e-12) << k;
+    }
+  }
+}
+
+// With c = 0, ALG2 of n robots is ALG1 of n robots bit for bit, as for two.
+TEST(Alg2Controller, WithCZeroNRobotsAreAlg1BitForBit) {
+  ControllerUnderTest alg2(LADDER_PLUGIN_FILE, {{"c", 0.0}});
+  ControllerUnderTest alg1(LADDER_ALG1_FILE);
+  std::mt19937 rng(42);
+  for (size_t n = 3; n <= 8; ++n) {
+    for (int k = 0; k < 20; ++k) {
+      const Robots r = RandomPolygon(rng, n, k % 2 == 0);
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 a = alg2.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+        const Vec2 b = alg1.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+        ASSERT_EQ(a.x(), b.x());
+        ASSERT_EQ(a.y(), b.y());
+      }
+    }
+  }
+}
+
+// The commands of n robots, far from their goals: the robot nearest its own limit moves at its
+// full speed and none faster than its own; the rotation terms turn the payload towards its goal
+// orientation (the commands' moment about the centroid has the sign of the remaining turn); a
+// rigid motion of the whole state moves the commands with it; relabelling relabels them.
+TEST(Alg2Controller, NRobotsMoveWithinTheirSpeedsAndTurnThePayloadTowardsItsGoal) {
+  ControllerUnderTest c(LADDER_PLUGIN_FILE);
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t n = 3; n <= 8; ++n) {
+    for (int k = 0; k < 20; ++k) {
+      const Robots r = RandomPolygon(rng, n, k % 2 == 0);
+      bool far = true;
+      for (size_t i = 0; i < n; ++i) far = far && (r.goal[i] - r.position[i]).norm() > 10;
+      if (!far) continue;
+      std::vector<Vec2> out;
+      double fullest = 0.0, moment = 0.0;  // the moment of the turned-in-place state's commands
+      Vec2 centre = Vec2::Zero();
+      for (const Vec2& p : r.position) centre += p / static_cast<double>(n);
+      for (size_t i = 0; i < n; ++i) {
+        out.push_back(c.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0));
+        EXPECT_LE(out[i].norm(), r.speed[i] * (1 + 1e-12));
+        fullest = std::max(fullest, out[i].norm() / r.speed[i]);
+      }
+      EXPECT_NEAR(fullest, 1.0, 1e-12) << "n " << n;
+      // Turned in place (goals about the same centroid), the commands turn it the same way: the
+      // ALG1 vectors' moment and the rotation terms' both have the sign of the turn.
+      const double turn = (0.2 + 2.8 * u(rng)) * (k % 2 == 0 ? 1 : -1);
+      Robots spin = r;
+      for (size_t i = 0; i < n; ++i) spin.goal[i] = centre + Rotated(turn, r.position[i] - centre);
+      std::vector<Vec2> arm(n);
+      EXPECT_NEAR(alg2::RemainingRotation(spin.position.data(), spin.goal.data(), n, arm), turn,
+                  1e-9);
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 w = c.ComputeSceneOf(i, spin.position, spin.goal, spin.speed, 100, 1.0);
+        moment += arm[i].x() * w.y() - arm[i].y() * w.x();
+      }
+      EXPECT_GT(moment * turn, 0.0) << "n " << n << " turn " << turn;
+      const double angle = 2 * std::numbers::pi * u(rng);
+      const Vec2 shift(1000 * u(rng), -700 * u(rng));
+      Robots moved = r, relabelled = r;
+      for (size_t i = 0; i < n; ++i) {
+        moved.position[i] = Rotated(angle, r.position[i]) + shift;
+        moved.goal[i] = Rotated(angle, r.goal[i]) + shift;
+        relabelled.position[(i + 1) % n] = r.position[i];
+        relabelled.goal[(i + 1) % n] = r.goal[i];
+        relabelled.speed[(i + 1) % n] = r.speed[i];
+      }
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 m = c.ComputeSceneOf(i, moved.position, moved.goal, moved.speed, 100, 1.0);
+        EXPECT_NEAR((m - Rotated(angle, out[i])).norm(), 0.0, 1e-9) << "n " << n;
+        const Vec2 l = c.ComputeSceneOf((i + 1) % n, relabelled.position, relabelled.goal,
+                                        relabelled.speed, 100, 1.0);
+        EXPECT_NEAR((l - out[i]).norm(), 0.0, 1e-12) << "n " << n;
+      }
+    }
+  }
+}
+
+// A pure translation of the polygon leaves nothing to turn: the commands are ALG1's.
+TEST(Alg2Controller, APureTranslationOfNRobotsIsAlg1) {
+  ControllerUnderTest alg2(LADDER_PLUGIN_FILE);
+  ControllerUnderTest alg1(LADDER_ALG1_FILE);
+  std::mt19937 rng(44);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t n = 3; n <= 8; ++n) {
+    Robots r = RandomPolygon(rng, n, true);
+    const Vec2 shift(900 * u(rng) - 450, 900 * u(rng) - 450);
+    for (size_t i = 0; i < n; ++i) r.goal[i] = r.position[i] + shift;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 a = alg2.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+      const Vec2 b = alg1.ComputeSceneOf(i, r.position, r.goal, r.speed, 100, 1.0);
+      EXPECT_NEAR((a - b).norm(), 0.0, 1e-9) << "n " << n;
+    }
+  }
 }
 
 }  // namespace
