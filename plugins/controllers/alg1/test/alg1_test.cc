@@ -157,7 +157,7 @@ Robots RandomRobots(std::mt19937& rng, size_t n, bool equal) {
   const double v = 0.5 + 1.5 * u(rng);
   for (size_t i = 0; i < n; ++i) {
     r.position.emplace_back(400 * u(rng) - 200, 400 * u(rng) - 200);
-    r.goal.push_back(r.position.back() + Vec2(1600 * u(rng) - 800, 1600 * u(rng) - 800));
+    r.goal.emplace_back(r.position.back() + Vec2(1600 * u(rng) - 800, 1600 * u(rng) - 800));
     r.speed.push_back(equal ? v : 0.5 + 1.5 * u(rng));
   }
   return r;

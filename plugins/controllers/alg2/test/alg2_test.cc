@@ -163,8 +163,8 @@ Robots RandomPolygon(std::mt19937& rng, size_t n, bool equal) {
   for (size_t i = 0; i < n; ++i) {
     const double a =
         2 * std::numbers::pi * (static_cast<double>(i) + 0.4 * u(rng)) / static_cast<double>(n);
-    r.position.push_back(at + radius * Vec2(std::cos(theta + a), std::sin(theta + a)));
-    r.goal.push_back(to + radius * Vec2(std::cos(theta + turn + a), std::sin(theta + turn + a)));
+    r.position.emplace_back(at + radius * Vec2(std::cos(theta + a), std::sin(theta + a)));
+    r.goal.emplace_back(to + radius * Vec2(std::cos(theta + turn + a), std::sin(theta + turn + a)));
     r.speed.push_back(equal ? v : 0.5 + 1.5 * u(rng));
   }
   return r;
