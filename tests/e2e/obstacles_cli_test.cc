@@ -263,17 +263,17 @@ TEST(ObstaclesCli, ThePapersControllersRunAmongObstaclesAndTheirCollisionsAreMea
 TEST(ObstaclesCli, TheExperimentAndItsReportRunAndRepeatAtAnyThreadCount) {
   const std::string dir = testing::ScratchDir(::testing::TempDir(), "ladder-obstacles-experiment");
   const std::string config = std::string(LADDER_SOURCE_DIR) + "/configs/obstacles.toml";
+  const std::string scenes =
+      std::string("scene=") + "{template=\"corridor-corner\", width_a=100, width_b=100}," +
+      "{template=\"doorway\", door_width=30}," + "{template=\"random-polygons\", seed=2}";
+  const std::string controllers = std::string("controller=") + "{plugin=\"goal_seeker\"}," +
+                                  "{plugin=\"guided\"},{plugin=\"alg2\"},{plugin=\"alg3\"}";
   std::vector<std::vector<std::string>> stored;
   for (const char* threads : {"1", "2"}) {
     const std::string db = dir + "/t" + threads + ".db";
-    const CliResult r = Ladder(
-        {"run", config, "--db", db, "--threads", threads, "--quiet", "--set",
-         "solver.max_iterations=3000", "--sweep",
-         "scene={template=\"corridor-corner\", width_a=100, width_b=100},{template=\"doorway\", "
-         "door_width=30},{template=\"random-polygons\", seed=2}",
-         "--sweep",
-         "controller={plugin=\"goal_seeker\"},{plugin=\"guided\"},{plugin=\"alg2\"},{plugin="
-         "\"alg3\"}"});
+    const CliResult r =
+        Ladder({"run", config, "--db", db, "--threads", threads, "--quiet", "--set",
+                "solver.max_iterations=3000", "--sweep", scenes, "--sweep", controllers});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     stored.push_back(testing::QueryRows(
         db,
