@@ -132,55 +132,22 @@ class ControllerUnderTest {
   /// scene of two robots of speeds v_self and v_other (robot 1 is the other), the payload the
   /// paper's segment. @throws std::runtime_error as Compute, or if there is no scene function.
   Vec2 ComputeScene(const ladder_observation& observation, double v_self, double v_other) {
-    if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
-        info_.table->controller_compute_scene == nullptr) {
-      throw std::runtime_error("the controller has no scene function");
-    }
     const double half = observation.ladder_length / 2;
     const ladder_vec2 attachment[2] = {{-half, 0.0}, {half, 0.0}};
     const ladder_robot_spec robots[2] = {{v_self, HUGE_VAL, observation.robot_radius},
                                          {v_other, HUGE_VAL, observation.robot_radius}};
     const ladder_vec2 position[2] = {observation.self_position, observation.other_position};
     const ladder_vec2 goal[2] = {observation.self_goal, observation.other_goal};
-    ladder_scene scene{};
-    scene.struct_size = sizeof scene;
-    scene.robot_count = 2;
-    scene.attachment = attachment;
-    scene.robots = robots;
-    scene.start = position;
-    scene.goal = goal;
-    scene.reference_length = observation.ladder_length;
-    scene.dt = observation.dt;
-    ladder_scene_observation o{};
-    o.struct_size = sizeof o;
-    o.self = 0;
-    o.robot_count = 2;
-    o.position = position;
-    o.attachment = position;
-    o.goal = goal;
-    o.robots = robots;
-    o.spring = observation.spring;
-    o.force = observation.force;
-    o.scene = &scene;
-    ladder_vec2 out{};
-    char error[512] = "";
-    if (info_.table->controller_compute_scene(object_.get(), &o, &out, error, sizeof error) !=
-        LADDER_OK) {
-      throw std::runtime_error(error);
-    }
-    return ToVec2(out);
+    return ComputeSceneC(0, 2, attachment, robots, position, goal, observation.ladder_length,
+                         observation.dt, observation.spring, observation.force);
   }
   /// Robot `self`'s command in a scene of n = positions.size() robots through the scene function
   /// (ABI 1.4): the robots at `positions`, their goals and speeds, the payload's attachment points
-  /// the start positions (the laws of ALG1 and ALG2 read positions and goals only), no spring or
+  /// the positions (the laws of ALG1 and ALG2 read positions and goals only), no spring or
   /// force. @throws std::runtime_error as ComputeScene.
   Vec2 ComputeSceneOf(size_t self, const std::vector<Vec2>& positions,
                       const std::vector<Vec2>& goals, const std::vector<double>& speeds,
                       double reference_length, double dt) {
-    if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
-        info_.table->controller_compute_scene == nullptr) {
-      throw std::runtime_error("the controller has no scene function");
-    }
     const size_t n = positions.size();
     std::vector<ladder_vec2> position(n), goal(n);
     std::vector<ladder_robot_spec> robots(n);
@@ -189,31 +156,8 @@ class ControllerUnderTest {
       goal[i] = ToC(goals[i]);
       robots[i] = ladder_robot_spec{speeds[i], HUGE_VAL, 0.0};
     }
-    ladder_scene scene{};
-    scene.struct_size = sizeof scene;
-    scene.robot_count = static_cast<uint32_t>(n);
-    scene.attachment = position.data();
-    scene.robots = robots.data();
-    scene.start = position.data();
-    scene.goal = goal.data();
-    scene.reference_length = reference_length;
-    scene.dt = dt;
-    ladder_scene_observation o{};
-    o.struct_size = sizeof o;
-    o.self = static_cast<uint32_t>(self);
-    o.robot_count = static_cast<uint32_t>(n);
-    o.position = position.data();
-    o.attachment = position.data();
-    o.goal = goal.data();
-    o.robots = robots.data();
-    o.scene = &scene;
-    ladder_vec2 out{};
-    char error[512] = "";
-    if (info_.table->controller_compute_scene(object_.get(), &o, &out, error, sizeof error) !=
-        LADDER_OK) {
-      throw std::runtime_error(error);
-    }
-    return ToVec2(out);
+    return ComputeSceneC(self, n, position.data(), robots.data(), position.data(), goal.data(),
+                         reference_length, dt, ladder_vec2{}, ladder_vec2{});
   }
   /// Both robots' commands for one state through the scene function: robot self's from
   /// `observation`, the other's from the same state as the other robot sees it. `away`: both
@@ -238,6 +182,45 @@ class ControllerUnderTest {
   const std::vector<double>& values() const { return values_; }
 
  private:
+  // Robot `self`'s command through the scene function for a scene of n robots whose start is
+  // where they are now (the C arrays are the caller's).
+  Vec2 ComputeSceneC(size_t self, size_t n, const ladder_vec2* attachment,
+                     const ladder_robot_spec* robots, const ladder_vec2* position,
+                     const ladder_vec2* goal, double reference_length, double dt,
+                     ladder_vec2 spring, ladder_vec2 force) {
+    if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
+        info_.table->controller_compute_scene == nullptr) {
+      throw std::runtime_error("the controller has no scene function");
+    }
+    ladder_scene scene{};
+    scene.struct_size = sizeof scene;
+    scene.robot_count = static_cast<uint32_t>(n);
+    scene.attachment = attachment;
+    scene.robots = robots;
+    scene.start = position;
+    scene.goal = goal;
+    scene.reference_length = reference_length;
+    scene.dt = dt;
+    ladder_scene_observation o{};
+    o.struct_size = sizeof o;
+    o.self = static_cast<uint32_t>(self);
+    o.robot_count = static_cast<uint32_t>(n);
+    o.position = position;
+    o.attachment = position;
+    o.goal = goal;
+    o.robots = robots;
+    o.spring = spring;
+    o.force = force;
+    o.scene = &scene;
+    ladder_vec2 out{};
+    char error[512] = "";
+    if (info_.table->controller_compute_scene(object_.get(), &o, &out, error, sizeof error) !=
+        LADDER_OK) {
+      throw std::runtime_error(error);
+    }
+    return ToVec2(out);
+  }
+
   PluginInfo info_;
   std::vector<double> values_;
   PluginObject object_;
