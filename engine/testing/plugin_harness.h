@@ -133,13 +133,13 @@ class ControllerUnderTest {
   /// paper's segment. @throws std::runtime_error as Compute, or if there is no scene function.
   Vec2 ComputeScene(const ladder_observation& observation, double v_self, double v_other) {
     const double half = observation.ladder_length / 2;
-    const ladder_vec2 attachment[2] = {{-half, 0.0}, {half, 0.0}};
-    const ladder_robot_spec robots[2] = {{v_self, HUGE_VAL, observation.robot_radius},
-                                         {v_other, HUGE_VAL, observation.robot_radius}};
-    const ladder_vec2 position[2] = {observation.self_position, observation.other_position};
-    const ladder_vec2 goal[2] = {observation.self_goal, observation.other_goal};
-    return ComputeSceneC(0, 2, attachment, robots, position, goal, observation.ladder_length,
-                         observation.dt, observation.spring, observation.force);
+    return ComputeSceneC(0, {Vec2(-half, 0.0), Vec2(half, 0.0)},
+                         {{v_self, HUGE_VAL, observation.robot_radius},
+                          {v_other, HUGE_VAL, observation.robot_radius}},
+                         {ToVec2(observation.self_position), ToVec2(observation.other_position)},
+                         {ToVec2(observation.self_goal), ToVec2(observation.other_goal)},
+                         observation.ladder_length, observation.dt, ToVec2(observation.spring),
+                         ToVec2(observation.force));
   }
   /// Robot `self`'s command in a scene of n = positions.size() robots through the scene function
   /// (ABI 1.4): the robots at `positions`, their goals and speeds, the payload's attachment points
@@ -148,16 +148,10 @@ class ControllerUnderTest {
   Vec2 ComputeSceneOf(size_t self, const std::vector<Vec2>& positions,
                       const std::vector<Vec2>& goals, const std::vector<double>& speeds,
                       double reference_length, double dt) {
-    const size_t n = positions.size();
-    std::vector<ladder_vec2> position(n), goal(n);
-    std::vector<ladder_robot_spec> robots(n);
-    for (size_t i = 0; i < n; ++i) {
-      position[i] = ToC(positions[i]);
-      goal[i] = ToC(goals[i]);
-      robots[i] = ladder_robot_spec{speeds[i], HUGE_VAL, 0.0};
-    }
-    return ComputeSceneC(self, n, position.data(), robots.data(), position.data(), goal.data(),
-                         reference_length, dt, ladder_vec2{}, ladder_vec2{});
+    std::vector<ladder_robot_spec> robots;
+    for (double v : speeds) robots.push_back(ladder_robot_spec{v, HUGE_VAL, 0.0});
+    return ComputeSceneC(self, positions, robots, positions, goals, reference_length, dt,
+                         Vec2::Zero(), Vec2::Zero());
   }
   /// Both robots' commands for one state through the scene function: robot self's from
   /// `observation`, the other's from the same state as the other robot sees it. `away`: both
@@ -183,15 +177,26 @@ class ControllerUnderTest {
 
  private:
   // Robot `self`'s command through the scene function for a scene of n robots whose start is
-  // where they are now (the C arrays are the caller's).
-  Vec2 ComputeSceneC(size_t self, size_t n, const ladder_vec2* attachment,
-                     const ladder_robot_spec* robots, const ladder_vec2* position,
-                     const ladder_vec2* goal, double reference_length, double dt,
-                     ladder_vec2 spring, ladder_vec2 force) {
+  // where they are now.
+  Vec2 ComputeSceneC(size_t self, const std::vector<Vec2>& attachments,
+                     const std::vector<ladder_robot_spec>& robots_in,
+                     const std::vector<Vec2>& positions, const std::vector<Vec2>& goals,
+                     double reference_length, double dt, const Vec2& spring, const Vec2& force) {
     if (info_.table->struct_size < LADDER_PLUGIN_MIN_SIZE_V1_4 ||
         info_.table->controller_compute_scene == nullptr) {
       throw std::runtime_error("the controller has no scene function");
     }
+    const size_t n = positions.size();
+    std::vector<ladder_vec2> attachment_c(n), position_c(n), goal_c(n);
+    for (size_t i = 0; i < n; ++i) {
+      attachment_c[i] = ToC(attachments[i]);
+      position_c[i] = ToC(positions[i]);
+      goal_c[i] = ToC(goals[i]);
+    }
+    const ladder_vec2* attachment = attachment_c.data();
+    const ladder_vec2* position = position_c.data();
+    const ladder_vec2* goal = goal_c.data();
+    const ladder_robot_spec* robots = robots_in.data();
     ladder_scene scene{};
     scene.struct_size = sizeof scene;
     scene.robot_count = static_cast<uint32_t>(n);
@@ -209,8 +214,8 @@ class ControllerUnderTest {
     o.attachment = position;
     o.goal = goal;
     o.robots = robots;
-    o.spring = spring;
-    o.force = force;
+    o.spring = ToC(spring);
+    o.force = ToC(force);
     o.scene = &scene;
     ladder_vec2 out{};
     char error[512] = "";
