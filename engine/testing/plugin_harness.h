@@ -148,8 +148,9 @@ class ControllerUnderTest {
   Vec2 ComputeSceneOf(size_t self, const std::vector<Vec2>& positions,
                       const std::vector<Vec2>& goals, const std::vector<double>& speeds,
                       double reference_length, double dt) {
-    std::vector<ladder_robot_spec> robots;
-    for (double v : speeds) robots.push_back(ladder_robot_spec{v, HUGE_VAL, 0.0});
+    std::vector<ladder_robot_spec> robots(speeds.size());
+    for (size_t i = 0; i < speeds.size(); ++i)
+      robots[i] = ladder_robot_spec{speeds[i], HUGE_VAL, 0.0};
     return ComputeSceneC(self, positions, robots, positions, goals, reference_length, dt,
                          Vec2::Zero(), Vec2::Zero());
   }
